@@ -1,0 +1,1 @@
+"""Robust-control toolkit, control laws and the controller node."""

@@ -1,0 +1,1 @@
+"""PRBS identification experiments, recording and offline fitting."""

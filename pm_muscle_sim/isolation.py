@@ -1,0 +1,84 @@
+"""Network isolation for every ROS process this package starts (tests, demos, benchmarks, CI).
+
+Each run claims a ROS domain ID of its own, held by a lock file for as long as the run lives,
+so that parallel runs on one machine never see each other, and restricts DDS discovery to the
+loopback interface (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``): without it Fast DDS would
+multicast its discovery on the machine's network.
+"""
+
+import fcntl
+import os
+import random
+import tempfile
+
+LOCK_DIRECTORY = os.path.join(tempfile.gettempdir(), 'pm_muscle-ros-domains')
+DOMAIN_IDS = range(100, 231)
+"""Domain IDs handed out; 0-99 are left to the user's own systems (232 is Fast DDS's max)."""
+
+_REMOVED = ('ROS_LOCALHOST_ONLY', 'ROS_STATIC_PEERS')
+
+
+class DomainClaim:
+    """A ROS domain ID held for this process until :meth:`release` (or exit)."""
+
+    def __init__(self, domain_id, lock_file):
+        """Hold ``domain_id`` through the open, locked ``lock_file``."""
+        self.domain_id = domain_id
+        self._lock_file = lock_file
+
+    def release(self):
+        """Give the domain ID back."""
+        if self._lock_file is not None:
+            self._lock_file.close()
+            self._lock_file = None
+
+    def environment(self, base=None):
+        """Return a copy of ``base`` (default: os.environ) isolated to this domain."""
+        return isolated_environment(self.domain_id, base)
+
+    def __enter__(self):
+        """Return the claim."""
+        return self
+
+    def __exit__(self, *exc):
+        """Release the claim."""
+        self.release()
+
+
+def claim_domain_id(seed=None):
+    """Claim a free domain ID from :data:`DOMAIN_IDS`; raise RuntimeError if none is free."""
+    os.makedirs(LOCK_DIRECTORY, exist_ok=True)
+    candidates = list(DOMAIN_IDS)
+    random.Random(seed).shuffle(candidates)
+    for domain_id in candidates:
+        lock_file = open(os.path.join(LOCK_DIRECTORY, f'{domain_id}.lock'), 'w')
+        try:
+            fcntl.flock(lock_file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock_file.close()
+            continue
+        return DomainClaim(domain_id, lock_file)
+    raise RuntimeError(f'no free ROS domain ID in {DOMAIN_IDS.start}-{DOMAIN_IDS.stop - 1}')
+
+
+def isolated_environment(domain_id, base=None):
+    """Return a copy of ``base`` (default: os.environ) with loopback-only discovery."""
+    env = dict(os.environ if base is None else base)
+    for name in _REMOVED:
+        env.pop(name, None)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    return env
+
+
+def isolate_this_process(claim):
+    """Apply ``claim``'s isolation to os.environ; call it before ``rclpy.init``.
+
+    rcl reads the discovery range and the domain ID when a context is initialized, so a
+    context created afterwards in this process, with or without ``domain_id``, is isolated.
+    """
+    isolated = claim.environment()
+    for name in _REMOVED:
+        os.environ.pop(name, None)
+    os.environ.update({name: isolated[name]
+                       for name in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID')})

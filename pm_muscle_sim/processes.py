@@ -1,0 +1,58 @@
+"""Starting and stopping the package's nodes as separate processes, as a user runs them."""
+
+import os
+import signal
+import subprocess
+import sys
+
+NODE_MODULES = {
+    'simulator': 'pm_muscle_sim.simulator_node',
+}
+
+
+def node_command(executable, parameters=None, remaps=None, ros_args=()):
+    """Return the command line that runs ``executable`` with ROS parameters and remaps.
+
+    The node runs as ``python -m <module>`` with this interpreter, so it needs no install
+    prefix on PATH; in a ROS 2 install ``ros2 run pm_muscle <executable>`` is equivalent.
+    """
+    command = [sys.executable, '-m', NODE_MODULES[executable], '--ros-args']
+    for name, value in (parameters or {}).items():
+        command += ['-p', f'{name}:={_ros_value(value)}']
+    for source, target in (remaps or {}).items():
+        command += ['-r', f'{source}:={target}']
+    return command + list(ros_args)
+
+
+def _ros_value(value):
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def start_node(executable, env, log_path, parameters=None, remaps=None, ros_args=()):
+    """Start ``executable`` in its own process group, with output to ``log_path``."""
+    log = open(log_path, 'ab')
+    try:
+        return subprocess.Popen(
+            node_command(executable, parameters, remaps, ros_args), env=env,
+            stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+            start_new_session=True)
+    finally:
+        log.close()
+
+
+def stop_process(process, timeout=10.0):
+    """Stop ``process`` with SIGINT, then SIGTERM, then SIGKILL; return its exit status."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        if process.poll() is not None:
+            break
+        try:
+            os.killpg(process.pid, sig)
+        except ProcessLookupError:
+            break
+        try:
+            process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            continue
+    return process.wait()

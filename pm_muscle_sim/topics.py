@@ -1,0 +1,35 @@
+"""Topic names and QoS profiles shared by the package's nodes (the interface contract).
+
+Measurements (``muscle_state``, ``muscle_pressure``) are published with the history and
+durability of ``qos_profile_sensor_data`` (keep last 5, volatile) but **reliable** delivery:
+a reliable writer matches both reliable and best-effort readers, whereas a best-effort writer
+would leave a default (reliable) subscriber, such as ``ros2 topic echo``, unmatched.
+Subscribers that prefer fresh data over complete data subscribe with
+``qos_profile_sensor_data`` (best effort).  Commands (``valve_voltage``, ``reference``) are
+reliable, keep last 10, as rclpy's default.
+"""
+
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,
+                       ReliabilityPolicy)
+
+VALVE_VOLTAGE = 'valve_voltage'
+MUSCLE_STATE = 'muscle_state'
+MUSCLE_PRESSURE = 'muscle_pressure'
+REFERENCE = 'reference'
+DIAGNOSTICS = '/diagnostics'
+CLOCK = '/clock'
+
+JOINT_NAME = 'pm_muscle'
+"""The one joint named in ``muscle_state``."""
+
+MEASUREMENT_PUBLISHER_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=qos_profile_sensor_data.depth,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+MEASUREMENT_SUBSCRIBER_QOS = qos_profile_sensor_data
+COMMAND_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+DIAGNOSTICS_QOS = QoSProfile(depth=10)

@@ -1,0 +1,120 @@
+"""Physical model of the proportional valve and the muscle's air volume (ours, not the paper's).
+
+The paper models only the muscle; the dominant ≈ 3 s time constant of its identified models
+comes from the valve and the pressure dynamics, modelled here as:
+
+* **Valve.** A proportional 3-way valve: the voltage u ∈ [0, 10] V opens the fill orifice
+  (supply → muscle) by the fraction u/10 and the exhaust orifice (muscle → atmosphere) by
+  1 − u/10.  At 10 V the exhaust is shut and the muscle settles at supply pressure; at 0 V the
+  fill is shut and it vents to atmosphere; in between the pressure settles where the two flows
+  balance.
+* **Orifice flow.** ISO 6358: ṁ = C·ρ₀·p_up·φ(p_dn/p_up), choked (φ = 1) below the critical
+  pressure ratio b, elliptic above it, and linear (laminar) in the last 0.1 % before equal
+  pressures, which keeps the flow Lipschitz so that a fixed-step integrator stays stable as the
+  pressure settles.  Flow reverses when the pressures do.
+* **Volume.** V(y) = V₀ + (dV/dy)·y: the muscle's volume grows as it contracts and bulges.
+  Polytropic air: ṗ = n/V · (R·T·(ṁ_in − ṁ_out) − p·dV/dt).
+
+The parameters are a few physical scalars shared by every load and supply pressure, all in SI.
+"""
+
+import dataclasses
+import math
+
+GAS_CONSTANT_AIR = 287.05
+"""Specific gas constant of dry air [J/(kg·K)]."""
+
+ISO_REFERENCE_DENSITY = 1.185
+"""Air density at ISO 8778 reference conditions [kg/m³] (ρ₀ in ISO 6358)."""
+
+MAX_VOLTAGE = 10.0
+"""The valve's full-scale command [V]; its input range is 0 to this."""
+
+LAMINAR_PRESSURE_RATIO = 0.999
+"""Pressure ratio above which an orifice's flow is linearized (laminar region)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class ValveParameters:
+    """Physical parameters of the valve and the muscle volume (all SI).
+
+    Attributes
+    ----------
+    fill_conductance:
+        Sonic conductance C of the fill orifice fully open [m³/(s·Pa)].
+    exhaust_conductance:
+        Sonic conductance C of the exhaust orifice fully open [m³/(s·Pa)].
+    critical_pressure_ratio:
+        ISO 6358 critical pressure ratio b [-], the same for both orifices.
+    dead_volume:
+        Air volume of the muscle and its tubing at zero contraction [m³].
+    volume_per_contraction:
+        Growth of that volume per metre of contraction, dV/dy [m³/m].
+    polytropic_index:
+        Polytropic exponent n of the air in the muscle [-] (1 isothermal, 1.4 adiabatic).
+    air_temperature:
+        Supply air temperature [K].
+
+    """
+
+    fill_conductance: float = 1.0e-9
+    exhaust_conductance: float = 1.0e-9
+    critical_pressure_ratio: float = 0.3
+    dead_volume: float = 1.0e-4
+    volume_per_contraction: float = 2.0e-3
+    polytropic_index: float = 1.2
+    air_temperature: float = 293.15
+
+    def __post_init__(self):
+        """Reject values that are not finite or not physical."""
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f'valve parameter {field.name} must be a finite number, '
+                                 f'got {value!r}')
+        for name in ('fill_conductance', 'exhaust_conductance', 'dead_volume',
+                     'air_temperature'):
+            if getattr(self, name) <= 0.0:
+                raise ValueError(f'valve parameter {name} must be positive, '
+                                 f'got {getattr(self, name)!r}')
+        if self.volume_per_contraction < 0.0:
+            raise ValueError('valve parameter volume_per_contraction must be >= 0, '
+                             f'got {self.volume_per_contraction!r}')
+        if not 0.0 <= self.critical_pressure_ratio < LAMINAR_PRESSURE_RATIO:
+            raise ValueError('valve parameter critical_pressure_ratio must be in '
+                             f'[0, {LAMINAR_PRESSURE_RATIO}), '
+                             f'got {self.critical_pressure_ratio!r}')
+        if not 1.0 <= self.polytropic_index <= 1.4:
+            raise ValueError('valve parameter polytropic_index must be in [1, 1.4], '
+                             f'got {self.polytropic_index!r}')
+
+
+def valve_openings(voltage):
+    """Return the (fill, exhaust) opening fractions for a valve voltage [V].
+
+    The voltage saturates at the valve's 0-10 V range, as the real valve's input stage does.
+    """
+    fill = min(max(voltage / MAX_VOLTAGE, 0.0), 1.0)
+    return fill, 1.0 - fill
+
+
+def orifice_mass_flow(conductance, upstream, downstream, critical_ratio):
+    """Return the ISO 6358 mass flow [kg/s] through an orifice from absolute pressures [Pa].
+
+    Positive from ``upstream`` to ``downstream``; the flow reverses when the pressures do.
+    """
+    if upstream < downstream:
+        return -orifice_mass_flow(conductance, downstream, upstream, critical_ratio)
+    if upstream <= 0.0 or conductance <= 0.0:
+        return 0.0
+    ratio = downstream / upstream
+    if ratio <= critical_ratio:
+        flow_function = 1.0
+    elif ratio < LAMINAR_PRESSURE_RATIO:
+        x = (ratio - critical_ratio) / (1.0 - critical_ratio)
+        flow_function = math.sqrt(1.0 - x * x)
+    else:
+        x = (LAMINAR_PRESSURE_RATIO - critical_ratio) / (1.0 - critical_ratio)
+        flow_function = (math.sqrt(1.0 - x * x) * (1.0 - ratio)
+                         / (1.0 - LAMINAR_PRESSURE_RATIO))
+    return conductance * ISO_REFERENCE_DENSITY * upstream * flow_function

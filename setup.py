@@ -1,0 +1,35 @@
+"""ament_python build of the pm_muscle ROS 2 package."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'pm_muscle'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(include=['pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident',
+                                    'pm_muscle_sim.*', 'pm_muscle_control.*',
+                                    'pm_muscle_ident.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
+        (f'share/{PACKAGE}', ['package.xml']),
+        (f'share/{PACKAGE}/config', glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='pm_muscle developers',
+    maintainer_email='pm_muscle@example.com',
+    description='Pneumatic muscle simulator, identification and robust control',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'simulator = pm_muscle_sim.simulator_node:main',
+            'controller = pm_muscle_control.controller_node:main',
+            'ident_recorder = pm_muscle_ident.recorder_node:main',
+            'pm-muscle = pm_muscle_ident.cli:main',
+        ],
+    },
+)

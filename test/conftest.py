@@ -1,0 +1,44 @@
+"""Test harness: every ROS process of the test run is isolated to loopback and its own domain.
+
+The whole run claims a ROS domain ID at import (before any test imports rclpy) and applies it to
+this process; each test that starts nodes claims one more of its own, so that a node left by one
+test can never be seen by the next.
+"""
+
+import os
+
+import pytest
+
+from pm_muscle_sim import isolation
+
+_SESSION_CLAIM = isolation.claim_domain_id()
+isolation.isolate_this_process(_SESSION_CLAIM)
+
+# Node processes import the package from this checkout, wherever they start.
+_REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.environ['PYTHONPATH'] = os.pathsep.join(
+    [_REPO] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p])
+
+
+@pytest.fixture
+def ros_domain():
+    """Claim a ROS domain ID for one test."""
+    with isolation.claim_domain_id() as claim:
+        yield claim
+
+
+@pytest.fixture
+def ros(ros_domain, tmp_path):
+    """An rclpy context, executor and node launcher on the test's own domain."""
+    from ros_harness import RosHarness
+    harness = RosHarness(ros_domain, tmp_path)
+    try:
+        yield harness
+    finally:
+        harness.close()
+
+
+def pytest_report_header(config):
+    """Show the isolation of the run."""
+    return (f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")

@@ -1,0 +1,83 @@
+"""Helpers for tests that drive the package's nodes over real topics, in separate processes."""
+
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter_client import AsyncParameterClient
+
+from pm_muscle_sim import processes
+
+
+class RosHarness:
+    """An rclpy context on the test's domain, its executor, and the node processes it started."""
+
+    def __init__(self, claim, log_dir):
+        self.claim = claim
+        self.log_dir = log_dir
+        self.context = rclpy.Context()
+        rclpy.init(args=[], context=self.context, domain_id=claim.domain_id)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self._processes = []
+        self._nodes = []
+
+    def node(self, factory=Node, *args, **kwargs):
+        """Create a node in this context (``factory`` is a Node subclass) and spin it."""
+        node = factory(*args, context=self.context, **kwargs)
+        self._nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def start(self, executable, parameters=None, name=None, ros_args=()):
+        """Start one of the package's executables in its own process on the test's domain."""
+        log = self.log_dir / f'{name or executable}-{len(self._processes)}.log'
+        process = processes.start_node(executable, self.claim.environment(), log,
+                                       parameters, ros_args=ros_args)
+        process.log_path = log
+        self._processes.append(process)
+        return process
+
+    def spin_until(self, predicate, timeout=60.0, message='condition'):
+        """Spin until ``predicate()`` is true; fail after ``timeout`` seconds of wall time."""
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            for process in self._processes:
+                if process.poll() is not None and process.returncode != 0:
+                    raise AssertionError(f'{process.args[2]} exited with {process.returncode}:\n'
+                                         + process.log_path.read_text())
+            if time.monotonic() > deadline:
+                raise AssertionError(f'timed out after {timeout} s waiting for {message}')
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def spin_for(self, seconds):
+        """Spin for ``seconds`` of wall time."""
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def set_parameters(self, node_name, parameters, timeout=30.0):
+        """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
+        client = AsyncParameterClient(self._nodes[0], node_name)
+        if not client.wait_for_services(timeout_sec=timeout):
+            raise AssertionError(f'no parameter services of {node_name}')
+        future = client.set_parameters(parameters)
+        self.spin_until(future.done, timeout, 'set_parameters')
+        return future.result().results
+
+    def get_parameters(self, node_name, names, timeout=30.0):
+        """Return the values of ``names`` on a remote node, as python values."""
+        client = AsyncParameterClient(self._nodes[0], node_name)
+        if not client.wait_for_services(timeout_sec=timeout):
+            raise AssertionError(f'no parameter services of {node_name}')
+        future = client.get_parameters(names)
+        self.spin_until(future.done, timeout, 'get_parameters')
+        return [rclpy.parameter.parameter_value_to_python(v) for v in future.result().values]
+
+    def close(self):
+        """Stop every process and shut the context down."""
+        for process in self._processes:
+            processes.stop_process(process)
+        for node in self._nodes:
+            node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

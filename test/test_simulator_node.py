@@ -1,0 +1,229 @@
+"""The simulator node over real topics, in its own process, as a user runs it."""
+
+import json
+import math
+import subprocess
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray
+import pytest
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import Trigger
+
+from pm_muscle_sim import muscle, plant, processes, units
+from pm_muscle_sim.valve_driver import ValveDriver
+
+LOCKSTEP = {'publish_clock': True, 'lockstep': True}
+
+
+def static_contraction(load_kg, supply_bar, voltage=10.0):
+    params = plant.PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
+    return plant.static_contraction(voltage, params)
+
+
+class Listener(Node):
+    """Keeps the last measurement, pressure and diagnostics of the simulator."""
+
+    def __init__(self, **kwargs):
+        super().__init__('test_listener', **kwargs)
+        self.states, self.pressures, self.diagnostics = [], [], []
+        self.create_subscription(JointState, 'muscle_state', self.states.append, 100)
+        self.create_subscription(FluidPressure, 'muscle_pressure', self.pressures.append, 100)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self.diagnostics.append, 10)
+
+    def diagnostic(self, key):
+        values = {kv.key: kv.value for kv in self.diagnostics[-1].status[0].values}
+        return values[key]
+
+
+def stamp(msg):
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+def constant_driver(ros, voltage):
+    return ros.node(ValveDriver, lambda t, y: voltage)
+
+
+def test_valve_step_reaches_the_static_equilibrium(ros):
+    driver = ros.node(ValveDriver, lambda t, y: 10.0 if t >= 1.0 else 0.0)
+    listener = ros.node(Listener)
+    ros.start('simulator', dict(LOCKSTEP, load_kg=4.0, supply_pressure_bar=5.0))
+    ros.spin_until(lambda: (driver.last_time or 0) >= 20.0, message='20 s of simulated time')
+    t, y, u = zip(*driver.samples)
+    before = [yi for ti, yi in zip(t, y) if ti < 1.0]
+    assert max(before) < units.mm_to_m(0.2)             # deflated until the step
+    final = sum(y[-100:]) / 100
+    assert final == pytest.approx(static_contraction(4.0, 5.0), abs=units.mm_to_m(0.05))
+    joint = listener.states[-1]
+    assert list(joint.name) == ['pm_muscle']
+    assert len(joint.position) == len(joint.velocity) == len(joint.effort) == 1
+    assert abs(joint.velocity[0]) < 1e-4
+    pressure = listener.pressures[-1]
+    assert pressure.fluid_pressure == pytest.approx(
+        units.gauge_to_absolute(units.bar_to_pa(5.0)), rel=1e-4)
+    assert joint.effort[0] == pytest.approx(muscle.contractile_force(units.bar_to_pa(5.0)),
+                                            rel=1e-3)
+    # Lockstep: one measurement per 10 ms of simulated time, stamped on the simulated clock.
+    steps = [round((b - a) * 1e3, 6) for a, b in zip(t, t[1:])]
+    assert set(steps) == {10.0}
+
+
+def test_measurements_reach_best_effort_and_reliable_subscribers(ros):
+    received = {'best_effort': [], 'reliable': []}
+    node = ros.node(Node, 'qos_probe')
+    node.create_subscription(JointState, 'muscle_state', received['best_effort'].append,
+                             qos_profile_sensor_data)
+    node.create_subscription(JointState, 'muscle_state', received['reliable'].append, 10)
+    ros.start('simulator')
+    ros.spin_until(lambda: min(len(v) for v in received.values()) >= 20,
+                   message='measurements on both subscriptions')
+
+
+def test_real_time_mode_publishes_every_period_and_diagnostics(ros):
+    listener = ros.node(Listener)
+    ros.start('simulator', {'publish_rate_hz': 50.0})
+    ros.spin_until(lambda: len(listener.diagnostics) >= 2 and len(listener.states) > 100,
+                   message='measurements and two diagnostics')
+    stamps = [stamp(m) for m in listener.states]
+    assert all(round((b - a) * 1e3, 3) == 20.0 for a, b in zip(stamps, stamps[1:]))
+    status = listener.diagnostics[-1].status[0]
+    assert status.name == 'pm_muscle_sim: plant'
+    assert listener.diagnostic('mode') == 'real time'
+    # Loose on purpose: a loaded 2-core machine may lag, but the plant runs at wall speed.
+    assert 0.5 < float(listener.diagnostic('real_time_factor')) < 1.5
+
+
+def test_sim_time_follower_sees_the_published_clock(ros):
+    clocks = []
+    follower = ros.node(Node, 'follower', parameter_overrides=[
+        Parameter('use_sim_time', value=True)])
+    follower.create_subscription(Clock, '/clock', clocks.append, 10)
+    driver = constant_driver(ros, 3.0)
+    ros.start('simulator', LOCKSTEP)
+    ros.spin_until(lambda: (driver.last_time or 0) >= 2.0, message='2 s of simulated time')
+    now = follower.get_clock().now().nanoseconds * 1e-9
+    assert 1.9 < now <= driver.last_time + 1e-9
+    assert clocks and clocks[-1].clock.sec * 1.0 + clocks[-1].clock.nanosec * 1e-9 == now
+
+
+def test_run_time_parameter_changes_move_the_equilibrium(ros):
+    driver = constant_driver(ros, 10.0)
+    ros.start('simulator', dict(LOCKSTEP, load_kg=2.0, supply_pressure_bar=5.0))
+
+    def settled_after(seconds):
+        target = driver.last_time + seconds
+        ros.spin_until(lambda: driver.last_time >= target, message=f'{seconds} s more')
+        return sum(s[1] for s in driver.samples[-100:]) / 100
+
+    ros.spin_until(lambda: driver.last_time is not None, message='first measurement')
+    light = settled_after(15.0)
+    assert light == pytest.approx(static_contraction(2.0, 5.0), abs=units.mm_to_m(0.05))
+    results = ros.set_parameters('pm_muscle_sim', [Parameter('load_kg', value=8.0)])
+    assert results[0].successful, results[0].reason
+    heavy = settled_after(15.0)
+    assert heavy == pytest.approx(static_contraction(8.0, 5.0), abs=units.mm_to_m(0.05))
+    results = ros.set_parameters('pm_muscle_sim', [Parameter('supply_pressure_bar', value=3.0)])
+    assert results[0].successful, results[0].reason
+    low = settled_after(15.0)
+    assert low == pytest.approx(static_contraction(8.0, 3.0), abs=units.mm_to_m(0.05))
+    assert heavy < light and low != heavy
+
+
+@pytest.mark.parametrize('name, value', [
+    ('load_kg', -1.0), ('load_kg', math.nan), ('load_kg', math.inf), ('load_kg', 'heavy'),
+    ('load_kg', 100.0), ('supply_pressure_bar', 9.0), ('supply_pressure_bar', 2),
+    ('noise_stddev_m', -0.001), ('adc_bits', 64), ('valve.fill_conductance', 0.0),
+    ('publish_rate_hz', 50.0), ('lockstep', True)])
+def test_bad_parameters_are_rejected_and_change_nothing(ros, name, value):
+    ros.node(Node, 'param_probe')
+    ros.start('simulator')
+    before = ros.get_parameters('pm_muscle_sim', [name])
+    results = ros.set_parameters('pm_muscle_sim', [Parameter(name, value=value)])
+    assert not results[0].successful
+    assert results[0].reason
+    assert ros.get_parameters('pm_muscle_sim', [name]) == before
+
+
+def test_bad_voltages_are_ignored_or_clamped_and_counted(ros):
+    commands = iter([10.0] * 1500 + [math.nan, math.inf, -math.inf] * 100 + [25.0] * 500
+                    + [-4.0] * 2000)
+    driver = ros.node(ValveDriver, lambda t, y: next(commands, 0.0))
+    listener = ros.node(Listener)
+    ros.start('simulator', LOCKSTEP)
+    ros.spin_until(lambda: len(driver.samples) >= 2300, message='bad commands answered')
+    expected = static_contraction(4.0, 5.0)
+    # 300 non-finite commands held the last valid 10 V, and 25 V acted as 10 V.
+    held = [y for _, y, _ in driver.samples[1500:2300]]
+    assert max(abs(y - expected) for y in held) < units.mm_to_m(0.25)
+    ros.spin_until(lambda: len(driver.samples) >= 4000, message='negative commands answered')
+    assert driver.samples[-1][1] == 0.0                   # −4 V acted as 0 V: vented
+    assert all(math.isfinite(m.position[0]) and math.isfinite(m.velocity[0])
+               for m in listener.states)
+    n = len(listener.diagnostics)
+    ros.spin_until(lambda: len(listener.diagnostics) > n, message='fresh diagnostics')
+    assert int(listener.diagnostic('invalid_commands')) == 300
+    assert int(listener.diagnostic('clamped_commands')) >= 2000
+    assert listener.diagnostics[-1].status[0].level == b'\x01'   # WARN
+
+
+def test_lockstep_with_a_controller_process_is_deterministic(ros, tmp_path):
+    runs = []
+    for run in range(2):
+        out = tmp_path / f'run{run}.json'
+        controller = subprocess.Popen(
+            [sys.executable, 'test/lockstep_p_controller.py', str(out), '6.0'],
+            env=ros.claim.environment())
+        simulator = ros.start('simulator', dict(LOCKSTEP, seed=3), name=f'sim{run}')
+        assert controller.wait(timeout=120) == 0
+        processes.stop_process(simulator)
+        runs.append([tuple(s) for s in json.loads(out.read_text()) if s[0] >= 0.5])
+    first, second = runs
+    assert len(first) == len(second) == 551
+    assert first == second
+    # The loop did work: a proportional law leaves an offset, but holds the muscle near 20 mm.
+    assert units.mm_to_m(15.0) < first[-1][1] < units.mm_to_m(30.0)
+    assert len({u for _, _, u in first}) > 100
+
+
+def test_reset_service_deflates_the_muscle(ros):
+    node = ros.node(Node, 'reset_probe')
+    driver = constant_driver(ros, 10.0)
+    ros.start('simulator', LOCKSTEP)
+    ros.spin_until(lambda: (driver.last_time or 0) > 10.0, message='inflation')
+    assert driver.samples[-1][1] > 0.03
+    client = node.create_client(Trigger, 'pm_muscle_sim/reset')
+    assert client.wait_for_service(timeout_sec=30)
+    future = client.call_async(Trigger.Request())
+    ros.spin_until(future.done, message='reset')
+    assert future.result().success
+    n = len(driver.samples)
+    ros.spin_until(lambda: len(driver.samples) > n + 2, message='measurement after reset')
+    assert driver.samples[n + 1][1] < units.mm_to_m(0.5)
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (['-p', 'lockstep:=true'], 'lockstep:=true needs publish_clock:=true'),
+    (['-p', 'load_kg:=-3.0'], 'load_kg'),
+    (['-p', 'supply_pressure_bar:=nan'], 'supply_pressure_bar'),
+])
+def test_bad_start_up_parameters_exit_with_a_clear_error(ros_domain, arguments, message):
+    command = processes.node_command('simulator')[:-1] + ['--ros-args'] + arguments
+    result = subprocess.run(command, env=ros_domain.environment(), capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 2
+    assert message in result.stderr
+
+
+@pytest.mark.parametrize('signal_name', ['SIGINT', 'SIGTERM'])
+def test_signals_stop_the_node_cleanly(ros, signal_name):
+    import signal
+    listener = ros.node(Listener)
+    simulator = ros.start('simulator')
+    ros.spin_until(lambda: len(listener.states) > 5, message='measurements')
+    simulator.send_signal(getattr(signal, signal_name))
+    assert simulator.wait(timeout=30) == 0
