@@ -29,7 +29,7 @@ def ros_domain():
 
 @pytest.fixture
 def ros(ros_domain, tmp_path):
-    """An rclpy context, executor and node launcher on the test's own domain."""
+    """Give the test an rclpy context, executor and node launcher on its own domain."""
     from ros_harness import RosHarness
     harness = RosHarness(ros_domain, tmp_path)
     try:

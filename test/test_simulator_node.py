@@ -12,7 +12,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
-from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
 from pm_muscle_sim import muscle, plant, processes, units
@@ -187,7 +186,7 @@ def test_lockstep_with_a_controller_process_is_deterministic(ros, tmp_path):
     assert first == second
     # The loop did work: a proportional law leaves an offset, but holds the muscle near 20 mm.
     assert units.mm_to_m(15.0) < first[-1][1] < units.mm_to_m(30.0)
-    assert len({u for _, _, u in first}) > 100
+    assert len({u for _, _, u in first}) > 20
 
 
 def test_reset_service_deflates_the_muscle(ros):

@@ -1,0 +1,24 @@
+# Parameters of the pm_muscle simulator node (ros2 run pm_muscle simulator --ros-args
+# --params-file simulator.yaml).  SI units unless the name says otherwise; see the README.
+pm_muscle_sim:
+  ros__parameters:
+    load_kg: 4.0                    # mass on the muscle [kg], 0.1-50; settable at run time
+    supply_pressure_bar: 5.0        # supply gauge pressure [bar], 1-7; settable at run time
+    noise_stddev_m: 5.0e-5          # potentiometer noise [m]
+    adc_bits: 12                    # potentiometer ADC resolution [bit], 0 = none
+    adc_range_m: 0.1                # ADC full scale [m]
+    seed: 0                         # noise seed (read-only)
+    publish_rate_hz: 100.0          # control period: measurement and /clock rate (read-only)
+    internal_rate_hz: 1000.0        # integration rate (read-only), >= 1000
+    publish_clock: false            # be the /clock source (read-only)
+    lockstep: false                 # one period per valve_voltage command (read-only)
+    lockstep_timeout_s: 1.0         # wall time to wait for a command in lockstep [s]
+    frame_id: pm_muscle
+    valve:                          # valve and volume model, shared by all conditions
+      fill_conductance: 1.0e-9      # ISO 6358 sonic conductance, fill [m^3/(s*Pa)]
+      exhaust_conductance: 1.0e-9   # ISO 6358 sonic conductance, exhaust [m^3/(s*Pa)]
+      critical_pressure_ratio: 0.3  # ISO 6358 b [-]
+      dead_volume: 1.0e-4           # volume at zero contraction [m^3]
+      volume_per_contraction: 2.0e-3  # dV/dy [m^3/m]
+      polytropic_index: 1.2         # [-]
+      air_temperature: 293.15       # [K]

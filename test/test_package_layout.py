@@ -1,0 +1,135 @@
+"""The package builds with colcon into a ROS-style prefix and runs from there, as ros2 run does.
+
+ros2cli is not installable here, so the test resolves each executable the way ``ros2 run``
+does: the ament index gives the package's prefix, and the executable is
+``<prefix>/lib/pm_muscle/<executable>``.
+"""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import pytest
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+EXECUTABLES = ['simulator', 'controller', 'ident_recorder', 'pm-muscle']
+SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'pm_muscle_sim',
+           'pm_muscle_control', 'pm_muscle_ident']
+
+
+def copy_sources(destination):
+    for name in SOURCES:
+        source = REPO / name
+        if source.is_dir():
+            shutil.copytree(source, destination / name,
+                            ignore=shutil.ignore_patterns('__pycache__'))
+        else:
+            shutil.copy2(source, destination / name)
+
+
+@pytest.fixture(scope='module')
+def colcon_prefix(tmp_path_factory):
+    workspace = tmp_path_factory.mktemp('ws')
+    package = workspace / 'src' / 'pm_muscle'
+    package.mkdir(parents=True)
+    copy_sources(package)
+    colcon = pathlib.Path(sys.executable).parent / 'colcon'
+    result = subprocess.run(
+        [str(colcon), 'build', '--merge-install', '--base-paths', 'src',
+         '--event-handlers', 'console_direct-'],
+        cwd=workspace, capture_output=True, text=True, timeout=600,
+        env=dict(os.environ, COLCON_HOME=str(workspace / '.colcon')))
+    assert result.returncode == 0, result.stdout + result.stderr
+    return workspace / 'install'
+
+
+def ros2_run_path(prefix, executable):
+    """Resolve an executable as ``ros2 run pm_muscle <executable>`` does."""
+    from ament_index_python.packages import get_package_prefix
+    saved = os.environ.get('AMENT_PREFIX_PATH')
+    os.environ['AMENT_PREFIX_PATH'] = str(prefix)
+    try:
+        package_prefix = pathlib.Path(get_package_prefix('pm_muscle'))
+    finally:
+        if saved is None:
+            del os.environ['AMENT_PREFIX_PATH']
+        else:
+            os.environ['AMENT_PREFIX_PATH'] = saved
+    return package_prefix / 'lib' / 'pm_muscle' / executable
+
+
+def installed_environment(prefix, claim):
+    env = claim.environment()
+    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
+        / 'site-packages'
+    env['PYTHONPATH'] = str(site)     # the installed copy, not this checkout
+    env['AMENT_PREFIX_PATH'] = str(prefix)
+    return env
+
+
+def test_colcon_installs_the_ament_layout(colcon_prefix):
+    share = colcon_prefix / 'share' / 'pm_muscle'
+    assert (colcon_prefix / 'share' / 'ament_index' / 'resource_index' / 'packages'
+            / 'pm_muscle').is_file()
+    assert (share / 'package.xml').is_file()
+    assert (share / 'config' / 'simulator.yaml').is_file()
+    for executable in EXECUTABLES:
+        path = ros2_run_path(colcon_prefix, executable)
+        assert path.is_file() and os.access(path, os.X_OK), path
+
+
+def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, ros, tmp_path):
+    states = []
+    node = ros.node(Node, 'layout_probe')
+    node.create_subscription(JointState, 'muscle_state', states.append, 10)
+    params_file = colcon_prefix / 'share' / 'pm_muscle' / 'config' / 'simulator.yaml'
+    log = open(tmp_path / 'installed-simulator.log', 'wb')
+    process = subprocess.Popen(
+        [str(ros2_run_path(colcon_prefix, 'simulator')), '--ros-args',
+         '--params-file', str(params_file), '-p', 'load_kg:=2.0'],
+        env=installed_environment(colcon_prefix, ros.claim), stdout=log,
+        stderr=subprocess.STDOUT, cwd=tmp_path, start_new_session=True)
+    try:
+        ros.spin_until(lambda: len(states) > 10 or process.poll() is not None,
+                       message='measurements from the installed simulator')
+        assert process.poll() is None, (tmp_path / 'installed-simulator.log').read_text()
+        assert ros.get_parameters('pm_muscle_sim', ['load_kg']) == [2.0]
+    finally:
+        from pm_muscle_sim.processes import stop_process
+        assert stop_process(process) == 0
+        log.close()
+    text = (tmp_path / 'installed-simulator.log').read_text()
+    assert 'simulating 2 kg at 5 bar' in text
+
+
+@pytest.mark.parametrize('executable', ['controller', 'ident_recorder'])
+def test_unimplemented_executables_say_so(colcon_prefix, ros_domain, executable):
+    result = subprocess.run([str(ros2_run_path(colcon_prefix, executable))],
+                            env=installed_environment(colcon_prefix, ros_domain),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0
+    assert 'not implemented yet' in result.stderr
+
+
+def test_pip_install_puts_the_executables_on_path(tmp_path):
+    source = tmp_path / 'src'
+    source.mkdir()
+    copy_sources(source)
+    prefix = tmp_path / 'prefix'
+    result = subprocess.run(
+        [sys.executable, '-m', 'pip', 'install', '--quiet', '--no-deps', '--no-index',
+         '--no-build-isolation', '--prefix', str(prefix), str(source)],
+        capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout + result.stderr
+    for executable in EXECUTABLES:
+        assert (prefix / 'bin' / executable).is_file(), executable
+    help_text = subprocess.run([str(prefix / 'bin' / 'pm-muscle'), '--help'],
+                               capture_output=True, text=True, timeout=60,
+                               env=dict(os.environ, PYTHONPATH=str(
+                                   prefix / 'lib' / f'python{sys.version_info.major}.'
+                                   f'{sys.version_info.minor}' / 'site-packages')))
+    assert help_text.returncode == 0 and 'step' in help_text.stdout
