@@ -86,8 +86,9 @@ def _run_step(args):
         ('rise time 10-90 %', f'{metrics.rise_time:.2f}', 's'),
         ('settling time (±0.5 mm)', f'{metrics.settling_time:.2f}', 's'),
         ('overshoot', f'{100 * metrics.overshoot:.1f}', '%'),
-        ('wall time', f'{run.wall_time:.2f}', 's'),
-        ('real-time factor', f'{simulated / run.wall_time:.1f}', 'x'),
+        ('wall time: start-up, then the run', f'{run.startup_time:.2f}, {run.wall_time:.2f}',
+         's'),
+        ('real-time factor of the run', f'{simulated / run.wall_time:.1f}', 'x'),
     ]
     width = max(len(name) for name, _, _ in rows)
     for name, value, unit in rows:

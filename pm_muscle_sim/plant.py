@@ -214,10 +214,13 @@ class MusclePlant:
         rate = 0.0
         for _ in range(steps):
             absolute = p + atmosphere
-            rate = ((flow_gain * (flow(fill_conductance, supply, absolute, critical_ratio)
-                                  - flow(exhaust_conductance, absolute, atmosphere,
-                                         critical_ratio))
-                     - expansion_gain * absolute * velocity)
+            # A closed orifice passes nothing: at 0 V and 10 V (a PRBS) one call is saved.
+            net_flow = 0.0
+            if fill_conductance:
+                net_flow += flow(fill_conductance, supply, absolute, critical_ratio)
+            if exhaust_conductance:
+                net_flow -= flow(exhaust_conductance, absolute, atmosphere, critical_ratio)
+            rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
                     / (dead_volume + volume_per_contraction * y))
             p_mean = p + half * rate
             b = damping(p_mean, rate >= 0.0)

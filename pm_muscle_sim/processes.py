@@ -1,5 +1,6 @@
 """Starting and stopping the package's nodes as separate processes, as a user runs them."""
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -30,14 +31,28 @@ def _ros_value(value):
     return repr(value) if isinstance(value, float) else str(value)
 
 
+_PR_SET_PDEATHSIG = 1
+
+
+def _terminate_with_parent():
+    # A node started for a run must not outlive it, even if the run is killed with SIGKILL.
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass   # not Linux: the run's own clean-up still stops the node
+
+
 def start_node(executable, env, log_path, parameters=None, remaps=None, ros_args=()):
-    """Start ``executable`` in its own process group, with output to ``log_path``."""
+    """Start ``executable`` in its own process group, with output to ``log_path``.
+
+    The node gets SIGTERM if the process that started it dies.
+    """
     log = open(log_path, 'ab')
     try:
         return subprocess.Popen(
             node_command(executable, parameters, remaps, ros_args), env=env,
             stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
-            start_new_session=True)
+            start_new_session=True, preexec_fn=_terminate_with_parent)
     finally:
         log.close()
 

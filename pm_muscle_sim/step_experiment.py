@@ -22,13 +22,15 @@ class StepRun:
     """What a valve-step run recorded.
 
     Per answered sample its time [s], contraction [m] and valve command [V]; the wall time
-    the run took [s] and where the simulator's log is.
+    from the first answered sample to the last [s], the wall time before it (starting the
+    simulator process and discovery) [s], and where the simulator's log is.
     """
 
     time: list
     contraction: list
     voltage: list
     wall_time: float
+    startup_time: float
     simulator_log: str
 
 
@@ -56,18 +58,21 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
             simulator = processes.start_node('simulator', claim.environment(), log_path,
                                              parameters)
             start = time.monotonic()
+            first = None
             while driver.last_time is None or driver.last_time < duration:
+                if first is None and driver.last_time is not None:
+                    first = time.monotonic()
                 if simulator.poll() is not None:
                     raise RuntimeError(f'the simulator exited with status {simulator.returncode};'
                                        f' see {log_path}')
                 if time.monotonic() - start > wall_timeout:
                     raise RuntimeError(f'the step run did not finish in {wall_timeout:g} s')
                 executor.spin_once(timeout_sec=0.1)
-            wall = time.monotonic() - start
+            end = time.monotonic()
             samples = list(driver.samples)
         finally:
             if simulator is not None:
                 processes.stop_process(simulator)
             rclpy.try_shutdown(context=context)
     t, y, u = (list(column) for column in zip(*samples))
-    return StepRun(t, y, u, wall, log_path)
+    return StepRun(t, y, u, end - first, first - start, log_path)

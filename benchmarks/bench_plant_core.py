@@ -1,0 +1,56 @@
+"""Benchmark: simulated seconds per wall second of the plant core (no ROS).
+
+A 60 s experiment in 10 ms control periods, at each load and internal rate, repeated;
+the table gives the median real-time factor and the spread over the repetitions.
+"""
+
+import statistics
+import time
+
+import numpy as np
+
+from pm_muscle_sim.plant import MusclePlant, PlantParameters
+
+SECONDS = 60.0
+PERIOD = 0.01
+REPEATS = 7
+
+
+def real_time_factor(load_kg, internal_rate_hz, levels):
+    plant = MusclePlant(PlantParameters(load_kg=load_kg), internal_rate_hz=internal_rate_hz)
+    start = time.perf_counter()
+    for voltage in levels:
+        plant.advance(voltage, PERIOD)
+    return SECONDS / (time.perf_counter() - start)
+
+
+def run():
+    rng = np.random.default_rng(0)
+    clock = 50   # periods per input level (0.5 s)
+    count = int(SECONDS / PERIOD / clock)
+    inputs = {
+        # One orifice shut at a time, as in the identification experiments.
+        'PRBS 0/10 V': np.repeat(10.0 * rng.integers(0, 2, count), clock),
+        # Both orifices open, as under feedback control.
+        'uniform 0-10 V': np.repeat(rng.uniform(0.0, 10.0, count), clock),
+    }
+    cases = [(name, 1000.0, load) for name in inputs for load in (2.0, 4.0, 8.0)]
+    cases += [(name, 2000.0, 4.0) for name in inputs]
+    levels = {name: [float(v) for v in values] for name, values in inputs.items()}
+    factors = {case: [] for case in cases}
+    for _ in range(REPEATS):
+        # Round-robin, so that a noisy spell of the machine spreads over every case.
+        for name, rate, load in cases:
+            factors[name, rate, load].append(real_time_factor(load, rate, levels[name]))
+    rows = []
+    for (name, rate, load), values in factors.items():
+        rows.append((name, f'{rate:g} Hz', f'{load:g} kg', f'{statistics.median(values):.0f}',
+                     f'{min(values):.0f}-{max(values):.0f}'))
+    header = ('valve input', 'internal rate', 'load', 'real-time factor (median)',
+              f'range of {REPEATS} runs')
+    return 'Plant core, 60 s experiment in 10 ms control periods', header, rows
+
+
+if __name__ == '__main__':
+    from run_all import print_table
+    print_table(*run())
