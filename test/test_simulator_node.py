@@ -226,3 +226,16 @@ def test_signals_stop_the_node_cleanly(ros, signal_name):
     ros.spin_until(lambda: len(listener.states) > 5, message='measurements')
     simulator.send_signal(getattr(signal, signal_name))
     assert simulator.wait(timeout=30) == 0
+
+
+def test_lockstep_advances_on_timeout_and_counts_it(ros):
+    listener = ros.node(Listener)
+    driver = constant_driver(ros, 10.0)
+    ros.start('simulator', dict(LOCKSTEP, lockstep_timeout_s=0.05))
+    ros.spin_until(lambda: len(driver.samples) >= 20, message='20 answered periods')
+    ros.executor.remove_node(driver)      # the controller falls silent
+    ros.spin_until(lambda: listener.diagnostics
+                   and int(listener.diagnostic('lockstep_timeouts')) >= 5,
+                   message='timeouts counted in the diagnostics')
+    assert listener.diagnostics[-1].status[0].level == b'\x01'   # WARN
+    assert stamp(listener.states[-1]) > driver.samples[-1][0]   # time went on without it
