@@ -1,0 +1,186 @@
+"""The robust-control toolkit against published numbers, its properties and its bad input."""
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg
+
+from pm_muscle_control.lti import bilinear_to_continuous, feedback_four_block, hinfnorm
+from pm_muscle_control.robust import (d2c, gapmetric, ncfmargin, ncfsyn, reduce_controller,
+                                      select_nominal)
+
+s = control.tf('s')
+
+# Table 1 of the paper, b/(s + a) in cm/V.
+TABLE_1 = [(0.1691, 0.3641), (0.1464, 0.3376), (0.1307, 0.3190),
+           (0.1535, 0.3303), (0.1439, 0.3260), (0.1362, 0.3307),
+           (0.1520, 0.3216), (0.1478, 0.3284), (0.1332, 0.3137)]
+TABLE_1_PLANTS = [b / (s + a) for b, a in TABLE_1]
+G2 = TABLE_1_PLANTS[1]
+W1_PAPER = 49.86 / s
+
+
+def test_paper_b_max_and_controller_eq_14():
+    K, CL, gamma, info = ncfsyn(G2, W1_PAPER)
+    assert info.emax == pytest.approx(0.4112, abs=0.0005)
+    assert gamma == pytest.approx(1.001 * info.gopt)
+    assert hinfnorm(CL)[0] == pytest.approx(gamma, rel=1e-4)
+    assert K.nstates == 3
+    reduced, details = reduce_controller(K, 2, plant=G2, sign=+1)
+    tf = control.tf(reduced)
+    num = np.ravel(tf.num[0][0]) / tf.den[0][0][0]
+    den = np.ravel(tf.den[0][0]) / tf.den[0][0][0]
+    # Eq. (14): (−110.8 s − 144)/(s² + 6.383 s), positive feedback.
+    assert num[-2] == pytest.approx(-110.8, rel=0.02)
+    assert num[-1] == pytest.approx(-144.0, rel=0.02)
+    assert den[1] == pytest.approx(6.383, rel=0.02)
+    assert abs(den[2]) < 1e-6                       # the integrator is kept exactly
+    # Residualization (MATLAB balred's MatchDC) leaves a feedthrough the paper rounded away.
+    assert len(num) == 2 or abs(num[0]) < 1e-3 * abs(num[-2])
+    assert details.unstable_order == 1
+    assert details.margin_lost == pytest.approx(0.0, abs=1e-4)
+
+
+def test_paper_nominal_plant_is_g2_with_max_gap_0_0332():
+    index, worst, distances = select_nominal(TABLE_1_PLANTS)
+    assert index == 1
+    assert worst == pytest.approx(0.0332, rel=0.05)
+    assert np.allclose(distances, distances.T)
+    assert np.all(np.diag(distances) == 0.0)
+
+
+def test_skogestad_postlethwaite_example_9_3():
+    G = 200 / ((10 * s + 1) * (0.05 * s + 1) ** 2)
+    W1 = (s + 2) / s
+    _, _, _, info = ncfsyn(G, W1)
+    assert info.gopt == pytest.approx(2.3388, abs=1e-4)
+    assert info.emax == pytest.approx(0.4276, abs=1e-4)
+
+
+def test_skogestad_postlethwaite_example_9_3_discrete():
+    G = control.c2d(control.ss(200 / ((10 * s + 1) * (0.05 * s + 1) ** 2)), 0.01, 'zoh')
+    W1 = control.c2d(control.ss((s + 2) / s), 0.01, 'zoh')
+    K, CL, gamma, info = ncfsyn(G, W1)
+    assert info.gopt == pytest.approx(2.4086, abs=1e-4)
+    assert control.isdtime(K, strict=True) and K.dt == 0.01
+    assert hinfnorm(CL)[0] == pytest.approx(gamma, rel=1e-4)
+    assert ncfmargin(info.Gs, info.Ks, +1)[0] == pytest.approx(1 / gamma, rel=1e-4)
+
+
+def test_discrete_gamma_min_agrees_with_the_discrete_riccati_equations():
+    # The bilinear route must agree with γ_min = sqrt(1 + ρ(XZ)) from the DAREs (D = 0).
+    G = control.c2d(control.ss(200 / ((10 * s + 1) * (0.05 * s + 1) ** 2) * (s + 2) / s),
+                    0.01, 'zoh')
+    A, B, C = G.A, G.B, G.C
+    X = scipy.linalg.solve_discrete_are(A, B, C.T @ C, np.eye(1))
+    Z = scipy.linalg.solve_discrete_are(A.T, C.T, B @ B.T, np.eye(1))
+    expected = np.sqrt(1 + max(np.linalg.eigvals(X @ Z).real))
+    assert ncfsyn(G)[3].gopt == pytest.approx(expected, rel=1e-9)
+
+
+def test_matlab_ncfsyn_help_example():
+    G = (s + 5) / (s ** 2 + 2 * s + 10)
+    K, CL, gamma, info = ncfsyn(G, 1 / s)
+    assert info.gopt == pytest.approx(1.4506, abs=1e-4)
+    margin, _ = ncfmargin(info.Gs, info.Ks, +1)
+    assert margin == pytest.approx(1 / gamma, rel=1e-4)
+
+
+def test_ncfsyn_handles_a_plant_with_feedthrough_and_mimo():
+    G = control.ss([[-1.0, 0.0], [0.0, -2.0]], [[1.0, 0.0], [0.0, 1.0]],
+                   [[1.0, 1.0], [0.0, 1.0]], [[0.5, 0.0], [0.1, 0.2]])
+    K, CL, gamma, info = ncfsyn(G)
+    assert K.ninputs == 2 and K.noutputs == 2
+    assert hinfnorm(CL)[0] == pytest.approx(gamma, rel=1e-4)
+    assert ncfmargin(G, K, +1)[0] == pytest.approx(1 / gamma, rel=1e-4)
+
+
+def test_ncfmargin_conventions():
+    G = 1 / (s + 1)
+    # A negative-feedback gain of 1 is stable; as positive feedback it is the unstable 1/(s).
+    negative, _ = ncfmargin(G, control.tf(2, 1), -1)
+    assert 0 < negative < 1
+    assert ncfmargin(G, control.tf(2, 1), +1)[0] == 0.0
+
+
+def test_gapmetric_properties():
+    P1, P2 = TABLE_1_PLANTS[0], TABLE_1_PLANTS[2]
+    gap12, nugap12 = gapmetric(P1, P2)
+    gap21, nugap21 = gapmetric(P2, P1)
+    assert gap12 == pytest.approx(gap21, rel=1e-3)
+    assert nugap12 == pytest.approx(nugap21, rel=1e-6)
+    assert 0 <= nugap12 <= gap12 <= 1
+    assert gapmetric(P1, P1) == pytest.approx((0.0, 0.0), abs=1e-3)
+    # A plant and its negative are far apart; an unstable and a stable pole, at distance 1
+    # in the ν-gap (winding condition fails).
+    far_gap, far_nugap = gapmetric(1 / (s + 1), -1 / (s + 1))
+    assert far_nugap > 0.9 and far_gap >= far_nugap
+    assert gapmetric(1 / (s - 1), 1 / (s + 1))[1] == 1.0
+
+
+def test_gapmetric_of_an_integrating_plant():
+    gap, nugap = gapmetric(1 / s, 1 / (s + 0.1))
+    assert 0 < nugap <= gap < 0.2
+
+
+def test_gapmetric_discrete_matches_its_continuous_equivalent():
+    P1 = control.c2d(control.ss(TABLE_1_PLANTS[0]), 0.01, 'zoh')
+    P2 = control.c2d(control.ss(TABLE_1_PLANTS[2]), 0.01, 'zoh')
+    expected = gapmetric(bilinear_to_continuous(P1), bilinear_to_continuous(P2))
+    assert gapmetric(P1, P2) == pytest.approx(expected, rel=1e-6)
+
+
+@pytest.mark.parametrize('method', ['zoh', 'tustin'])
+def test_d2c_inverts_c2d(method):
+    G = control.ss(200 / ((10 * s + 1) * (0.05 * s + 1) ** 2))
+    back = d2c(control.c2d(G, 0.01, method), method)
+    w = np.logspace(-2, 2, 50)
+    assert np.allclose(control.frequency_response(back, w).complex,
+                       control.frequency_response(G, w).complex, rtol=1e-6, atol=1e-9)
+
+
+def test_d2c_recovers_table_1_from_its_zoh_model():
+    back = control.tf(d2c(control.c2d(control.ss(G2), 0.01, 'zoh')))
+    den = np.ravel(back.den[0][0])
+    assert back.num[0][0][-1] / den[0] == pytest.approx(0.1464, rel=1e-9)
+    assert den[-1] / den[0] == pytest.approx(0.3376, rel=1e-9)
+
+
+def test_feedback_four_block_matches_python_control():
+    G = control.ss(1 / (s + 1))
+    K = control.ss(control.tf(2, [1, 3]))
+    loop = feedback_four_block(G, K, -1)
+    # The (y ← w2) block is G/(1 + GK).
+    expected = control.feedback(G, K, sign=-1)
+    w = np.logspace(-1, 1, 7)
+    assert np.allclose(control.frequency_response(loop[0, 1], w).complex,
+                       control.frequency_response(expected, w).complex)
+
+
+@pytest.mark.parametrize('call, message', [
+    (lambda: ncfsyn((s + 1) ** 2 / (s + 2)), 'not proper'),
+    (lambda: ncfsyn('plant'), 'StateSpace or TransferFunction'),
+    (lambda: ncfsyn(G2, W1=control.tf([[[1], [1]]], [[[1], [1]]])), 'must be 1x1'),
+    (lambda: ncfsyn(G2, tol=-1), 'tol'),
+    (lambda: ncfsyn(control.c2d(control.ss(G2), 0.01), W1_PAPER), 'mix continuous'),
+    (lambda: ncfmargin(G2, 1 / s, sign=0), 'sign'),
+    (lambda: gapmetric(G2, control.tf([[[1, 1]]], [[[1, 2]]]) * np.ones((2, 1))), 'same size'),
+    (lambda: d2c(G2), 'discrete-time'),
+    (lambda: d2c(control.ss(0.0, 1.0, 1.0, 0.0, 0.01)), 'z = 0'),
+    (lambda: d2c(control.ss(-0.5, 1.0, 1.0, 0.0, 0.01)), 'negative real pole'),
+    (lambda: d2c(control.c2d(control.ss(G2), 0.01), 'foh'), 'method'),
+    (lambda: select_nominal([G2]), 'at least two'),
+    (lambda: reduce_controller(control.ss(1 / s * 1 / (s + 1)), 0), 'stability boundary'),
+    (lambda: reduce_controller(control.ss(1 / (s + 1)), 5), 'order'),
+])
+def test_bad_input_is_a_clear_error(call, message):
+    with pytest.raises((ValueError, TypeError), match=message):
+        call()
+
+
+def test_reduction_that_destabilizes_is_refused():
+    G = 1 / (s + 1) ** 2
+    K = control.ss(10 * (s + 0.2) / (s + 0.01) * (s + 1) / (s + 10) * (s + 2) / (s + 20))
+    assert ncfmargin(G, K, -1)[0] > 0.05
+    with pytest.raises(ValueError, match='does not stabilize'):
+        reduce_controller(K, 1, plant=G, sign=-1, method='truncate')
