@@ -305,11 +305,11 @@ def d2c(sysd, method='zoh'):
     if method == 'zoh':
         if poles.size and np.min(np.abs(poles)) < 1e-6:
             raise ValueError('a pole at or near z = 0 has no continuous ZOH equivalent '
-                             f'(|z| = {np.min(np.abs(poles)):.3g}); try method=\'tustin\'')
+                             f'(|z| = {np.min(np.abs(poles)):.3g}); try method="tustin"')
         negative = poles[(np.abs(poles.imag) < 1e-9 * np.abs(poles)) & (poles.real < 0)]
         if negative.size:
             raise ValueError(f'a negative real pole (z = {negative[0].real:.6g}) has no real '
-                             'continuous ZOH equivalent; try method=\'tustin\'')
+                             'continuous ZOH equivalent; try method="tustin"')
         block = np.block([[A, B], [np.zeros((m, n)), np.eye(m)]])
         logarithm = scipy.linalg.logm(block) / dt
         if np.max(np.abs(np.imag(logarithm))) > 1e-8 * max(1.0, np.max(np.abs(logarithm))):

@@ -8,6 +8,7 @@ import sys
 
 NODE_MODULES = {
     'simulator': 'pm_muscle_sim.simulator_node',
+    'controller': 'pm_muscle_control.controller_node',
 }
 
 

@@ -17,7 +17,10 @@ def test_flake8_and_pep257():
 def test_the_cores_do_not_import_ros():
     cores = ['pm_muscle_sim/units.py', 'pm_muscle_sim/muscle.py', 'pm_muscle_sim/valve.py',
              'pm_muscle_sim/plant.py', 'pm_muscle_sim/sensor.py', 'pm_muscle_sim/response.py',
-             'pm_muscle_sim/isolation.py', 'pm_muscle_sim/processes.py']
+             'pm_muscle_sim/isolation.py', 'pm_muscle_sim/processes.py',
+             'pm_muscle_control/lti.py', 'pm_muscle_control/robust.py',
+             'pm_muscle_control/laws.py', 'pm_muscle_control/reference.py',
+             'pm_muscle_control/controller_file.py']
     code = ('import importlib, sys\n'
             f'for path in {cores!r}:\n'
             "    importlib.import_module(path[:-3].replace('/', '.'))\n"

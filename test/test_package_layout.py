@@ -106,13 +106,21 @@ def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, 
     assert 'simulating 2 kg at 5 bar' in text
 
 
-@pytest.mark.parametrize('executable', ['controller', 'ident_recorder'])
-def test_unimplemented_executables_say_so(colcon_prefix, ros_domain, executable):
-    result = subprocess.run([str(ros2_run_path(colcon_prefix, executable))],
+def test_unimplemented_recorder_says_so(colcon_prefix, ros_domain):
+    result = subprocess.run([str(ros2_run_path(colcon_prefix, 'ident_recorder'))],
                             env=installed_environment(colcon_prefix, ros_domain),
                             capture_output=True, text=True, timeout=60)
     assert result.returncode != 0
     assert 'not implemented yet' in result.stderr
+
+
+def test_installed_controller_validates_its_law(colcon_prefix, ros_domain):
+    result = subprocess.run([str(ros2_run_path(colcon_prefix, 'controller')), '--ros-args',
+                             '-p', 'law:=/no/such/controller.yaml'],
+                            env=installed_environment(colcon_prefix, ros_domain),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert 'cannot read' in result.stderr
 
 
 def test_pip_install_puts_the_executables_on_path(tmp_path):

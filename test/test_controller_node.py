@@ -1,0 +1,185 @@
+"""The controller node over real topics, in its own process, with the simulator or a test node."""
+
+import math
+import subprocess
+
+from diagnostic_msgs.msg import DiagnosticArray
+import numpy as np
+import pytest
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+
+from pm_muscle_sim import processes, units
+from pm_muscle_sim.response import step_metrics
+
+LOCKSTEP_SIM = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.2}
+
+
+class LoopObserver(Node):
+    """Records the plant's measurements, the valve commands and the diagnostics."""
+
+    def __init__(self, **kwargs):
+        super().__init__('loop_observer', **kwargs)
+        self.states, self.commands, self.diagnostics = [], [], {}
+        self.create_subscription(JointState, 'muscle_state', self._on_state, 100)
+        self.create_subscription(Float64, 'valve_voltage', self._on_command, 100)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
+
+    def _on_state(self, msg):
+        self.states.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
+                            msg.position[0]))
+
+    def _on_command(self, msg):
+        self.commands.append(msg.data)
+
+    def _on_diagnostics(self, msg):
+        for status in msg.status:
+            self.diagnostics[status.name] = status
+
+    def value(self, name, key):
+        return {kv.key: kv.value for kv in self.diagnostics[name].values}[key]
+
+
+def controller_parameters(**extra):
+    values = {'use_sim_time': True, 'reference.mode': 'step', 'reference.amplitude_m': 0.01,
+              'reference.start_s': 0.5}
+    values.update(extra)
+    return values
+
+
+def run_loop(ros, seconds, controller, simulator=None):
+    observer = ros.node(LoopObserver)
+    ros.start('simulator', dict(LOCKSTEP_SIM, **(simulator or {})))
+    ros.start('controller', controller)
+    ros.spin_until(lambda: observer.states and observer.states[-1][0] >= seconds,
+                   timeout=120.0, message=f'{seconds} s of closed loop')
+    return observer
+
+
+def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
+    observer = run_loop(ros, 8.0, controller_parameters(law='pid'))
+    t, y = map(np.array, zip(*observer.states))
+    start = t[0]   # the reference starts 0.5 s after the controller's first tick
+    metrics = step_metrics(t - start, y, 0.5, band=units.mm_to_m(0.5))
+    assert metrics.final == pytest.approx(0.01, abs=units.mm_to_m(0.2))
+    assert all(0.0 <= u <= 10.0 for u in observer.commands)
+
+
+@pytest.mark.parametrize('law', ['hinf', 'pid'])
+def test_presets_track_a_square_wave_at_4_kg(ros, law):
+    observer = run_loop(ros, 12.0, controller_parameters(
+        law=law, **{'reference.mode': 'square', 'reference.offset_m': 0.02,
+                    'reference.amplitude_m': 0.005, 'reference.period_s': 12.0,
+                    'reference.start_s': 0.0}))
+    t, y = map(np.array, zip(*observer.states))
+    tail = y[(t - t[0] > 4.5) & (t - t[0] < 6.0)]      # settled on the high level
+    assert np.max(np.abs(tail - 0.025)) < units.mm_to_m(1.5)
+
+
+class FakeSensor(Node):
+    """Publishes a constant measurement on a timer until told to stop."""
+
+    def __init__(self, **kwargs):
+        super().__init__('fake_sensor', **kwargs)
+        self.publisher = self.create_publisher(JointState, 'muscle_state', 10)
+        self.active, self.sent, self.value = True, 0, 0.005
+        self.create_timer(0.01, self._tick)
+
+    def _tick(self):
+        if self.active:
+            self.publisher.publish(JointState(name=['pm_muscle'], position=[self.value],
+                                              velocity=[0.0]))
+            self.sent += 1
+
+
+def test_watchdog_vents_and_resumes_bumplessly(ros):
+    observer = ros.node(LoopObserver)
+    sensor = ros.node(FakeSensor)
+    ros.start('controller', {'reference.mode': 'step', 'reference.amplitude_m': 0.02})
+    ros.spin_until(lambda: len([u for u in observer.commands if u > 0]) > 50,
+                   message='control commands')
+    sensor.active = False
+    stopped_at = len(observer.commands)
+    ros.spin_until(lambda: len(observer.commands) > stopped_at + 20, message='more commands')
+    after = observer.commands[stopped_at:]
+    first_vent = after.index(0.0)
+    assert first_vent <= 3
+    assert all(u == 0.0 for u in after[first_vent:])
+    ros.spin_until(lambda: 'pm_muscle_controller: control' in observer.diagnostics
+                   and observer.diagnostics['pm_muscle_controller: control'].level == b'\x02',
+                   message='ERROR in the diagnostics')
+    resumed_at = len(observer.commands)
+    sensor.active = True
+    ros.spin_until(lambda: len(observer.commands) > resumed_at + 30, message='resumed')
+    resumed = [u for u in observer.commands[resumed_at:] if u > 0]
+    assert resumed, 'control did not resume'
+    # Bumpless: the first commands rise from the vented 0 V instead of jumping to 10 V.
+    assert resumed[0] < 2.0
+    # At least this trip (a loaded machine may delay the real-time sensor enough for more).
+    assert int(observer.value('pm_muscle_controller: control', 'watchdog_trips')) >= 1
+
+
+def test_non_finite_measurements_and_references_are_ignored(ros):
+    observer = ros.node(LoopObserver)
+    node = ros.node(Node, 'bad_inputs')
+    state_pub = node.create_publisher(JointState, 'muscle_state', 10)
+    reference_pub = node.create_publisher(Float64, 'reference', 10)
+    ros.start('controller', {'law': 'pid'})
+    ros.spin_until(lambda: node.count_subscribers('muscle_state') > 0, message='discovery')
+    for k in range(200):
+        value = math.nan if k % 2 else 0.01
+        state_pub.publish(JointState(name=['pm_muscle'], position=[value]))
+        reference_pub.publish(Float64(data=math.inf if k % 3 == 0 else 0.01))
+        ros.spin_for(0.005)
+    ros.spin_for(2.5)          # two diagnostics after the last input
+    # Best-effort delivery may drop some of the burst; none of what arrived was used.
+    invalid = int(observer.value('pm_muscle_controller: control', 'invalid_measurements'))
+    assert 50 <= invalid <= 100
+    references = int(observer.value('pm_muscle_controller: control', 'invalid_references'))
+    assert 30 <= references <= 67
+    assert observer.commands and all(math.isfinite(u) for u in observer.commands)
+    assert observer.diagnostics['pm_muscle_controller: control'].level != b'\x00'
+
+
+@pytest.mark.parametrize('name, value', [
+    ('law', 'fuzzy'), ('law', '/nonexistent/controller.yaml'), ('pid.kp', math.nan),
+    ('pid.kp', -1.0), ('pid.anti_windup', 'clamp'), ('reference.mode', 'triangle'),
+    ('output_min_v', 12.0), ('rate_hz', 50.0), ('lti.method', 'foh')])
+def test_bad_parameters_are_rejected(ros, name, value):
+    ros.node(Node, 'param_probe')
+    ros.start('controller')
+    before = ros.get_parameters('pm_muscle_controller', [name])
+    results = ros.set_parameters('pm_muscle_controller', [Parameter(name, value=value)])
+    assert not results[0].successful and results[0].reason
+    assert ros.get_parameters('pm_muscle_controller', [name]) == before
+
+
+def test_switching_the_law_at_run_time_is_bumpless(ros):
+    observer = run_loop(ros, 6.0, controller_parameters(law='hinf'))
+    before = len(observer.commands)
+    results = ros.set_parameters('pm_muscle_controller', [Parameter('law', value='pid')])
+    assert results[0].successful, results[0].reason
+    ros.spin_until(lambda: len(observer.commands) > before + 50, message='commands after')
+    jumps = np.abs(np.diff(observer.commands[before - 5:before + 10]))
+    assert np.max(jumps) < 1.0
+    assert ros.get_parameters('pm_muscle_controller', ['law']) == ['pid']
+
+
+def test_a_controller_file_law(ros, tmp_path):
+    from pm_muscle_control.controller_file import save_controller_file
+    from pm_muscle_control.laws import paper_hinf_controller
+    path = tmp_path / 'designed.yaml'
+    save_controller_file(path, paper_hinf_controller(), 'eq14 in SI')
+    observer = run_loop(ros, 5.0, controller_parameters(law=str(path)))
+    assert ros.get_parameters('pm_muscle_controller', ['law']) == [str(path)]
+    assert len(set(observer.commands)) > 50
+
+
+def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
+    command = processes.node_command('controller', {'law': 'nonsense'})
+    result = subprocess.run(command, env=ros_domain.environment(), capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 2
+    assert "law must be 'hinf', 'pid' or a controller file" in result.stderr

@@ -1,0 +1,167 @@
+"""The discrete control laws, alone and in a loop with the plant core (no ROS)."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from pm_muscle_control.controller_file import (ControllerFileError, load_controller_file,
+                                               save_controller_file)
+from pm_muscle_control.laws import LtiLaw, paper_hinf, paper_hinf_controller, paper_pid, Pid
+from pm_muscle_sim import units
+from pm_muscle_sim.plant import MusclePlant, PlantParameters
+
+TS = 0.01
+s = control.tf('s')
+
+
+def closed_loop(law, reference_m, seconds, load_kg=4.0, supply_bar=5.0):
+    """Run ``law`` on the plant core; return (time, contraction, voltage) arrays."""
+    plant = MusclePlant(PlantParameters(load_kg=load_kg,
+                                        supply_pressure=units.bar_to_pa(supply_bar)))
+    t, y, u = [], [], []
+    for k in range(int(round(seconds / TS))):
+        measured = plant.state.contraction
+        voltage = law.update(reference_m(k * TS), measured)
+        t.append(k * TS)
+        y.append(measured)
+        u.append(voltage)
+        plant.advance(voltage, TS)
+    return np.array(t), np.array(y), np.array(u)
+
+
+def test_presets_are_the_paper_laws_in_si():
+    tf = paper_hinf_controller()
+    assert np.allclose(tf.num[0][0], [11080.0, 14400.0])
+    assert np.allclose(tf.den[0][0], [1.0, 6.383, 0.0])
+    pid = paper_pid(TS)
+    assert (pid.kp, pid.ki, pid.kd) == pytest.approx((2173.0, 732.6, 21.6))
+
+
+def test_lti_law_is_the_discretized_controller_when_unsaturated():
+    K = (2 * s + 3) / (s ** 2 + 4 * s + 1)
+    law = LtiLaw(K, TS, limits=(-1e9, 1e9))
+    errors = np.sin(np.arange(300) * 0.05)
+    outputs = [law.update(e, 0.0) for e in errors]
+    expected = control.forced_response(control.c2d(K, TS, 'tustin'), U=errors).outputs
+    assert np.allclose(outputs, expected, atol=1e-9)
+
+
+def test_lti_law_zoh_and_discrete_controllers():
+    K = 1 / (s + 1)
+    zoh = LtiLaw(K, TS, method='zoh', limits=(-10, 10))
+    given = LtiLaw(control.c2d(K, TS, 'zoh'), TS, limits=(-10, 10))
+    assert [zoh.update(1.0, 0.0) for _ in range(5)] == pytest.approx(
+        [given.update(1.0, 0.0) for _ in range(5)])
+    with pytest.raises(ValueError, match='not at the sample time'):
+        LtiLaw(control.c2d(K, 0.02), TS)
+
+
+@pytest.mark.parametrize('load_kg', [2.0, 4.0, 8.0])
+@pytest.mark.parametrize('supply_bar', [4.5, 5.0, 5.5])
+@pytest.mark.parametrize('name', ['hinf', 'pid'])
+def test_paper_laws_track_a_square_wave_at_all_table_1_conditions(name, load_kg, supply_bar):
+    law = paper_hinf(TS) if name == 'hinf' else paper_pid(TS)
+    reference = lambda t: 0.02 if (t // 5) % 2 else 0.01   # noqa: E731
+    t, y, _ = closed_loop(law, reference, 30.0, load_kg, supply_bar)
+    tail = y[t >= 28.0]
+    assert np.max(np.abs(tail - 0.02)) < units.mm_to_m(1.0)
+
+
+def test_observer_anti_windup_limits_the_overshoot_after_saturation():
+    overshoot = {}
+    for mode in ('observer', 'none'):
+        law = paper_hinf(TS, anti_windup=mode)
+        t, y, u = closed_loop(law, lambda t: 0.03, 15.0)
+        assert np.any(u == 10.0)                       # the valve saturated
+        overshoot[mode] = y.max() - 0.03
+    assert overshoot['observer'] < 0.5 * overshoot['none']
+
+
+def test_bumpless_initialization_continues_from_the_previous_output():
+    for law in (paper_hinf(TS), paper_pid(TS)):
+        law.initialize(6.5, 0.02, 0.0199)
+        assert law.update(0.02, 0.0199) == pytest.approx(6.5, abs=0.3)
+        law.reset()
+        assert law.output == 0.0
+
+
+def test_pid_features():
+    pid = Pid(2.0, 0.0, 0.0, TS, limits=(-100, 100))
+    assert pid.update(1.0, 0.25) == pytest.approx(1.5)
+    integral = Pid(0.0, 10.0, 0.0, TS, limits=(-100, 100), anti_windup='none')
+    for _ in range(10):
+        out = integral.update(1.0, 0.0)
+    assert out == pytest.approx(10.0 * TS * 9)
+    kick = Pid(0.0, 0.0, 1.0, TS, limits=(-1e6, 1e6))
+    no_kick = Pid(0.0, 0.0, 1.0, TS, limits=(-1e6, 1e6), derivative_on_measurement=True)
+    kick.update(0.0, 0.0)
+    no_kick.update(0.0, 0.0)
+    assert kick.update(1.0, 0.0) == pytest.approx(100.0)
+    assert no_kick.update(1.0, 0.0) == 0.0
+    filtered = Pid(0.0, 0.0, 1.0, TS, derivative_filter_s=0.09, limits=(-1e6, 1e6))
+    filtered.update(0.0, 0.0)
+    assert filtered.update(1.0, 0.0) == pytest.approx(10.0)
+    ff = Pid(0.0, 0.0, 0.0, TS, feedforward=3.0)
+    assert ff.update(0.0, 0.0) == 3.0
+    clamp = Pid(1000.0, 0.0, 0.0, TS)
+    assert clamp.update(1.0, 0.0) == 10.0 and clamp.saturated
+
+
+@pytest.mark.parametrize('strategy', ['back_calculation', 'conditional_integration'])
+def test_pid_anti_windup_strategies_beat_none(strategy):
+    overshoot = {}
+    for mode in (strategy, 'none'):
+        law = paper_pid(TS, anti_windup=mode, integral_limits=(-1e3, 1e3))
+        t, y, u = closed_loop(law, lambda t: 0.03, 20.0)
+        overshoot[mode] = y.max() - 0.03
+    assert overshoot[strategy] < overshoot['none']
+
+
+@pytest.mark.parametrize('call', [
+    lambda: LtiLaw((s + 1) ** 2 / (s + 2), TS),
+    lambda: LtiLaw(1 / s, 0.0),
+    lambda: LtiLaw(1 / s, TS, method='foh'),
+    lambda: LtiLaw(1 / s, TS, limits=(5, 1)),
+    lambda: LtiLaw(1 / s, TS, anti_windup='magic'),
+    lambda: Pid(math.nan, 0, 0, TS),
+    lambda: Pid(1, 0, 0, TS, anti_windup='clamp'),
+    lambda: Pid(1, 0, 0, TS, derivative_filter_s=-1),
+])
+def test_laws_reject_bad_parameters(call):
+    with pytest.raises(ValueError):
+        call()
+
+
+def test_controller_file_round_trip(tmp_path):
+    path = tmp_path / 'k.yaml'
+    # Positive-feedback K in V/cm, as ncfsyn and the paper give it.
+    save_controller_file(path, -paper_hinf_controller() * 0.01, 'eq14', feedback='positive',
+                         input_unit='cm', margins={'b_max': 0.4112})
+    controller, document = load_controller_file(path)
+    assert document['margins'] == {'b_max': 0.4112}
+    w = np.logspace(-1, 2, 10)
+    assert np.allclose(control.frequency_response(controller, w).complex,
+                       control.frequency_response(paper_hinf_controller(), w).complex)
+
+
+@pytest.mark.parametrize('text, message', [
+    ('format: other/1', 'format'),
+    (': :', 'YAML'),
+    ('- 1', 'mapping'),
+    ('format: pm_muscle_controller/1\nfeedback: negative', 'missing'),
+    ('format: pm_muscle_controller/1\nfeedback: sideways\ninput_unit: m\noutput_unit: V\n'
+     'sample_time_s: 0\nnumerator: [1]\ndenominator: [1, 1]', 'feedback'),
+    ('format: pm_muscle_controller/1\nfeedback: negative\ninput_unit: m\noutput_unit: V\n'
+     'sample_time_s: 0\nnumerator: [1, 2, 3]\ndenominator: [1, 1]', 'not proper'),
+    ('format: pm_muscle_controller/1\nfeedback: negative\ninput_unit: m\noutput_unit: V\n'
+     'sample_time_s: 0\nnumerator: [.nan]\ndenominator: [1, 1]', 'finite'),
+])
+def test_bad_controller_files_name_the_problem(tmp_path, text, message):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    with pytest.raises(ControllerFileError, match=message):
+        load_controller_file(path)
+    with pytest.raises(ControllerFileError, match='cannot read'):
+        load_controller_file(tmp_path / 'missing.yaml')
