@@ -12,10 +12,12 @@ import sys
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
+import bench_control  # noqa: E402
 import bench_lockstep_loop  # noqa: E402
 import bench_plant_core  # noqa: E402
 
-BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop}
+BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
+              'control': bench_control}
 
 
 def machine():

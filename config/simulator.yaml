@@ -15,7 +15,9 @@ pm_muscle_sim:
     lockstep_timeout_s: 1.0         # wall time to wait for a command in lockstep [s]
     frame_id: pm_muscle
     valve:                          # valve and volume model, shared by all conditions
-      fill_conductance: 1.0e-9      # ISO 6358 sonic conductance, fill [m^3/(s*Pa)]
+      characteristic_exponent: 2.0  # setpoint p_set = p_supply*(u/10)^k [-]
+      proportional_band: 3.0e+5     # pressure error that opens an orifice fully [Pa]
+      fill_conductance: 3.0e-10     # ISO 6358 sonic conductance, fill [m^3/(s*Pa)]
       exhaust_conductance: 1.0e-9   # ISO 6358 sonic conductance, exhaust [m^3/(s*Pa)]
       critical_pressure_ratio: 0.3  # ISO 6358 b [-]
       dead_volume: 1.0e-4           # volume at zero contraction [m^3]

@@ -9,7 +9,8 @@ Safety: when no ``muscle_state`` has arrived for ``watchdog_periods`` control pe
 the valve is vented (0 V) and the diagnostics report ERROR; when measurements return the law
 resumes bumplessly from 0 V.  A non-finite measurement or reference is never used: the last
 valid value holds and it is counted.  Changing ``law`` or the gains at run time rebuilds the law
-and initializes it to continue from the present output (bumpless transfer).
+and initializes it to continue from the present output (bumpless transfer).  The service
+``~/reset`` (std_srvs/Trigger) zeroes the law's state and restarts the reference generator.
 """
 
 import math
@@ -25,6 +26,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from std_srvs.srv import Trigger
 
 from pm_muscle_control import laws
 from pm_muscle_control.controller_file import ControllerFileError, load_controller_file
@@ -121,6 +123,7 @@ class ControllerNode(Node):
                                  topics.MEASUREMENT_SUBSCRIBER_QOS)
         self.create_subscription(Float64, topics.REFERENCE, self._on_reference,
                                  topics.COMMAND_QOS)
+        self.create_service(Trigger, '~/reset', self._on_reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.create_timer(self._period, self._tick)
@@ -231,6 +234,15 @@ class ControllerNode(Node):
         now = self.get_clock().now().nanoseconds
         elapsed = (now - self._start_ns) * 1e-9 if self._start_ns is not None else 0.0
         return self._reference_generator(elapsed)
+
+    def _on_reset(self, request, response):
+        self._law.reset()
+        self._start_ns = None      # the reference generator restarts at the next period
+        self._output = 0.0
+        response.success = True
+        response.message = 'law state zeroed, reference restarted'
+        self.get_logger().info(response.message)
+        return response
 
     # Control ------------------------------------------------------------------------------
 

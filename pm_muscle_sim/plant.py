@@ -90,10 +90,11 @@ class PlantState:
 def net_mass_flow(pressure, voltage, params):
     """Return the net air mass flow [kg/s] into the muscle at gauge ``pressure`` [Pa].
 
-    ``voltage`` [V] sets the valve openings (saturated to 0-10 V).
+    ``voltage`` [V] sets the valve's pressure setpoint (saturated to 0-10 V).
     """
     v = params.valve
-    fill, exhaust = valve_model.valve_openings(voltage)
+    setpoint = valve_model.pressure_setpoint(voltage, params.supply_pressure, v)
+    fill, exhaust = valve_model.regulator_openings(setpoint, pressure, v)
     absolute = units.gauge_to_absolute(pressure)
     supply = units.gauge_to_absolute(params.supply_pressure)
     return (valve_model.orifice_mass_flow(fill * v.fill_conductance, supply, absolute,
@@ -104,26 +105,12 @@ def net_mass_flow(pressure, voltage, params):
 
 
 def equilibrium_pressure(voltage, params):
-    """Return the gauge pressure [Pa] at which the valve's flows balance at ``voltage`` [V].
+    """Return the gauge pressure [Pa] at which the plant settles under a constant ``voltage``.
 
-    This is where the muscle settles under a constant command: supply pressure at 10 V,
-    atmosphere at 0 V.
+    The regulator closes both orifices at its setpoint, so this is the setpoint: supply
+    pressure at 10 V, atmosphere at 0 V.
     """
-    low, high = 0.0, params.supply_pressure
-    if net_mass_flow(low, voltage, params) <= 0.0:
-        return low
-    if net_mass_flow(high, voltage, params) >= 0.0:
-        return high
-    # The net flow falls monotonically with the muscle pressure: bisect to machine precision.
-    for _ in range(200):
-        middle = 0.5 * (low + high)
-        if middle in (low, high):
-            break
-        if net_mass_flow(middle, voltage, params) > 0.0:
-            low = middle
-        else:
-            high = middle
-    return 0.5 * (low + high)
+    return valve_model.pressure_setpoint(voltage, params.supply_pressure, params.valve)
 
 
 def static_contraction(voltage, params):
@@ -192,9 +179,10 @@ class MusclePlant:
         # sets the mechanics' coefficients, consistent with the trapezoidal rule.
         params = self._params
         v = params.valve
-        fill, exhaust = valve_model.valve_openings(voltage)
-        fill_conductance = fill * v.fill_conductance
-        exhaust_conductance = exhaust * v.exhaust_conductance
+        setpoint = valve_model.pressure_setpoint(voltage, params.supply_pressure, v)
+        openings = valve_model.regulator_openings
+        fill_conductance = v.fill_conductance
+        exhaust_conductance = v.exhaust_conductance
         critical_ratio = v.critical_pressure_ratio
         supply = units.gauge_to_absolute(params.supply_pressure)
         atmosphere = units.ATMOSPHERIC_PRESSURE
@@ -214,12 +202,15 @@ class MusclePlant:
         rate = 0.0
         for _ in range(steps):
             absolute = p + atmosphere
-            # A closed orifice passes nothing: at 0 V and 10 V (a PRBS) one call is saved.
-            net_flow = 0.0
-            if fill_conductance:
-                net_flow += flow(fill_conductance, supply, absolute, critical_ratio)
-            if exhaust_conductance:
-                net_flow -= flow(exhaust_conductance, absolute, atmosphere, critical_ratio)
+            fill, exhaust = openings(setpoint, p, v)
+            # At most one orifice is open: call the flow of that one only.
+            if fill:
+                net_flow = flow(fill * fill_conductance, supply, absolute, critical_ratio)
+            elif exhaust:
+                net_flow = -flow(exhaust * exhaust_conductance, absolute, atmosphere,
+                                 critical_ratio)
+            else:
+                net_flow = 0.0
             rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
                     / (dead_volume + volume_per_contraction * y))
             p_mean = p + half * rate

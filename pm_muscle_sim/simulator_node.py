@@ -60,6 +60,9 @@ _SENSOR_FIELDS = {
 }
 
 _VALVE_DESCRIPTIONS = {
+    'characteristic_exponent': ('exponent k of the setpoint p_set = p_supply*(u/10)^k', '1',
+                                1.0, 4.0),
+    'proportional_band': ('pressure error that opens an orifice fully', 'Pa', 1e3, 1e6),
     'fill_conductance': ('ISO 6358 sonic conductance of the fill orifice, fully open',
                          'm^3/(s*Pa)', 1e-13, 1e-6),
     'exhaust_conductance': ('ISO 6358 sonic conductance of the exhaust orifice, fully open',

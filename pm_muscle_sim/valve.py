@@ -3,11 +3,13 @@
 The paper models only the muscle; the dominant ≈ 3 s time constant of its identified models
 comes from the valve and the pressure dynamics, modelled here as:
 
-* **Valve.** A proportional 3-way valve: the voltage u ∈ [0, 10] V opens the fill orifice
-  (supply → muscle) by the fraction u/10 and the exhaust orifice (muscle → atmosphere) by
-  1 − u/10.  At 10 V the exhaust is shut and the muscle settles at supply pressure; at 0 V the
-  fill is shut and it vents to atmosphere; in between the pressure settles where the two flows
-  balance.
+* **Valve.** A proportional pressure-regulating valve, the usual way to drive a pneumatic
+  muscle: the voltage u ∈ [0, 10] V sets a pressure setpoint p_set = p_supply·(u/10)^k, whose
+  exponent k (the valve's characteristic) spreads the muscle's steep low-pressure range over the
+  voltage range.  The valve's pilot stage opens the fill orifice (supply → muscle) in proportion
+  to p_set − p and the exhaust orifice (muscle → atmosphere) in proportion to p − p_set, fully
+  at a pressure error of one proportional band.  At 10 V the muscle settles at supply pressure,
+  at 0 V it vents to atmosphere, in between at p_set.
 * **Orifice flow.** ISO 6358: ṁ = C·ρ₀·p_up·φ(p_dn/p_up), choked (φ = 1) below the critical
   pressure ratio b, elliptic above it, and linear (laminar) in the last 0.1 % before equal
   pressures, which keeps the flow Lipschitz so that a fixed-step integrator stays stable as the
@@ -40,6 +42,10 @@ class ValveParameters:
 
     Attributes
     ----------
+    characteristic_exponent:
+        Exponent k of the setpoint characteristic p_set = p_supply·(u/10)^k [-].
+    proportional_band:
+        Pressure error at which the pilot opens an orifice fully [Pa].
     fill_conductance:
         Sonic conductance C of the fill orifice fully open [m³/(s·Pa)].
     exhaust_conductance:
@@ -57,7 +63,9 @@ class ValveParameters:
 
     """
 
-    fill_conductance: float = 1.0e-9
+    characteristic_exponent: float = 2.0
+    proportional_band: float = 3.0e5
+    fill_conductance: float = 3.0e-10
     exhaust_conductance: float = 1.0e-9
     critical_pressure_ratio: float = 0.3
     dead_volume: float = 1.0e-4
@@ -72,8 +80,8 @@ class ValveParameters:
             if not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f'valve parameter {field.name} must be a finite number, '
                                  f'got {value!r}')
-        for name in ('fill_conductance', 'exhaust_conductance', 'dead_volume',
-                     'air_temperature'):
+        for name in ('proportional_band', 'fill_conductance', 'exhaust_conductance',
+                     'dead_volume', 'air_temperature'):
             if getattr(self, name) <= 0.0:
                 raise ValueError(f'valve parameter {name} must be positive, '
                                  f'got {getattr(self, name)!r}')
@@ -84,18 +92,29 @@ class ValveParameters:
             raise ValueError('valve parameter critical_pressure_ratio must be in '
                              f'[0, {LAMINAR_PRESSURE_RATIO}), '
                              f'got {self.critical_pressure_ratio!r}')
+        if not 1.0 <= self.characteristic_exponent <= 4.0:
+            raise ValueError('valve parameter characteristic_exponent must be in [1, 4], '
+                             f'got {self.characteristic_exponent!r}')
         if not 1.0 <= self.polytropic_index <= 1.4:
             raise ValueError('valve parameter polytropic_index must be in [1, 1.4], '
                              f'got {self.polytropic_index!r}')
 
 
-def valve_openings(voltage):
-    """Return the (fill, exhaust) opening fractions for a valve voltage [V].
+def pressure_setpoint(voltage, supply_pressure, params):
+    """Return the valve's pressure setpoint [Pa gauge] for a voltage [V].
 
     The voltage saturates at the valve's 0-10 V range, as the real valve's input stage does.
     """
-    fill = min(max(voltage / MAX_VOLTAGE, 0.0), 1.0)
-    return fill, 1.0 - fill
+    fraction = min(max(voltage / MAX_VOLTAGE, 0.0), 1.0)
+    return supply_pressure * fraction ** params.characteristic_exponent
+
+
+def regulator_openings(setpoint, pressure, params):
+    """Return the (fill, exhaust) opening fractions for the muscle's gauge ``pressure`` [Pa]."""
+    error = (setpoint - pressure) / params.proportional_band
+    if error >= 0.0:
+        return min(error, 1.0), 0.0
+    return 0.0, min(-error, 1.0)
 
 
 def orifice_mass_flow(conductance, upstream, downstream, critical_ratio):

@@ -10,6 +10,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from std_srvs.srv import Trigger
 
 from pm_muscle_sim import processes, units
 from pm_muscle_sim.response import step_metrics
@@ -59,7 +60,7 @@ def run_loop(ros, seconds, controller, simulator=None):
 
 
 def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
-    observer = run_loop(ros, 8.0, controller_parameters(law='pid'))
+    observer = run_loop(ros, 15.0, controller_parameters(law='pid'))
     t, y = map(np.array, zip(*observer.states))
     start = t[0]   # the reference starts 0.5 s after the controller's first tick
     metrics = step_metrics(t - start, y, 0.5, band=units.mm_to_m(0.5))
@@ -67,15 +68,23 @@ def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
     assert all(0.0 <= u <= 10.0 for u in observer.commands)
 
 
+def test_hinf_preset_settles_a_10_mm_step_within_half_a_millimetre_in_3_s(ros):
+    observer = run_loop(ros, 8.0, controller_parameters(law='hinf'))
+    t, y = map(np.array, zip(*observer.states))
+    metrics = step_metrics(t - t[0], y, 0.5, band=units.mm_to_m(0.5))
+    assert metrics.final == pytest.approx(0.01, abs=units.mm_to_m(0.1))
+    assert metrics.settling_time < 3.0
+
+
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
 def test_presets_track_a_square_wave_at_4_kg(ros, law):
-    observer = run_loop(ros, 12.0, controller_parameters(
+    observer = run_loop(ros, 20.0, controller_parameters(
         law=law, **{'reference.mode': 'square', 'reference.offset_m': 0.02,
-                    'reference.amplitude_m': 0.005, 'reference.period_s': 12.0,
+                    'reference.amplitude_m': 0.005, 'reference.period_s': 20.0,
                     'reference.start_s': 0.0}))
     t, y = map(np.array, zip(*observer.states))
-    tail = y[(t - t[0] > 4.5) & (t - t[0] < 6.0)]      # settled on the high level
-    assert np.max(np.abs(tail - 0.025)) < units.mm_to_m(1.5)
+    tail = y[(t - t[0] > 8.5) & (t - t[0] < 10.0)]     # settled on the high level
+    assert np.max(np.abs(tail - 0.025)) < units.mm_to_m(1.0)
 
 
 class FakeSensor(Node):
@@ -183,3 +192,31 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
                             text=True, timeout=60)
     assert result.returncode == 2
     assert "law must be 'hinf', 'pid' or a controller file" in result.stderr
+
+
+def call_reset(ros, node, service):
+    client = node.create_client(Trigger, service)
+    assert client.wait_for_service(timeout_sec=30)
+    future = client.call_async(Trigger.Request())
+    ros.spin_until(future.done, message=f'{service}')
+    assert future.result().success
+
+
+@pytest.mark.parametrize('law', ['hinf', 'pid'])
+def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
+    observer = run_loop(ros, 1.0, controller_parameters(
+        law=law, **{'reference.amplitude_m': 0.02}))
+    for load_kg in (2.0, 4.0, 8.0):
+        for supply_bar in (4.5, 5.0, 5.5):
+            results = ros.set_parameters('pm_muscle_sim', [
+                Parameter('load_kg', value=load_kg),
+                Parameter('supply_pressure_bar', value=supply_bar)])
+            assert all(r.successful for r in results)
+            call_reset(ros, observer, 'pm_muscle_sim/reset')
+            call_reset(ros, observer, 'pm_muscle_controller/reset')
+            start = observer.states[-1][0]
+            ros.spin_until(lambda: observer.states[-1][0] >= start + 30.0,
+                           timeout=120.0, message=f'30 s at {load_kg} kg, {supply_bar} bar')
+            tail = [y for t, y in observer.states if t >= start + 25.0]
+            # Converged to the 20 mm step, no sustained oscillation.
+            assert max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (load_kg, supply_bar)

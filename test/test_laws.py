@@ -11,6 +11,7 @@ from pm_muscle_control.controller_file import (ControllerFileError, load_control
 from pm_muscle_control.laws import LtiLaw, paper_hinf, paper_hinf_controller, paper_pid, Pid
 from pm_muscle_sim import units
 from pm_muscle_sim.plant import MusclePlant, PlantParameters
+from pm_muscle_sim.response import step_metrics
 
 TS = 0.01
 s = control.tf('s')
@@ -58,15 +59,23 @@ def test_lti_law_zoh_and_discrete_controllers():
         LtiLaw(control.c2d(K, 0.02), TS)
 
 
+@pytest.mark.parametrize('step_m', [0.01])
+def test_paper_hinf_settles_within_half_a_millimetre_in_3_s(step_m):
+    t, y, _ = closed_loop(paper_hinf(TS), lambda t: step_m if t >= 0.5 else 0.0, 10.0)
+    metrics = step_metrics(t, y, 0.5, band=units.mm_to_m(0.5))
+    assert metrics.final == pytest.approx(step_m, abs=units.mm_to_m(0.1))
+    assert metrics.settling_time < 3.0
+
+
 @pytest.mark.parametrize('load_kg', [2.0, 4.0, 8.0])
 @pytest.mark.parametrize('supply_bar', [4.5, 5.0, 5.5])
 @pytest.mark.parametrize('name', ['hinf', 'pid'])
-def test_paper_laws_track_a_square_wave_at_all_table_1_conditions(name, load_kg, supply_bar):
+def test_paper_laws_are_stable_at_all_table_1_conditions(name, load_kg, supply_bar):
     law = paper_hinf(TS) if name == 'hinf' else paper_pid(TS)
-    reference = lambda t: 0.02 if (t // 5) % 2 else 0.01   # noqa: E731
-    t, y, _ = closed_loop(law, reference, 30.0, load_kg, supply_bar)
-    tail = y[t >= 28.0]
-    assert np.max(np.abs(tail - 0.02)) < units.mm_to_m(1.0)
+    t, y, _ = closed_loop(law, lambda t: 0.02 if t >= 0.5 else 0.0, 40.0, load_kg, supply_bar)
+    tail = y[t >= 35.0]
+    # Converged, with no sustained oscillation: within 0.2 mm over the last 5 s.
+    assert np.max(np.abs(tail - 0.02)) < units.mm_to_m(0.2)
 
 
 def test_observer_anti_windup_limits_the_overshoot_after_saturation():

@@ -39,25 +39,29 @@ def test_brief_static_contraction_at_5_bar_4_kg():
 @pytest.mark.parametrize('supply_bar', [3.0, 4.5, 5.0, 5.5])
 def test_static_equilibrium_at_full_voltage(load_kg, supply_bar):
     params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
-    state = settle(MusclePlant(params), 10.0)
+    state = settle(MusclePlant(params), 10.0, 120.0)
     supply = params.supply_pressure
     expected = ((muscle.contractile_force(supply) - load_kg * units.STANDARD_GRAVITY)
                 / muscle.stiffness(supply))
-    assert state.pressure == pytest.approx(supply, rel=1e-4)
+    # The regulator's fill opening and its pressure drop vanish together as the pressure
+    # reaches the supply, so the last fraction of a percent is approached slowly; the
+    # contraction, flat in p there, is already at its static value.
+    assert state.pressure == pytest.approx(supply, rel=5e-3)
     assert state.contraction == pytest.approx(expected, rel=1e-3)
 
 
 def test_vents_to_atmosphere_at_zero_voltage():
     plant = MusclePlant()
     settle(plant, 10.0, 30.0)
-    state = settle(plant, 0.0)
-    assert abs(state.pressure) < 1.0
-    assert state.contraction == 0.0
-    assert state.velocity == 0.0
+    pressures = [settle(plant, 0.0, 10.0).pressure for _ in range(6)]
+    assert all(b < a for a, b in zip(pressures, pressures[1:]))
+    assert 0.0 < pressures[-1] < 0.02 * plant.params.supply_pressure
+    assert plant.state.contraction == 0.0
+    assert plant.state.velocity == 0.0
 
 
 @pytest.mark.parametrize('voltage', [2.0, 5.0, 8.0])
-def test_intermediate_voltage_settles_where_flows_balance(voltage):
+def test_intermediate_voltage_settles_at_the_regulator_setpoint(voltage):
     params = PlantParameters()
     state = settle(MusclePlant(params), voltage)
     p_eq = equilibrium_pressure(voltage, params)
@@ -88,7 +92,7 @@ def test_end_stop_holds_at_zero_under_any_load():
     # An 8 kg load with no pressure pulls the muscle against its end stop: never y < 0.
     plant = MusclePlant(PlantParameters(load_kg=8.0),
                         state=PlantState(contraction=0.02, velocity=-0.5, pressure=0.0))
-    for _ in range(200):
+    for _ in range(1000):
         state = plant.advance(0.0, 0.01)
         assert state.contraction >= 0.0
     assert state.contraction == 0.0 and state.velocity == 0.0

@@ -20,7 +20,7 @@ from pm_muscle_sim.valve_driver import ValveDriver
 LOCKSTEP = {'publish_clock': True, 'lockstep': True}
 
 
-def static_contraction(load_kg, supply_bar, voltage=10.0):
+def static_contraction(load_kg, supply_bar, voltage):
     params = plant.PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
     return plant.static_contraction(voltage, params)
 
@@ -49,24 +49,23 @@ def constant_driver(ros, voltage):
 
 
 def test_valve_step_reaches_the_static_equilibrium(ros):
-    driver = ros.node(ValveDriver, lambda t, y: 10.0 if t >= 1.0 else 0.0)
+    driver = ros.node(ValveDriver, lambda t, y: 5.0 if t >= 1.0 else 0.0)
     listener = ros.node(Listener)
     ros.start('simulator', dict(LOCKSTEP, load_kg=4.0, supply_pressure_bar=5.0))
-    ros.spin_until(lambda: (driver.last_time or 0) >= 20.0, message='20 s of simulated time')
+    ros.spin_until(lambda: (driver.last_time or 0) >= 40.0, message='40 s of simulated time')
     t, y, u = zip(*driver.samples)
     before = [yi for ti, yi in zip(t, y) if ti < 1.0]
     assert max(before) < units.mm_to_m(0.2)             # deflated until the step
     final = sum(y[-100:]) / 100
-    assert final == pytest.approx(static_contraction(4.0, 5.0), abs=units.mm_to_m(0.05))
+    assert final == pytest.approx(static_contraction(4.0, 5.0, 5.0), abs=units.mm_to_m(0.05))
     joint = listener.states[-1]
     assert list(joint.name) == ['pm_muscle']
     assert len(joint.position) == len(joint.velocity) == len(joint.effort) == 1
     assert abs(joint.velocity[0]) < 1e-4
     pressure = listener.pressures[-1]
-    assert pressure.fluid_pressure == pytest.approx(
-        units.gauge_to_absolute(units.bar_to_pa(5.0)), rel=1e-4)
-    assert joint.effort[0] == pytest.approx(muscle.contractile_force(units.bar_to_pa(5.0)),
-                                            rel=1e-3)
+    setpoint = plant.equilibrium_pressure(5.0, plant.PlantParameters())
+    assert pressure.fluid_pressure == pytest.approx(units.gauge_to_absolute(setpoint), rel=1e-4)
+    assert joint.effort[0] == pytest.approx(muscle.contractile_force(setpoint), rel=1e-3)
     # Lockstep: one measurement per 10 ms of simulated time, stamped on the simulated clock.
     steps = [round((b - a) * 1e3, 6) for a, b in zip(t, t[1:])]
     assert set(steps) == {10.0}
@@ -111,7 +110,7 @@ def test_sim_time_follower_sees_the_published_clock(ros):
 
 
 def test_run_time_parameter_changes_move_the_equilibrium(ros):
-    driver = constant_driver(ros, 10.0)
+    driver = constant_driver(ros, 6.0)
     ros.start('simulator', dict(LOCKSTEP, load_kg=2.0, supply_pressure_bar=5.0))
 
     def settled_after(seconds):
@@ -120,16 +119,16 @@ def test_run_time_parameter_changes_move_the_equilibrium(ros):
         return sum(s[1] for s in driver.samples[-100:]) / 100
 
     ros.spin_until(lambda: driver.last_time is not None, message='first measurement')
-    light = settled_after(15.0)
-    assert light == pytest.approx(static_contraction(2.0, 5.0), abs=units.mm_to_m(0.05))
+    light = settled_after(40.0)
+    assert light == pytest.approx(static_contraction(2.0, 5.0, 6.0), abs=units.mm_to_m(0.05))
     results = ros.set_parameters('pm_muscle_sim', [Parameter('load_kg', value=8.0)])
     assert results[0].successful, results[0].reason
-    heavy = settled_after(15.0)
-    assert heavy == pytest.approx(static_contraction(8.0, 5.0), abs=units.mm_to_m(0.05))
+    heavy = settled_after(40.0)
+    assert heavy == pytest.approx(static_contraction(8.0, 5.0, 6.0), abs=units.mm_to_m(0.05))
     results = ros.set_parameters('pm_muscle_sim', [Parameter('supply_pressure_bar', value=3.0)])
     assert results[0].successful, results[0].reason
-    low = settled_after(15.0)
-    assert low == pytest.approx(static_contraction(8.0, 3.0), abs=units.mm_to_m(0.05))
+    low = settled_after(40.0)
+    assert low == pytest.approx(static_contraction(8.0, 3.0, 6.0), abs=units.mm_to_m(0.05))
     assert heavy < light and low != heavy
 
 
@@ -155,12 +154,13 @@ def test_bad_voltages_are_ignored_or_clamped_and_counted(ros):
     listener = ros.node(Listener)
     ros.start('simulator', LOCKSTEP)
     ros.spin_until(lambda: len(driver.samples) >= 2300, message='bad commands answered')
-    expected = static_contraction(4.0, 5.0)
+    expected = static_contraction(4.0, 5.0, 10.0)
     # 300 non-finite commands held the last valid 10 V, and 25 V acted as 10 V.
     held = [y for _, y, _ in driver.samples[1500:2300]]
     assert max(abs(y - expected) for y in held) < units.mm_to_m(0.25)
     ros.spin_until(lambda: len(driver.samples) >= 4000, message='negative commands answered')
-    assert driver.samples[-1][1] == 0.0                   # −4 V acted as 0 V: vented
+    # −4 V acted as 0 V: vented, back on the end stop (the reading is noise only).
+    assert driver.samples[-1][1] < units.mm_to_m(0.3)
     assert all(math.isfinite(m.position[0]) and math.isfinite(m.velocity[0])
                for m in listener.states)
     n = len(listener.diagnostics)
