@@ -13,11 +13,12 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import bench_control  # noqa: E402
+import bench_controller_dds  # noqa: E402
 import bench_lockstep_loop  # noqa: E402
 import bench_plant_core  # noqa: E402
 
 BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
-              'control': bench_control}
+              'control': bench_control, 'controller_dds': bench_controller_dds}
 
 
 def machine():

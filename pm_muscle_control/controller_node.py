@@ -3,7 +3,9 @@
 Subscribes ``muscle_state`` (sensor-data QoS) and ``reference`` (std_msgs/Float64, m, used when
 ``reference.mode`` is ``topic``); publishes ``valve_voltage`` every 1/``rate_hz`` on the node
 clock (so it follows ``/clock`` with ``use_sim_time:=true``, and the simulator's lockstep) and
-``/diagnostics`` at 1 Hz.
+``/diagnostics`` at 1 Hz.  With ``trigger:=measurement`` the law runs on each measurement
+instead, which removes up to a period of latency against a free-running sensor; the timer then
+only runs the watchdog.
 
 Safety: when no ``muscle_state`` has arrived for ``watchdog_periods`` control periods in a row
 the valve is vented (0 V) and the diagnostics report ERROR; when measurements return the law
@@ -96,6 +98,10 @@ class ControllerNode(Node):
         rate = self.get_parameter('rate_hz').value
         self._period = 1.0 / rate
         self._watchdog_periods = self.get_parameter('watchdog_periods').value
+        trigger = self.get_parameter('trigger').value
+        if trigger not in ('timer', 'measurement'):
+            raise ConfigurationError(f"trigger must be 'timer' or 'measurement', got {trigger!r}")
+        self._measurement_triggered = trigger == 'measurement'
         try:
             self._law = build_law(self._values(_LAW_PARAMETERS), self._period)
             self._reference_generator = build_reference(self._values(_REFERENCE_PARAMETERS))
@@ -137,6 +143,10 @@ class ControllerNode(Node):
                           "control law: 'hinf' (paper eq. 14), 'pid' or a controller file")
         declare_parameter(self, 'rate_hz', 100.0, 'control rate on the node clock', low=1.0,
                           high=1000.0, read_only=True, unit='Hz')
+        declare_parameter(self, 'trigger', 'timer',
+                          "run the law on the 'timer' (rate_hz, node clock) or on each "
+                          "'measurement' (the timer then only watches for missing ones)",
+                          read_only=True)
         declare_parameter(self, 'watchdog_periods', 3, 'periods without muscle_state before '
                           'venting', low=1, high=1000, read_only=True)
         declare_parameter(self, 'output_min_v', 0.0, 'lowest valve command', low=0.0,
@@ -220,6 +230,9 @@ class ControllerNode(Node):
             return
         self._measurement = msg.position[0]
         self._fresh_measurement = True
+        if self._measurement_triggered:
+            self._periods_without_measurement = 0
+            self._control()
 
     def _on_reference(self, msg):
         if not math.isfinite(msg.data):
@@ -247,13 +260,7 @@ class ControllerNode(Node):
     # Control ------------------------------------------------------------------------------
 
     def _tick(self):
-        wall = time.perf_counter()
-        if self._last_tick_wall is not None:
-            self._tick_periods.append(wall - self._last_tick_wall)
-        self._last_tick_wall = wall
-        if self._start_ns is None:
-            self._start_ns = self.get_clock().now().nanoseconds
-        self._counts['ticks'] += 1
+        """Run the watchdog every period, and the law too unless measurements trigger it."""
         if self._fresh_measurement:
             self._periods_without_measurement = 0
         else:
@@ -267,7 +274,17 @@ class ControllerNode(Node):
                                         'periods: venting the valve')
             self._venting = True
             self._publish(0.0)
-            return
+        elif not self._measurement_triggered:
+            self._control()
+
+    def _control(self):
+        wall = time.perf_counter()
+        if self._last_tick_wall is not None:
+            self._tick_periods.append(wall - self._last_tick_wall)
+        self._last_tick_wall = wall
+        if self._start_ns is None:
+            self._start_ns = self.get_clock().now().nanoseconds
+        self._counts['ticks'] += 1
         reference = self._current_reference()
         if self._venting:
             # Measurements are back: continue from the vented 0 V without a jump.
@@ -275,11 +292,12 @@ class ControllerNode(Node):
             self._venting = False
             self.get_logger().info('muscle_state back: control resumed')
         self._reference = reference
+        computing = time.perf_counter()
         output = self._law.update(reference, self._measurement)
+        self._compute_times.append(time.perf_counter() - computing)
         if self._law.saturated:
             self._counts['saturated_ticks'] += 1
         self._publish(output)
-        self._compute_times.append(time.perf_counter() - wall)
 
     def _publish(self, voltage):
         self._output = voltage
@@ -311,6 +329,9 @@ class ControllerNode(Node):
             'saturated': str(self._law.saturated),
             'loop_period_mean_s': f'{sum(periods) / len(periods):.6f}' if periods else 'nan',
             'loop_period_max_s': f'{max(periods):.6f}' if periods else 'nan',
+            'loop_jitter_p99_s': (f'{_p99([abs(p - self._period) for p in periods]):.6f}'
+                                  if periods else 'nan'),
+            'compute_time_p99_s': f'{_p99(computes):.6f}' if computes else 'nan',
             'compute_time_mean_s': f'{sum(computes) / len(computes):.6f}' if computes else 'nan',
             'compute_time_max_s': f'{max(computes):.6f}' if computes else 'nan',
         }
@@ -320,6 +341,11 @@ class ControllerNode(Node):
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_pub.publish(array)
+
+
+def _p99(values):
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, math.ceil(0.99 * len(ordered)) - 1)]
 
 
 def main(args=None):
