@@ -21,10 +21,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
 from rclpy.clock import Clock, ClockType
-import rclpy.exceptions
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -34,6 +31,7 @@ from pm_muscle_control import laws
 from pm_muscle_control.controller_file import ControllerFileError, load_controller_file
 from pm_muscle_control.reference import MODES, ReferenceGenerator
 from pm_muscle_sim import topics
+from pm_muscle_sim.node_runner import ConfigurationError, run_node
 from pm_muscle_sim.ros_params import check_finite, declare_parameter
 
 NODE_NAME = 'pm_muscle_controller'
@@ -45,10 +43,6 @@ _LAW_PARAMETERS = ('law', 'output_min_v', 'output_max_v', 'lti.method', 'lti.ant
                    'pid.derivative_on_measurement', 'pid.feedforward_v', 'pid.anti_windup')
 _REFERENCE_PARAMETERS = ('reference.mode', 'reference.amplitude_m', 'reference.offset_m',
                          'reference.period_s', 'reference.start_s')
-
-
-class ConfigurationError(RuntimeError):
-    """The node's start-up parameters cannot make a law."""
 
 
 def build_law(values, sample_time):
@@ -349,25 +343,8 @@ def _p99(values):
 
 
 def main(args=None):
-    """Run the controller node until SIGINT or SIGTERM; return the exit status."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ControllerNode()
-        rclpy.spin(node)
-    except ConfigurationError as error:
-        print(f'{NODE_NAME}: invalid configuration: {error}', file=sys.stderr)
-        return 2
-    except rclpy.exceptions.InvalidParameterValueException as error:
-        print(f'{NODE_NAME}: invalid parameter: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Run the node until SIGINT or SIGTERM; return the exit status."""
+    return run_node(ControllerNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

@@ -24,10 +24,7 @@ import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
 from rclpy.clock import Clock, ClockType
-import rclpy.exceptions
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
@@ -35,6 +32,7 @@ from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
 from pm_muscle_sim import muscle, plant, topics, units, valve
+from pm_muscle_sim.node_runner import ConfigurationError, run_node
 from pm_muscle_sim.ros_params import check_finite, declare_parameter
 from pm_muscle_sim.sensor import Potentiometer, PotentiometerParameters
 
@@ -75,10 +73,6 @@ _VALVE_DESCRIPTIONS = {
                          1.0, 1.4),
     'air_temperature': ('supply air temperature', 'K', 200.0, 400.0),
 }
-
-
-class ConfigurationError(RuntimeError):
-    """The node's start-up parameters are inconsistent."""
 
 
 def core_parameters(values):
@@ -375,25 +369,8 @@ class SimulatorNode(Node):
 
 
 def main(args=None):
-    """Run the simulator node until SIGINT or SIGTERM; return the exit status."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SimulatorNode()
-        rclpy.spin(node)
-    except ConfigurationError as error:
-        print(f'{NODE_NAME}: invalid configuration: {error}', file=sys.stderr)
-        return 2
-    except rclpy.exceptions.InvalidParameterValueException as error:
-        print(f'{NODE_NAME}: invalid parameter: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Run the node until SIGINT or SIGTERM; return the exit status."""
+    return run_node(SimulatorNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

@@ -220,3 +220,13 @@ def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
             tail = [y for t, y in observer.states if t >= start + 25.0]
             # Converged to the 20 mm step, no sustained oscillation.
             assert max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (load_kg, supply_bar)
+
+
+@pytest.mark.parametrize('signal_name', ['SIGINT', 'SIGTERM'])
+def test_signals_stop_the_controller_cleanly(ros, signal_name):
+    import signal
+    observer = ros.node(LoopObserver)
+    controller = ros.start('controller')
+    ros.spin_until(lambda: len(observer.commands) > 5, message='vent commands')
+    controller.send_signal(getattr(signal, signal_name))
+    assert controller.wait(timeout=30) == 0
