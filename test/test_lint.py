@@ -20,7 +20,8 @@ def test_the_cores_do_not_import_ros():
              'pm_muscle_sim/isolation.py', 'pm_muscle_sim/processes.py',
              'pm_muscle_control/lti.py', 'pm_muscle_control/robust.py',
              'pm_muscle_control/laws.py', 'pm_muscle_control/reference.py',
-             'pm_muscle_control/controller_file.py']
+             'pm_muscle_control/controller_file.py', 'pm_muscle_ident/prbs.py',
+             'pm_muscle_ident/fit.py']
     code = ('import importlib, sys\n'
             f'for path in {cores!r}:\n'
             "    importlib.import_module(path[:-3].replace('/', '.'))\n"

@@ -1,0 +1,70 @@
+"""The prediction-error fit on synthetic data with a known answer, and its bad input."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from pm_muscle_ident.fit import (first_order_parameters, fit_pem, FitError, nrmse_fit,
+                                 simulate)
+from pm_muscle_ident.prbs import prbs
+
+TS = 0.01
+
+
+def synthetic(system, samples=12000, noise=5e-5, seed=0):
+    u = prbs(samples, clock_period=100, levels=(0.0, 10.0), seed=3)
+    y = np.asarray(control.forced_response(system, U=u).outputs).ravel()
+    return u, y + np.random.default_rng(seed).normal(0.0, noise, samples)
+
+
+def test_recovers_a_known_first_order_system_from_noisy_data():
+    # Table 1's G2 in SI (m/V), discretized by ZOH: the continuous b and a come back.
+    truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
+    u, y = synthetic(truth)
+    result = fit_pem(u, y, TS, order=1)
+    b, a = first_order_parameters(result)
+    assert b == pytest.approx(0.001464, rel=0.01)
+    assert a == pytest.approx(0.3376, rel=0.01)
+    pole = np.linalg.eigvals(result.discrete.A)[0]
+    assert pole == pytest.approx(math.exp(-0.3376 * TS), rel=1e-4)
+    assert result.fit_percent > 90.0
+
+
+def test_recovers_a_second_order_system():
+    truth = control.c2d(control.tf(0.01, [1.0, 3.0, 0.5]), TS, 'zoh')
+    u, y = synthetic(truth, noise=1e-5)
+    result = fit_pem(u, y, TS, order=2)
+    poles = np.sort(np.linalg.eigvals(result.discrete.A).real)
+    assert poles == pytest.approx(np.sort(np.linalg.eigvals(control.ss(truth).A).real),
+                                  rel=1e-3)
+    dc = control.dcgain(result.continuous)
+    assert dc == pytest.approx(0.02, rel=0.01)
+
+
+def test_nrmse_and_simulate():
+    truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
+    u, y = synthetic(truth, noise=0.0)
+    result = fit_pem(u, y, TS)
+    assert nrmse_fit(y, simulate(result, u, y0=y[0])) > 99.9
+    assert nrmse_fit(y, np.full_like(y, y.mean())) == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize('u, y, message', [
+    (np.ones(5000), np.random.default_rng(0).normal(size=5000), 'constant'),
+    (np.arange(100.0), np.arange(100.0), 'too short'),
+    (np.r_[np.nan, np.ones(4999)], np.ones(5000), 'NaN'),
+    (np.ones(10), np.ones(11), 'equal length'),
+])
+def test_bad_data_name_the_problem(u, y, message):
+    with pytest.raises(FitError, match=message):
+        fit_pem(u, y, TS)
+
+
+def test_bad_order_and_sample_time():
+    u, y = synthetic(control.c2d(control.tf(1.0, [1.0, 1.0]), TS))
+    with pytest.raises(FitError, match='order'):
+        fit_pem(u, y, TS, order=4)
+    with pytest.raises(FitError, match='sample time'):
+        fit_pem(u, y, 0.0)
