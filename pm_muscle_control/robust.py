@@ -397,13 +397,10 @@ def reduce_controller(K, order, plant=None, sign=+1, method='matchdc'):
     if order < unstable:
         raise ValueError(f'order {order} is below the {unstable} poles on or right of the '
                          'stability boundary, which balanced reduction keeps')
-    if order == Kc.nstates:
-        reduced = Kc
-        hsv = ()
-    else:
-        reduced = control.balred(Kc, order, method=method, alpha=boundary)
-        stable = _stable_part(Kc, boundary)
-        hsv = tuple(float(v) for v in control.hsvd(stable)) if stable.nstates else ()
+    stable = _stable_part(Kc, boundary)
+    hsv = tuple(float(v) for v in control.hsvd(stable)) if stable.nstates else ()
+    reduced = Kc if order == Kc.nstates else control.balred(Kc, order, method=method,
+                                                            alpha=boundary)
     Kr = bilinear_to_discrete(reduced, K.dt) if is_discrete(K) else reduced
     if plant is None:
         return Kr, ReductionInfo(hsv=hsv, unstable_order=unstable)

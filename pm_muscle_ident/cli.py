@@ -2,9 +2,13 @@
 
 Subcommands:
 
-* ``step``: step the simulator's valve over ROS topics and summarize the response.
+* ``step``: step the simulator's valve over ROS topics and summarize the response;
+* ``gap MODELS``: the gap and ν-gap between the plants of a models file (the paper's Table 2)
+  and the min–max nominal plant (eq. 11);
+* ``design MODELS``: Glover–McFarlane loop shaping on the nominal plant, controller reduction,
+  the robustness check of every plant, and the controller file the controller node loads.
 
-Later issues add ``fit``, ``gap``, ``design``, ``experiment`` and ``reproduce``.
+Later issues add ``fit``, ``experiment`` and ``reproduce``.  Exit status 2 for bad input.
 """
 
 import argparse
@@ -51,7 +55,159 @@ def build_parser():
                       help='potentiometer noise seed')
     step.add_argument('--csv', metavar='FILE', help='also write the trajectory to FILE')
     step.set_defaults(run=_run_step)
+
+    gap = sub.add_parser('gap', help='gap table and nominal plant of a models file')
+    gap.add_argument('models', help='models file (pm_muscle_models/1)')
+    gap.add_argument('--metric', choices=('gap', 'nugap'), default='gap',
+                     help='distance used to choose the nominal plant (default gap)')
+    gap.add_argument('--tol', type=_finite(float, 1e-6, 0.05), default=1e-3,
+                     help='relative tolerance of the gap computations')
+    gap.set_defaults(run=_run_gap)
+
+    design = sub.add_parser('design', help='loop-shaping design on the nominal plant')
+    design.add_argument('models', help='models file (pm_muscle_models/1)')
+    design.add_argument('--w1-num', type=_finite(float, -1e9, 1e9), nargs='+', default=[49.86],
+                        help="numerator of W1, in the models' units (default 49.86: the "
+                             "paper's 49.86/s)")
+    design.add_argument('--w1-den', type=_finite(float, -1e9, 1e9), nargs='+',
+                        default=[1.0, 0.0], help='denominator of W1 (default 1 0)')
+    design.add_argument('--nominal', help='name of the nominal plant (default: eq. 11)')
+    design.add_argument('--order', type=_finite(int, 0, 100),
+                        help='reduce the controller to this order (default: drop the stable '
+                             'states below 1 %% of the largest Hankel singular value)')
+    design.add_argument('--tol', type=_finite(float, 1e-6, 0.5), default=1e-3,
+                        help='gamma = (1 + tol)·gamma_min (default 1e-3)')
+    design.add_argument('--output', required=True, metavar='FILE',
+                        help='controller file to write (refuses to overwrite)')
+    design.set_defaults(run=_run_design)
     return parser
+
+
+def _models(path):
+    from pm_muscle_ident.models_file import load_models_file
+    models, unit, document = load_models_file(path)
+    return models, unit, document
+
+
+def _print_matrix(names, matrix, digits=4):
+    width = max(6, max(len(n) for n in names) + 1)
+    print(' ' * width + ''.join(f'{n:>{digits + 4}}' for n in names))
+    for name, row in zip(names, matrix):
+        print(f'{name:<{width}}' + ''.join(f'{v:>{digits + 4}.{digits}f}' for v in row))
+
+
+def _run_gap(args):
+    import numpy as np
+
+    from pm_muscle_control.robust import gapmetric
+    models, unit, document = _models(args.models)
+    if len(models) < 2:
+        print('pm-muscle gap: the models file needs at least two models', file=sys.stderr)
+        return EXIT_USAGE
+    names = [m.name for m in models]
+    count = len(models)
+    gaps, nugaps = np.zeros((count, count)), np.zeros((count, count))
+    for i in range(count):
+        for j in range(i + 1, count):
+            gaps[i, j], nugaps[i, j] = gapmetric(models[i].system, models[j].system, args.tol)
+            gaps[j, i], nugaps[j, i] = gaps[i, j], nugaps[i, j]
+    print(f'{document.get("source", args.models)}: {count} models, V -> {unit}')
+    print('\ngap')
+    _print_matrix(names, gaps)
+    print('\nnu-gap')
+    _print_matrix(names, nugaps)
+    chosen = gaps if args.metric == 'gap' else nugaps
+    worst = chosen.max(axis=1)
+    index = int(np.argmin(worst))
+    print(f'\nnominal plant (eq. 11, {args.metric}): {names[index]}, largest {args.metric} '
+          f'to the others {worst[index]:.4f}')
+    return 0
+
+
+def _run_design(args):
+    import os
+
+    import control
+
+    from pm_muscle_control.controller_file import save_controller_file
+    from pm_muscle_control.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
+                                          select_nominal)
+    if os.path.exists(args.output):
+        print(f'pm-muscle design: {args.output} exists; not overwriting it', file=sys.stderr)
+        return EXIT_USAGE
+    models, unit, _ = _models(args.models)
+    names = [m.name for m in models]
+    if args.nominal is None:
+        if len(models) < 2:
+            index = 0
+        else:
+            index, worst, _ = select_nominal([m.system for m in models], tol=1e-3)
+            print(f'nominal plant (eq. 11): {names[index]}, largest gap {worst:.4f}')
+    elif args.nominal in names:
+        index = names.index(args.nominal)
+    else:
+        print(f'pm-muscle design: no model named {args.nominal!r} (have {", ".join(names)})',
+              file=sys.stderr)
+        return EXIT_USAGE
+    nominal = models[index]
+    W1 = control.tf(args.w1_num, args.w1_den)
+    K, _, gamma, info = ncfsyn(nominal.system, W1, tol=args.tol)
+    full_margin, _ = ncfmargin(nominal.system, K, +1)
+    order = args.order
+    if order is None:
+        # Keep the kept poles and the stable states whose Hankel singular values reach 1 % of
+        # the largest: the rest hardly carry any of the controller's input-output energy.
+        _, details = reduce_controller(K, K.nstates)
+        largest = max(details.hsv, default=0.0)
+        order = details.unstable_order + sum(h >= 0.01 * largest for h in details.hsv)
+    reduced, _ = reduce_controller(K, order, plant=nominal.system, sign=+1)
+    reduced_tf = control.tf(reduced)
+    print(f'shaped plant W2*G*W1 with G = {nominal.name} ({unit}/V), W1 = '
+          f'{_poly(args.w1_num)}/({_poly(args.w1_den)})')
+    print(f'b_max = {info.emax:.4f}  (gamma_min = {info.gopt:.4f}), gamma = {gamma:.4f}')
+    print(f'controller K = W1*Ks*W2, order {K.nstates}, positive feedback (u = K*y)')
+    print(f'reduced to order {reduced.nstates}: K = {_tf_text(reduced_tf)}  [V/{unit}]')
+    shaped_nominal = info.Gs
+    b_design = 1.0 / gamma
+    print(f'\nrobustness: each plant inside the ball gap(W1*Gi, W1*G0) < b = {b_design:.4f}, '
+          'and the loop with the reduced K stable')
+    print(f'{"plant":<8}{"gap to G0":>11}{"shaped gap":>12}{"inside":>8}{"margin":>9}')
+    inside_all = True
+    for model in models:
+        plain, _ = gapmetric(model.system, nominal.system)
+        shaped, _ = gapmetric(control.minreal(model.system * W1, verbose=False),
+                              shaped_nominal)
+        margin, _ = ncfmargin(model.system, reduced, +1)
+        inside = shaped < b_design and margin > 0.0
+        inside_all &= inside
+        print(f'{model.name:<8}{plain:>11.4f}{shaped:>12.4f}{"yes" if inside else "NO":>8}'
+              f'{margin:>9.4f}')
+    margins = {'b_max': info.emax, 'gamma': gamma, 'margin_full': full_margin,
+               'margin_reduced': float(ncfmargin(nominal.system, reduced, +1)[0])}
+    save_controller_file(args.output, reduced, f'ncfsyn on {nominal.name}, W1 = '
+                         f'{_poly(args.w1_num)}/({_poly(args.w1_den)})', feedback='positive',
+                         input_unit=unit, margins=margins)
+    print(f'\nwrote {args.output}: run it with  controller --ros-args -p law:={args.output}')
+    return 0 if inside_all else 1
+
+
+def _poly(coefficients):
+    degree = len(coefficients) - 1
+    text = ''
+    for power, c in zip(range(degree, -1, -1), coefficients):
+        if c == 0:
+            continue
+        variable = '' if power == 0 else ('s' if power == 1 else f's^{power}')
+        magnitude = '' if abs(c) == 1 and variable else f'{abs(c):g}'
+        sign = ('-' if c < 0 else '') if not text else (' - ' if c < 0 else ' + ')
+        text += f'{sign}{magnitude}{variable}'
+    return text or '0'
+
+
+def _tf_text(tf):
+    num = list(map(float, tf.num[0][0]))
+    den = list(map(float, tf.den[0][0]))
+    return f'({_poly([round(c, 6) for c in num])})/({_poly([round(c, 6) for c in den])})'
 
 
 def _run_step(args):
@@ -98,11 +254,19 @@ def _run_step(args):
 
 def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
+    from pm_muscle_control.controller_file import ControllerFileError
+    from pm_muscle_ident.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
     except KeyboardInterrupt:
         return 130
+    except (ModelsFileError, ControllerFileError) as error:
+        print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
+        return EXIT_USAGE
+    except ValueError as error:
+        print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
+        return EXIT_USAGE
     except RuntimeError as error:
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return 1

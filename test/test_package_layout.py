@@ -77,6 +77,7 @@ def test_colcon_installs_the_ament_layout(colcon_prefix):
             / 'pm_muscle').is_file()
     assert (share / 'package.xml').is_file()
     assert (share / 'config' / 'simulator.yaml').is_file()
+    assert (share / 'config' / 'paper_table1_models.yaml').is_file()
     for executable in EXECUTABLES:
         path = ros2_run_path(colcon_prefix, executable)
         assert path.is_file() and os.access(path, os.X_OK), path
