@@ -14,11 +14,13 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import bench_control  # noqa: E402
 import bench_controller_dds  # noqa: E402
+import bench_fit  # noqa: E402
 import bench_lockstep_loop  # noqa: E402
 import bench_plant_core  # noqa: E402
 
 BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
-              'control': bench_control, 'controller_dds': bench_controller_dds}
+              'control': bench_control, 'controller_dds': bench_controller_dds,
+              'fit': bench_fit}
 
 
 def machine():
