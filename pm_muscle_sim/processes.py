@@ -9,6 +9,7 @@ import sys
 NODE_MODULES = {
     'simulator': 'pm_muscle_sim.simulator_node',
     'controller': 'pm_muscle_control.controller_node',
+    'ident_recorder': 'pm_muscle_ident.recorder_node',
 }
 
 
