@@ -183,7 +183,8 @@ def read_bag(path):
                 if expected and connection.msgtype != expected:
                     raise BagError(f'{path}: {connection.topic} has type {connection.msgtype}, '
                                    f'expected {expected}')
-            condition = yaml.safe_load((reader.storage.metadata.custom or {}).get(CONDITION_KEY) or '{}')
+            custom = reader.storage.metadata.custom or {}
+            condition = yaml.safe_load(custom.get(CONDITION_KEY) or '{}')
             topics = {topic: [] for topic in TOPICS}
             for connection, timestamp, data in reader.messages():
                 if connection.topic in topics:

@@ -6,9 +6,12 @@ Subcommands:
 * ``gap MODELS``: the gap and ν-gap between the plants of a models file (the paper's Table 2)
   and the min–max nominal plant (eq. 11);
 * ``design MODELS``: Glover–McFarlane loop shaping on the nominal plant, controller reduction,
-  the robustness check of every plant, and the controller file the controller node loads.
+  the robustness check of every plant, and the controller file the controller node loads;
+* ``fit BAG...``: prediction-error fits of recorded PRBS experiments, Table 1 beside the
+  paper's, and a models file;
+* ``recover BAG``: make the bag of a killed recording readable.
 
-Later issues add ``fit``, ``experiment`` and ``reproduce``.  Exit status 2 for bad input.
+Later issues add ``experiment`` and ``reproduce``.  Exit status 2 for bad input.
 """
 
 import argparse
@@ -80,7 +83,69 @@ def build_parser():
     design.add_argument('--output', required=True, metavar='FILE',
                         help='controller file to write (refuses to overwrite)')
     design.set_defaults(run=_run_design)
+
+    fit = sub.add_parser('fit', help='fit models to recorded PRBS experiments')
+    fit.add_argument('bags', nargs='+', help='rosbag2 bags written by ident_recorder')
+    fit.add_argument('--order', type=_finite(int, 1, 3), default=1, help='model order 1-3')
+    fit.add_argument('--sample-time', type=_finite(float, 1e-4, 1.0), default=0.01,
+                     help='sample time of the experiments [s] (default 0.01)')
+    fit.add_argument('--output', metavar='MODELS', help='write a models file (in cm/V); '
+                     'never overwritten')
+    fit.set_defaults(run=_run_fit)
+
+    recover = sub.add_parser('recover', help='make the bag of a killed recording readable')
+    recover.add_argument('bag', help='the bag path the recorder was writing')
+    recover.set_defaults(run=_run_recover)
     return parser
+
+
+def _run_fit(args):
+    import os
+
+    import control
+
+    from pm_muscle_ident import paper
+    from pm_muscle_ident.bags import identification_data
+    from pm_muscle_ident.fit import first_order_parameters, fit_pem
+    from pm_muscle_ident.models_file import Model, save_models_file
+    if args.output and os.path.exists(args.output):
+        print(f'pm-muscle fit: {args.output} exists; not overwriting it', file=sys.stderr)
+        return EXIT_USAGE
+    models = []
+    print(f'{"bag":<28}{"load":>6}{"supply":>8}{"fit %":>8}   model [cm/V]')
+    for path in args.bags:
+        u, y, condition = identification_data(path, args.sample_time)
+        try:
+            result = fit_pem(u, y, args.sample_time, order=args.order)
+        except ValueError as error:
+            raise ValueError(f'{path}: {error}') from error
+        tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
+        load = float(condition.get('load_kg', float('nan')))
+        supply = float(condition.get('supply_pressure_bar', float('nan')))
+        name = os.path.basename(os.path.normpath(path))
+        models.append(Model(name, load, supply, tf, result.fit_percent))
+        text = _tf_text(tf)
+        if args.order == 1:
+            b, a = first_order_parameters(result)
+            b = units.plant_gain_si_to_paper(b)
+            text = f'{b:.4f}/(s + {a:.4f})'
+            reference = paper.TABLE_1.get((load, supply))
+            if reference:
+                text += (f'   paper {reference[0]:.4f}/(s + {reference[1]:.4f}): '
+                         f'b {100 * (b / reference[0] - 1):+.1f} %, '
+                         f'a {100 * (a / reference[1] - 1):+.1f} %')
+        print(f'{name:<28}{load:>6g}{supply:>8g}{result.fit_percent:>8.1f}   {text}')
+    if args.output:
+        save_models_file(args.output, models, 'cm', 'pm-muscle fit of ' + ', '.join(args.bags))
+        print(f'wrote {args.output}')
+    return 0
+
+
+def _run_recover(args):
+    from pm_muscle_ident.bags import describe, recover_bag
+    count = recover_bag(args.bag)
+    print(f'recovered {count} one-second segments: {describe(args.bag)}')
+    return 0
 
 
 def _models(path):
@@ -255,13 +320,14 @@ def _run_step(args):
 def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
     from pm_muscle_control.controller_file import ControllerFileError
+    from pm_muscle_ident.bags import BagError
     from pm_muscle_ident.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
     except KeyboardInterrupt:
         return 130
-    except (ModelsFileError, ControllerFileError) as error:
+    except (ModelsFileError, ControllerFileError, BagError) as error:
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return EXIT_USAGE
     except ValueError as error:

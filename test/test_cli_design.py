@@ -83,3 +83,12 @@ def test_models_file_round_trip(tmp_path):
     again, again_unit, document = load_models_file(path)
     assert again_unit == 'cm' and len(again) == 10 and again[-1].fit_percent == 88.0
     assert np.allclose(again[1].system.num[0][0], [0.1464])
+
+
+def test_the_table_1_models_file_is_the_paper_s_table_1():
+    from pm_muscle_ident import paper
+    models, unit, _ = load_models_file(TABLE_1)
+    assert unit == 'cm'
+    table = {(m.load_kg, m.supply_pressure_bar): (m.system.num[0][0][-1],
+                                                  m.system.den[0][0][-1]) for m in models}
+    assert table == paper.TABLE_1

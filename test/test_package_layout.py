@@ -107,12 +107,12 @@ def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, 
     assert 'simulating 2 kg at 5 bar' in text
 
 
-def test_unimplemented_recorder_says_so(colcon_prefix, ros_domain):
+def test_installed_recorder_validates_its_output(colcon_prefix, ros_domain):
     result = subprocess.run([str(ros2_run_path(colcon_prefix, 'ident_recorder'))],
                             env=installed_environment(colcon_prefix, ros_domain),
                             capture_output=True, text=True, timeout=60)
-    assert result.returncode != 0
-    assert 'not implemented yet' in result.stderr
+    assert result.returncode == 2
+    assert 'output:=<bag or folder> is required' in result.stderr
 
 
 def test_installed_controller_validates_its_law(colcon_prefix, ros_domain):

@@ -95,3 +95,63 @@ def test_sigkill_loses_at_most_a_second_and_recover_restores_the_rest(tmp_path):
     assert condition == {'load_kg': 4.0}
     kept = [m.data for _, m in topics['valve_voltage']]
     assert kept == list(range(len(kept))) and 350 - len(kept) <= 100
+
+
+def pm_muscle(*args):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, '-m', 'pm_muscle_ident.cli', *map(str, args)],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_fit_and_gap_from_a_recorded_campaign(ros, tmp_path):
+    ros.start('simulator', SIM)
+    recorder = ros.start('ident_recorder', recorder_parameters(
+        tmp_path / 'c', campaign=True, **{'prbs.duration_s': 30.0}))
+    assert recorder.wait(timeout=300) == 0, recorder.log_path.read_text()
+    bags = sorted((tmp_path / 'c').iterdir())
+    models = tmp_path / 'models.yaml'
+    result = pm_muscle('fit', *bags, '--output', models)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.count('paper ') == 9
+    assert pm_muscle('gap', models).returncode == 0
+    again = pm_muscle('fit', bags[0], '--output', models)
+    assert again.returncode == 2 and 'not overwriting' in again.stderr
+
+
+def synthetic_bag(path, voltages, positions, with_state=True):
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+    writer = SegmentedBagWriter(path, {'load_kg': 4.0, 'supply_pressure_bar': 5.0})
+    for k, (u, y) in enumerate(zip(voltages, positions)):
+        stamp = k * 10_000_000
+        if with_state:
+            state = JointState(name=['pm_muscle'], position=[float(y)], velocity=[0.0],
+                               effort=[0.0])
+            state.header.stamp.sec, state.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
+            writer.write('muscle_state', stamp, serialize_message(state))
+        writer.write('valve_voltage', stamp, serialize_message(Float64(data=float(u))))
+    writer.close()
+
+
+@pytest.mark.parametrize('voltages, positions, with_state, message', [
+    ([1.0] * 3000, [0.01] * 3000, False, 'no muscle_state'),
+    ([1.0] * 3000, [0.01] * 3000, True, 'constant'),
+    ([0.0, 10.0] * 1500, [0.01, float('nan')] * 1500, True, 'NaN'),
+    ([0.0, 10.0] * 50, [0.01, 0.02] * 50, True, 'too short'),
+])
+def test_fit_rejects_unusable_bags(tmp_path, voltages, positions, with_state, message):
+    bag = tmp_path / 'bad'
+    synthetic_bag(bag, voltages, positions, with_state)
+    result = pm_muscle('fit', bag, '--output', tmp_path / 'models.yaml')
+    assert result.returncode == 2
+    assert message in result.stderr and str(bag) in result.stderr
+    assert not (tmp_path / 'models.yaml').exists()
+
+
+def test_fit_names_a_missing_bag_and_recover_names_nothing_to_recover(tmp_path):
+    result = pm_muscle('fit', tmp_path / 'nope')
+    assert result.returncode == 2 and 'not a rosbag2 bag' in result.stderr
+    result = pm_muscle('recover', tmp_path / 'nope')
+    assert result.returncode == 2 and 'no interrupted recording' in result.stderr
