@@ -167,6 +167,8 @@ def test_bad_parameters_are_rejected(ros, name, value):
 
 def test_switching_the_law_at_run_time_is_bumpless(ros):
     observer = run_loop(ros, 6.0, controller_parameters(law='hinf'))
+    # The observer may discover the controller's publisher later than the simulator does.
+    ros.spin_until(lambda: len(observer.commands) > 100, message='commands observed')
     before = len(observer.commands)
     results = ros.set_parameters('pm_muscle_controller', [Parameter('law', value='pid')])
     assert results[0].successful, results[0].reason
@@ -182,6 +184,7 @@ def test_a_controller_file_law(ros, tmp_path):
     path = tmp_path / 'designed.yaml'
     save_controller_file(path, paper_hinf_controller(), 'eq14 in SI')
     observer = run_loop(ros, 5.0, controller_parameters(law=str(path)))
+    ros.spin_until(lambda: len(observer.commands) > 100, message='commands observed')
     assert ros.get_parameters('pm_muscle_controller', ['law']) == [str(path)]
     assert len(set(observer.commands)) > 50
 
