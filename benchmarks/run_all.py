@@ -12,6 +12,7 @@ import sys
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
+import bench_campaign  # noqa: E402
 import bench_control  # noqa: E402
 import bench_controller_dds  # noqa: E402
 import bench_fit  # noqa: E402
@@ -20,7 +21,7 @@ import bench_plant_core  # noqa: E402
 
 BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
               'control': bench_control, 'controller_dds': bench_controller_dds,
-              'fit': bench_fit}
+              'fit': bench_fit, 'campaign': bench_campaign}
 
 
 def machine():

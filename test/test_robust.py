@@ -184,3 +184,14 @@ def test_reduction_that_destabilizes_is_refused():
     assert ncfmargin(G, K, -1)[0] > 0.05
     with pytest.raises(ValueError, match='does not stabilize'):
         reduce_controller(K, 1, plant=G, sign=-1, method='truncate')
+
+
+def test_gapmetric_mimo_properties():
+    A = np.array([[-1.0, 0.5], [0.0, -2.0]])
+    G = control.ss(A, np.eye(2), np.array([[1.0, 0.0], [0.3, 1.0]]), np.zeros((2, 2)))
+    H = control.ss(1.2 * A, np.eye(2), np.array([[1.0, 0.1], [0.3, 1.0]]), np.zeros((2, 2)))
+    assert gapmetric(G, G) == pytest.approx((0.0, 0.0), abs=1e-3)
+    gap, nugap = gapmetric(G, H)
+    back, nuback = gapmetric(H, G)
+    assert 0 < nugap <= gap <= 1
+    assert gap == pytest.approx(back, rel=1e-3) and nugap == pytest.approx(nuback, rel=1e-6)
