@@ -115,6 +115,9 @@ class RecorderNode(Node):
         simulator = value['simulator']
         self._set_client = self.create_client(SetParameters, f'/{simulator}/set_parameters')
         self._reset_client = self.create_client(Trigger, f'/{simulator}/reset')
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._pending = None
+        self.create_timer(1.0, self._retry_condition, clock=self._steady)
         self._index = -1
         self._writer = None
         self.finished = False
@@ -140,12 +143,27 @@ class RecorderNode(Node):
         if not self._set_client.wait_for_service(timeout_sec=30.0):
             self._fail(f'no parameter service of {self._config["simulator"]}')
             return
-        request = SetParameters.Request(parameters=[
+        self._request = SetParameters.Request(parameters=[
             Parameter('load_kg', value=float(load)).to_parameter_msg(),
             Parameter('supply_pressure_bar', value=float(supply)).to_parameter_msg()])
-        self._set_client.call_async(request).add_done_callback(self._on_set)
+        self._send_condition()
+
+    def _send_condition(self):
+        self._sent_at = self._steady.now().nanoseconds
+        self._pending = self._set_client.call_async(self._request)
+        self._pending.add_done_callback(self._on_set)
+
+    def _retry_condition(self):
+        # Fast DDS can drop the answer to a request sent just after discovery: ask again.
+        if self._state == 'configuring' and self._pending is not None \
+                and not self._pending.done() \
+                and self._steady.now().nanoseconds - self._sent_at > 5e9:
+            self.get_logger().warning('no answer from the simulator yet: asking again')
+            self._pending.remove_done_callback(self._on_set)
+            self._send_condition()
 
     def _on_set(self, future):
+        self._pending = None
         results = future.result().results
         if not all(r.successful for r in results):
             self._fail('the simulator refused the condition: '

@@ -56,23 +56,33 @@ class RosHarness:
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.05)
 
-    def set_parameters(self, node_name, parameters, timeout=30.0):
-        """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
+    def _call(self, node_name, request, timeout):
+        """Call a parameter service of ``node_name``, retrying a request that got no answer.
+
+        Fast DDS can drop the response to a request sent right after the service was
+        discovered, before the response path has matched; a new request then goes through.
+        """
         client = AsyncParameterClient(self._nodes[0], node_name)
         if not client.wait_for_services(timeout_sec=timeout):
             raise AssertionError(f'no parameter services of {node_name}')
-        future = client.set_parameters(parameters)
-        self.spin_until(future.done, timeout, 'set_parameters')
-        return future.result().results
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            future = request(client)
+            attempt_end = min(deadline, time.monotonic() + 5.0)
+            while not future.done() and time.monotonic() < attempt_end:
+                self.executor.spin_once(timeout_sec=0.05)
+            if future.done():
+                return future.result()
+        raise AssertionError(f'no answer from the parameter services of {node_name}')
+
+    def set_parameters(self, node_name, parameters, timeout=30.0):
+        """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
+        return self._call(node_name, lambda c: c.set_parameters(parameters), timeout).results
 
     def get_parameters(self, node_name, names, timeout=30.0):
         """Return the values of ``names`` on a remote node, as python values."""
-        client = AsyncParameterClient(self._nodes[0], node_name)
-        if not client.wait_for_services(timeout_sec=timeout):
-            raise AssertionError(f'no parameter services of {node_name}')
-        future = client.get_parameters(names)
-        self.spin_until(future.done, timeout, 'get_parameters')
-        return [rclpy.parameter.parameter_value_to_python(v) for v in future.result().values]
+        values = self._call(node_name, lambda c: c.get_parameters(names), timeout).values
+        return [rclpy.parameter.parameter_value_to_python(v) for v in values]
 
     def close(self):
         """Stop every process and shut the context down."""

@@ -200,9 +200,15 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
 def call_reset(ros, node, service):
     client = node.create_client(Trigger, service)
     assert client.wait_for_service(timeout_sec=30)
-    future = client.call_async(Trigger.Request())
-    ros.spin_until(future.done, message=f'{service}')
-    assert future.result().success
+    for _ in range(6):      # a request right after discovery can lose its answer: ask again
+        future = client.call_async(Trigger.Request())
+        try:
+            ros.spin_until(future.done, timeout=5.0, message=f'{service}')
+        except AssertionError:
+            continue
+        assert future.result().success
+        return
+    raise AssertionError(f'no answer from {service}')
 
 
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
