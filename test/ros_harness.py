@@ -84,6 +84,22 @@ class RosHarness:
         values = self._call(node_name, lambda c: c.get_parameters(names), timeout).values
         return [rclpy.parameter.parameter_value_to_python(v) for v in values]
 
+    def call_trigger(self, service, timeout=30.0):
+        """Call a std_srvs/Trigger ``service``, asking again if an answer is lost; return it."""
+        from std_srvs.srv import Trigger
+        client = self._nodes[0].create_client(Trigger, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise AssertionError(f'no service {service}')
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            future = client.call_async(Trigger.Request())
+            attempt_end = min(deadline, time.monotonic() + 5.0)
+            while not future.done() and time.monotonic() < attempt_end:
+                self.executor.spin_once(timeout_sec=0.05)
+            if future.done():
+                return future.result()
+        raise AssertionError(f'no answer from {service}')
+
     def close(self):
         """Stop every process and shut the context down."""
         for process in self._processes:

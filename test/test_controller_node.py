@@ -10,7 +10,6 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
-from std_srvs.srv import Trigger
 
 from pm_muscle_sim import processes, units
 from pm_muscle_sim.response import step_metrics
@@ -197,20 +196,6 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
     assert "law must be 'hinf', 'pid' or a controller file" in result.stderr
 
 
-def call_reset(ros, node, service):
-    client = node.create_client(Trigger, service)
-    assert client.wait_for_service(timeout_sec=30)
-    for _ in range(6):      # a request right after discovery can lose its answer: ask again
-        future = client.call_async(Trigger.Request())
-        try:
-            ros.spin_until(future.done, timeout=5.0, message=f'{service}')
-        except AssertionError:
-            continue
-        assert future.result().success
-        return
-    raise AssertionError(f'no answer from {service}')
-
-
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
 def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
     observer = run_loop(ros, 1.0, controller_parameters(
@@ -221,8 +206,8 @@ def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
                 Parameter('load_kg', value=load_kg),
                 Parameter('supply_pressure_bar', value=supply_bar)])
             assert all(r.successful for r in results)
-            call_reset(ros, observer, 'pm_muscle_sim/reset')
-            call_reset(ros, observer, 'pm_muscle_controller/reset')
+            assert ros.call_trigger('pm_muscle_sim/reset').success
+            assert ros.call_trigger('pm_muscle_controller/reset').success
             start = observer.states[-1][0]
             ros.spin_until(lambda: observer.states[-1][0] >= start + 30.0,
                            timeout=120.0, message=f'30 s at {load_kg} kg, {supply_bar} bar')

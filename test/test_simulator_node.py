@@ -12,7 +12,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
-from std_srvs.srv import Trigger
 
 from pm_muscle_sim import muscle, plant, processes, units
 from pm_muscle_sim.valve_driver import ValveDriver
@@ -106,7 +105,12 @@ def test_sim_time_follower_sees_the_published_clock(ros):
     ros.spin_until(lambda: (driver.last_time or 0) >= 2.0, message='2 s of simulated time')
     now = follower.get_clock().now().nanoseconds * 1e-9
     assert 1.9 < now <= driver.last_time + 1e-9
-    assert clocks and clocks[-1].clock.sec * 1.0 + clocks[-1].clock.nanosec * 1e-9 == now
+    # The follower's time is one of the published clock values (its own subscription may be a
+    # message ahead of or behind this one).
+    published = {round(c.clock.sec + c.clock.nanosec * 1e-9, 6) for c in clocks}
+    ros.spin_for(0.2)
+    published |= {round(c.clock.sec + c.clock.nanosec * 1e-9, 6) for c in clocks}
+    assert round(now, 6) in published
 
 
 def test_run_time_parameter_changes_move_the_equilibrium(ros):
@@ -190,16 +194,12 @@ def test_lockstep_with_a_controller_process_is_deterministic(ros, tmp_path):
 
 
 def test_reset_service_deflates_the_muscle(ros):
-    node = ros.node(Node, 'reset_probe')
+    ros.node(Node, 'reset_probe')
     driver = constant_driver(ros, 10.0)
     ros.start('simulator', LOCKSTEP)
     ros.spin_until(lambda: (driver.last_time or 0) > 10.0, message='inflation')
     assert driver.samples[-1][1] > 0.03
-    client = node.create_client(Trigger, 'pm_muscle_sim/reset')
-    assert client.wait_for_service(timeout_sec=30)
-    future = client.call_async(Trigger.Request())
-    ros.spin_until(future.done, message='reset')
-    assert future.result().success
+    assert ros.call_trigger('pm_muscle_sim/reset').success
     n = len(driver.samples)
     ros.spin_until(lambda: len(driver.samples) > n + 2, message='measurement after reset')
     assert driver.samples[n + 1][1] < units.mm_to_m(0.5)
