@@ -1,13 +1,18 @@
 """The ``main`` shared by the package's node executables: spin, exit statuses, signals."""
 
+import signal
 import sys
 
 import rclpy
 import rclpy.exceptions
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 EXIT_CONFIGURATION = 2
 """Exit status for start-up parameters that cannot work."""
+
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_POLL_S = 0.1
 
 
 class ConfigurationError(RuntimeError):
@@ -17,30 +22,34 @@ class ConfigurationError(RuntimeError):
 def run_node(node_class, name, args=None):
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
 
-    Bad start-up parameters (a :class:`ConfigurationError`, or a value that rclpy rejects
-    against its descriptor) print a message and give :data:`EXIT_CONFIGURATION`.
+    The signals only set a flag that the spin loop checks between callbacks, and the node is
+    destroyed (closing what it writes) before the context shuts down: rclpy's own handlers
+    shut the context down under a running callback, which can surface as an error from inside
+    rclpy instead of a clean stop.  Bad start-up parameters (a :class:`ConfigurationError`, or
+    a value rclpy rejects against its descriptor) print a message and give
+    :data:`EXIT_CONFIGURATION`.
     """
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    previous = {s: signal.signal(s, lambda signum, frame: stop.append(signum))
+                for s in _STOP_SIGNALS}
     node = None
     try:
         node = node_class()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop and rclpy.ok():
+            executor.spin_once(timeout_sec=_POLL_S)
     except ConfigurationError as error:
         print(f'{name}: invalid configuration: {error}', file=sys.stderr)
         return EXIT_CONFIGURATION
     except rclpy.exceptions.InvalidParameterValueException as error:
         print(f'{name}: invalid parameter: {error}', file=sys.stderr)
         return EXIT_CONFIGURATION
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        # A signal can shut the context down while the executor builds its wait set; rclpy
-        # then raises RCLError ('the given context is not valid') instead of
-        # ExternalShutdownException.  That is a clean stop too; anything else is not.
-        if rclpy.ok():
-            raise
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return 0
