@@ -32,12 +32,16 @@ class ControllerFileError(ValueError):
     """A controller file that cannot be used, with the reason."""
 
 
-def _coefficients(document, key, path):
-    values = document[key]
+def read_coefficients(entry, key, where, error=ControllerFileError):
+    """Return ``entry[key]`` as a list of floats, or raise ``error`` naming ``where`` and ``key``.
+
+    Used for the polynomial coefficients of the controller and models files.
+    """
+    values = entry.get(key)
     if not isinstance(values, list) or not values or not all(
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
             for v in values):
-        raise ControllerFileError(f'{path}: {key} must be a non-empty list of finite numbers')
+        raise error(f'{where}: {key} must be a non-empty list of finite numbers')
     return [float(v) for v in values]
 
 
@@ -72,8 +76,8 @@ def load_controller_file(path):
     if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) \
             or dt < 0:
         raise ControllerFileError(f'{path}: sample_time_s must be a number >= 0')
-    numerator = _coefficients(document, 'numerator', path)
-    denominator = _coefficients(document, 'denominator', path)
+    numerator = read_coefficients(document, 'numerator', path)
+    denominator = read_coefficients(document, 'denominator', path)
     if denominator[0] == 0.0:
         raise ControllerFileError(f'{path}: the leading denominator coefficient is zero')
     # Per metre of error instead of per input unit; error-driven instead of positive feedback.

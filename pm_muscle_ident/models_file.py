@@ -23,6 +23,8 @@ import math
 import control
 import yaml
 
+from pm_muscle_control.controller_file import read_coefficients
+
 FORMAT = 'pm_muscle_models/1'
 OUTPUT_UNITS = ('m', 'cm', 'mm')
 
@@ -49,15 +51,6 @@ def _number(entry, key, where, required=True):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ModelsFileError(f'{where}: {key} must be a finite number')
     return float(value)
-
-
-def _coefficients(entry, key, where):
-    values = entry.get(key)
-    if not isinstance(values, list) or not values or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-            for v in values):
-        raise ModelsFileError(f'{where}: {key} must be a non-empty list of finite numbers')
-    return [float(v) for v in values]
 
 
 def load_models_file(path):
@@ -88,8 +81,8 @@ def load_models_file(path):
         if entry['name'] in names:
             raise ModelsFileError(f'{where}: duplicate name {entry["name"]!r}')
         names.add(entry['name'])
-        numerator = _coefficients(entry, 'numerator', where)
-        denominator = _coefficients(entry, 'denominator', where)
+        numerator = read_coefficients(entry, 'numerator', where, ModelsFileError)
+        denominator = read_coefficients(entry, 'denominator', where, ModelsFileError)
         if denominator[0] == 0.0 or len(numerator) > len(denominator):
             raise ModelsFileError(f'{where}: the model must be proper with a non-zero '
                                   'leading denominator coefficient')

@@ -65,15 +65,20 @@ class RosHarness:
         client = AsyncParameterClient(self._nodes[0], node_name)
         if not client.wait_for_services(timeout_sec=timeout):
             raise AssertionError(f'no parameter services of {node_name}')
+        return self._until_answered(lambda: request(client), timeout,
+                                    f'the parameter services of {node_name}')
+
+    def _until_answered(self, send, timeout, what):
+        """Send a request (``send`` returns its future) until it is answered; return the answer."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            future = request(client)
+            future = send()
             attempt_end = min(deadline, time.monotonic() + 5.0)
             while not future.done() and time.monotonic() < attempt_end:
                 self.executor.spin_once(timeout_sec=0.05)
             if future.done():
                 return future.result()
-        raise AssertionError(f'no answer from the parameter services of {node_name}')
+        raise AssertionError(f'no answer from {what}')
 
     def set_parameters(self, node_name, parameters, timeout=30.0):
         """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
@@ -90,15 +95,8 @@ class RosHarness:
         client = self._nodes[0].create_client(Trigger, service)
         if not client.wait_for_service(timeout_sec=timeout):
             raise AssertionError(f'no service {service}')
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            future = client.call_async(Trigger.Request())
-            attempt_end = min(deadline, time.monotonic() + 5.0)
-            while not future.done() and time.monotonic() < attempt_end:
-                self.executor.spin_once(timeout_sec=0.05)
-            if future.done():
-                return future.result()
-        raise AssertionError(f'no answer from {service}')
+        return self._until_answered(lambda: client.call_async(Trigger.Request()), timeout,
+                                    service)
 
     def close(self):
         """Stop every process and shut the context down."""
