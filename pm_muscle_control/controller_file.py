@@ -45,21 +45,30 @@ def read_coefficients(entry, key, where, error=ControllerFileError):
     return [float(v) for v in values]
 
 
+def read_yaml_mapping(path, error=ControllerFileError):
+    """Return the mapping in the YAML file ``path``, or raise ``error`` saying what is wrong.
+
+    Used for the controller and models files.
+    """
+    try:
+        with open(path) as handle:
+            document = yaml.safe_load(handle)
+    except OSError as exc:
+        raise error(f'{path}: cannot read: {exc.strerror}') from exc
+    except yaml.YAMLError as exc:
+        raise error(f'{path}: not valid YAML: {exc}') from exc
+    if not isinstance(document, dict):
+        raise error(f'{path}: expected a mapping of fields')
+    return document
+
+
 def load_controller_file(path):
     """Read a controller file; return (error-driven SI controller, the document).
 
     Raises :class:`ControllerFileError` naming the problem for a missing file, invalid YAML, a
     missing or wrong field, or an improper controller.
     """
-    try:
-        with open(path) as handle:
-            document = yaml.safe_load(handle)
-    except OSError as error:
-        raise ControllerFileError(f'{path}: cannot read: {error.strerror}') from error
-    except yaml.YAMLError as error:
-        raise ControllerFileError(f'{path}: not valid YAML: {error}') from error
-    if not isinstance(document, dict):
-        raise ControllerFileError(f'{path}: expected a mapping of fields')
+    document = read_yaml_mapping(path)
     if document.get('format') != FORMAT:
         raise ControllerFileError(f'{path}: format must be {FORMAT!r}, got '
                                   f'{document.get("format")!r}')

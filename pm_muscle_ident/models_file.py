@@ -23,7 +23,7 @@ import math
 import control
 import yaml
 
-from pm_muscle_control.controller_file import read_coefficients
+from pm_muscle_control.controller_file import read_coefficients, read_yaml_mapping
 
 FORMAT = 'pm_muscle_models/1'
 OUTPUT_UNITS = ('m', 'cm', 'mm')
@@ -58,14 +58,8 @@ def load_models_file(path):
 
     Raises :class:`ModelsFileError` naming the problem.
     """
-    try:
-        with open(path) as handle:
-            document = yaml.safe_load(handle)
-    except OSError as error:
-        raise ModelsFileError(f'{path}: cannot read: {error.strerror}') from error
-    except yaml.YAMLError as error:
-        raise ModelsFileError(f'{path}: not valid YAML: {error}') from error
-    if not isinstance(document, dict) or document.get('format') != FORMAT:
+    document = read_yaml_mapping(path, ModelsFileError)
+    if document.get('format') != FORMAT:
         raise ModelsFileError(f'{path}: not a models file (format must be {FORMAT!r})')
     if document.get('input_unit') != 'V' or document.get('output_unit') not in OUTPUT_UNITS:
         raise ModelsFileError(f'{path}: input_unit must be V and output_unit one of '
