@@ -16,11 +16,11 @@ pm_muscle_sim:
     frame_id: pm_muscle
     valve:                          # valve and volume model, shared by all conditions
       characteristic_exponent: 2.0  # setpoint p_set = p_supply*(u/10)^k [-]
-      proportional_band: 3.0e+5     # pressure error that opens an orifice fully [Pa]
-      fill_conductance: 3.0e-10     # ISO 6358 sonic conductance, fill [m^3/(s*Pa)]
-      exhaust_conductance: 1.0e-9   # ISO 6358 sonic conductance, exhaust [m^3/(s*Pa)]
-      critical_pressure_ratio: 0.3  # ISO 6358 b [-]
-      dead_volume: 1.0e-4           # volume at zero contraction [m^3]
-      volume_per_contraction: 2.0e-3  # dV/dy [m^3/m]
+      proportional_band: 6.022e+4     # pressure error that opens an orifice fully [Pa]
+      fill_conductance: 6.497e-11     # ISO 6358 sonic conductance, fill [m^3/(s*Pa)]
+      exhaust_conductance: 4.288e-10   # ISO 6358 sonic conductance, exhaust [m^3/(s*Pa)]
+      critical_pressure_ratio: 0.5982  # ISO 6358 b [-]
+      dead_volume: 4.839e-5           # volume at zero contraction [m^3]
+      volume_per_contraction: 1.650e-3  # dV/dy [m^3/m]
       polytropic_index: 1.2         # [-]
       air_temperature: 293.15       # [K]

@@ -3,9 +3,15 @@
 Subscribes ``muscle_state`` (sensor-data QoS) and ``reference`` (std_msgs/Float64, m, used when
 ``reference.mode`` is ``topic``); publishes ``valve_voltage`` every 1/``rate_hz`` on the node
 clock (so it follows ``/clock`` with ``use_sim_time:=true``, and the simulator's lockstep) and
-``/diagnostics`` at 1 Hz.  With ``trigger:=measurement`` the law runs on each measurement
-instead, which removes up to a period of latency against a free-running sensor; the timer then
-only runs the watchdog.
+``/diagnostics`` at 1 Hz.  With each command it publishes ``tracked_reference``
+(sensor_msgs/JointState, position = the reference of that period [m]), stamped with the
+measurement the command answers, or with the node clock in timer mode, so that a recorded
+experiment pairs every reference with its measurement exactly (the RMS of eq. 15).
+
+With ``trigger:=measurement`` the law runs on each measurement instead, which removes up to a
+period of latency against a free-running sensor; the timer then only runs the watchdog, and
+the reference generator runs on the measurements' stamps, so that the reference of a period is
+r(stamp) on whatever clock the node runs (a lockstep experiment need not follow ``/clock``).
 
 Safety: when no ``muscle_state`` has arrived for ``watchdog_periods`` control periods in a row
 the valve is vented (0 V) and the diagnostics report ERROR; when measurements return the law
@@ -24,7 +30,7 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
 
 from pm_muscle_control import laws
@@ -102,6 +108,7 @@ class ControllerNode(Node):
         except ValueError as error:
             raise ConfigurationError(str(error)) from error
         self._measurement = None
+        self._measurement_stamp = None
         self._reference_from_topic = 0.0
         self._fresh_measurement = False
         self._periods_without_measurement = 0
@@ -116,6 +123,8 @@ class ControllerNode(Node):
         self._last_tick_wall = None
 
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
+                                                  topics.COMMAND_QOS)
+        self._tracked_pub = self.create_publisher(JointState, topics.TRACKED_REFERENCE,
                                                   topics.COMMAND_QOS)
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                       topics.DIAGNOSTICS_QOS)
@@ -223,6 +232,7 @@ class ControllerNode(Node):
                                       'position)', throttle_duration_sec=1.0)
             return
         self._measurement = msg.position[0]
+        self._measurement_stamp = msg.header.stamp
         self._fresh_measurement = True
         if self._measurement_triggered:
             self._periods_without_measurement = 0
@@ -238,9 +248,17 @@ class ControllerNode(Node):
     def _current_reference(self):
         if self._reference_generator is None:
             return self._reference_from_topic
-        now = self.get_clock().now().nanoseconds
+        now = self._period_time_ns()
         elapsed = (now - self._start_ns) * 1e-9 if self._start_ns is not None else 0.0
         return self._reference_generator(elapsed)
+
+    def _period_time_ns(self):
+        # A measurement-triggered period is the measurement's: its reference is r(stamp),
+        # whatever clock the node runs on; a timer period is the node clock's.
+        if self._measurement_triggered and self._measurement_stamp is not None:
+            stamp = self._measurement_stamp
+            return stamp.sec * 1_000_000_000 + stamp.nanosec
+        return self.get_clock().now().nanoseconds
 
     def _on_reset(self, request, response):
         self._law.reset()
@@ -277,7 +295,7 @@ class ControllerNode(Node):
             self._tick_periods.append(wall - self._last_tick_wall)
         self._last_tick_wall = wall
         if self._start_ns is None:
-            self._start_ns = self.get_clock().now().nanoseconds
+            self._start_ns = self._period_time_ns()
         self._counts['ticks'] += 1
         reference = self._current_reference()
         if self._venting:
@@ -291,6 +309,11 @@ class ControllerNode(Node):
         self._compute_times.append(time.perf_counter() - computing)
         if self._law.saturated:
             self._counts['saturated_ticks'] += 1
+        stamp = (self._measurement_stamp if self._measurement_triggered
+                 else self.get_clock().now().to_msg())
+        self._tracked_pub.publish(JointState(
+            header=Header(stamp=stamp, frame_id=topics.JOINT_NAME), name=[topics.JOINT_NAME],
+            position=[reference], velocity=[0.0], effort=[0.0]))
         self._publish(output)
 
     def _publish(self, voltage):

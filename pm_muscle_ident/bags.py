@@ -1,4 +1,4 @@
-"""rosbag2 bags of identification experiments, written and read with rosbags (no ROS).
+"""rosbag2 bags of the experiments (identification, closed loop), via rosbags (no ROS).
 
 **Crash safety.** The rosbags writers make a bag readable only when they close (MCAP writes its
 index and rosbag2 its ``metadata.yaml`` then), so a bag written in one piece would be lost
@@ -31,6 +31,7 @@ TOPICS = {
     'valve_voltage': 'std_msgs/msg/Float64',
     'muscle_state': 'sensor_msgs/msg/JointState',
     'muscle_pressure': 'sensor_msgs/msg/FluidPressure',
+    'tracked_reference': 'sensor_msgs/msg/JointState',
 }
 CONDITION_KEY = 'pm_muscle/condition'
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -53,7 +54,7 @@ def _qos(reliable, depth):
 
 # The QoS the package's publishers offer (pm_muscle_sim.topics), recorded in metadata.yaml.
 OFFERED_QOS = {'valve_voltage': _qos(True, 10), 'muscle_state': _qos(True, 5),
-               'muscle_pressure': _qos(True, 5)}
+               'muscle_pressure': _qos(True, 5), 'tracked_reference': _qos(True, 10)}
 
 
 def partial_path(path):

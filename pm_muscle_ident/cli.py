@@ -9,9 +9,12 @@ Subcommands:
   the robustness check of every plant, and the controller file the controller node loads;
 * ``fit BAG...``: prediction-error fits of recorded PRBS experiments, Table 1 beside the
   paper's, and a models file;
-* ``recover BAG``: make the bag of a killed recording readable.
+* ``recover BAG``: make the bag of a killed recording readable;
+* ``experiment CASE``: a closed-loop case of the paper (or a case file) through the real nodes,
+  recorded to bags, with its RMS (eq. 15) beside the paper's;
+* ``reproduce``: the whole paper on the simulator into a report folder (resumable).
 
-Later issues add ``experiment`` and ``reproduce``.  Exit status 2 for bad input.
+Exit status 2 for bad input.
 """
 
 import argparse
@@ -96,47 +99,57 @@ def build_parser():
     recover = sub.add_parser('recover', help='make the bag of a killed recording readable')
     recover.add_argument('bag', help='the bag path the recorder was writing')
     recover.set_defaults(run=_run_recover)
+
+    experiment = sub.add_parser('experiment', help='closed-loop experiments of a case')
+    experiment.add_argument('case', help='case1, case2, case3 or a case file '
+                            '(pm_muscle_case/1)')
+    experiment.add_argument('--law', action='append', metavar='LAW',
+                            help='hinf, pid or a controller file; repeat for several '
+                                 '(default: hinf and pid)')
+    experiment.add_argument('--samples', type=_finite(int, 10, 10 ** 7),
+                            help="samples per run (default: the case's N)")
+    experiment.add_argument('--output', required=True, metavar='DIR',
+                            help='folder of the bags (DIR/<case>/<law>_<run>); existing bags '
+                                 'are never overwritten')
+    experiment.set_defaults(run=_run_experiment)
+
+    reproduce = sub.add_parser('reproduce', help='the whole paper on the simulator, '
+                               'into a report folder')
+    reproduce.add_argument('--output', default='pm_muscle_report', metavar='DIR',
+                           help='report folder; run again to resume (default '
+                                'pm_muscle_report)')
+    reproduce.add_argument('--profile', choices=('full', 'quick'), default='full',
+                           help='full: the paper (under 10 min on 2 cores); quick: short '
+                                'experiments, a smoke test')
+    reproduce.set_defaults(run=_run_reproduce)
     return parser
 
 
 def _run_fit(args):
     import os
 
-    import control
-
-    from pm_muscle_ident import paper
-    from pm_muscle_ident.bags import identification_data
-    from pm_muscle_ident.fit import first_order_parameters, fit_pem
-    from pm_muscle_ident.models_file import Model, save_models_file
+    from pm_muscle_ident.models_file import save_models_file
+    from pm_muscle_ident.pipeline import fit_bags
     if args.output and os.path.exists(args.output):
         print(f'pm-muscle fit: {args.output} exists; not overwriting it', file=sys.stderr)
         return EXIT_USAGE
-    models = []
+    fitted = fit_bags(args.bags, args.order, args.sample_time)
     print(f'{"bag":<28}{"load":>6}{"supply":>8}{"fit %":>8}   model [cm/V]')
-    for path in args.bags:
-        u, y, condition = identification_data(path, args.sample_time)
-        try:
-            result = fit_pem(u, y, args.sample_time, order=args.order)
-        except ValueError as error:
-            raise ValueError(f'{path}: {error}') from error
-        tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
-        load = float(condition.get('load_kg', float('nan')))
-        supply = float(condition.get('supply_pressure_bar', float('nan')))
-        name = os.path.basename(os.path.normpath(path))
-        models.append(Model(name, load, supply, tf, result.fit_percent))
-        text = _tf_text(tf)
-        if args.order == 1:
-            b, a = first_order_parameters(result)
-            b = units.plant_gain_si_to_paper(b)
+    for item in fitted:
+        model = item.model
+        text = _tf_text(model.system)
+        if item.first_order:
+            b, a = item.first_order
             text = f'{b:.4f}/(s + {a:.4f})'
-            reference = paper.TABLE_1.get((load, supply))
-            if reference:
-                text += (f'   paper {reference[0]:.4f}/(s + {reference[1]:.4f}): '
-                         f'b {100 * (b / reference[0] - 1):+.1f} %, '
-                         f'a {100 * (a / reference[1] - 1):+.1f} %')
-        print(f'{name:<28}{load:>6g}{supply:>8g}{result.fit_percent:>8.1f}   {text}')
+            if item.paper:
+                text += (f'   paper {item.paper[0]:.4f}/(s + {item.paper[1]:.4f}): '
+                         f'b {100 * (b / item.paper[0] - 1):+.1f} %, '
+                         f'a {100 * (a / item.paper[1] - 1):+.1f} %')
+        print(f'{model.name:<28}{model.load_kg:>6g}{model.supply_pressure_bar:>8g}'
+              f'{model.fit_percent:>8.1f}   {text}')
     if args.output:
-        save_models_file(args.output, models, 'cm', 'pm-muscle fit of ' + ', '.join(args.bags))
+        save_models_file(args.output, [item.model for item in fitted], 'cm',
+                         'pm-muscle fit of ' + ', '.join(args.bags))
         print(f'wrote {args.output}')
     return 0
 
@@ -145,6 +158,76 @@ def _run_recover(args):
     from pm_muscle_ident.bags import describe, recover_bag
     count = recover_bag(args.bag)
     print(f'recovered {count} one-second segments: {describe(args.bag)}')
+    return 0
+
+
+def _law_label(law):
+    import os
+    return law if law in ('hinf', 'pid') else os.path.splitext(os.path.basename(law))[0]
+
+
+def _run_experiment(args):
+    import os
+
+    from pm_muscle_control.controller_file import load_controller_file
+    from pm_muscle_ident.experiment_runner import run_closed_loop
+    from pm_muscle_ident.experiments import closed_loop_data, load_case
+    from pm_muscle_ident.reproduce import slug
+    case = load_case(args.case)
+    if args.samples:
+        case = case.shortened(args.samples)
+    laws = args.law or ['hinf', 'pid']
+    for law in laws:
+        if law not in ('hinf', 'pid'):
+            load_controller_file(law)   # a bad file is an error before anything runs
+    labels = [_law_label(law) for law in laws]
+    if len(set(labels)) != len(labels):
+        print('pm-muscle experiment: two laws with the same name', file=sys.stderr)
+        return EXIT_USAGE
+    folder = os.path.join(args.output, case.name)
+    bags = {(law, run.label): os.path.join(folder, f'{_law_label(law)}_{slug(run.label)}')
+            for law in laws for run in case.runs}
+    taken = [bag for bag in bags.values() if os.path.exists(bag)]
+    if taken:
+        print(f'pm-muscle experiment: {taken[0]} exists; bags are never overwritten',
+              file=sys.stderr)
+        return EXIT_USAGE
+    print(f'{case.title}: {len(case.runs)} run(s) x {len(laws)} law(s), N = {case.samples}',
+          flush=True)
+    rows = []
+    for law in laws:
+        for run in case.runs:
+            bag = bags[(law, run.label)]
+            condition = {'case': case.name, 'run': run.label, 'law': _law_label(law),
+                         'controller': law, 'load_kg': run.load_kg,
+                         'supply_pressure_bar': run.supply_pressure_bar,
+                         'reference': run.reference, 'samples': case.samples,
+                         'sample_time_s': case.sample_time_s, 'settle_s': case.settle_s}
+            controller = law if law in ('hinf', 'pid') else os.path.abspath(law)
+            wall = run_closed_loop(run, case.samples, case.sample_time_s, controller, bag,
+                                   condition, os.path.join(args.output, 'logs'))
+            record = closed_loop_data(bag, case.samples)
+            paper_rms = run.paper_rms_mm.get('pid' if law == 'pid' else 'hinf')
+            rows.append((_law_label(law), run.label, units.m_to_mm(record.rms()),
+                         units.m_to_mm(record.rms(case.settle_s)), paper_rms))
+            print(f'  {_law_label(law)} {run.label}: {wall:.1f} s -> {bag}', flush=True)
+    print(f'\nRMS, eq. (15) [mm] (settled: from {case.settle_s:g} s after each jump)')
+    print(f'{"law":<12}{"run":<10}{"whole":>9}{"settled":>9}{"paper":>8}')
+    for label, run_label, whole, settled, paper_rms in rows:
+        paper_text = f'{paper_rms:.2f}' if paper_rms is not None else '-'
+        print(f'{label:<12}{run_label:<10}{whole:>9.3f}{settled:>9.3f}{paper_text:>8}')
+    return 0
+
+
+def _run_reproduce(args):
+    import time
+
+    from pm_muscle_ident.reproduce import Reproduction
+    started = time.monotonic()
+    reproduction = Reproduction(args.output, args.profile,
+                                log=lambda text: print(text, flush=True))
+    report = reproduction.run()
+    print(f'\nreport: {report}  ({time.monotonic() - started:.0f} s)')
     return 0
 
 
@@ -164,19 +247,14 @@ def _print_matrix(names, matrix, digits=4):
 def _run_gap(args):
     import numpy as np
 
-    from pm_muscle_control.robust import gapmetric
+    from pm_muscle_ident.pipeline import gap_tables
     models, unit, document = _models(args.models)
     if len(models) < 2:
         print('pm-muscle gap: the models file needs at least two models', file=sys.stderr)
         return EXIT_USAGE
     names = [m.name for m in models]
-    count = len(models)
-    gaps, nugaps = np.zeros((count, count)), np.zeros((count, count))
-    for i in range(count):
-        for j in range(i + 1, count):
-            gaps[i, j], nugaps[i, j] = gapmetric(models[i].system, models[j].system, args.tol)
-            gaps[j, i], nugaps[j, i] = gaps[i, j], nugaps[i, j]
-    print(f'{document.get("source", args.models)}: {count} models, V -> {unit}')
+    gaps, nugaps = gap_tables([m.system for m in models], args.tol)
+    print(f'{document.get("source", args.models)}: {len(models)} models, V -> {unit}')
     print('\ngap')
     _print_matrix(names, gaps)
     print('\nnu-gap')
@@ -195,65 +273,44 @@ def _run_design(args):
     import control
 
     from pm_muscle_control.controller_file import save_controller_file
-    from pm_muscle_control.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
-                                          select_nominal)
+    from pm_muscle_ident.pipeline import loop_shaping_design
     if os.path.exists(args.output):
         print(f'pm-muscle design: {args.output} exists; not overwriting it', file=sys.stderr)
         return EXIT_USAGE
     models, unit, _ = _models(args.models)
     names = [m.name for m in models]
-    if args.nominal is None:
-        if len(models) < 2:
-            index = 0
-        else:
-            index, worst, _ = select_nominal([m.system for m in models], tol=1e-3)
-            print(f'nominal plant (eq. 11): {names[index]}, largest gap {worst:.4f}')
-    elif args.nominal in names:
-        index = names.index(args.nominal)
-    else:
-        print(f'pm-muscle design: no model named {args.nominal!r} (have {", ".join(names)})',
-              file=sys.stderr)
-        return EXIT_USAGE
-    nominal = models[index]
-    W1 = control.tf(args.w1_num, args.w1_den)
-    K, _, gamma, info = ncfsyn(nominal.system, W1, tol=args.tol)
-    full_margin, _ = ncfmargin(nominal.system, K, +1)
-    order = args.order
-    if order is None:
-        # Keep the kept poles and the stable states whose Hankel singular values reach 1 % of
-        # the largest: the rest hardly carry any of the controller's input-output energy.
-        _, details = reduce_controller(K, K.nstates)
-        largest = max(details.hsv, default=0.0)
-        order = details.unstable_order + sum(h >= 0.01 * largest for h in details.hsv)
-    reduced, _ = reduce_controller(K, order, plant=nominal.system, sign=+1)
-    reduced_tf = control.tf(reduced)
-    print(f'shaped plant W2*G*W1 with G = {nominal.name} ({unit}/V), W1 = '
-          f'{_poly(args.w1_num)}/({_poly(args.w1_den)})')
-    print(f'b_max = {info.emax:.4f}  (gamma_min = {info.gopt:.4f}), gamma = {gamma:.4f}')
-    print(f'controller K = W1*Ks*W2, order {K.nstates}, positive feedback (u = K*y)')
-    print(f'reduced to order {reduced.nstates}: K = {_tf_text(reduced_tf)}  [V/{unit}]')
-    shaped_nominal = info.Gs
-    b_design = 1.0 / gamma
-    print(f'\nrobustness: each plant inside the ball gap(W1*Gi, W1*G0) < b = {b_design:.4f}, '
-          'and the loop with the reduced K stable')
+    nominal = None
+    if args.nominal is not None:
+        if args.nominal not in names:
+            print(f'pm-muscle design: no model named {args.nominal!r} (have '
+                  f'{", ".join(names)})', file=sys.stderr)
+            return EXIT_USAGE
+        nominal = names.index(args.nominal)
+    weight = control.tf(args.w1_num, args.w1_den)
+    design = loop_shaping_design(models, weight, nominal, args.order, args.tol)
+    chosen = models[design.nominal]
+    if args.nominal is None and len(models) > 1:
+        print(f'nominal plant (eq. 11): {chosen.name}, largest gap '
+              f'{design.nominal_worst_gap:.4f}')
+    weight_text = f'{_poly(args.w1_num)}/({_poly(args.w1_den)})'
+    print(f'shaped plant W2*G*W1 with G = {chosen.name} ({unit}/V), W1 = {weight_text}')
+    print(f'b_max = {design.b_max:.4f}  (gamma_min = {1.0 / design.b_max:.4f}), '
+          f'gamma = {design.gamma:.4f}')
+    print(f'controller K = W1*Ks*W2, order {design.controller.nstates}, positive feedback '
+          '(u = K*y)')
+    print(f'reduced to order {design.reduced.nstates}: K = '
+          f'{_tf_text(control.tf(design.reduced))}  [V/{unit}]')
+    print(f'\nrobustness: each plant inside the ball gap(W1*Gi, W1*G0) < b = '
+          f'{1.0 / design.gamma:.4f}, and the loop with the reduced K stable')
     print(f'{"plant":<8}{"gap to G0":>11}{"shaped gap":>12}{"inside":>8}{"margin":>9}')
-    inside_all = True
-    for model in models:
-        plain, _ = gapmetric(model.system, nominal.system)
-        shaped, _ = gapmetric(control.minreal(model.system * W1, verbose=False),
-                              shaped_nominal)
-        margin, _ = ncfmargin(model.system, reduced, +1)
-        inside = shaped < b_design and margin > 0.0
-        inside_all &= inside
-        print(f'{model.name:<8}{plain:>11.4f}{shaped:>12.4f}{"yes" if inside else "NO":>8}'
-              f'{margin:>9.4f}')
-    margins = {'b_max': info.emax, 'gamma': gamma, 'margin_full': full_margin,
-               'margin_reduced': float(ncfmargin(nominal.system, reduced, +1)[0])}
-    save_controller_file(args.output, reduced, f'ncfsyn on {nominal.name}, W1 = '
-                         f'{_poly(args.w1_num)}/({_poly(args.w1_den)})', feedback='positive',
-                         input_unit=unit, margins=margins)
+    for check in design.checks:
+        print(f'{check.name:<8}{check.gap:>11.4f}{check.shaped_gap:>12.4f}'
+              f'{"yes" if check.inside else "NO":>8}{check.margin:>9.4f}')
+    save_controller_file(args.output, design.reduced,
+                         f'ncfsyn on {chosen.name}, W1 = {weight_text}', feedback='positive',
+                         input_unit=unit, margins=design.margins)
     print(f'\nwrote {args.output}: run it with  controller --ros-args -p law:={args.output}')
-    return 0 if inside_all else 1
+    return 0 if design.robust else 1
 
 
 def _poly(coefficients):
@@ -321,13 +378,14 @@ def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
     from pm_muscle_control.controller_file import ControllerFileError
     from pm_muscle_ident.bags import BagError
+    from pm_muscle_ident.experiments import CaseError
     from pm_muscle_ident.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
     except KeyboardInterrupt:
         return 130
-    except (ModelsFileError, ControllerFileError, BagError) as error:
+    except (ModelsFileError, ControllerFileError, BagError, CaseError) as error:
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return EXIT_USAGE
     except ValueError as error:

@@ -13,3 +13,16 @@ MAX_GAP_OF_NOMINAL = 0.0332
 
 B_MAX = 0.4112
 """Section 3.4: the stability margin of the loop-shaping design."""
+
+PLANT_NAMES = {condition: f'G{index}' for index, condition in enumerate(TABLE_1, 1)}
+"""The paper's names of the nine plants: G1-G3 at 4.5 bar (2, 4, 8 kg), G4-G6 at 5.0 bar,
+G7-G9 at 5.5 bar."""
+
+NOMINAL = 'G2'
+"""Section 3.2: the nominal plant of eq. (11)."""
+
+W1 = ((49.86,), (1.0, 0.0))
+"""Section 3.3: the loop-shaping weight W1 = 49.86/s (numerator, denominator), in V/cm."""
+
+HINF_CONTROLLER = ((-110.8, -144.0), (1.0, 6.383, 0.0))
+"""Eq. (14): the reduced H∞ controller (positive feedback), V/cm."""

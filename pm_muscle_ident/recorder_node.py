@@ -27,7 +27,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from pm_muscle_ident.bags import SegmentedBagWriter, STORAGES
+from pm_muscle_ident.bags import partial_path, SegmentedBagWriter, STORAGES
 from pm_muscle_ident.prbs import prbs
 from pm_muscle_sim import topics
 from pm_muscle_sim.node_runner import ConfigurationError, run_node
@@ -52,6 +52,8 @@ class RecorderNode(Node):
                           read_only=True)
         declare_parameter(self, 'campaign', False, "run the paper's nine conditions",
                           read_only=True)
+        declare_parameter(self, 'resume', False, 'in a campaign, skip the conditions whose bag '
+                          'exists (to finish an interrupted campaign)', read_only=True)
         declare_parameter(self, 'storage', 'mcap', "bag storage: 'mcap' or 'sqlite3'",
                           read_only=True)
         declare_parameter(self, 'load_kg', 4.0, 'load of a single experiment', low=0.1,
@@ -78,9 +80,9 @@ class RecorderNode(Node):
         declare_parameter(self, 'sample_time_s', 0.01, 'period of the measurements',
                           low=0.001, high=1.0, read_only=True, unit='s')
         value = {name: self.get_parameter(name).value for name in (
-            'output', 'campaign', 'storage', 'load_kg', 'supply_pressure_bar', 'set_simulator',
-            'simulator', 'settle_s', 'prbs.low_v', 'prbs.high_v', 'prbs.clock_period_s',
-            'prbs.duration_s', 'prbs.seed', 'sample_time_s')}
+            'output', 'campaign', 'resume', 'storage', 'load_kg', 'supply_pressure_bar',
+            'set_simulator', 'simulator', 'settle_s', 'prbs.low_v', 'prbs.high_v',
+            'prbs.clock_period_s', 'prbs.duration_s', 'prbs.seed', 'sample_time_s')}
         if not value['output']:
             raise ConfigurationError('output:=<bag or folder> is required')
         if value['storage'] not in STORAGES:
@@ -90,14 +92,17 @@ class RecorderNode(Node):
         self._config = value
         output = pathlib.Path(value['output'])
         if value['campaign']:
-            conditions = CAMPAIGN
+            conditions = list(CAMPAIGN)
+            if value['resume']:
+                conditions = [c for c in conditions if not (output / bag_name(*c)).exists()]
             self._bags = [output / bag_name(*c) for c in conditions]
         else:
             conditions = [(value['load_kg'], value['supply_pressure_bar'])]
             self._bags = [output]
         for bag in self._bags:
-            if bag.exists() or bag.with_name(bag.name + '.partial').exists():
-                raise ConfigurationError(f'{bag} exists: a bag is never overwritten')
+            if bag.exists() or partial_path(bag).exists():
+                raise ConfigurationError(f'{bag} exists: a bag is never overwritten (an '
+                                         f'interrupted one: pm-muscle recover {bag})')
         self._conditions = conditions
         ts = value['sample_time_s']
         clock = max(1, int(round(value['prbs.clock_period_s'] / ts)))

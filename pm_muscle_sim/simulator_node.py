@@ -16,7 +16,9 @@ Time runs in one of three modes:
   A closed loop runs deterministically and as fast as its nodes allow.  If no command comes
   within ``lockstep_timeout_s`` of wall time the plant advances anyway with the last command;
   those timeouts are counted in the diagnostics (before the first command they are only the
-  wait for a controller and are counted apart).
+  wait for a controller and are counted apart).  The first measurement waits until
+  ``lockstep_subscribers`` subscriptions of ``muscle_state`` have matched, so that a
+  controller and a recorder started with the simulator both receive the run from its start.
 """
 
 import math
@@ -112,6 +114,7 @@ class SimulatorNode(Node):
         self._publish_clock = self.get_parameter('publish_clock').value
         self._lockstep = self.get_parameter('lockstep').value
         self._lockstep_timeout = self.get_parameter('lockstep_timeout_s').value
+        self._lockstep_subscribers = self.get_parameter('lockstep_subscribers').value
         self._frame_id = self.get_parameter('frame_id').value
         if self._lockstep and not self._publish_clock:
             raise ConfigurationError('lockstep:=true needs publish_clock:=true: in lockstep '
@@ -159,7 +162,10 @@ class SimulatorNode(Node):
         else:
             self.create_timer(self._period, self._real_time_tick, clock=self._steady)
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics, clock=self._steady)
-        self._publish_measurement()
+        self._awaiting_subscribers = (self._lockstep and self._state_pub.get_subscription_count()
+                                      < self._lockstep_subscribers)
+        if not self._awaiting_subscribers:
+            self._publish_measurement()
         mode = 'lockstep' if self._lockstep else 'real time'
         self.get_logger().info(
             f'simulating {plant_params.load_kg:g} kg at '
@@ -201,6 +207,9 @@ class SimulatorNode(Node):
         declare_parameter(self, 'lockstep_timeout_s', 1.0,
                           'wall time to wait for a command before advancing anyway',
                           low=0.001, high=60.0, unit='s')
+        declare_parameter(self, 'lockstep_subscribers', 0,
+                          'in lockstep, muscle_state subscriptions to wait for before the '
+                          'first measurement', low=0, high=100, read_only=True)
         declare_parameter(self, 'frame_id', 'pm_muscle', 'frame_id of the published headers',
                           read_only=True)
 
@@ -251,7 +260,7 @@ class SimulatorNode(Node):
                     f'valve voltage {voltage:g} V outside 0-{valve.MAX_VOLTAGE:g} V, clamped',
                     throttle_duration_sec=1.0)
             self._voltage = clamped
-        if self._lockstep:
+        if self._lockstep and not self._awaiting_subscribers:
             self._advance(1)
 
     def _on_reset(self, request, response):
@@ -278,6 +287,11 @@ class SimulatorNode(Node):
             self._advance(behind)
 
     def _check_lockstep_timeout(self):
+        if self._awaiting_subscribers:
+            if self._state_pub.get_subscription_count() >= self._lockstep_subscribers:
+                self._awaiting_subscribers = False
+                self._publish_measurement()
+            return
         if self._steady_seconds() - self._last_publish_wall < self._lockstep_timeout:
             return
         if self._commands:

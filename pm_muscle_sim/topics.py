@@ -16,6 +16,7 @@ VALVE_VOLTAGE = 'valve_voltage'
 MUSCLE_STATE = 'muscle_state'
 MUSCLE_PRESSURE = 'muscle_pressure'
 REFERENCE = 'reference'
+TRACKED_REFERENCE = 'tracked_reference'
 DIAGNOSTICS = '/diagnostics'
 CLOCK = '/clock'
 

@@ -64,12 +64,12 @@ class ValveParameters:
     """
 
     characteristic_exponent: float = 2.0
-    proportional_band: float = 3.0e5
-    fill_conductance: float = 3.0e-10
-    exhaust_conductance: float = 1.0e-9
-    critical_pressure_ratio: float = 0.3
-    dead_volume: float = 1.0e-4
-    volume_per_contraction: float = 2.0e-3
+    proportional_band: float = 6.022e4
+    fill_conductance: float = 6.497e-11
+    exhaust_conductance: float = 4.288e-10
+    critical_pressure_ratio: float = 0.5982
+    dead_volume: float = 4.839e-5
+    volume_per_contraction: float = 1.650e-3
     polytropic_index: float = 1.2
     air_temperature: float = 293.15
 

@@ -6,11 +6,12 @@ import control
 import numpy as np
 import pytest
 
+from pm_muscle_control.closed_loop import simulate
 from pm_muscle_control.controller_file import (ControllerFileError, load_controller_file,
                                                save_controller_file)
 from pm_muscle_control.laws import LtiLaw, paper_hinf, paper_hinf_controller, paper_pid, Pid
 from pm_muscle_sim import units
-from pm_muscle_sim.plant import MusclePlant, PlantParameters
+from pm_muscle_sim.plant import PlantParameters
 from pm_muscle_sim.response import step_metrics
 
 TS = 0.01
@@ -19,17 +20,9 @@ s = control.tf('s')
 
 def closed_loop(law, reference_m, seconds, load_kg=4.0, supply_bar=5.0):
     """Run ``law`` on the plant core; return (time, contraction, voltage) arrays."""
-    plant = MusclePlant(PlantParameters(load_kg=load_kg,
-                                        supply_pressure=units.bar_to_pa(supply_bar)))
-    t, y, u = [], [], []
-    for k in range(int(round(seconds / TS))):
-        measured = plant.state.contraction
-        voltage = law.update(reference_m(k * TS), measured)
-        t.append(k * TS)
-        y.append(measured)
-        u.append(voltage)
-        plant.advance(voltage, TS)
-    return np.array(t), np.array(y), np.array(u)
+    params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
+    record = simulate(law, reference_m, int(round(seconds / TS)), params)
+    return record.time, record.contraction, record.voltage
 
 
 def test_presets_are_the_paper_laws_in_si():

@@ -22,7 +22,10 @@ def test_the_cores_do_not_import_ros():
              'pm_muscle_control/laws.py', 'pm_muscle_control/reference.py',
              'pm_muscle_control/controller_file.py', 'pm_muscle_ident/prbs.py',
              'pm_muscle_ident/fit.py', 'pm_muscle_ident/models_file.py',
-             'pm_muscle_ident/bags.py', 'pm_muscle_ident/paper.py']
+             'pm_muscle_ident/bags.py', 'pm_muscle_ident/paper.py',
+             'pm_muscle_control/closed_loop.py', 'pm_muscle_control/sweep.py',
+             'pm_muscle_ident/calibration.py', 'pm_muscle_ident/experiments.py',
+             'pm_muscle_ident/pipeline.py', 'pm_muscle_ident/report.py']
     code = ('import importlib, sys\n'
             f'for path in {cores!r}:\n'
             "    importlib.import_module(path[:-3].replace('/', '.'))\n"

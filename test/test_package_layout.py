@@ -17,8 +17,8 @@ from sensor_msgs.msg import JointState
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 EXECUTABLES = ['simulator', 'controller', 'ident_recorder', 'pm-muscle']
-SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'pm_muscle_sim',
-           'pm_muscle_control', 'pm_muscle_ident']
+SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'launch',
+           'pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident']
 
 
 def copy_sources(destination):
@@ -78,6 +78,12 @@ def test_colcon_installs_the_ament_layout(colcon_prefix):
     assert (share / 'package.xml').is_file()
     assert (share / 'config' / 'simulator.yaml').is_file()
     assert (share / 'config' / 'paper_table1_models.yaml').is_file()
+    assert (share / 'config' / 'closed_loop.yaml').is_file()
+    assert (share / 'launch' / 'closed_loop.launch.py').is_file()
+    site = colcon_prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
+        / 'site-packages'
+    for case in ('case1_steps.yaml', 'case2_square.yaml', 'case3_sine.yaml'):
+        assert (site / 'pm_muscle_ident' / 'cases' / case).is_file(), case
     for executable in EXECUTABLES:
         path = ros2_run_path(colcon_prefix, executable)
         assert path.is_file() and os.access(path, os.X_OK), path
@@ -142,3 +148,52 @@ def test_pip_install_puts_the_executables_on_path(tmp_path):
                                    prefix / 'lib' / f'python{sys.version_info.major}.'
                                    f'{sys.version_info.minor}' / 'site-packages')))
     assert help_text.returncode == 0 and 'step' in help_text.stdout
+
+
+def test_launch_file_starts_both_nodes_with_the_installed_params_file(colcon_prefix):
+    # launch is not installable here: check what the launch file declares, statically.
+    import ast
+    source = (colcon_prefix / 'share' / 'pm_muscle' / 'launch' / 'closed_loop.launch.py')
+    tree = ast.parse(source.read_text())
+    nodes = [call for call in ast.walk(tree) if isinstance(call, ast.Call)
+             and getattr(call.func, 'id', None) == 'Node']
+    declared = {(kw.arg, kw.value.value) for call in nodes for kw in call.keywords
+                if isinstance(kw.value, ast.Constant)}
+    assert ('executable', 'simulator') in declared and ('executable', 'controller') in declared
+    assert ('name', 'pm_muscle_sim') in declared and ('name', 'pm_muscle_controller') in declared
+    assert 'closed_loop.yaml' in source.read_text()
+
+
+def test_installed_nodes_run_the_launch_files_closed_loop(colcon_prefix, ros, tmp_path):
+    """What closed_loop.launch.py starts: both installed nodes with its params file."""
+    from std_msgs.msg import Float64
+    commands, references = [], []
+    node = ros.node(Node, 'launch_probe')
+    node.create_subscription(Float64, 'valve_voltage', commands.append, 10)
+    node.create_subscription(JointState, 'tracked_reference', references.append, 10)
+    params_file = colcon_prefix / 'share' / 'pm_muscle' / 'config' / 'closed_loop.yaml'
+    env = installed_environment(colcon_prefix, ros.claim)
+    started = []
+    try:
+        for executable in ('simulator', 'controller'):
+            log = open(tmp_path / f'{executable}.log', 'wb')
+            started.append(subprocess.Popen(
+                [str(ros2_run_path(colcon_prefix, executable)), '--ros-args',
+                 '--params-file', str(params_file)], env=env, stdout=log,
+                stderr=subprocess.STDOUT, cwd=tmp_path, start_new_session=True))
+            log.close()
+        ros.spin_until(lambda: len(commands) > 50 and len(references) > 50
+                       or any(p.poll() is not None for p in started),
+                       message='the closed loop of the launch file')
+        assert all(p.poll() is None for p in started), \
+            (tmp_path / 'controller.log').read_text()
+        assert ros.get_parameters('pm_muscle_controller',
+                                  ['law', 'trigger', 'reference.mode']) == \
+            ['hinf', 'measurement', 'square']
+        assert ros.get_parameters('pm_muscle_sim', ['load_kg']) == [4.0]
+        assert references[-1].position[0] in (0.015, 0.025)
+        assert all(0.0 <= c.data <= 10.0 for c in commands)
+    finally:
+        from pm_muscle_sim.processes import stop_process
+        for process in started:
+            assert stop_process(process) == 0

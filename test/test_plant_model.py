@@ -111,13 +111,13 @@ def prbs_voltage(seconds, seed=1, clock=0.5):
     return 10.0 * rng.integers(0, 2, int(math.ceil(seconds / clock)))
 
 
-def trajectory(internal_rate_hz, seconds=10.0, load_kg=2.0):
+def trajectory(internal_rate_hz, seconds=20.0, load_kg=2.0, clock=2.0):
     """Contraction every 10 ms under a PRBS that crosses the damping switch and end stop."""
-    levels = prbs_voltage(seconds)
+    levels = prbs_voltage(seconds, clock=clock)
     plant = MusclePlant(PlantParameters(load_kg=load_kg), internal_rate_hz=internal_rate_hz)
     out = []
     for k in range(int(round(seconds / 0.01))):
-        out.append(plant.advance(levels[int(k * 0.01 / 0.5)], 0.01).contraction)
+        out.append(plant.advance(levels[int(k * 0.01 / clock)], 0.01).contraction)
     return np.array(out)
 
 

@@ -5,10 +5,13 @@ import time
 
 import pytest
 
+from pm_muscle_ident import calibration
 from pm_muscle_ident.bags import (BagError, identification_data, partial_path, read_bag,
                                   recover_bag, SegmentedBagWriter)
 from pm_muscle_ident.fit import first_order_parameters, fit_pem
 from pm_muscle_ident.recorder_node import bag_name, CAMPAIGN
+from pm_muscle_sim import units
+from pm_muscle_sim.plant import PlantParameters
 
 SIM = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.5}
 
@@ -47,10 +50,15 @@ def test_recorded_experiment_fits_a_first_order_model(ros, tmp_path):
     assert recorder.wait(timeout=300) == 0, recorder.log_path.read_text()
     u, y, condition = identification_data(bag)
     b, a = first_order_parameters(fit_pem(u, y, 0.01))
-    # Table 1's G5 (4 kg, 5 bar) in SI: b = 0.1439 cm/V, a = 0.326 1/s.  The simulator's valve
-    # is not calibrated yet: within 25 % (the calibration's target is 10 %).
-    assert b == pytest.approx(0.001439, rel=0.25)
-    assert a == pytest.approx(0.326, rel=0.25)
+    # The calibrated target: the same experiment replayed on the plant core (docs/calibration.md).
+    target_b, target_a = calibration.identify(
+        PlantParameters(load_kg=4.0, supply_pressure=units.bar_to_pa(5.0)),
+        calibration.PrbsExperiment(settle_s=2.0))
+    assert units.plant_gain_si_to_paper(b) == pytest.approx(target_b, rel=0.10)
+    assert a == pytest.approx(target_a, rel=0.10)
+    # and Table 1's G5 (4 kg, 5 bar), which the calibration brought within 5 %.
+    assert units.plant_gain_si_to_paper(b) == pytest.approx(0.1439, rel=0.10)
+    assert a == pytest.approx(0.3260, rel=0.10)
 
 
 def test_never_overwrites_a_bag(ros, tmp_path):

@@ -1,0 +1,212 @@
+"""The paper's closed-loop experiments: case files, recorded runs and their RMS (no ROS).
+
+A case file (format ``pm_muscle_case/1``, YAML) defines one of the paper's cases: the number
+of samples N, the settling window and, per operating point, the load, the supply pressure, the
+reference wave (the controller node's ``reference.*`` parameters) and the paper's RMS figures.
+The package ships the paper's three cases (:data:`BUILTIN_CASES`); a user can write others.
+"""
+
+import dataclasses
+import importlib.resources
+import math
+import pathlib
+
+import numpy as np
+
+from pm_muscle_control.closed_loop import rms_error, settled_mask
+from pm_muscle_control.controller_file import read_yaml_mapping
+from pm_muscle_control.reference import MODES, ReferenceGenerator
+from pm_muscle_ident.bags import BagError, read_bag
+
+FORMAT = 'pm_muscle_case/1'
+BUILTIN_CASES = {'case1': 'case1_steps.yaml', 'case2': 'case2_square.yaml',
+                 'case3': 'case3_sine.yaml'}
+_REFERENCE_KEYS = ('mode', 'offset_m', 'amplitude_m', 'period_s', 'start_s')
+
+
+class CaseError(ValueError):
+    """A case file that cannot be used, with the reason."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Run:
+    """One operating point of a case."""
+
+    label: str
+    load_kg: float
+    supply_pressure_bar: float
+    reference: dict
+    paper_rms_mm: dict
+
+    def reference_generator(self):
+        """Return the :class:`ReferenceGenerator` of this run's reference."""
+        r = self.reference
+        return ReferenceGenerator(r['mode'], r['amplitude_m'], r['offset_m'], r['period_s'],
+                                  r['start_s'])
+
+    def controller_parameters(self):
+        """Return the controller node's ``reference.*`` parameters for this run."""
+        return {f'reference.{key}': (self.reference[key] if key == 'mode'
+                                     else float(self.reference[key]))
+                for key in _REFERENCE_KEYS}
+
+
+@dataclasses.dataclass(frozen=True)
+class Case:
+    """A closed-loop experiment of several runs (see the module's docstring)."""
+
+    name: str
+    title: str
+    paper_table: int
+    samples: int
+    sample_time_s: float
+    settle_s: float
+    runs: tuple
+    path: str
+
+    def shortened(self, samples, runs=None):
+        """Return this case with ``samples`` per run and only the first ``runs`` runs."""
+        return dataclasses.replace(self, samples=samples,
+                                   runs=self.runs[:runs] if runs else self.runs,
+                                   settle_s=min(self.settle_s, 0.5 * samples
+                                                * self.sample_time_s))
+
+
+def _number(path, where, value, low, high):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not math.isfinite(value) or not low <= value <= high:
+        raise CaseError(f'{path}: {where} must be a number in [{low:g}, {high:g}], '
+                        f'got {value!r}')
+    return float(value)
+
+
+def load_case(name_or_path):
+    """Read a case: a built-in name (``case1``, ``case2``, ``case3``) or a case file's path.
+
+    Raises :class:`CaseError` naming the problem for a missing file, invalid YAML or a wrong
+    field.
+    """
+    if name_or_path in BUILTIN_CASES:
+        resource = importlib.resources.files('pm_muscle_ident') / 'cases' \
+            / BUILTIN_CASES[name_or_path]
+        with importlib.resources.as_file(resource) as file:
+            return load_case(str(file))
+    path = str(name_or_path)
+    if not pathlib.Path(path).is_file():
+        raise CaseError(f'{path}: no such case file (built-in cases: '
+                        f'{", ".join(BUILTIN_CASES)})')
+    document = read_yaml_mapping(path, error=CaseError)
+    if document.get('format') != FORMAT:
+        raise CaseError(f'{path}: format must be {FORMAT!r}, got {document.get("format")!r}')
+    for key in ('name', 'title', 'samples', 'sample_time_s', 'settle_s', 'runs'):
+        if key not in document:
+            raise CaseError(f'{path}: missing field {key!r}')
+    samples = document['samples']
+    if isinstance(samples, bool) or not isinstance(samples, int) or not 10 <= samples <= 10 ** 7:
+        raise CaseError(f'{path}: samples must be an integer in [10, 1e7], got {samples!r}')
+    ts = _number(path, 'sample_time_s', document['sample_time_s'], 1e-3, 1.0)
+    settle = _number(path, 'settle_s', document['settle_s'], 0.0, samples * ts)
+    if not isinstance(document['runs'], list) or not document['runs']:
+        raise CaseError(f'{path}: runs must be a non-empty list')
+    runs = []
+    for index, item in enumerate(document['runs']):
+        where = f'runs[{index}]'
+        if not isinstance(item, dict):
+            raise CaseError(f'{path}: {where} must be a mapping')
+        reference = item.get('reference')
+        if not isinstance(reference, dict) or set(reference) != set(_REFERENCE_KEYS):
+            raise CaseError(f'{path}: {where}.reference must have exactly the keys '
+                            f'{", ".join(_REFERENCE_KEYS)}')
+        if reference['mode'] not in MODES[1:]:
+            raise CaseError(f'{path}: {where}.reference.mode must be one of {MODES[1:]}')
+        for key in _REFERENCE_KEYS[1:]:
+            _number(path, f'{where}.reference.{key}', reference[key], -1.0 if key == 'offset_m'
+                    else 0.0, 1e6)
+        if reference['period_s'] <= 0.0:
+            raise CaseError(f'{path}: {where}.reference.period_s must be positive')
+        paper_rms = item.get('paper_rms_mm', {})
+        if not isinstance(paper_rms, dict):
+            raise CaseError(f'{path}: {where}.paper_rms_mm must be a mapping')
+        runs.append(Run(
+            label=str(item.get('label', f'run {index + 1}')),
+            load_kg=_number(path, f'{where}.load_kg', item.get('load_kg'), 0.1, 50.0),
+            supply_pressure_bar=_number(path, f'{where}.supply_pressure_bar',
+                                        item.get('supply_pressure_bar'), 1.0, 7.0),
+            reference=dict(reference),
+            paper_rms_mm={str(k): _number(path, f'{where}.paper_rms_mm.{k}', v, 0.0, 1e3)
+                          for k, v in paper_rms.items()}))
+    return Case(name=str(document['name']), title=str(document['title']),
+                paper_table=document.get('paper_table'), samples=samples, sample_time_s=ts,
+                settle_s=settle, runs=tuple(runs), path=path)
+
+
+@dataclasses.dataclass(frozen=True)
+class ClosedLoopData:
+    """A recorded closed-loop run on the measurement grid.
+
+    Time from the run's start [s], reference r_k and measured contraction y_k [m], valve
+    command u_k [V], muscle pressure [Pa] (NaN where not recorded), and the bag's condition.
+    """
+
+    time: np.ndarray
+    reference: np.ndarray
+    contraction: np.ndarray
+    voltage: np.ndarray
+    pressure: np.ndarray
+    condition: dict
+
+    def rms(self, settle_time=None):
+        """Return eq. (15) [m] over the whole run, or only ``settle_time`` after each jump."""
+        mask = None
+        if settle_time is not None:
+            ts = float(np.median(np.diff(self.time)))
+            mask = settled_mask(self.reference, ts, settle_time)
+        return rms_error(self.reference, self.contraction, mask)
+
+
+def _stamp_ns(message):
+    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+
+
+def closed_loop_data(path, samples=None):
+    """Read a closed-loop bag; return its :class:`ClosedLoopData`.
+
+    The run starts at the first ``tracked_reference``; each reference is paired with the
+    measurement of the same stamp, each command with the reference it answered.  Raises
+    :class:`~pm_muscle_ident.bags.BagError` naming the problem (a missing topic, a gap, a
+    non-finite sample, fewer than ``samples`` samples).
+    """
+    condition, topics = read_bag(path)
+    for topic in ('tracked_reference', 'muscle_state', 'valve_voltage'):
+        if not topics[topic]:
+            raise BagError(f'{path}: no {topic} messages')
+    references = {_stamp_ns(m): m.position[0] for _, m in topics['tracked_reference']}
+    states = {_stamp_ns(m): m.position[0] for _, m in topics['muscle_state']}
+    pressures = {_stamp_ns(m): m.fluid_pressure for _, m in topics['muscle_pressure']}
+    commands = {t: m.data for t, m in topics['valve_voltage']}
+    start = min(references)
+    stamps = sorted(t for t in states if t >= start)
+    if not stamps or stamps[0] != start:
+        raise BagError(f'{path}: the measurement that starts the run is missing')
+    if samples is not None:
+        if len(stamps) < samples:
+            raise BagError(f'{path}: {len(stamps)} measurements from the start, expected '
+                           f'{samples}')
+        stamps = stamps[:samples]
+    stamps = np.array(stamps, dtype=np.int64)
+    steps = np.diff(stamps)
+    if steps.size == 0 or np.any(steps != steps[0]):
+        raise BagError(f'{path}: the measurements are not on a regular grid (a gap?)')
+    missing = [t for t in stamps[:-1] if t not in references or t not in commands]
+    if missing:
+        raise BagError(f'{path}: {len(missing)} periods without a reference or a command '
+                       f'(first at {(missing[0] - start) * 1e-9:.2f} s)')
+    last = int(stamps[-1])
+    r = np.array([references.get(int(t), references.get(last, math.nan)) for t in stamps])
+    u = np.array([commands.get(int(t), math.nan) for t in stamps])
+    y = np.array([states[int(t)] for t in stamps])
+    p = np.array([pressures.get(int(t), math.nan) for t in stamps])
+    if not (np.all(np.isfinite(r[:-1])) and np.all(np.isfinite(y)) and
+            np.all(np.isfinite(u[:-1]))):
+        raise BagError(f'{path}: NaN or infinite samples')
+    return ClosedLoopData((stamps - start) * 1e-9, r, y, u, p, condition)

@@ -1,0 +1,66 @@
+"""The calibration core: the identification experiment replayed on the plant, and the search."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pm_muscle_ident import calibration, paper
+from pm_muscle_ident.fit import first_order_parameters, fit_pem
+from pm_muscle_sim import units
+from pm_muscle_sim.plant import PlantParameters
+from pm_muscle_sim.valve import ValveParameters
+
+SHORT = calibration.PrbsExperiment(duration_s=40.0, settle_s=2.0)
+
+
+def test_experiment_is_the_recorders_prbs_and_is_deterministic():
+    experiment = calibration.PrbsExperiment()
+    u, y = calibration.simulate_experiment(PlantParameters(), experiment)
+    assert u.size == y.size == 12000
+    assert set(np.unique(u)) == {0.0, 10.0}
+    assert np.all(np.diff(np.flatnonzero(np.diff(u))) % 100 == 0)   # 1 s clock
+    assert 0.0 <= y.min() and 0.03 < y.max() < 0.045                 # most of the stroke
+    again = calibration.simulate_experiment(PlantParameters(), experiment)
+    assert np.array_equal(y, again[1])
+
+
+def test_identify_is_the_fit_of_the_experiment_in_paper_units():
+    params = PlantParameters(load_kg=2.0)
+    u, y = calibration.simulate_experiment(params, SHORT)
+    b, a = first_order_parameters(fit_pem(u, y, 0.01))
+    assert calibration.identify(params, SHORT) == pytest.approx(
+        (units.plant_gain_si_to_paper(b), a))
+
+
+def test_calibrated_defaults_reproduce_table_1():
+    identified = calibration.identify_conditions(ValveParameters())
+    errors = calibration.relative_errors(identified)
+    assert set(errors) == set(paper.TABLE_1)
+    # docs/calibration.md: within 7 % everywhere but G1's b (2 kg, 4.5 bar), 15 % low.
+    for condition, (b_error, a_error) in errors.items():
+        assert abs(a_error) < 0.07, condition
+        assert abs(b_error) < (0.16 if condition == (2.0, 4.5) else 0.07), condition
+
+
+def test_search_recovers_a_perturbed_parameter():
+    calibrated = ValveParameters()
+    start = dataclasses.replace(calibrated,
+                                fill_conductance=1.4 * calibrated.fill_conductance)
+    before = calibration.relative_errors(calibration.identify_conditions(start))
+    result = calibration.calibrate(start, ['fill_conductance'], max_evaluations=16)
+    worst_before = max(max(abs(b), abs(a)) for b, a in before.values())
+    assert result.worst_error < 0.7 * worst_before
+    assert result.valve.fill_conductance == pytest.approx(calibrated.fill_conductance, rel=0.1)
+    assert result.evaluations <= 18
+
+
+def test_calibrate_rejects_bad_arguments():
+    with pytest.raises(ValueError, match='power'):
+        calibration.calibrate(ValveParameters(), ['fill_conductance'], power=1)
+    with pytest.raises(ValueError, match='not tuned'):
+        calibration.calibrate(ValveParameters(), ['fill_conductance'],
+                              bounds={'dead_volume': (1e-5, 1e-3)})
+    with pytest.raises(ValueError, match='outside the bounds'):
+        calibration.calibrate(ValveParameters(), ['proportional_band'],
+                              bounds={'proportional_band': (1e6, 2e6)})

@@ -1,0 +1,91 @@
+"""The closed-loop core: the loop on the plant, eq. (15), settled windows, the sweep."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pm_muscle_control import sweep
+from pm_muscle_control.closed_loop import LoopRecord, rms_error, settled_mask, simulate
+from pm_muscle_control.laws import paper_hinf
+from pm_muscle_control.reference import ReferenceGenerator
+from pm_muscle_sim.plant import MusclePlant, PlantParameters
+
+TS = 0.01
+
+
+def test_rms_is_equation_15():
+    r = np.array([1.0, 2.0, 3.0, 4.0])
+    y = np.array([0.0, 1.5, 2.0, 5.0])
+    # pairs (y_{i+1} - r_i): 0.5, 0.0, 2.0 over N - 1 = 3
+    assert rms_error(r, y) == pytest.approx(math.sqrt((0.25 + 0.0 + 4.0) / 3))
+    assert rms_error(r, y, [False, True, True]) == pytest.approx(math.sqrt(2.0))
+
+
+def test_rms_rejects_bad_input():
+    with pytest.raises(ValueError, match='same length'):
+        rms_error([1.0, 2.0], [1.0])
+    with pytest.raises(ValueError, match='keeps no sample'):
+        rms_error([1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [False, False])
+    with pytest.raises(ValueError, match='non-finite'):
+        rms_error([1.0, math.nan, 3.0], [1.0, 2.0, 3.0])
+
+
+def test_settled_mask_skips_the_time_after_each_jump():
+    square = ReferenceGenerator('square', 0.005, 0.02, 2.0, 0.0)
+    r = np.array([square(k * TS) for k in range(400)])
+    mask = settled_mask(r, TS, 0.5)
+    assert mask.size == 399
+    # jumps at 0 (the start), 1, 2 and 3 s: each opens 50 unsettled pairs
+    assert (~mask).sum() == 4 * 50
+    assert not mask[:50].any() and mask[50:100].all() and not mask[100:150].any()
+
+
+def test_settled_mask_of_a_sine_starts_after_the_settling_time():
+    sine = ReferenceGenerator('sine', 0.005, 0.02, 10.0, 0.0)
+    r = np.array([sine(k * TS) for k in range(2000)] + [math.nan])
+    mask = settled_mask(r, TS, 3.0)
+    assert not mask[:300].any() and mask[300:].all()
+
+
+def test_simulate_is_the_lockstep_loop_on_the_plant():
+    law = paper_hinf(TS)
+    record = simulate(law, lambda t: 0.01, 300, PlantParameters())
+    plant = MusclePlant(PlantParameters())
+    other = paper_hinf(TS)
+    for k in range(300):
+        assert record.contraction[k] == plant.state.contraction
+        u = other.update(0.01, plant.state.contraction)
+        assert record.voltage[k] == u
+        plant.advance(u, TS)
+
+
+def test_sweep_point_of_the_paper_hinf_is_steady_and_accurate():
+    stable, settled, whole = sweep.run_point('hinf', 4.0, 5.0)
+    assert stable
+    assert settled < 0.2e-3 < whole
+
+
+def test_is_stable_rejects_a_limit_cycle_and_an_offset_not_a_slow_loop():
+    test = sweep.SweepTest(samples=2000, period_s=20.0)
+    t = np.arange(2000) * TS
+    reference = np.full(2000, 0.02)
+    steady = LoopRecord(t, reference, reference + 1e-5, np.zeros(2000))
+    cycling = LoopRecord(t, reference, reference + 1e-3 * np.sin(5 * t), np.zeros(2000))
+    stuck = LoopRecord(t, reference, np.zeros(2000), np.zeros(2000))
+    creeping = LoopRecord(t, reference, reference - 2e-3 * np.exp(-t / 5.0), np.zeros(2000))
+    assert sweep.is_stable(steady, test)
+    assert sweep.is_stable(creeping, test)
+    assert not sweep.is_stable(cycling, test)
+    assert not sweep.is_stable(stuck, test)
+
+
+def test_sweep_runs_every_point_in_parallel():
+    result = sweep.sweep({'hinf': 'hinf', 'pid': 'pid'}, loads_kg=(2.0, 8.0),
+                         supplies_bar=(4.0,), test=sweep.SweepTest(samples=1500),
+                         processes=2)
+    for law in ('hinf', 'pid'):
+        assert result.stable[law].shape == (2, 1)
+        assert np.all(np.isfinite(result.rms_whole[law]))
+    single = sweep.run_point('hinf', 8.0, 4.0, sweep.SweepTest(samples=1500))
+    assert result.rms_whole['hinf'][1, 0] == pytest.approx(single[2])

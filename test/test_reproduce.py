@@ -1,0 +1,112 @@
+"""``pm-muscle reproduce`` end to end (quick profile) through the real nodes, and its resume."""
+
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from pm_muscle_control.controller_file import load_controller_file
+from pm_muscle_ident.bags import identification_data
+from pm_muscle_ident.experiments import closed_loop_data
+from pm_muscle_ident.models_file import load_models_file
+from pm_muscle_ident.recorder_node import bag_name, CAMPAIGN
+from pm_muscle_ident.reproduce import LAWS, Reproduction, STAGES
+
+PNG = b'\x89PNG\r\n\x1a\n'
+
+
+def reproduce(folder, ros_domain, **popen):
+    return subprocess.Popen(
+        [sys.executable, '-m', 'pm_muscle_ident.cli', 'reproduce', '--output', str(folder),
+         '--profile', 'quick'], env=ros_domain.environment(), stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT, text=True, **popen)
+
+
+def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, ros_domain):
+    folder = tmp_path / 'report'
+    # An interrupted first run: SIGINT during the closed-loop experiments.
+    first = reproduce(folder, ros_domain)
+    lines = []
+    for line in first.stdout:
+        lines.append(line)
+        if '[5/7 experiments] 2/9' in line:
+            first.send_signal(signal.SIGINT)
+            break
+    output = ''.join(lines) + first.communicate(timeout=120)[0]
+    assert first.returncode == 130, output
+    state = yaml.safe_load((folder / 'state.yaml').read_text())
+    assert all(state['stages'][s]['done'] for s in STAGES[:4]), state
+    assert not state['stages']['experiments']['done']
+    assert not list(folder.glob('bags/*/*.recording')), 'an interrupted bag was left'
+
+    second = reproduce(folder, ros_domain)
+    output = second.communicate(timeout=600)[0]
+    assert second.returncode == 0, output
+    for stage in STAGES[:4]:
+        assert f'{stage}] done earlier' in output
+    assert 'recorded earlier' in output          # the first run's finished bags were kept
+    assert (folder / 'report.md').is_file()
+
+    reproduction = Reproduction(folder, 'quick')
+    # bags readable, every message there
+    for condition in CAMPAIGN:
+        u, y, recorded = identification_data(
+            reproduction.identification_folder / bag_name(*condition))
+        assert len(u) == len(y) == 2000
+        assert (recorded['load_kg'], recorded['supply_pressure_bar']) == condition
+    rms = yaml.safe_load((folder / 'rms.yaml').read_text())
+    report = (folder / 'report.md').read_text()
+    for case in reproduction.cases():
+        for law in LAWS:
+            for run in case.runs:
+                data = closed_loop_data(reproduction.experiment_bag(case, law, run),
+                                        case.samples)
+                assert data.condition['law'] == law and data.condition['case'] == case.name
+                # the RMS of the report is the RMS of the bag
+                whole = rms[case.name][law][run.label]['whole_mm']
+                settled = rms[case.name][law][run.label]['settled_mm']
+                assert whole == pytest.approx(data.rms() * 1e3, abs=1e-4)
+                assert settled == pytest.approx(data.rms(case.settle_s) * 1e3, abs=1e-4)
+                assert f'{whole:.3f}' in report
+    # tables complete
+    models, unit, _ = load_models_file(reproduction.models_path)
+    assert unit == 'cm' and [m.name for m in models] == [f'G{i}' for i in range(1, 10)]
+    gaps = yaml.safe_load((folder / 'gaps.yaml').read_text())
+    assert np.array(gaps['gap']).shape == (9, 9) and gaps['nominal'] in gaps['names']
+    design = yaml.safe_load((folder / 'design.yaml').read_text())
+    assert 0.0 < design['b_max'] < 1.0 and len(design['checks']) == 9
+    load_controller_file(str(reproduction.designed_controller_path))
+    sweep = yaml.safe_load((folder / 'sweep.yaml').read_text())
+    assert set(sweep['controllers']) == set(LAWS)
+    assert np.array(sweep['controllers']['hinf']['stable']).shape == (2, 2)
+    for heading in ('## Identification (Table 1)', '## Gap metric', '## Loop-shaping design',
+                    '## Closed-loop experiments', '## Robustness beyond the paper',
+                    '## Stages'):
+        assert heading in report
+    for name in (m.name for m in models):
+        assert f'| {name} |' in report
+    # figures written
+    for figure in ('bode', 'gaps', 'case1', 'case2', 'case3', 'sweep'):
+        path = folder / 'figures' / f'{figure}.png'
+        assert path.read_bytes()[:8] == PNG, figure
+        assert f'figures/{figure}.png' in report
+
+    # A finished folder: a third run keeps everything and only rebuilds the report.
+    third = reproduce(folder, ros_domain)
+    output = third.communicate(timeout=300)[0]
+    assert third.returncode == 0, output
+    assert output.count('done earlier') == len(STAGES) - 1
+
+
+def test_reproduce_refuses_a_foreign_folder_and_a_profile_change(tmp_path, ros_domain):
+    (tmp_path / 'busy').mkdir()
+    (tmp_path / 'busy' / 'notes.txt').write_text('mine')
+    result = reproduce(tmp_path / 'busy', ros_domain)
+    output = result.communicate(timeout=60)[0]
+    assert result.returncode == 2 and 'not empty' in output
+    Reproduction(tmp_path / 'quick_run', 'quick')._save_state()
+    with pytest.raises(ValueError, match="holds a 'quick' run"):
+        Reproduction(tmp_path / 'quick_run', 'full')
