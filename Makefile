@@ -1,7 +1,9 @@
 # pm_muscle: the two commands of the README, and a few more.
-#   make demo   the main job (for now: the simulator's valve step response over ROS topics)
-#   make test   the whole test suite (lint, cores, nodes over topics, the colcon build)
-#   make bench  the benchmarks whose results the README reports
+#   make reproduce  the main job: the whole paper on the simulator, report in pm_muscle_report/
+#   make test       the whole test suite (lint, cores, nodes over topics, the colcon build)
+#   make demo       a valve step on the simulator node over ROS topics, summarized
+#   make bench      the benchmarks whose results the README reports
+#   make calibrate  re-check the valve calibration against Table 1 (docs/calibration.md)
 # Each creates the virtual environment .venv from requirements.txt when it is missing.
 
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
@@ -15,7 +17,12 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 export PYTHONDONTWRITEBYTECODE := 1
 
-.PHONY: demo test bench venv clean
+.PHONY: reproduce demo test bench calibrate venv clean
+
+REPORT ?= pm_muscle_report
+
+reproduce: $(STAMP)
+	$(PY) -m pm_muscle_ident.cli reproduce --output $(REPORT)
 
 demo: $(STAMP)
 	$(PY) -m pm_muscle_ident.cli step
@@ -25,6 +32,9 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/run_all.py
+
+calibrate: $(STAMP)
+	$(PY) scripts/calibrate_valve.py
 
 venv: $(STAMP)
 

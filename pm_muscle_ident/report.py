@@ -19,6 +19,7 @@ from pm_muscle_ident.models_file import load_models_file
 from pm_muscle_sim import units
 
 LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
+LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
 FACTOR = 2.0
 """A simulated RMS differing from the paper's by more than this factor is explained."""
 
@@ -128,10 +129,10 @@ def _figure_case(case, data, path):
                  label='reference')
         for law in _laws():
             record = data[(case.name, law, run.label)]
-            top.plot(record.time, units.m_to_mm(record.contraction), color=LAW_COLOURS[law],
-                     linewidth=1, label=law)
-            bottom.plot(record.time[:-1], record.voltage[:-1], color=LAW_COLOURS[law],
-                        linewidth=1, label=law)
+            style = dict(color=LAW_COLOURS[law], linestyle=LAW_STYLES[law], linewidth=1,
+                         label=law)
+            top.plot(record.time, units.m_to_mm(record.contraction), **style)
+            bottom.plot(record.time[:-1], record.voltage[:-1], **style)
         top.set_title(run.label)
         top.set_ylabel('contraction [mm]')
         bottom.set_ylabel('valve voltage [V]')
@@ -174,24 +175,36 @@ def _figure_sweep(sweep, path):
     plt.close(fig)
 
 
-def _explain(case, law, label, whole, settled, paper_value):
-    """Return the reasons a simulated figure differs from the paper's by over FACTOR."""
-    notes = []
+REASONS = {
+    'whole': ('Whole run, above the paper', 'the paper does not say where its RMS window '
+              'starts, but its figures (0.16–0.46 mm) cannot include the transients of its steps: '
+              'one sample of a 10 mm error alone gives 0.29 mm over N = 1200. The whole-run '
+              'figures here include every transient, from the deflated start and after each '
+              'edge, so the settled part is the comparable column.'),
+    'slow': ('Settled part, above the paper', 'the loop has not converged when the settled part '
+             "starts: the PID's integral action is slow on this plant (8 s after a 10 mm step it "
+             'is still 0.4 mm short).'),
+    'ideal': ('Settled part, below the paper', "the simulator is the paper's muscle model "
+              '(eqs. 1–4) and our valve: it has no friction, hysteresis, valve dead band or '
+              "supply fluctuation, which keep a real rig's error from settling, so its floor is "
+              "the potentiometer's noise (0.05 mm) and ADC step (0.024 mm)."),
+}
+"""Why a simulated RMS differs from the paper's by more than :data:`FACTOR`, by kind."""
+
+
+def _differences(case, law, label, whole, settled, paper_value):
+    """Return [(reason, text)] for the figures of a run over FACTOR from the paper's."""
+    found = []
     if paper_value is None:
-        return notes
+        return found
+    where = f'{case.name} {label} {law}'
     if whole > FACTOR * paper_value:
-        notes.append(f'{case.name} {label} {law}: whole-run RMS {whole:.2f} mm vs the '
-                     f"paper's {paper_value:.2f} mm (×{whole / paper_value:.0f}): the whole run "
-                     'includes the transients (see below).')
+        found.append(('whole', f'{where} ×{whole / paper_value:.0f}'))
     if settled > FACTOR * paper_value:
-        notes.append(f'{case.name} {label} {law}: settled RMS {settled:.3f} mm vs '
-                     f'{paper_value:.2f} mm (×{settled / paper_value:.1f}): the loop is still '
-                     f'converging {case.settle_s:g} s after the edges (slow integral action).')
+        found.append(('slow', f'{where} ×{settled / paper_value:.1f}'))
     elif settled < paper_value / FACTOR:
-        notes.append(f'{case.name} {label} {law}: settled RMS {settled:.3f} mm vs '
-                     f'{paper_value:.2f} mm (×{settled / paper_value:.2f}): the simulator has '
-                     'no friction, hysteresis or valve dead band (see below).')
-    return notes
+        found.append(('ideal', f'{where} ×{settled / paper_value:.2f}'))
+    return found
 
 
 def write_report(reproduction, log, prefix):
@@ -330,8 +343,8 @@ def write_report(reproduction, log, prefix):
                 whole, settled = rms[case.name][law][run.label]
                 cells.append(f'{whole:.3f} | {settled:.3f}')
                 paper_key = 'pid' if law == 'pid' else 'hinf'
-                notes += _explain(case, law, run.label, whole, settled,
-                                  run.paper_rms_mm.get(paper_key))
+                notes += _differences(case, law, run.label, whole, settled,
+                                      run.paper_rms_mm.get(paper_key))
             for law in ('hinf', 'designed'):
                 for column in (0, 1):
                     comparisons += 1
@@ -348,20 +361,13 @@ def write_report(reproduction, log, prefix):
         + (', as in Tables 3–5.' if wins == comparisons else '.'))
     add('')
     if notes:
-        add(f'**Where the simulator differs from the paper by more than a factor of {FACTOR:g}:**')
+        add(f'**Where the simulator differs from the paper by more than a factor of {FACTOR:g}** '
+            '(simulated / paper):')
         add('')
-        for note in notes:
-            add(f'- {note}')
-        add('')
-        add('Why. *Whole run*: the paper does not say where its RMS window starts, but its '
-            'figures (0.16–0.46 mm) cannot include the transients of 10–30 mm steps or of the '
-            'start from the deflated muscle (a perfect loop one sample late would exceed them); '
-            'the whole-run figures here do include them, so the settled part is the comparable '
-            "column. *Settled part, lower than the paper*: the simulator is the paper's muscle "
-            'model (eqs. 1–4) and our valve; it has no friction, hysteresis, valve dead band or '
-            "supply fluctuation, which keep a real rig's error from settling, so its floor is "
-            "the potentiometer's noise (0.05 mm) and ADC step (0.024 mm). *Settled part, "
-            'higher*: the loop has not converged within the settling window.')
+        for reason, (title, why) in REASONS.items():
+            items = [text for kind, text in notes if kind == reason]
+            if items:
+                add(f'- *{title}* ({len(items)}: {", ".join(items)}). Why: {why}')
         add('')
 
     add('## Robustness beyond the paper')

@@ -132,6 +132,8 @@ class Reproduction:
                          f'({self.state["stages"][stage]["wall_s"]:.1f} s): kept')
                 continue
             self.log(f'{prefix} ...')
+            if stage == 'report':   # rebuilt on every run: its time is the last build's
+                self.state['stages'].pop(stage, None)
             started = time.monotonic()
             done = False
             try:

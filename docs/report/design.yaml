@@ -1,0 +1,64 @@
+nominal: G1
+b_max: 0.41195192145512494
+gamma: 2.429895208315084
+margins:
+  b_max: 0.41195192145512494
+  gamma: 2.429895208315084
+  margin_full: 0.04370051480646327
+  margin_reduced: 0.043700576201342184
+robust: true
+controller_order: 3
+reduced_numerator:
+- 0.07379823620661262
+- -110.31598365134246
+- -142.2537960398338
+reduced_denominator:
+- 1.0
+- 6.318347318866168
+- 0.0
+checks:
+- name: G1
+  gap: 6.085345784899928e-16
+  shaped_gap: 2.437280124160131e-15
+  margin: 0.043700576201342184
+  inside: true
+- name: G2
+  gap: 0.009815511499918609
+  shaped_gap: 0.005916594756926493
+  margin: 0.04371441669476442
+  inside: true
+- name: G3
+  gap: 0.041682723919715906
+  shaped_gap: 0.066530496082463
+  margin: 0.04276762479801684
+  inside: true
+- name: G4
+  gap: 0.02324858808995803
+  shaped_gap: 0.021789545409207533
+  margin: 0.04385040436124623
+  inside: true
+- name: G5
+  gap: 0.015693450394397884
+  shaped_gap: 0.01869200989975038
+  margin: 0.0438857617002729
+  inside: true
+- name: G6
+  gap: 0.016311079896031228
+  shaped_gap: 0.03384936162502069
+  margin: 0.04316214730693164
+  inside: true
+- name: G7
+  gap: 0.0456042878911967
+  shaped_gap: 0.04199218121390631
+  margin: 0.04398237963420257
+  inside: true
+- name: G8
+  gap: 0.04038408902869217
+  shaped_gap: 0.04006957987935637
+  margin: 0.04400824605498219
+  inside: true
+- name: G9
+  gap: 0.008802472630559117
+  shaped_gap: 0.007887585404482287
+  margin: 0.04341515649044806
+  inside: true
