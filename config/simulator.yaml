@@ -13,6 +13,8 @@ pm_muscle_sim:
     publish_clock: false            # be the /clock source (read-only)
     lockstep: false                 # one period per valve_voltage command (read-only)
     lockstep_timeout_s: 1.0         # wall time to wait for a command in lockstep [s]
+    lockstep_subscribers: 0         # muscle_state subscriptions to wait for before the first
+                                    # measurement in lockstep (read-only)
     frame_id: pm_muscle
     valve:                          # valve and volume model, shared by all conditions
       characteristic_exponent: 2.0  # setpoint p_set = p_supply*(u/10)^k [-]

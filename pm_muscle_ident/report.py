@@ -45,7 +45,8 @@ def _poly(coefficients, digits=4):
             continue
         variable = '' if power == 0 else ('s' if power == 1 else f's^{power}')
         terms.append(f'{c:.{digits}g}{" " + variable if variable else ""}')
-    return ' + '.join(terms).replace('+ -', '− ') or '0'
+    text = ' + '.join(terms).replace('+ -', '− ') or '0'
+    return '−' + text[1:] if text.startswith('-') else text
 
 
 def collect_rms(reproduction):
