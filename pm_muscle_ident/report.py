@@ -130,8 +130,8 @@ def _figure_case(case, data, path):
                  label='reference')
         for law in _laws():
             record = data[(case.name, law, run.label)]
-            style = dict(color=LAW_COLOURS[law], linestyle=LAW_STYLES[law], linewidth=1,
-                         label=law)
+            style = {'color': LAW_COLOURS[law], 'linestyle': LAW_STYLES[law],
+                     'linewidth': 1, 'label': law}
             top.plot(record.time, units.m_to_mm(record.contraction), **style)
             bottom.plot(record.time[:-1], record.voltage[:-1], **style)
         top.set_title(run.label)
