@@ -20,6 +20,7 @@ Exit status 2 for bad input.
 import argparse
 import csv
 import math
+import signal
 import sys
 
 from pm_muscle_sim import plant, units
@@ -381,9 +382,12 @@ def main(argv=None):
     from pm_muscle_ident.experiments import CaseError
     from pm_muscle_ident.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
+    # SIGTERM unwinds like SIGINT: node processes stopped, an unfinished bag removed.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         return args.run(args)
     except KeyboardInterrupt:
+        print(f'pm-muscle {args.command}: interrupted', file=sys.stderr)
         return 130
     except (ModelsFileError, ControllerFileError, BagError, CaseError) as error:
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)

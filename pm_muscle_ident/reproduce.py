@@ -85,6 +85,8 @@ class Reproduction:
         if profile not in PROFILES:
             raise ValueError(f'profile must be one of {sorted(PROFILES)}, got {profile!r}')
         self.folder = pathlib.Path(folder)
+        if self.folder.exists() and not self.folder.is_dir():
+            raise ValueError(f'{self.folder} is not a folder')
         self.profile = PROFILES[profile]
         self.log = log
         self.folder.mkdir(parents=True, exist_ok=True)

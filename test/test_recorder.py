@@ -1,5 +1,6 @@
 """The recorder node against the simulator in lockstep: bags, signals, recovery, the fit."""
 
+import shutil
 import signal
 import time
 
@@ -40,6 +41,25 @@ def test_campaign_writes_nine_complete_bags(ros, tmp_path):
     assert not list((tmp_path / 'campaign').glob('*.partial'))
     text = recorder.log_path.read_text()
     assert 'experiment 9/9' in text and '100 %' in text
+
+    # An interrupted campaign: two bags missing.  Without resume the recorder refuses to
+    # touch the folder; with resume it records only the missing two.
+    missing = [bag_name(*CAMPAIGN[1]), bag_name(*CAMPAIGN[7])]
+    for name in missing:
+        shutil.rmtree(tmp_path / 'campaign' / name)
+    kept = {p.name: p.stat().st_mtime_ns for p in (tmp_path / 'campaign').iterdir()}
+    refused = ros.start('ident_recorder', recorder_parameters(tmp_path / 'campaign',
+                                                              campaign=True), name='refused')
+    assert refused.wait(timeout=60) == 2
+    resumed = ros.start('ident_recorder', recorder_parameters(tmp_path / 'campaign',
+                                                              campaign=True, resume=True),
+                        name='resumed')
+    assert resumed.wait(timeout=300) == 0, resumed.log_path.read_text()
+    assert 'experiment 2/2' in resumed.log_path.read_text()
+    for name in missing:
+        assert len(read_bag(tmp_path / 'campaign' / name)[1]['muscle_state']) == 600
+    assert {p.name: p.stat().st_mtime_ns for p in (tmp_path / 'campaign').iterdir()
+            if p.name in kept} == kept
 
 
 def test_recorded_experiment_fits_a_first_order_model(ros, tmp_path):

@@ -27,13 +27,13 @@ def reproduce(folder, ros_domain, **popen):
 
 def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, ros_domain):
     folder = tmp_path / 'report'
-    # An interrupted first run: SIGINT during the closed-loop experiments.
+    # An interrupted first run: SIGTERM (which unwinds as SIGINT does) during the experiments.
     first = reproduce(folder, ros_domain)
     lines = []
     for line in first.stdout:
         lines.append(line)
         if '[5/7 experiments] 2/9' in line:
-            first.send_signal(signal.SIGINT)
+            first.send_signal(signal.SIGTERM)
             break
     output = ''.join(lines) + first.communicate(timeout=120)[0]
     assert first.returncode == 130, output
