@@ -235,11 +235,8 @@ def run_closed_loop(run, samples, sample_time, law, bag, condition, log_dir,
 
 
 def _spin_until(executor, predicate, nodes, started, timeout, failure, log_dir):
-    while not predicate():
-        for name, process in nodes.items():
-            if process.poll() is not None:
-                raise ExperimentError(f'the {name} exited with status {process.returncode}; '
-                                      f'see its log in {log_dir}')
-        if time.monotonic() - started > timeout:
-            raise ExperimentError(f'{failure}; see the logs in {log_dir}')
-        executor.spin_once(timeout_sec=0.05)
+    try:
+        processes.spin_until(executor, predicate, nodes, started + timeout, failure,
+                             error=ExperimentError)
+    except ExperimentError as error:
+        raise ExperimentError(f'{error}; see the logs in {log_dir}') from None

@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 NODE_MODULES = {
     'simulator': 'pm_muscle_sim.simulator_node',
@@ -73,3 +74,18 @@ def stop_process(process, timeout=10.0):
         except subprocess.TimeoutExpired:
             continue
     return process.wait()
+
+
+def spin_until(executor, predicate, nodes, deadline, timeout_message, error=RuntimeError):
+    """Spin ``executor`` until ``predicate()`` holds, watching the node processes.
+
+    ``nodes`` maps a name to a started process; if one exits, or the monotonic clock passes
+    ``deadline``, ``error`` is raised with the process's exit status or ``timeout_message``.
+    """
+    while not predicate():
+        for name, process in nodes.items():
+            if process.poll() is not None:
+                raise error(f'the {name} exited with status {process.returncode}')
+        if time.monotonic() > deadline:
+            raise error(timeout_message)
+        executor.spin_once(timeout_sec=0.05)

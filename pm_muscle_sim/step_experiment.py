@@ -58,17 +58,20 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
             simulator = processes.start_node('simulator', claim.environment(), log_path,
                                              parameters)
             start = time.monotonic()
-            first = None
-            while driver.last_time is None or driver.last_time < duration:
-                if first is None and driver.last_time is not None:
-                    first = time.monotonic()
-                if simulator.poll() is not None:
-                    raise RuntimeError(f'the simulator exited with status {simulator.returncode};'
-                                       f' see {log_path}')
-                if time.monotonic() - start > wall_timeout:
-                    raise RuntimeError(f'the step run did not finish in {wall_timeout:g} s')
-                executor.spin_once(timeout_sec=0.1)
+            first = []
+
+            def done():
+                if not first and driver.last_time is not None:
+                    first.append(time.monotonic())
+                return driver.last_time is not None and driver.last_time >= duration
+            try:
+                processes.spin_until(executor, done, {'simulator': simulator},
+                                     start + wall_timeout,
+                                     f'the step run did not finish in {wall_timeout:g} s')
+            except RuntimeError as error:
+                raise RuntimeError(f'{error}; see {log_path}') from None
             end = time.monotonic()
+            first = first[0]
             samples = list(driver.samples)
         finally:
             if simulator is not None:

@@ -26,6 +26,6 @@ stages:
     done: true
     finished: '2026-12-13T07:40:16+00:00'
   report:
-    wall_s: 11.59
+    wall_s: 17.68
     done: true
-    finished: '2026-12-13T07:42:19+00:00'
+    finished: '2026-12-13T08:06:20+00:00'
