@@ -54,7 +54,7 @@ def collect_rms(reproduction):
     results, data = {}, {}
     for case in reproduction.cases():
         results[case.name] = {}
-        for law in _laws():
+        for law in reproduction.laws:
             results[case.name][law] = {}
             for run in case.runs:
                 record = closed_loop_data(reproduction.experiment_bag(case, law, run),
@@ -63,11 +63,6 @@ def collect_rms(reproduction):
                 results[case.name][law][run.label] = (
                     units.m_to_mm(record.rms()), units.m_to_mm(record.rms(case.settle_s)))
     return results, data
-
-
-def _laws():
-    from pm_muscle_ident.reproduce import LAWS
-    return LAWS
 
 
 def _figure_bode(models, path):
@@ -118,17 +113,17 @@ def _figure_gaps(gaps, path):
     plt.close(fig)
 
 
-def _figure_case(case, data, path):
+def _figure_case(case, laws, data, path):
     plt = _pyplot()
     runs = case.runs
     fig, axes = plt.subplots(2, len(runs), figsize=(4.5 * len(runs), 6), squeeze=False,
                              sharex='col')
     for column, run in enumerate(runs):
         top, bottom = axes[0][column], axes[1][column]
-        first = data[(case.name, _laws()[0], run.label)]
+        first = data[(case.name, laws[0], run.label)]
         top.plot(first.time, units.m_to_mm(first.reference), 'k--', linewidth=1,
                  label='reference')
-        for law in _laws():
+        for law in laws:
             record = data[(case.name, law, run.label)]
             style = {'color': LAW_COLOURS[law], 'linestyle': LAW_STYLES[law],
                      'linewidth': 1, 'label': law}
@@ -228,7 +223,7 @@ def write_report(reproduction, log, prefix):
     _figure_gaps(gaps, figures / 'gaps.png')
     cases = reproduction.cases()
     for case in cases:
-        _figure_case(case, data, figures / f'{case.name}.png')
+        _figure_case(case, reproduction.laws, data, figures / f'{case.name}.png')
     _figure_sweep(sweep, figures / 'sweep.png')
 
     lines = []
@@ -335,12 +330,13 @@ def write_report(reproduction, log, prefix):
             + (f', period {reference["period_s"]:g} s' if reference['mode'] != 'step' else '')
             + f'; settled part from {case.settle_s:g} s after each jump.')
         add('')
-        header = '| run | ' + ' | '.join(f'{law} whole | {law} settled' for law in _laws())
+        laws = reproduction.laws
+        header = '| run | ' + ' | '.join(f'{law} whole | {law} settled' for law in laws)
         add(header + ' | paper H∞ | paper PID |')
-        add('|---|' + '---|---|' * len(_laws()) + '---|---|')
+        add('|---|' + '---|---|' * len(laws) + '---|---|')
         for run in case.runs:
             cells = []
-            for law in _laws():
+            for law in laws:
                 whole, settled = rms[case.name][law][run.label]
                 cells.append(f'{whole:.3f} | {settled:.3f}')
                 paper_key = 'pid' if law == 'pid' else 'hinf'

@@ -80,6 +80,9 @@ def slug(text):
 class Reproduction:
     """One report folder and the stages that fill it (see the module's docstring)."""
 
+    laws = LAWS
+    """The controllers of the closed-loop experiments and the sweep."""
+
     def __init__(self, folder, profile='full', log=print):
         """Open ``folder`` (created if missing); refuse one made with another profile."""
         if profile not in PROFILES:
@@ -290,10 +293,10 @@ class Reproduction:
     def _stage_experiments(self, prefix):
         from pm_muscle_ident.experiment_runner import run_closed_loop
         cases = self.cases()
-        total = sum(len(c.runs) for c in cases) * len(LAWS)
+        total = sum(len(c.runs) for c in cases) * len(self.laws)
         number = 0
         for case in cases:
-            for law in LAWS:
+            for law in self.laws:
                 for run in case.runs:
                     number += 1
                     bag = self.experiment_bag(case, law, run)
@@ -315,7 +318,7 @@ class Reproduction:
                     self.log(f'{where}: {wall:.1f} s')
 
     def _stage_sweep(self, prefix):
-        specs = {law: self.law_parameter(law) for law in LAWS}
+        specs = {law: self.law_parameter(law) for law in self.laws}
         profile = self.profile
         points = len(specs) * len(profile.sweep_loads_kg) * len(profile.sweep_supplies_bar)
         step = max(1, points // 10)
