@@ -18,7 +18,7 @@ setup(
         (f'share/{PACKAGE}/config', glob('config/*.yaml')),
         (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
     ],
-    package_data={'pm_muscle_ident': ['cases/*.yaml']},
+    package_data={'pm_muscle_ident': ['cases/*.yaml'], 'pm_muscle_sim': ['*.xml']},
     install_requires=['setuptools'],
     zip_safe=True,
     maintainer='pm_muscle developers',

@@ -377,6 +377,8 @@ def _run_step(args):
 
 def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
+    from pm_muscle_sim.isolation import use_discovery_profile
+    use_discovery_profile()   # before anything imports rclpy
     from pm_muscle_control.controller_file import ControllerFileError
     from pm_muscle_ident.bags import BagError
     from pm_muscle_ident.experiments import CaseError

@@ -3,7 +3,9 @@
 Each run claims a ROS domain ID of its own, held by a lock file for as long as the run lives,
 so that parallel runs on one machine never see each other, and restricts DDS discovery to the
 loopback interface (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``): without it Fast DDS would
-multicast its discovery on the machine's network.
+multicast its discovery on the machine's network.  Unless the user has a Fast DDS profile of
+their own, the processes also get ``fastdds_discovery.xml``, which only makes discovery prompt
+(more, closer initial announcements): nodes started together otherwise often meet seconds late.
 """
 
 import fcntl
@@ -16,6 +18,10 @@ DOMAIN_IDS = range(100, 231)
 """Domain IDs handed out; 0-99 are left to the user's own systems (232 is Fast DDS's max)."""
 
 _REMOVED = ('ROS_LOCALHOST_ONLY', 'ROS_STATIC_PEERS')
+DISCOVERY_PROFILE = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                 'fastdds_discovery.xml')
+_PROFILE_VARIABLE = 'FASTRTPS_DEFAULT_PROFILES_FILE'   # Fast DDS 2.x, as in Jazzy
+_PROFILE_VARIABLES = (_PROFILE_VARIABLE, 'FASTDDS_DEFAULT_PROFILES_FILE')   # and 3.x
 
 
 class DomainClaim:
@@ -68,6 +74,20 @@ def isolated_environment(domain_id, base=None):
         env.pop(name, None)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env['ROS_DOMAIN_ID'] = str(domain_id)
+    use_discovery_profile(env)
+    return env
+
+
+def use_discovery_profile(env=None):
+    """Point ``env`` (default: os.environ) at :data:`DISCOVERY_PROFILE` unless it has a profile.
+
+    Fast DDS reads the variable once per process, before the first participant, so a process
+    that starts nodes itself calls this before it imports rclpy.
+    """
+    env = os.environ if env is None else env
+    if not any(env.get(name) for name in _PROFILE_VARIABLES) and \
+            os.path.isfile(DISCOVERY_PROFILE):
+        env[_PROFILE_VARIABLE] = DISCOVERY_PROFILE
     return env
 
 

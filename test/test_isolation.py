@@ -1,0 +1,35 @@
+"""Isolation of every ROS process the package starts: loopback, own domain, prompt discovery."""
+
+import xml.etree.ElementTree as ElementTree
+
+from pm_muscle_sim import isolation
+
+
+def test_environment_is_loopback_only_on_the_claimed_domain():
+    env = isolation.isolated_environment(123, {'ROS_LOCALHOST_ONLY': '1',
+                                               'ROS_STATIC_PEERS': '10.0.0.1', 'PATH': '/bin'})
+    assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert env['ROS_DOMAIN_ID'] == '123'
+    assert 'ROS_LOCALHOST_ONLY' not in env and 'ROS_STATIC_PEERS' not in env
+    assert env['PATH'] == '/bin'
+
+
+def test_discovery_profile_is_given_unless_the_user_has_one():
+    env = isolation.isolated_environment(123, {})
+    assert env['FASTRTPS_DEFAULT_PROFILES_FILE'] == isolation.DISCOVERY_PROFILE
+    for variable in ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE'):
+        own = isolation.isolated_environment(123, {variable: '/home/me/dds.xml'})
+        assert own[variable] == '/home/me/dds.xml'
+        assert isolation.DISCOVERY_PROFILE not in own.values()
+
+
+def test_discovery_profile_touches_discovery_timing_only():
+    root = ElementTree.parse(isolation.DISCOVERY_PROFILE).getroot()
+    namespace = {'dds': 'http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles'}
+    participant = root.find('dds:participant', namespace)
+    assert participant.get('is_default_profile') == 'true'
+    # no transports, locators or peers: the loopback restriction is ROS's, unchanged
+    tags = {element.tag.split('}')[1] for element in participant.iter()}
+    assert not tags & {'userTransports', 'useBuiltinTransports', 'initialPeersList',
+                       'metatrafficUnicastLocatorList', 'defaultUnicastLocatorList'}
+    assert 'initialAnnouncements' in tags and 'leaseAnnouncement' in tags
