@@ -29,6 +29,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
@@ -256,8 +257,7 @@ class ControllerNode(Node):
         # A measurement-triggered period is the measurement's: its reference is r(stamp),
         # whatever clock the node runs on; a timer period is the node clock's.
         if self._measurement_triggered and self._measurement_stamp is not None:
-            stamp = self._measurement_stamp
-            return stamp.sec * 1_000_000_000 + stamp.nanosec
+            return Time.from_msg(self._measurement_stamp).nanoseconds
         return self.get_clock().now().nanoseconds
 
     def _on_reset(self, request, response):

@@ -96,8 +96,8 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
 
     ``progress`` is called with (points done, points in all).
     """
-    jobs = [(name, spec, load, bar, test) for name, spec in specs.items()
-            for load in loads_kg for bar in supplies_bar]
+    jobs = [(name, i, j, spec, load, bar, test) for name, spec in specs.items()
+            for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     shape = (len(loads_kg), len(supplies_bar))
     stable = {name: np.zeros(shape, dtype=bool) for name in specs}
     settled = {name: np.full(shape, np.nan) for name in specs}
@@ -105,7 +105,7 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
     with multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1) as pool:
         for done, (name, i, j, values) in enumerate(
-                pool.imap_unordered(_job, [(job, loads_kg, supplies_bar) for job in jobs]), 1):
+                pool.imap_unordered(_job, jobs), 1):
             stable[name][i, j], settled[name][i, j], whole[name][i, j] = values
             if progress is not None:
                 progress(done, len(jobs))
@@ -113,5 +113,5 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
 
 
 def _job(item):
-    (name, spec, load, bar, test), loads_kg, supplies_bar = item
-    return name, loads_kg.index(load), supplies_bar.index(bar), run_point(spec, load, bar, test)
+    name, i, j, spec, load, bar, test = item
+    return name, i, j, run_point(spec, load, bar, test)

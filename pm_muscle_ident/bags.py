@@ -202,6 +202,11 @@ def _stamp(message):
     return message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
 
 
+def stamp_ns(message):
+    """Return the header stamp of ``message`` (a rosbags or rclpy message) in integer ns."""
+    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+
+
 def identification_data(path, sample_time=0.01):
     """Return (u [V], y [m], condition) of a bag, aligned on a grid of ``sample_time``.
 

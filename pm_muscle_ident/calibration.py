@@ -112,6 +112,11 @@ def relative_errors(identified):
     return errors
 
 
+def worst_error(errors):
+    """Return the largest relative error on b or a in ``errors`` (of :func:`relative_errors`)."""
+    return max(max(abs(b), abs(a)) for b, a in errors.values())
+
+
 @dataclasses.dataclass(frozen=True)
 class CalibrationResult:
     """The outcome of :func:`calibrate`.
@@ -122,8 +127,6 @@ class CalibrationResult:
         The calibrated valve parameters.
     identified:
         {(load, supply): (b, a)} of the calibrated simulator.
-    errors:
-        The same relative to Table 1.
     evaluations:
         Simulated campaigns the search took.
 
@@ -131,13 +134,17 @@ class CalibrationResult:
 
     valve: ValveParameters
     identified: dict
-    errors: dict
     evaluations: int
+
+    @property
+    def errors(self):
+        """{(load, supply): (b error, a error)} relative to Table 1."""
+        return relative_errors(self.identified)
 
     @property
     def worst_error(self):
         """The largest relative error on b or a over all conditions."""
-        return max(max(abs(b), abs(a)) for b, a in self.errors.values())
+        return worst_error(self.errors)
 
 
 def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluations=200,
@@ -175,9 +182,7 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
             cache[key] = (valve, identified)
             evaluations[0] += 1
             if log is not None:
-                errors = relative_errors(identified)
-                worst = max(max(abs(b), abs(a)) for b, a in errors.values())
-                log(evaluations[0], valve, worst)
+                log(evaluations[0], valve, worst_error(relative_errors(identified)))
         return cache[key]
 
     def residuals(x):
@@ -194,12 +199,4 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
                                             max_nfev=iterations, method='trf',
                                             bounds=(low, high))
     valve, identified = campaign(solution.x)
-    return CalibrationResult(valve=valve, identified=identified,
-                             errors=relative_errors(identified), evaluations=evaluations[0])
-
-
-def is_within(identified, target, tolerance):
-    """Whether every (b, a) of ``identified`` is within relative ``tolerance`` of ``target``."""
-    return all(math.isclose(identified[c][0], target[c][0], rel_tol=tolerance)
-               and math.isclose(identified[c][1], target[c][1], rel_tol=tolerance)
-               for c in identified)
+    return CalibrationResult(valve=valve, identified=identified, evaluations=evaluations[0])

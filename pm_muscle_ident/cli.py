@@ -172,8 +172,7 @@ def _run_experiment(args):
 
     from pm_muscle_control.controller_file import load_controller_file
     from pm_muscle_ident.experiment_runner import run_closed_loop
-    from pm_muscle_ident.experiments import closed_loop_data, load_case
-    from pm_muscle_ident.reproduce import slug
+    from pm_muscle_ident.experiments import closed_loop_data, load_case, run_bag_name
     case = load_case(args.case)
     if args.samples:
         case = case.shortened(args.samples)
@@ -186,7 +185,7 @@ def _run_experiment(args):
         print('pm-muscle experiment: two laws with the same name', file=sys.stderr)
         return EXIT_USAGE
     folder = os.path.join(args.output, case.name)
-    bags = {(law, run.label): os.path.join(folder, f'{_law_label(law)}_{slug(run.label)}')
+    bags = {(law, run.label): os.path.join(folder, run_bag_name(_law_label(law), run))
             for law in laws for run in case.runs}
     taken = [bag for bag in bags.values() if os.path.exists(bag)]
     if taken:
@@ -199,16 +198,11 @@ def _run_experiment(args):
     for law in laws:
         for run in case.runs:
             bag = bags[(law, run.label)]
-            condition = {'case': case.name, 'run': run.label, 'law': _law_label(law),
-                         'controller': law, 'load_kg': run.load_kg,
-                         'supply_pressure_bar': run.supply_pressure_bar,
-                         'reference': run.reference, 'samples': case.samples,
-                         'sample_time_s': case.sample_time_s, 'settle_s': case.settle_s}
             controller = law if law in ('hinf', 'pid') else os.path.abspath(law)
-            wall = run_closed_loop(run, case.samples, case.sample_time_s, controller, bag,
-                                   condition, os.path.join(args.output, 'logs'))
+            wall = run_closed_loop(case, run, _law_label(law), controller, bag,
+                                   os.path.join(args.output, 'logs'))
             record = closed_loop_data(bag, case.samples)
-            paper_rms = run.paper_rms_mm.get('pid' if law == 'pid' else 'hinf')
+            paper_rms = run.paper_rms(law)
             rows.append((_law_label(law), run.label, units.m_to_mm(record.rms()),
                          units.m_to_mm(record.rms(case.settle_s)), paper_rms))
             print(f'  {_law_label(law)} {run.label}: {wall:.1f} s -> {bag}', flush=True)

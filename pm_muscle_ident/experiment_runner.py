@@ -70,7 +70,6 @@ class ClosedLoopRecorder(Node):
         # The measurement that starts the run arrives before the controller's answer does.
         self._before_start = collections.deque(maxlen=16)
         self.measurements = 0
-        self.done = False
         self.lockstep_timeouts = 0
         self.create_subscription(JointState, topics.TRACKED_REFERENCE, self._on_reference,
                                  topics.COMMAND_QOS, raw=True)
@@ -80,7 +79,6 @@ class ClosedLoopRecorder(Node):
                                  topics.DIAGNOSTICS_QOS)
         self._valve_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                 topics.COMMAND_QOS)
-        self._measuring = False
 
     def attach_measurements(self):
         """Subscribe the measurements, once the controller's command publisher is known.
@@ -88,9 +86,6 @@ class ClosedLoopRecorder(Node):
         The simulator in lockstep waits for this subscription and the controller's before its
         first measurement, so the loop cannot start before the recorder forwards commands.
         """
-        if self._measuring:
-            return
-        self._measuring = True
         reliable = topics.MEASUREMENT_PUBLISHER_QOS   # a bag must miss nothing
         self.create_subscription(FluidPressure, topics.MUSCLE_PRESSURE, self._on_pressure,
                                  reliable, raw=True)
@@ -103,6 +98,11 @@ class ClosedLoopRecorder(Node):
                 for item in status.values:
                     if item.key == 'lockstep_timeouts':
                         self.lockstep_timeouts = int(item.value)
+
+    @property
+    def done(self):
+        """Whether the run has its ``samples`` measurements."""
+        return self.measurements >= self._samples
 
     def controller_is_up(self):
         """Whether the controller's command publisher is discovered."""
@@ -124,8 +124,6 @@ class ClosedLoopRecorder(Node):
             self._writer.write(topic, stamp, data)
             if topic == topics.MUSCLE_STATE:
                 self.measurements += 1
-                if self.measurements >= self._samples:
-                    self.done = True
 
     def _on_reference(self, data):
         stamp = header_stamp_ns(data)
@@ -153,22 +151,34 @@ class ClosedLoopRecorder(Node):
             self._writer.write(topics.VALVE_VOLTAGE, stamp, self._commands.popleft())
 
 
-def run_closed_loop(run, samples, sample_time, law, bag, condition, log_dir,
-                    wall_timeout=600.0, progress=None, storage='mcap'):
+def recording_path(bag):
+    """Return where the bag ``bag`` is recorded until the run is complete."""
+    bag = pathlib.Path(bag)
+    return bag.with_name(bag.name + '.recording')
+
+
+def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
+                    storage='mcap'):
     """Run one closed-loop experiment and record it to ``bag``; return the wall time [s].
 
-    ``run`` is a :class:`~pm_muscle_ident.experiments.Run`, ``law`` the controller's ``law``
-    parameter (``hinf``, ``pid`` or a controller file), ``condition`` what the bag stores
-    about the run.  ``progress`` is called with the fraction done.  Raises
-    :class:`ExperimentError` if a node dies, fails to start, or the run exceeds
-    ``wall_timeout``; the bag is then not written.  The bag is recorded under
-    ``<bag>.recording`` and renamed when complete, so ``bag`` exists only whole.
+    ``case`` is a :class:`~pm_muscle_ident.experiments.Case` and ``run`` one of its runs;
+    ``law`` is the controller's ``law`` parameter (``hinf``, ``pid`` or a controller file),
+    ``law_label`` its name in the bag's condition.  Raises :class:`ExperimentError` if a node
+    dies, fails to start, or the run exceeds ``wall_timeout``; the bag is then not written.
+    The bag is recorded under :func:`recording_path` and renamed when complete, so ``bag``
+    exists only whole; an unfinished recording that a killed run left there is discarded.
     """
     bag = pathlib.Path(bag)
     if bag.exists():
         raise FileExistsError(f'{bag} exists: a bag is never overwritten')
+    shutil.rmtree(recording_path(bag), ignore_errors=True)
     log_dir = pathlib.Path(log_dir)
     log_dir.mkdir(parents=True, exist_ok=True)
+    samples, sample_time = case.samples, case.sample_time_s
+    condition = {'case': case.name, 'run': run.label, 'law': law_label, 'controller': str(law),
+                 'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
+                 'reference': run.reference, 'samples': samples,
+                 'sample_time_s': sample_time, 'settle_s': case.settle_s}
     rate = 1.0 / sample_time
     # On sim time the watchdog counts simulated periods, as lockstep needs.
     controller_parameters = {'law': str(law), 'use_sim_time': True, 'trigger': 'measurement',
@@ -184,18 +194,16 @@ def run_closed_loop(run, samples, sample_time, law, bag, condition, log_dir,
         context = rclpy.Context()
         rclpy.init(args=[], context=context, domain_id=claim.domain_id)
         nodes = {}
-        writer = SegmentedBagWriter(bag.with_name(bag.name + '.recording'), condition,
-                                    storage=storage)
+        writer = SegmentedBagWriter(recording_path(bag), condition, storage=storage)
         completed = False
         executor = recorder = None
         try:
             recorder = ClosedLoopRecorder(writer, samples, context=context)
             executor = EventsExecutor(context=context)
             executor.add_node(recorder)
-            # One after the other: Fast DDS discovers participants that start within about
-            # half a second of each other only at its next periodic announcement, seconds
-            # later.  The simulator holds its first measurement until the controller and this
-            # recorder subscribe (lockstep_subscribers).
+            # The controller first: the recorder must know its command publisher before it
+            # subscribes the measurements, for which the simulator holds its first one
+            # (lockstep_subscribers), or the first command could be lost.
             nodes['controller'] = processes.start_node(
                 'controller', claim.environment(), str(log_dir / f'{bag.name}.controller.log'),
                 controller_parameters, remaps={topics.VALVE_VOLTAGE: CONTROLLER_VOLTAGE})
@@ -205,14 +213,7 @@ def run_closed_loop(run, samples, sample_time, law, bag, condition, log_dir,
                 'simulator', claim.environment(), str(log_dir / f'{bag.name}.simulator.log'),
                 simulator_parameters)
             recorder.attach_measurements()
-            reported = [0]
-
-            def finished():
-                if progress is not None and recorder.measurements - reported[0] >= samples / 20:
-                    reported[0] = recorder.measurements
-                    progress(recorder.measurements / samples)
-                return recorder.done
-            _spin_until(executor, finished, nodes, started, wall_timeout,
+            _spin_until(executor, lambda: recorder.done, nodes, started, wall_timeout,
                         f'the run did not finish in {wall_timeout:g} s', log_dir)
             if recorder.lockstep_timeouts:
                 raise ExperimentError(

@@ -16,7 +16,7 @@ import numpy as np
 from pm_muscle_control.closed_loop import rms_error, settled_mask
 from pm_muscle_control.controller_file import read_yaml_mapping
 from pm_muscle_control.reference import MODES, ReferenceGenerator
-from pm_muscle_ident.bags import BagError, read_bag
+from pm_muscle_ident.bags import BagError, read_bag, stamp_ns
 
 FORMAT = 'pm_muscle_case/1'
 BUILTIN_CASES = {'case1': 'case1_steps.yaml', 'case2': 'case2_square.yaml',
@@ -44,6 +44,10 @@ class Run:
         return ReferenceGenerator(r['mode'], r['amplitude_m'], r['offset_m'], r['period_s'],
                                   r['start_s'])
 
+    def paper_rms(self, law):
+        """Return the paper's RMS [mm] for ``law`` (its PID for ``pid``, else its H∞), or None."""
+        return self.paper_rms_mm.get('pid' if law == 'pid' else 'hinf')
+
     def controller_parameters(self):
         """Return the controller node's ``reference.*`` parameters for this run."""
         return {f'reference.{key}': (self.reference[key] if key == 'mode'
@@ -70,6 +74,16 @@ class Case:
                                    runs=self.runs[:runs] if runs else self.runs,
                                    settle_s=min(self.settle_s, 0.5 * samples
                                                 * self.sample_time_s))
+
+
+def slug(text):
+    """Return ``text`` as a file-name part: ``4.5 bar`` → ``4p5bar``."""
+    return ''.join(c for c in text.replace('.', 'p') if c.isalnum() or c in '-_')
+
+
+def run_bag_name(law_label, run):
+    """Return the name of the bag of ``run`` with the law named ``law_label``."""
+    return f'{law_label}_{slug(run.label)}'
 
 
 def _number(path, where, value, low, high):
@@ -164,10 +178,6 @@ class ClosedLoopData:
         return rms_error(self.reference, self.contraction, mask)
 
 
-def _stamp_ns(message):
-    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-
-
 def closed_loop_data(path, samples=None):
     """Read a closed-loop bag; return its :class:`ClosedLoopData`.
 
@@ -180,9 +190,9 @@ def closed_loop_data(path, samples=None):
     for topic in ('tracked_reference', 'muscle_state', 'valve_voltage'):
         if not topics[topic]:
             raise BagError(f'{path}: no {topic} messages')
-    references = {_stamp_ns(m): m.position[0] for _, m in topics['tracked_reference']}
-    states = {_stamp_ns(m): m.position[0] for _, m in topics['muscle_state']}
-    pressures = {_stamp_ns(m): m.fluid_pressure for _, m in topics['muscle_pressure']}
+    references = {stamp_ns(m): m.position[0] for _, m in topics['tracked_reference']}
+    states = {stamp_ns(m): m.position[0] for _, m in topics['muscle_state']}
+    pressures = {stamp_ns(m): m.fluid_pressure for _, m in topics['muscle_pressure']}
     commands = {t: m.data for t, m in topics['valve_voltage']}
     start = min(references)
     stamps = sorted(t for t in states if t >= start)
@@ -201,8 +211,7 @@ def closed_loop_data(path, samples=None):
     if missing:
         raise BagError(f'{path}: {len(missing)} periods without a reference or a command '
                        f'(first at {(missing[0] - start) * 1e-9:.2f} s)')
-    last = int(stamps[-1])
-    r = np.array([references.get(int(t), references.get(last, math.nan)) for t in stamps])
+    r = np.array([references.get(int(t), math.nan) for t in stamps])
     u = np.array([commands.get(int(t), math.nan) for t in stamps])
     y = np.array([states[int(t)] for t in stamps])
     p = np.array([pressures.get(int(t), math.nan) for t in stamps])

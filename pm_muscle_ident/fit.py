@@ -210,6 +210,11 @@ def first_order_parameters(result):
     """Return (b, a) of a first-order fit's continuous model b/(s + a)."""
     if result.order != 1:
         raise FitError('first_order_parameters needs an order-1 fit')
-    num = np.ravel(result.continuous.num[0][0])
-    den = np.ravel(result.continuous.den[0][0])
+    return first_order_coefficients(result.continuous)
+
+
+def first_order_coefficients(system):
+    """Return (b, a) of a SISO first-order transfer function b/(s + a)."""
+    num = np.ravel(system.num[0][0])
+    den = np.ravel(system.den[0][0])
     return float(num[-1] / den[0]), float(den[-1] / den[0])

@@ -27,7 +27,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from pm_muscle_ident.bags import partial_path, SegmentedBagWriter, STORAGES
+from pm_muscle_ident.bags import partial_path, SegmentedBagWriter, stamp_ns, STORAGES
 from pm_muscle_ident.prbs import prbs
 from pm_muscle_sim import topics
 from pm_muscle_sim.node_runner import ConfigurationError, run_node
@@ -224,7 +224,7 @@ class RecorderNode(Node):
             if self._count >= self._settle_samples:
                 self._start_recording()
             return
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp = stamp_ns(msg)
         voltage = float(self._sequence[self._count])
         command = Float64(data=voltage)
         self._writer.write(topics.MUSCLE_STATE, stamp, serialize_message(msg))
@@ -240,8 +240,7 @@ class RecorderNode(Node):
 
     def _on_pressure(self, msg):
         if self._writer is not None and self._state == 'recording':
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-            self._writer.write(topics.MUSCLE_PRESSURE, stamp, serialize_message(msg))
+            self._writer.write(topics.MUSCLE_PRESSURE, stamp_ns(msg), serialize_message(msg))
 
     def destroy_node(self):
         """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy."""

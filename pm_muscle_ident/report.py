@@ -15,6 +15,7 @@ import yaml
 
 from pm_muscle_ident import paper
 from pm_muscle_ident.experiments import closed_loop_data
+from pm_muscle_ident.fit import first_order_coefficients
 from pm_muscle_ident.models_file import load_models_file
 from pm_muscle_sim import units
 
@@ -29,12 +30,6 @@ def _pyplot():
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     return plt
-
-
-def _first_order(system):
-    num = np.ravel(system.num[0][0])
-    den = np.ravel(system.den[0][0])
-    return float(num[-1] / den[0]), float(den[-1] / den[0])
 
 
 def _poly(coefficients, digits=4):
@@ -144,6 +139,7 @@ def _figure_case(case, laws, data, path):
 
 def _figure_sweep(sweep, path):
     plt = _pyplot()
+    from matplotlib.colors import LogNorm
     laws = list(sweep['controllers'])
     loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
     fig, axes = plt.subplots(1, len(laws), figsize=(4.5 * len(laws), 4.2), squeeze=False)
@@ -153,7 +149,6 @@ def _figure_sweep(sweep, path):
     low, high = max(finite.min(), 1e-3), finite.max()
     for ax, law, rms in zip(axes[0], laws, values):
         stable = np.array(sweep['controllers'][law]['stable'], dtype=bool)
-        from matplotlib.colors import LogNorm
         image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r',
                           norm=LogNorm(vmin=low, vmax=max(high, low * 1.01)),
                           extent=(supplies[0] - 0.25, supplies[-1] + 0.25,
@@ -259,7 +254,7 @@ def write_report(reproduction, log, prefix):
     add('| plant | load | supply | simulator | fit % | paper | b error | a error |')
     add('|---|---|---|---|---|---|---|---|')
     for model in models:
-        b, a = _first_order(model.system)
+        b, a = first_order_coefficients(model.system)
         ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
         paper_text = f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—'
         errors = (f'{b / ref[0] - 1:+.1%} | {a / ref[1] - 1:+.1%}' if ref else '— | —')
@@ -339,9 +334,8 @@ def write_report(reproduction, log, prefix):
             for law in laws:
                 whole, settled = rms[case.name][law][run.label]
                 cells.append(f'{whole:.3f} | {settled:.3f}')
-                paper_key = 'pid' if law == 'pid' else 'hinf'
                 notes += _differences(case, law, run.label, whole, settled,
-                                      run.paper_rms_mm.get(paper_key))
+                                      run.paper_rms(law))
             for law in ('hinf', 'designed'):
                 for column in (0, 1):
                     comparisons += 1

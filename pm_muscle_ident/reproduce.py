@@ -35,7 +35,7 @@ from pm_muscle_control import sweep as sweep_core
 from pm_muscle_control.controller_file import save_controller_file
 from pm_muscle_ident import paper, pipeline
 from pm_muscle_ident.bags import partial_path
-from pm_muscle_ident.experiments import BUILTIN_CASES, load_case
+from pm_muscle_ident.experiments import BUILTIN_CASES, load_case, run_bag_name
 from pm_muscle_ident.models_file import load_models_file, save_models_file
 
 FORMAT = 'pm_muscle_reproduce/1'
@@ -70,11 +70,6 @@ PROFILES = {
                      sweep_loads_kg=(2.0, 8.0), sweep_supplies_bar=(3.0, 6.0),
                      sweep_samples=2000),
 }
-
-
-def slug(text):
-    """Return ``text`` as a file-name part: ``4.5 bar`` → ``4p5bar``."""
-    return ''.join(c for c in text.replace('.', 'p') if c.isalnum() or c in '-_')
 
 
 class Reproduction:
@@ -179,7 +174,7 @@ class Reproduction:
 
     def experiment_bag(self, case, law, run):
         """Return the bag of one closed-loop run."""
-        return self.folder / 'bags' / case.name / f'{law}_{slug(run.label)}'
+        return self.folder / 'bags' / case.name / run_bag_name(law, run)
 
     def law_parameter(self, law):
         """Return the controller node's ``law`` parameter for ``law``."""
@@ -304,16 +299,7 @@ class Reproduction:
                     if bag.exists():
                         self.log(f'{where}: recorded earlier')
                         continue
-                    shutil.rmtree(bag.with_name(bag.name + '.recording'), ignore_errors=True)
-                    condition = {'case': case.name, 'run': run.label, 'law': law,
-                                 'controller': self.law_parameter(law),
-                                 'load_kg': run.load_kg,
-                                 'supply_pressure_bar': run.supply_pressure_bar,
-                                 'reference': run.reference, 'samples': case.samples,
-                                 'sample_time_s': case.sample_time_s,
-                                 'settle_s': case.settle_s}
-                    wall = run_closed_loop(run, case.samples, case.sample_time_s,
-                                           self.law_parameter(law), bag, condition,
+                    wall = run_closed_loop(case, run, law, self.law_parameter(law), bag,
                                            self.folder / 'logs')
                     self.log(f'{where}: {wall:.1f} s')
 
@@ -326,12 +312,11 @@ class Reproduction:
         def progress(done, total):
             if done % step == 0 or done == total:
                 self.log(f'{prefix} {done}/{total} points')
+        test = sweep_core.SweepTest(samples=profile.sweep_samples)
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
-                                  sweep_core.SweepTest(samples=profile.sweep_samples),
-                                  progress=progress)
+                                  test, progress=progress)
         document = {'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
-                    'test': dataclasses.asdict(sweep_core.SweepTest(
-                        samples=profile.sweep_samples)),
+                    'test': dataclasses.asdict(test),
                     'controllers': {law: {
                         'stable': result.stable[law].tolist(),
                         'rms_settled_m': _rounded(result.rms_settled[law]),

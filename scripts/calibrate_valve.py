@@ -121,9 +121,8 @@ def main(argv=None):
                                            log=log)
         else:
             identified = calibration.identify_conditions(start, pool=pool)
-            result = calibration.CalibrationResult(
-                valve=start, identified=identified,
-                errors=calibration.relative_errors(identified), evaluations=1)
+            result = calibration.CalibrationResult(valve=start, identified=identified,
+                                                   evaluations=1)
         stability = pool.starmap(_hinf_settles, [(result.valve, load, bar)
                                                  for load, bar in paper.TABLE_1])
     elapsed = time.monotonic() - began

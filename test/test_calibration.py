@@ -49,7 +49,7 @@ def test_search_recovers_a_perturbed_parameter():
                                 fill_conductance=1.4 * calibrated.fill_conductance)
     before = calibration.relative_errors(calibration.identify_conditions(start))
     result = calibration.calibrate(start, ['fill_conductance'], max_evaluations=16)
-    worst_before = max(max(abs(b), abs(a)) for b, a in before.values())
+    worst_before = calibration.worst_error(before)
     assert result.worst_error < 0.7 * worst_before
     assert result.valve.fill_conductance == pytest.approx(calibrated.fill_conductance, rel=0.1)
     assert result.evaluations <= 18
