@@ -6,8 +6,8 @@ import control
 import numpy as np
 import pytest
 
-from pm_muscle_ident.core.fit import (first_order_coefficients, fit_pem, FitError, nrmse_fit,
-                                      simulated_output)
+from pm_muscle_ident.core.fit import (_PredictionErrors, first_order_coefficients, fit_pem,
+                                      FitError, nrmse_fit, simulated_output)
 from pm_muscle_ident.core.prbs import prbs
 
 TS = 0.01
@@ -70,3 +70,28 @@ def test_bad_order_and_sample_time():
         fit_pem(u, y, TS, order=4)
     with pytest.raises(FitError, match='sample time'):
         fit_pem(u, y, 0.0)
+
+
+def test_the_prediction_error_jacobian_is_the_finite_difference_one():
+    # The analytic Jacobian the minimizer uses, against central differences of the residual.
+    u, y = synthetic(control.c2d(control.tf(0.01, [1.0, 3.0, 0.5]), TS, 'zoh'), samples=3000)
+    errors = _PredictionErrors(u - u.mean(), y - y.mean(), 2)
+    theta = np.array([-1.9, 0.91, 2e-5, 1e-5, 0.3, -0.2, 1e-6])
+    steps = 1e-6 * np.maximum(np.abs(theta), 1e-3)
+    numeric = np.column_stack([
+        (errors.residuals(theta + np.eye(theta.size)[i] * h)
+         - errors.residuals(theta - np.eye(theta.size)[i] * h)) / (2 * h)
+        for i, h in enumerate(steps)])
+    assert errors.jacobian(theta) == pytest.approx(numeric, rel=1e-5, abs=1e-9)
+
+
+@pytest.mark.parametrize('order', [1, 2])
+def test_simulated_output_is_the_state_space_simulation(order):
+    plant = control.tf(0.01, [1.0, 3.0, 0.5]) if order == 2 else control.tf(0.001464,
+                                                                          [1.0, 0.3376])
+    u, y = synthetic(control.c2d(plant, TS, 'zoh'), noise=1e-5)
+    result = fit_pem(u, y, TS, order=order)
+    x0 = np.r_[y[0] - result.y_offset, np.zeros(order - 1)]
+    expected = np.asarray(control.forced_response(result.discrete, U=u - result.u_offset,
+                                                  X0=x0).outputs).ravel() + result.y_offset
+    assert simulated_output(result, u, y0=y[0]) == pytest.approx(expected, rel=1e-9, abs=1e-12)

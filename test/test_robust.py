@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from pm_muscle_control.core import robust
 from pm_muscle_control.core.lti import bilinear_to_continuous, feedback_four_block, hinfnorm
 from pm_muscle_control.core.robust import (d2c, gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
@@ -232,3 +233,46 @@ def test_gapmetric_mimo_properties():
     back, nuback = gapmetric(H, G)
     assert 0 < nugap <= gap <= 1
     assert gap == pytest.approx(back, rel=1e-3) and nugap == pytest.approx(nuback, rel=1e-6)
+
+
+def _first_order_pairs(count, seed):
+    """Random pairs b/(s + a): stable, unstable, integrating, of either sign."""
+    rng = np.random.default_rng(seed)
+    pairs = [((0.1691, 0.3641), (0.1464, 0.3376)), ((1.0, 0.0), (1.0, 0.1)),
+             ((1.0, 1.0), (-1.0, 1.0)), ((1.0, -1.0), (1.0, 1.0))]
+    for _ in range(count):
+        pairs.append(tuple((rng.uniform(-2, 2), rng.uniform(-2, 2)) for _ in range(2)))
+    return pairs
+
+
+@pytest.mark.parametrize('first, second', _first_order_pairs(20, seed=5))
+def test_first_order_gaps_in_closed_form_match_the_general_algorithms(first, second):
+    # The closed forms (Nehari on a rank-one Hankel operator, the chordal distance's peak in
+    # ω²) against the two-block H∞ bisection and the frequency sweep they replace for
+    # first-order plants; the bisection, an upper bound, is run to 1e-6.
+    P1, P2 = control.ss(first[0] / (s + first[1])), control.ss(second[0] / (s + second[1]))
+    general_gap, general_nugap = robust._general_gaps(P1, P2, 1e-6)
+    gap, nugap = gapmetric(P1, P2)
+    assert nugap == pytest.approx(general_nugap, abs=1e-8)
+    assert general_gap - 2e-6 <= gap <= general_gap + 1e-9
+    assert 0.0 <= nugap <= gap <= 1.0
+
+
+def test_a_first_order_pair_whose_gap_exceeds_its_nugap():
+    # Both unstable: the directed gap is the root of the Nehari condition, not the ν-gap.
+    P1, P2 = -1.145 / (s - 1.804), -1.187 / (s - 1.131)
+    gap, nugap = gapmetric(P1, P2)
+    assert gap > nugap + 5e-4
+    assert gap == pytest.approx(robust._general_gaps(control.ss(P1), control.ss(P2), 1e-6)[0],
+                                abs=2e-6)
+
+
+def test_select_nominal_of_table_1_matches_the_general_algorithms():
+    index, worst, distances = select_nominal(TABLE_1_PLANTS)
+    general = np.zeros_like(distances)
+    for i, j in zip(*np.triu_indices(len(TABLE_1_PLANTS), 1)):
+        general[i, j] = general[j, i] = robust._general_gaps(
+            control.ss(TABLE_1_PLANTS[i]), control.ss(TABLE_1_PLANTS[j]), 1e-3)[0]
+    assert distances == pytest.approx(general, rel=1e-3, abs=1e-6)
+    assert (index, worst) == (int(np.argmin(general.max(axis=1))),
+                              pytest.approx(general.max(axis=1).min(), rel=1e-3))

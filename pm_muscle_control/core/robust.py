@@ -24,6 +24,7 @@ import math
 import control
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 import slycot
 
 from pm_muscle_control.core.lti import (as_statespace, bilinear_to_continuous,
@@ -264,13 +265,83 @@ def _chordal(G1, G2_left, omega):
     return np.linalg.norm(product, ord=2, axis=(1, 2))
 
 
+def _first_order(system):
+    """Return (b, a) if ``system`` is b/(s + a), continuous, SISO, b ≠ 0; else None."""
+    if (is_discrete(system) or system.nstates != 1 or system.ninputs != 1
+            or system.noutputs != 1 or system.D[0, 0] != 0.0):
+        return None
+    gain = float(system.B[0, 0] * system.C[0, 0])
+    return (gain, -float(system.A[0, 0])) if gain != 0.0 else None
+
+
+def _first_order_nugap(b1, a1, b2, a2):
+    """Return the ν-gap of b1/(s + a1) and b2/(s + a2) in closed form.
+
+    The normalized factors are M = (s + a)/(s + c), N = b/(s + c) with c = sqrt(a² + b²), so
+    the squared chordal distance is (p·x + q)/((x + c1²)(x + c2²)) in x = ω², with
+    p = (b1 − b2)² and q = (b1·a2 − b2·a1)²: its maximum on x ≥ 0 is at x = 0 or at the
+    positive root of p·x² + 2q·x − (p·c1²c2² − q·(c1² + c2²)).  The winding condition holds
+    iff M2*M1 + N2*N1, whose numerator is ω² + a1a2 + b1b2 + jω(a2 − a1), never reaches the
+    negative real axis, that is iff a1a2 + b1b2 > 0.
+    """
+    if a1 * a2 + b1 * b2 <= 0.0:
+        return 1.0
+    p, q = (b1 - b2) ** 2, (b1 * a2 - b2 * a1) ** 2
+    c1_2, c2_2 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2
+    candidates = [0.0]
+    discriminant = q * q + p * (p * c1_2 * c2_2 - q * (c1_2 + c2_2))
+    if p > 0.0 and discriminant >= 0.0:
+        candidates.append(max((math.sqrt(discriminant) - q) / p, 0.0))
+    peak = max((p * x + q) / ((x + c1_2) * (x + c2_2)) for x in candidates)
+    return min(math.sqrt(peak), 1.0)
+
+
+def _first_order_directed_gap(b1, a1, b2, a2, nugap):
+    """Return δ⃗(P1, P2) of P_i = b_i/(s + a_i) from its ν-gap, exactly.
+
+    With X = M2~M1 + N2~N1 and κ the chordal distance, ‖[M1; N1] − [M2; N2]Q‖ ≤ γ for some
+    stable Q iff the Hankel norm of X/W is at most 1, W the stable minimum-phase spectral
+    factor of γ² − κ² (Nehari).  X has a single antistable pole, at c2, so that norm is
+    |residue|/(2c2) and the test reduces to |(a2 − c2)(c2 + a1) + b1b2| ≤ γ·(c2² + β c2 + δ),
+    where s² + βs + δ is W's numerator: δ = sqrt(c1²c2² − q/γ²), β = sqrt(c1² + c2² − p/γ²
+    + 2δ).  The right side grows with γ, so the directed gap is the ν-gap when the test
+    passes there, else the root of the equality (never above 1).
+    """
+    p, q = (b1 - b2) ** 2, (b1 * a2 - b2 * a1) ** 2
+    c1_2, c2_2 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2
+    c2 = math.sqrt(c2_2)
+    residue = abs((a2 - c2) * (c2 + a1) + b1 * b2)
+
+    def slack(gamma):
+        delta = math.sqrt(max(c1_2 * c2_2 - q / gamma ** 2, 0.0))
+        beta = math.sqrt(max(c1_2 + c2_2 - p / gamma ** 2 + 2.0 * delta, 0.0))
+        return gamma * (c2_2 + beta * c2 + delta) - residue
+
+    if nugap == 0.0:      # p = q = 0: the same plant
+        return 0.0
+    if nugap >= 1.0 or slack(1.0) < 0.0:
+        return 1.0
+    if slack(nugap) >= 0.0:
+        return nugap
+    return scipy.optimize.brentq(slack, nugap, 1.0, xtol=1e-15, rtol=1e-14)
+
+
+def _general_gaps(c1, c2, tol):
+    """Return (gap, ν-gap) of two continuous systems by the general algorithms."""
+    gap = max(_directed_gap(c1, c2, tol), _directed_gap(c2, c1, tol))
+    nugap = _nugap(c1, c2)
+    return min(max(gap, nugap), 1.0), nugap   # both to tol: keep 0 <= nugap <= gap <= 1
+
+
 def gapmetric(P1, P2, tol=1e-3):
     """Return ``(gap, nugap)``: the gap and Vinnicombe's ν-gap between two plants.
 
     As MATLAB's ``gapmetric``: the gap is the larger of the two directed gaps between the
     normalized right coprime factors, each a two-block H∞ problem computed to a relative
     ``tol``; the ν-gap is the peak chordal distance between the frequency responses when the
-    winding-number condition holds, and 1 when it fails.  0 ≤ nugap ≤ gap ≤ 1.
+    winding-number condition holds, and 1 when it fails.  0 ≤ nugap ≤ gap ≤ 1.  Two
+    continuous first-order plants b/(s + a), the paper's models, have both in closed form,
+    exact whatever ``tol``.
     """
     P1 = as_statespace(P1, 'P1')
     P2 = as_statespace(P2, 'P2')
@@ -279,11 +350,13 @@ def gapmetric(P1, P2, tol=1e-3):
         raise ValueError(f'P1 and P2 must have the same size, got {P1.noutputs}x{P1.ninputs} '
                          f'and {P2.noutputs}x{P2.ninputs}')
     check_number('tol', tol, above=0.0, high=0.1)
-    c1, c2 = _continuous(P1), _continuous(P2)
-    gap = max(_directed_gap(c1, c2, tol), _directed_gap(c2, c1, tol))
-    nugap = _nugap(c1, c2)
-    gap = min(max(gap, nugap), 1.0)   # both are computed to tol; keep 0 <= nugap <= gap <= 1
-    return gap, nugap
+    first, second = _first_order(P1), _first_order(P2)
+    if first is not None and second is not None:
+        nugap = _first_order_nugap(*first, *second)
+        gap = max(_first_order_directed_gap(*first, *second, nugap),
+                  _first_order_directed_gap(*second, *first, nugap))
+        return gap, nugap
+    return _general_gaps(_continuous(P1), _continuous(P2), tol)
 
 
 def d2c(sysd, method='zoh'):

@@ -98,12 +98,49 @@ def _check_data(u, y, ts, order, validation_fraction):
     return u, y
 
 
-def _residuals(theta, u, y, n):
-    a, b, c, d = theta[:n], theta[n:2 * n], theta[2 * n:3 * n], theta[3 * n]
-    v = scipy.signal.lfilter(np.r_[1.0, a], [1.0], y) - scipy.signal.lfilter(
-        np.r_[0.0, b], [1.0], u) - d
-    # The first n errors lack their past samples: leave them out rather than let them bias d.
-    return scipy.signal.lfilter([1.0], np.r_[1.0, c], v[n:])
+class _PredictionErrors:
+    """The one-step prediction errors ε(θ) of the estimation data, and their Jacobian.
+
+    ε = (A·y − B·u − d)/C, so ∂ε/∂a_i = q⁻ⁱy/C, ∂ε/∂b_i = −q⁻ⁱu/C, ∂ε/∂d = −1/C and
+    ∂ε/∂c_i = −q⁻ⁱε/C (ε taken as 0 before its first sample): one filter of the regressors,
+    where a finite-difference Jacobian would run the whole residual 3n + 2 times.  The
+    minimizer asks for the Jacobian where it has just evaluated ε, which is kept.
+    """
+
+    def __init__(self, u, y, n):
+        self._n = n
+        count = y.size - n
+        # The first n errors lack their past samples: leave them out rather than let them
+        # bias d.
+        self._output = y[n:]
+        self._regressors = np.array([y[n - i:n - i + count] for i in range(1, n + 1)]
+                                    + [-u[n - i:n - i + count] for i in range(1, n + 1)]
+                                    + [-np.ones(count)])
+        self._theta = self._errors = None
+
+    def _split(self, theta):
+        n = self._n
+        return theta[:2 * n], theta[2 * n:3 * n], theta[3 * n]
+
+    def residuals(self, theta):
+        """Return ε(θ)."""
+        if self._theta is not None and np.array_equal(theta, self._theta):
+            return self._errors
+        ab, c, d = self._split(theta)
+        n = self._n
+        equation_error = self._output + np.r_[ab, d] @ self._regressors[np.r_[0:2 * n, 2 * n]]
+        self._errors = scipy.signal.lfilter([1.0], np.r_[1.0, c], equation_error)
+        self._theta = np.array(theta)
+        return self._errors
+
+    def jacobian(self, theta):
+        """Return ∂ε/∂θ, columns in the order of θ (a, b, c, d)."""
+        errors = self.residuals(theta)
+        _, c, _ = self._split(theta)
+        n, count = self._n, errors.size
+        delayed = [-np.r_[np.zeros(i), errors[:count - i]] for i in range(1, n + 1)]
+        columns = np.vstack([self._regressors[:2 * n], delayed, self._regressors[2 * n:]])
+        return scipy.signal.lfilter([1.0], np.r_[1.0, c], columns, axis=1).T
 
 
 def _arx(u, y, n):
@@ -166,13 +203,13 @@ def simulated_output(result, u, y0=None, measured=None):
         y0 = measured[0]
     if y0 is not None:
         x0[0] = y0 - result.y_offset
-    system = result.discrete
-    response = control.forced_response(system, U=u, X0=x0)
-    simulated = np.asarray(response.outputs).ravel()
+    # The observer canonical form's state is lfilter's (transposed direct form II) state.
+    numerator, denominator = np.r_[0.0, result.b], np.r_[1.0, result.a]
+    simulated, _ = scipy.signal.lfilter(numerator, denominator, u, zi=x0)
     if measured is not None and result.order > 1:
+        zero = np.zeros_like(u)
         free = np.column_stack([
-            np.asarray(control.initial_response(system, T=response.time,
-                                                X0=np.eye(result.order)[i]).outputs).ravel()
+            scipy.signal.lfilter(numerator, denominator, zero, zi=np.eye(result.order)[i])[0]
             for i in range(1, result.order)])
         residual = np.asarray(measured, dtype=float) - result.y_offset - simulated
         unmeasured, *_ = np.linalg.lstsq(free, residual, rcond=None)
@@ -195,7 +232,9 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000):
     n = order
     arx = _arx(ue, ye, n)
     start = np.r_[arx[:2 * n], np.zeros(n), arx[2 * n]]
-    solution = scipy.optimize.least_squares(_residuals, start, args=(ue, ye, n), method='lm',
+    errors = _PredictionErrors(ue, ye, n)
+    solution = scipy.optimize.least_squares(errors.residuals, start, jac=errors.jacobian,
+                                            method='lm',
                                             max_nfev=max_evaluations, xtol=1e-12, ftol=1e-12)
     if not solution.success:
         raise FitError(f'the prediction-error minimization did not converge: '
