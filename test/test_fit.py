@@ -87,8 +87,8 @@ def test_the_prediction_error_jacobian_is_the_finite_difference_one():
 
 @pytest.mark.parametrize('order', [1, 2])
 def test_simulated_output_is_the_state_space_simulation(order):
-    plant = control.tf(0.01, [1.0, 3.0, 0.5]) if order == 2 else control.tf(0.001464,
-                                                                          [1.0, 0.3376])
+    denominator = [1.0, 3.0, 0.5] if order == 2 else [1.0, 0.3376]
+    plant = control.tf(0.01 if order == 2 else 0.001464, denominator)
     u, y = synthetic(control.c2d(plant, TS, 'zoh'), noise=1e-5)
     result = fit_pem(u, y, TS, order=order)
     x0 = np.r_[y[0] - result.y_offset, np.zeros(order - 1)]
