@@ -6,7 +6,8 @@ of |tick period − 10 ms| and of the law's compute time per tick, over that sec
 the median second and the worst).  An observer in this process timestamps every muscle_state and
 valve_voltage it receives: latency is the time from a measurement's arrival to the arrival of
 the next command, which includes the observer's own delivery delays (an upper bound on the
-controller's).  20 s per case.
+controller's).  20 s per case; the timer case also with ``realtime:=true`` (SCHED_FIFO 80 and
+locked memory where the OS grants them: the column says what it granted).
 """
 
 import time
@@ -42,11 +43,12 @@ class Observer(Node):
             self.diagnostics.append(values)
 
 
-def measure(trigger):
+def measure(trigger, realtime=False):
     with RosSession() as session:
         observer = session.add_node(Observer)
         session.start('simulator')
-        session.start('controller', {'trigger': trigger, 'reference.mode': 'step'})
+        session.start('controller', {'trigger': trigger, 'reference.mode': 'step',
+                                     'realtime': realtime})
         session.spin_until(lambda: len(observer.commands) >= 100, 120.0,
                            'discovery and start-up')
         observer.states.clear()
@@ -60,19 +62,20 @@ def measure(trigger):
     seconds = observer.diagnostics[1:]     # the first window overlaps the start-up
     jitter = [float(d[diagnostics.LOOP_JITTER_P99]) for d in seconds]
     compute = [float(d[diagnostics.COMPUTE_TIME_P99]) for d in seconds]
-    return jitter, compute, latency, commands.size
+    granted = seconds[-1].get('realtime', 'off') if seconds else 'off'
+    return jitter, compute, latency, commands.size, granted
 
 
 def run():
     rows = []
-    for trigger in ('timer', 'measurement'):
-        jitter, compute, latency, count = measure(trigger)
-        rows.append((trigger, str(count),
+    for trigger, realtime in (('timer', False), ('timer', True), ('measurement', False)):
+        jitter, compute, latency, count, granted = measure(trigger, realtime)
+        rows.append((trigger, granted, str(count),
                      f'{np.median(jitter) * 1e3:.3f} ms ({max(jitter) * 1e3:.3f} ms)',
                      f'{np.median(compute) * 1e6:.0f} µs ({max(compute) * 1e6:.0f} µs)',
                      f'{np.median(latency) * 1e3:.3f} ms',
                      f'{np.percentile(latency, 99) * 1e3:.3f} ms'))
-    header = ('trigger', 'commands', 'tick jitter p99: median s (worst s)',
+    header = ('trigger', 'realtime option', 'commands', 'tick jitter p99: median s (worst s)',
               'law compute p99: median s (worst s)',
               'latency median', 'latency p99')
     return 'Controller over DDS, real time, 100 Hz, 20 s', header, rows

@@ -19,9 +19,13 @@ PNG = b'\x89PNG\r\n\x1a\n'
 
 
 def reproduce(folder, ros_domain, **popen):
+    # Without ROS_DOMAIN_ID, as make reproduce runs: every run claims a domain of its own,
+    # and the closed-loop runs go side by side, one per core.
+    env = ros_domain.environment()
+    del env['ROS_DOMAIN_ID']
     return subprocess.Popen(
         [*PM_MUSCLE, 'reproduce', '--output', str(folder),
-         '--profile', 'quick'], env=ros_domain.environment(), stdout=subprocess.PIPE,
+         '--profile', 'quick'], env=env, stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT, text=True, **popen)
 
 

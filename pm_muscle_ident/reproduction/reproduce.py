@@ -20,9 +20,11 @@ and it resumes: finished stages are kept, the experiments stage keeps its finish
 only what an interruption cut short is redone (an interrupted bag is discarded, never used).
 """
 
+import concurrent.futures
 import dataclasses
 import datetime
 import math
+import multiprocessing
 import os
 import pathlib
 import time
@@ -36,6 +38,7 @@ from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_na
 from pm_muscle_ident.files.controller_file import save_controller_file
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
+from pm_muscle_ident.runtime import isolation
 from pm_muscle_sim.model import paper
 
 FORMAT = 'pm_muscle_reproduce/1'
@@ -247,6 +250,7 @@ class Reproduction:
         from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
         cases = self.cases()
         total = sum(len(c.runs) for c in cases) * len(self.laws)
+        pending = {}
         number = 0
         for case in cases:
             for law in self.laws:
@@ -256,10 +260,29 @@ class Reproduction:
                     where = f'{prefix} {number}/{total} {case.name} {law} {run.label}'
                     if bag.exists():
                         self.log(f'{where}: recorded earlier')
-                        continue
-                    wall = run_closed_loop(case, run, law, self.law_parameter(law), bag,
-                                           self.folder / 'logs')
-                    self.log(f'{where}: {wall:.1f} s')
+                    else:
+                        pending[where] = (case, run, law, self.law_parameter(law), bag,
+                                          self.folder / 'logs')
+        # Each run is one loop in lockstep, a core's work at most, on a domain of its own:
+        # as many run side by side as there are cores (their records do not depend on it).
+        # On the user's ROS_DOMAIN_ID they would share one domain, so they run one by one.
+        workers = 1 if isolation.user_domain() is not None else os.cpu_count() or 1
+        workers = min(len(pending), workers)
+        if workers <= 1:
+            for where, arguments in pending.items():
+                self.log(f'{where}: {run_closed_loop(*arguments):.1f} s')
+            return
+        context = multiprocessing.get_context('spawn')
+        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+            futures = {pool.submit(run_closed_loop, *arguments): where
+                       for where, arguments in pending.items()}
+            try:
+                for future in concurrent.futures.as_completed(futures):
+                    self.log(f'{futures[future]}: {future.result():.1f} s')
+            except BaseException:
+                for future in futures:
+                    future.cancel()
+                raise
 
     def _stage_sweep(self, prefix):
         specs = {law: self.law_parameter(law) for law in self.laws}

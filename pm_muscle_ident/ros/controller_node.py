@@ -38,7 +38,7 @@ from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, Reference
 from pm_muscle_control.core.watchdog import Watchdog
 from pm_muscle_ident.files.controller_file import law_from_spec
 from pm_muscle_ident.files.stamps import time_ns
-from pm_muscle_ident.ros import diagnostics, topics
+from pm_muscle_ident.ros import diagnostics, realtime, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
 
@@ -90,6 +90,10 @@ PARAMETERS = (
                   'or wave)', -1.0, 1.0, 'm', group=REFERENCE),
     ParameterSpec('reference.max_m', REFERENCE_RANGE_M[1], 'highest reference accepted (topic '
                   'or wave)', -1.0, 1.0, 'm', group=REFERENCE),
+    ParameterSpec('realtime', False, 'run the control loop with a SCHED_FIFO priority and locked '
+                  'memory where the OS permits (a warning where it does not)', read_only=True),
+    ParameterSpec('realtime_priority', 80, 'SCHED_FIFO priority of the control loop', 1, 98,
+                  read_only=True),
     ParameterSpec('autostart', True, 'configure and activate at start-up (false: start '
                   'unconfigured, disarmed, for a lifecycle manager or ros2 lifecycle set)',
                   read_only=True),
@@ -177,6 +181,14 @@ class ControllerNode(LifecycleNode):
         self._compute_times = []
         self._tick_periods = []
         self._last_tick_wall = None
+        self._realtime = 'off'
+        if values['realtime']:
+            status = realtime.enable_realtime(values['realtime_priority'])
+            self._realtime = str(status)
+            if status.problems:
+                self.get_logger().warning(f'real time requested, not obtained: {status}')
+            else:
+                self.get_logger().info(f'real time: {status}')
         self._connect()
         if values['autostart']:
             if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
@@ -236,10 +248,15 @@ class ControllerNode(LifecycleNode):
 
     def _connect(self):
         """Create the publishers, subscriptions, service, parameter callbacks and timers."""
+        # Deep histories: a recorder listening to a fast lockstep loop must lose nothing.
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
-                                                  topics.COMMAND_QOS)
+                                                  topics.RECORDED_COMMAND_QOS)
         self._tracked_pub = self.create_publisher(JointState, topics.TRACKED_REFERENCE,
-                                                  topics.COMMAND_QOS)
+                                                  topics.RECORDED_COMMAND_QOS)
+        self._command = Float64()
+        self._tracked = JointState(header=Header(frame_id=topics.JOINT_NAME),
+                                   name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],
+                                   effort=[0.0])
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                       topics.DIAGNOSTICS_QOS)
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
@@ -384,10 +401,10 @@ class ControllerNode(LifecycleNode):
             self._counts['saturated_ticks'] += 1
         stamp = (self._measurement_stamp if self._measurement_triggered
                  else self.get_clock().now().to_msg())
-        self._tracked_pub.publish(JointState(
-            header=Header(stamp=stamp, frame_id=topics.JOINT_NAME), name=[topics.JOINT_NAME],
-            position=[reference], velocity=[0.0], effort=[0.0]))
-        self._publish(output)
+        self._publish(output)    # the valve first: the loop waits for it, not for the record
+        self._tracked.header.stamp = stamp
+        self._tracked.position[0] = reference
+        self._tracked_pub.publish(self._tracked)
 
     def _law_fault(self, reference):
         # Never a NaN on the valve: vent, and start the law afresh from 0 V.
@@ -401,7 +418,8 @@ class ControllerNode(LifecycleNode):
 
     def _publish(self, voltage):
         self._output = voltage
-        self._command_pub.publish(Float64(data=voltage))
+        self._command.data = voltage
+        self._command_pub.publish(self._command)
 
     # Diagnostics --------------------------------------------------------------------------
 
@@ -441,6 +459,7 @@ class ControllerNode(LifecycleNode):
         }
         values.update({key: str(value) for key, value in self._counts.items()})
         values['active'] = str(self._active)
+        values['realtime'] = self._realtime
         level, message = self._status()
         self._faults_in_period = 0
         self._diagnostics_pub.publish(diagnostics.status_array(

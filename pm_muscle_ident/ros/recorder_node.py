@@ -7,8 +7,8 @@ settles, then drives ``valve_voltage`` with the PRBS for ``prbs.duration_s`` and
 ``valve_voltage``, ``muscle_state`` and ``muscle_pressure`` into a rosbag2 bag
 (:mod:`pm_muscle_ident.files.bags`: version 9, MCAP or sqlite3, the Jazzy type store, the
 offered QoS, the condition in the bag). The valve is answered measurement by measurement and
-every time stamp comes from the node clock, so with ``use_sim_time:=true`` and the simulator in
-lockstep an experiment runs deterministically and faster than real time.
+every message is recorded at its measurement's stamp (the node clock plays no part), so with
+the simulator in lockstep an experiment runs deterministically and faster than real time.
 
 With ``campaign:=true`` it runs the paper's nine conditions (2, 4, 8 kg × 4.5, 5.0, 5.5 bar)
 into ``output`` as a folder of bags, showing progress; otherwise one experiment into the bag

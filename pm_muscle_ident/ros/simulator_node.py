@@ -180,10 +180,12 @@ class SimulatorNode(Node):
 
     def _connect(self):
         """Create the publishers, the subscription, the service and the parameter callbacks."""
-        self._state_pub = self.create_publisher(
-            JointState, topics.MUSCLE_STATE, topics.MEASUREMENT_PUBLISHER_QOS)
-        self._pressure_pub = self.create_publisher(
-            FluidPressure, topics.MUSCLE_PRESSURE, topics.MEASUREMENT_PUBLISHER_QOS)
+        measurement_qos = (topics.LOCKSTEP_MEASUREMENT_PUBLISHER_QOS if self._lockstep
+                           else topics.MEASUREMENT_PUBLISHER_QOS)
+        self._make_messages()
+        self._state_pub = self.create_publisher(JointState, topics.MUSCLE_STATE, measurement_qos)
+        self._pressure_pub = self.create_publisher(FluidPressure, topics.MUSCLE_PRESSURE,
+                                                   measurement_qos)
         self._clock_pub = (self.create_publisher(ClockMsg, topics.CLOCK, topics.CLOCK_QOS)
                            if self._publish_clock else None)
         self._diagnostics_pub = self.create_publisher(
@@ -313,33 +315,49 @@ class SimulatorNode(Node):
 
     def _sim_stamp(self):
         """Return the stamp of the current period, as builtin_interfaces/Time."""
+        stamp = ClockMsg().clock
+        stamp.sec, stamp.nanosec = self._sim_stamp_parts()
+        return stamp
+
+    def _sim_stamp_parts(self):
         nanoseconds = self._step * self._period_ns
         if not self._publish_clock:
             nanoseconds += self._ros_start_ns
-        seconds, nanoseconds = divmod(nanoseconds, 1_000_000_000)
-        stamp = ClockMsg().clock
-        stamp.sec, stamp.nanosec = seconds, nanoseconds
-        return stamp
+        return divmod(nanoseconds, 1_000_000_000)
+
+    def _make_messages(self):
+        """Create the messages published every period, filled in place from then on.
+
+        A publication serializes its message at once, so one object per topic serves every
+        period; building new ones cost more than publishing them.
+        """
+        self._joint = JointState(name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],
+                                 effort=[0.0])
+        self._joint.header.frame_id = self._frame_id
+        self._pressure = FluidPressure()
+        self._pressure.header.frame_id = self._frame_id
+        self._clock_message = ClockMsg()
 
     def _publish_measurement(self):
-        stamp = self._sim_stamp()
+        seconds, nanoseconds = self._sim_stamp_parts()
         state = self._plant.state
-        joint = JointState()
-        joint.header.stamp = stamp
-        joint.header.frame_id = self._frame_id
-        joint.name = [topics.JOINT_NAME]
-        joint.position = [self._sensor.measure(state.contraction, self._step)]
-        joint.velocity = [state.velocity]
-        joint.effort = [muscle.contractile_force(state.pressure)]
-        pressure = FluidPressure()
-        pressure.header.stamp = stamp
-        pressure.header.frame_id = self._frame_id
-        pressure.fluid_pressure = units.gauge_to_absolute(state.pressure)
+        joint = self._joint
+        joint.header.stamp.sec, joint.header.stamp.nanosec = seconds, nanoseconds
+        joint.position[0] = self._sensor.measure(state.contraction, self._step)
+        joint.velocity[0] = state.velocity
+        joint.effort[0] = muscle.contractile_force(state.pressure)
         self._state_pub.publish(joint)
-        self._pressure_pub.publish(pressure)
-        if self._clock_pub is not None:
+        # Topics nobody listens to are not published: in lockstep every period counts.
+        if self._pressure_pub.get_subscription_count():
+            pressure = self._pressure
+            pressure.header.stamp.sec, pressure.header.stamp.nanosec = seconds, nanoseconds
+            pressure.fluid_pressure = units.gauge_to_absolute(state.pressure)
+            self._pressure_pub.publish(pressure)
+        if self._clock_pub is not None and self._clock_pub.get_subscription_count():
             # After the measurement, so that a node woken by this tick already has it queued.
-            self._clock_pub.publish(ClockMsg(clock=stamp))
+            clock = self._clock_message.clock
+            clock.sec, clock.nanosec = seconds, nanoseconds
+            self._clock_pub.publish(self._clock_message)
         self._last_publish_wall = self._steady_seconds()
 
     # Diagnostics --------------------------------------------------------------------------

@@ -7,6 +7,12 @@ would leave a default (reliable) subscriber, such as ``ros2 topic echo``, unmatc
 Subscribers that prefer fresh data over complete data subscribe with
 ``qos_profile_sensor_data`` (best effort).  Commands (``valve_voltage``, ``reference``) are
 reliable, keep last 10, as rclpy's default.
+
+A recorder that listens to a loop running many times faster than real time must not lose a
+message when it falls behind for a moment: the writers it records therefore keep the last
+:data:`RECORDED_HISTORY_DEPTH` samples for retransmission (the simulator's measurements in
+lockstep, the controller's commands and tracked references), and the recorder subscribes
+reliably, keeping all.  A writer never blocks on a keep-last history.
 """
 
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,
@@ -30,3 +36,16 @@ CLOCK_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 DIAGNOSTICS_QOS = QoSProfile(depth=10)
+
+RECORDED_HISTORY_DEPTH = 2000
+"""Samples a recorded writer keeps: 20 s at 100 Hz, a second of wall time at 20x real time."""
+LOCKSTEP_MEASUREMENT_PUBLISHER_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=RECORDED_HISTORY_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+RECORDED_COMMAND_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=RECORDED_HISTORY_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+RECORDER_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE)
+"""What a recorder subscribes with: every sample, in order."""

@@ -1,10 +1,11 @@
 """The paper's identification campaign through the real nodes: nine PRBS bags.
 
 The simulator (lockstep, publishing ``/clock``) and ``ident_recorder`` (``campaign:=true``,
-``resume:=true``, on sim time) run in their own processes on a domain of their own, as a user
-would start them; the recorder sets each condition on the simulator and answers every
-measurement, so the campaign runs deterministically and as fast as the two processes allow.
-Bags that an interrupted campaign left unfinished are discarded first and recorded again.
+``resume:=true``; it stamps with the measurements, so it needs no ``/clock``) run in their own
+processes on a domain of their own, as a user would start them; the recorder sets each
+condition on the simulator and answers every measurement, so the campaign runs
+deterministically and as fast as the two processes allow.  Bags that an interrupted campaign
+left unfinished are discarded first and recorded again.
 """
 
 import shutil
@@ -57,7 +58,7 @@ def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError):
         session.start('simulator', SIMULATOR_LOCKSTEP, name='ident_simulator')
         recorder = session.start(
             'ident_recorder', {'output': str(folder.resolve()), 'campaign': True,
-                               'resume': True, 'use_sim_time': True,
+                               'resume': True,
                                'prbs.duration_s': experiment.duration_s,
                                'settle_s': experiment.settle_s}, may_exit=True)
         session.spin_until(finished, CAMPAIGN_TIMEOUT_S, 'the campaign')

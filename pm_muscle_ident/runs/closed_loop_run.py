@@ -4,8 +4,8 @@ For each run of a case the simulator and the controller run in their own process
 ``ros2 run`` starts them, on a domain ID of their own: the simulator in lockstep publishing
 ``/clock``, the controller answering each measurement (``trigger:=measurement``) with the
 case's reference wave at the measurement's stamp.  A
-:class:`~pm_muscle_ident.ros.closed_loop_recorder.ClosedLoopRecorder` in this process sits in
-the loop and records it until the run has its N samples.  The simulator holds its first
+:class:`~pm_muscle_ident.ros.closed_loop_recorder.ClosedLoopRecorder` in this process listens
+to the loop and records it until the run has its N samples.  The simulator holds its first
 measurement until the controller and the recorder subscribe, and the run starts at the
 controller's first answer.
 """
@@ -16,8 +16,7 @@ import shutil
 import time
 
 from pm_muscle_ident.files.bags import JournalBagWriter, partial_path
-from pm_muscle_ident.ros import topics
-from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder, CONTROLLER_VOLTAGE
+from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 from pm_muscle_ident.runtime.session import RosSession
 
 STARTUP_TIMEOUT_S = 60.0
@@ -45,7 +44,9 @@ def run_condition(case, run, law_label, law):
 def node_parameters(case, run, law):
     """Return the (controller, simulator) parameters of one closed-loop run."""
     rate = 1.0 / case.sample_time_s
-    # On sim time the watchdog counts simulated periods, as lockstep needs.
+    # On sim time the watchdog counts simulated periods, as lockstep needs: on wall time the
+    # controller would vent before the first measurement, and those commands would step the
+    # simulator.  (Its /clock costs the loop about half its speed: measured, kept.)
     controller = {'law': str(law), 'use_sim_time': True, 'trigger': 'measurement',
                   'rate_hz': rate, **run.controller_parameters()}
     simulator = {'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
@@ -89,16 +90,18 @@ def _record(case, run, law, writer, log_dir, name, wall_timeout):
     """Run the nodes and the recorder until ``writer`` holds the whole run."""
     controller_parameters, simulator_parameters = node_parameters(case, run, law)
     with RosSession(log_dir, events=True, error=ClosedLoopRunError) as session:
-        recorder = session.add_node(ClosedLoopRecorder, writer, case.samples)
-        # The controller first: the recorder must know its command publisher before it
-        # subscribes the measurements, for which the simulator holds its first one
-        # (lockstep_subscribers), or the first command could be lost.
-        session.start('controller', controller_parameters, name=f'{name}.controller',
-                      remaps={topics.VALVE_VOLTAGE: CONTROLLER_VOLTAGE})
+        period_ns = int(round(case.sample_time_s * 1e9))
+        recorder = session.add_node(ClosedLoopRecorder, writer, case.samples, period_ns)
+        # The controller first: the recorder must know its publishers before the simulator,
+        # which holds its first measurement for the controller and the recorder
+        # (lockstep_subscribers), starts the loop, or the first command could be missed.
+        session.start('controller', controller_parameters, name=f'{name}.controller')
         session.spin_until(recorder.controller_is_up, STARTUP_TIMEOUT_S, 'the controller')
         session.start('simulator', simulator_parameters, name=f'{name}.simulator')
-        recorder.attach_measurements()
-        session.spin_until(lambda: recorder.done, wall_timeout, 'the run to finish')
+        session.spin_until(lambda: recorder.done or recorder.failure, wall_timeout,
+                           'the run to finish')
+        if recorder.failure:
+            raise ClosedLoopRunError(f'the recording is incomplete: {recorder.failure}')
         if recorder.lockstep_timeouts:
             raise ClosedLoopRunError(
                 f'the loop stalled: the simulator advanced {recorder.lockstep_timeouts} '

@@ -1,0 +1,77 @@
+"""The peer of the lockstep benchmark: a bare rclpy ping-pong between two processes.
+
+``pingpong.py pong EXECUTOR SECONDS`` answers every ``ping`` (std_msgs/Float64, reliable) on
+``pong`` for SECONDS; ``pingpong.py ping EXECUTOR COUNT`` sends pings until the first answer
+(discovery done), then COUNT round trips one after the other, one ping in flight, and prints the round trips per
+second.  EXECUTOR is ``single`` (SingleThreadedExecutor) or ``events``
+(rclpy.experimental.EventsExecutor, spun with spin_once: its spin() busy-waits without
+answering here).  Nodes without parameter services, as lean as rclpy allows: one round trip per
+control period makes this the ceiling of a lockstep loop of two processes.
+"""
+
+import sys
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Float64
+
+QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+EXECUTORS = {'single': SingleThreadedExecutor, 'events': EventsExecutor}
+
+
+def _node(name, kind):
+    rclpy.init()
+    node = rclpy.create_node(name, start_parameter_services=False)
+    executor = EXECUTORS[kind]()
+    executor.add_node(node)
+    return node, executor
+
+
+def pong(kind, seconds):
+    node, executor = _node('bench_pong', kind)
+    publisher = node.create_publisher(Float64, 'pong', QOS)
+    node.create_subscription(Float64, 'ping', publisher.publish, QOS)
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.1)
+
+
+def ping(kind, count):
+    node, executor = _node('bench_ping', kind)
+    publisher = node.create_publisher(Float64, 'ping', QOS)
+    message = Float64()
+    answers = []
+    measuring = []
+
+    def on_pong(reply):
+        answers.append(time.perf_counter())
+        if measuring and len(answers) <= count:
+            publisher.publish(message)     # one ping in flight: the next when it returns
+    node.create_subscription(Float64, 'pong', on_pong, QOS)
+    deadline = time.monotonic() + 30.0
+    while not answers:       # until the pong answers: both directions matched
+        if time.monotonic() > deadline:
+            raise SystemExit('no answer from the pong within 30 s')
+        publisher.publish(message)
+        executor.spin_once(timeout_sec=0.05)
+    drain = time.monotonic() + 0.5      # the other discovery pings' answers
+    while time.monotonic() < drain:
+        executor.spin_once(timeout_sec=0.05)
+    answers.clear()
+    measuring.append(True)
+    start = time.perf_counter()
+    publisher.publish(message)
+    while len(answers) < count:
+        executor.spin_once(timeout_sec=1.0)
+    print(f'{count / (answers[count - 1] - start):.1f}')
+
+
+if __name__ == '__main__':
+    role, kind, amount = sys.argv[1], sys.argv[2], sys.argv[3]
+    if role == 'pong':
+        pong(kind, float(amount))
+    else:
+        ping(kind, int(amount))
