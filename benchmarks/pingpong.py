@@ -2,8 +2,8 @@
 
 ``pingpong.py pong EXECUTOR SECONDS`` answers every ``ping`` (std_msgs/Float64, reliable) on
 ``pong`` for SECONDS; ``pingpong.py ping EXECUTOR COUNT`` sends pings until the first answer
-(discovery done), then COUNT round trips one after the other, one ping in flight, and prints the round trips per
-second.  EXECUTOR is ``single`` (SingleThreadedExecutor) or ``events``
+(discovery done), then COUNT round trips one after the other, one ping in flight, and prints
+the round trips per second.  EXECUTOR is ``single`` (SingleThreadedExecutor) or ``events``
 (rclpy.experimental.EventsExecutor, spun with spin_once: its spin() busy-waits without
 answering here).  Nodes without parameter services, as lean as rclpy allows: one round trip per
 control period makes this the ceiling of a lockstep loop of two processes.

@@ -6,6 +6,7 @@ import sys
 import rclpy
 import rclpy.exceptions
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.signals import SignalHandlerOptions
 
 EXIT_CONFIGURATION = 2
@@ -19,8 +20,14 @@ class ConfigurationError(RuntimeError):
     """A node's start-up parameters are inconsistent; the message says how."""
 
 
-def run_node(node_class, name, args=None):
+def run_node(node_class, name, args=None, events=False):
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
+
+    ``events`` spins it with rclpy's ``EventsExecutor``, which takes each message as it comes
+    instead of rebuilding a wait set of every entity each turn: about twice the lockstep rate
+    of a node with parameter services.  Only for nodes whose timers run on the steady clock:
+    under it, a controller's timers on simulated time fired out of turn with its
+    measurements (its watchdog tripped in lockstep).
 
     The signals only set a flag that the spin loop checks between callbacks, and the node is
     destroyed (closing what it writes) before the context shuts down: rclpy's own handlers
@@ -36,7 +43,7 @@ def run_node(node_class, name, args=None):
     node = None
     try:
         node = node_class()
-        executor = SingleThreadedExecutor()
+        executor = EventsExecutor() if events else SingleThreadedExecutor()
         executor.add_node(node)
         while not stop and rclpy.ok():
             executor.spin_once(timeout_sec=_POLL_S)

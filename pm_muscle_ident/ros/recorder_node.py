@@ -259,7 +259,7 @@ class _Runner(RecorderNode):
 def main(args=None):
     """Run the experiments; return the exit status (0 when every bag was written)."""
     try:
-        return run_node(_Runner, NODE_NAME, args)
+        return run_node(_Runner, NODE_NAME, args, events=True)
     except SystemExit as done:
         return done.code
 

@@ -400,7 +400,7 @@ class SimulatorNode(Node):
 
 def main(args=None):
     """Run the node until SIGINT or SIGTERM; return the exit status."""
-    return run_node(SimulatorNode, NODE_NAME, args)
+    return run_node(SimulatorNode, NODE_NAME, args, events=True)
 
 
 if __name__ == '__main__':
