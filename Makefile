@@ -30,8 +30,12 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
-bench: $(STAMP)
+bench: $(STAMP) $(VENV)/.bench-installed
 	$(PY) benchmarks/run_all.py
+
+$(VENV)/.bench-installed: benchmarks/requirements.txt $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r benchmarks/requirements.txt
+	touch $@
 
 calibrate: $(STAMP)
 	$(PY) scripts/calibrate_valve.py

@@ -1,8 +1,10 @@
 """Benchmark: compute time of the control laws per tick, and of the robust-control toolkit.
 
 Per-tick times are the median over repeated runs of 20,000 updates; the synthesis and metric
-times the median of repeated calls.  The 6-state case is a random stable 2x2 plant (seed 0),
-standing in for SLICOT's SB10ID example, whose data are not available here.
+times the median of repeated calls.  The first-order gaps are timed beside the general
+algorithms they replace for first-order plants (still used for every other plant).  The
+6-state case is a random stable 2x2 plant (seed 0), standing in for SLICOT's SB10ID example,
+whose data are not available here.
 """
 
 import statistics
@@ -11,6 +13,7 @@ import time
 import control
 import numpy as np
 
+from pm_muscle_control.core import robust
 from pm_muscle_control.core.laws import paper_hinf, paper_pid
 from pm_muscle_control.core.robust import gapmetric, ncfsyn, select_nominal
 
@@ -46,7 +49,12 @@ def run():
         ('PID law, one tick', law_tick(paper_pid(TS)), 20000, 1e6, 'µs'),
         ('ncfsyn(G2, 49.86/s)', lambda: ncfsyn(plants[1], 49.86 / s), 20, 1e3, 'ms'),
         ('gapmetric(G1, G2)', lambda: gapmetric(plants[0], plants[1]), 20, 1e3, 'ms'),
-        ('select_nominal(Table 1), 36 pairs', lambda: select_nominal(plants), 1, 1e3, 'ms'),
+        ('gapmetric(G1, G2), general algorithms (previous)',
+         lambda: general_gaps(plants[0], plants[1]), 3, 1e3, 'ms'),
+        ('select_nominal(Table 1), 36 pairs', lambda: select_nominal(plants), 3, 1e3, 'ms'),
+        ('select_nominal(Table 1), general algorithms (previous)',
+         lambda: [general_gaps(p, q) for i, p in enumerate(plants) for q in plants[i + 1:]],
+         1, 1e3, 'ms'),
         ('ncfsyn, 6-state 2x2 plant', lambda: ncfsyn(six_state), 10, 1e3, 'ms'),
         ('gapmetric, 6-state 2x2 plants', lambda: gapmetric(six_state, 1.1 * six_state), 5,
          1e3, 'ms'),
@@ -58,6 +66,11 @@ def run():
                      f'{low * scale:.3g}-{high * scale:.3g} {unit}'))
     return ('Control laws and robust-control toolkit', ('operation', 'time (median)',
                                                         f'range of {REPEATS} runs'), rows)
+
+
+def general_gaps(P1, P2):
+    """Return the gaps by the two-block H∞ bisection and the frequency sweep, as before."""
+    return robust._general_gaps(control.ss(P1), control.ss(P2), 1e-3)
 
 
 def _stable_six_state():

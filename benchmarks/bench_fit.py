@@ -1,37 +1,118 @@
-"""Benchmark: time of the first-order prediction-error fit against the number of samples.
+"""Benchmark: the first-order prediction-error fit, its growth with the record, and its peers.
 
 Synthetic data: Table 1's G2 (in m/V) under a 0/10 V PRBS (clock 1 s) with 0.05 mm of output
-noise; median of repeated fits.  Goal: 12,000 samples in under 0.1 s, linear growth.
+noise; median of repeated fits.  On the 12,000-sample record (the paper's 120 s at 100 Hz) the
+same fit is timed beside its peers, each identifying b/(s + a) from the identical record:
+
+* the previous implementation of ``fit_pem`` (finite-difference Jacobian, the simulated output
+  by ``control.forced_response``), rebuilt here from the same residual;
+* SIPPY (``sippy-unipi``, benchmarks/requirements.txt): N4SID of order 1 and its output-error
+  model OE(1, 1), both on mean-centred data as ours.
+
+Each row gives the b and a it found (continuous time, ZOH), for the same accuracy.
 """
 
+import math
 import statistics
 import time
+import warnings
 
 import control
 import numpy as np
+import scipy.optimize
 
-from pm_muscle_ident.core.fit import fit_pem
+from pm_muscle_ident.core import fit
 from pm_muscle_ident.core.prbs import prbs
 
 TS = 0.01
+TRUTH = (0.001464, 0.3376)
+
+
+def record(samples):
+    truth = control.c2d(control.tf(TRUTH[0], [1.0, TRUTH[1]]), TS, 'zoh')
+    u = prbs(samples, clock_period=100, levels=(0.0, 10.0), seed=3)
+    y = np.asarray(control.forced_response(truth, U=u).outputs).ravel()
+    return u, y + np.random.default_rng(0).normal(0.0, 5e-5, samples)
+
+
+def timed(function, repeats):
+    times, result = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def continuous(b, pole):
+    """Return (b, a) of b/(s + a) from the discrete b/(z − pole) at TS (ZOH)."""
+    a = -math.log(pole) / TS
+    return b * a / (1.0 - pole), a
+
+
+def ours(u, y):
+    return fit.first_order_coefficients(fit.fit_pem(u, y, TS).continuous)
+
+
+def previous(u, y):
+    """Fit as it was done before: finite differences for the Jacobian, output by dlsim."""
+    split = int(round(u.size * 0.7))
+    ue, ye = u[:split] - u[:split].mean(), y[:split] - y[:split].mean()
+    arx = fit._arx(ue, ye, 1)
+    errors = fit._PredictionErrors(ue, ye, 1)
+    solution = scipy.optimize.least_squares(errors.residuals, np.r_[arx[:2], 0.0, arx[2]],
+                                            method='lm', xtol=1e-12, ftol=1e-12)
+    a1, b1 = solution.x[:2]
+    system = control.ss(-a1, b1, 1.0, 0.0, TS)
+    control.forced_response(system, U=u[split:] - u[:split].mean())   # the held-out figure
+    return continuous(b1, -a1)
+
+
+def sippy(method):
+    from sippy_unipi import system_identification
+
+    def identify(u, y):
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore')
+            if method == 'N4SID':
+                model = system_identification(y, u, 'N4SID', tsample=TS, centering='MeanVal',
+                                              SS_fixed_order=1)
+                A, B, C = (float(np.ravel(m)[0]) for m in (model.A, model.B, model.C))
+                return continuous(B * C, A)
+            model = system_identification(y, u, 'OE', tsample=TS, centering='MeanVal',
+                                          OE_orders=[1, 1, 0])
+        num = np.trim_zeros(np.ravel(model.G.num[0][0]), 'f')
+        den = np.ravel(model.G.den[0][0])
+        return continuous(float(num[-1] / den[0]), float(-den[-1] / den[0]))
+    return identify
 
 
 def run():
-    truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
     rows = []
     for samples, repeats in ((10 ** 4, 7), (12000, 7), (10 ** 5, 5), (10 ** 6, 3)):
-        u = prbs(samples, clock_period=100, levels=(0.0, 10.0), seed=3)
-        y = np.asarray(control.forced_response(truth, U=u).outputs).ravel()
-        y = y + np.random.default_rng(0).normal(0.0, 5e-5, samples)
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            fit_pem(u, y, TS)
-            times.append(time.perf_counter() - start)
-        median = statistics.median(times)
-        rows.append((f'{samples:,}', f'{median * 1e3:.1f} ms',
-                     f'{median / samples * 1e9:.0f} ns', f'{repeats}'))
-    return ('First-order PEM fit', ('samples', 'time (median)', 'per sample', 'runs'), rows)
+        u, y = record(samples)
+        median, _ = timed(lambda: fit.fit_pem(u, y, TS), repeats)
+        rows.append(('fit_pem', f'{samples:,}', f'{median * 1e3:.1f} ms',
+                     f'{median / samples * 1e9:.0f} ns', '', '', f'{repeats}'))
+    u, y = record(12000)
+    base, (b, a) = timed(lambda: ours(u, y), 7)
+    rows.append(('fit_pem (this)', '12,000', f'{base * 1e3:.1f} ms', '', f'{b:.6f}',
+                 f'{a:.4f}', '7'))
+    peers = (('fit_pem (previous)', previous, 7), ('SIPPY N4SID(1)', sippy('N4SID'), 3),
+             ('SIPPY OE(1, 1)', sippy('OE'), 3))
+    for name, identify, repeats in peers:
+        try:
+            median, (b, a) = timed(lambda: identify(u, y), repeats)
+        except ImportError:
+            rows.append((name, '12,000', 'not installed (pip install -r '
+                         'benchmarks/requirements.txt)', '', '', '', ''))
+            continue
+        rows.append((name, '12,000', f'{median * 1e3:.1f} ms ({median / base:.0f}x ours)', '',
+                     f'{b:.6f}', f'{a:.4f}', f'{repeats}'))
+    rows.append(('truth', '', '', '', f'{TRUTH[0]:.6f}', f'{TRUTH[1]:.4f}', ''))
+    return ('First-order PEM fit, and its peers on the same record',
+            ('fit', 'samples', 'time (median)', 'per sample', 'b [m/(V s)]', 'a [1/s]',
+             'runs'), rows)
 
 
 if __name__ == '__main__':

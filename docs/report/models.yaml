@@ -8,88 +8,88 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.14341542154696707
+  - 0.14341542156338807
   denominator:
   - 1.0
-  - 0.34233308594453354
-  fit_percent: 74.69851759579336
+  - 0.3423330860835311
+  fit_percent: 74.69851759605774
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.141810406829418
+  - 0.14181040685323787
   denominator:
   - 1.0
-  - 0.34804876728623096
-  fit_percent: 69.96065238049182
+  - 0.3480487675958377
+  fit_percent: 69.96065238107508
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.1255006537598783
+  - 0.12550065377428857
   denominator:
   - 1.0
-  - 0.3385157647910642
-  fit_percent: 56.945748597868274
+  - 0.3385157648902314
+  fit_percent: 56.94574860337571
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14973289856736607
+  - 0.14973289857654265
   denominator:
   - 1.0
-  - 0.3353182094986809
-  fit_percent: 74.49201163489809
+  - 0.33531820949200836
+  fit_percent: 74.49201163688697
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14885911393219442
+  - 0.14885911395969292
   denominator:
   - 1.0
-  - 0.3402447240373104
-  fit_percent: 70.48120090458166
+  - 0.34024472436805897
+  fit_percent: 70.4812009028469
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.1339825756950442
+  - 0.1339825757122034
   denominator:
   - 1.0
-  - 0.3345476037288052
-  fit_percent: 58.434569128707125
+  - 0.33454760421886237
+  fit_percent: 58.43456914261983
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.15585227313213576
+  - 0.15585227314344985
   denominator:
   - 1.0
-  - 0.32905041227263604
-  fit_percent: 74.30541281319478
+  - 0.329050412300071
+  fit_percent: 74.30541281412786
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.15529559945542426
+  - 0.15529559947303015
   denominator:
   - 1.0
-  - 0.3323532975962883
-  fit_percent: 70.86195669816942
+  - 0.33235329772738537
+  fit_percent: 70.8619566977683
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1411961185752587
+  - 0.14119611853856584
   denominator:
   - 1.0
-  - 0.32888210107669585
-  fit_percent: 59.487228738290554
+  - 0.3288821005447958
+  fit_percent: 59.48722872402266

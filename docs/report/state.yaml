@@ -2,30 +2,30 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 157.52
+    wall_s: 78.66
     done: true
-    finished: '2026-12-14T18:49:45+00:00'
+    finished: '2026-12-14T21:30:30+00:00'
   fits:
-    wall_s: 3.98
+    wall_s: 5.03
     done: true
-    finished: '2026-12-14T18:49:49+00:00'
+    finished: '2026-12-14T21:30:35+00:00'
   gaps:
-    wall_s: 1.73
+    wall_s: 0.03
     done: true
-    finished: '2026-12-14T18:49:51+00:00'
+    finished: '2026-12-14T21:30:35+00:00'
   design:
-    wall_s: 3.94
+    wall_s: 4.62
     done: true
-    finished: '2026-12-14T18:49:55+00:00'
+    finished: '2026-12-14T21:30:40+00:00'
   experiments:
-    wall_s: 537.21
+    wall_s: 286.79
     done: true
-    finished: '2026-12-14T18:58:52+00:00'
+    finished: '2026-12-14T21:35:27+00:00'
   sweep:
-    wall_s: 59.57
+    wall_s: 59.29
     done: true
-    finished: '2026-12-14T18:59:52+00:00'
+    finished: '2026-12-14T21:36:26+00:00'
   report:
-    wall_s: 26.71
+    wall_s: 27.25
     done: true
-    finished: '2026-12-14T19:00:18+00:00'
+    finished: '2026-12-14T21:36:53+00:00'
