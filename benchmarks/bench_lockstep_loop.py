@@ -35,8 +35,11 @@ def ping_pong(kind):
             done = subprocess.run([sys.executable, PINGPONG, 'ping', kind, str(ROUND_TRIPS)],
                                   env=env, capture_output=True, text=True, timeout=120)
         finally:
-            pong.kill()
-            pong.wait()
+            try:
+                pong.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pong.kill()
+                pong.wait()
     if done.returncode != 0:
         raise RuntimeError(f'ping-pong ({kind}) failed: {done.stderr.strip()[-300:]}')
     return float(done.stdout.split()[-1])

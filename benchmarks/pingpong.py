@@ -30,13 +30,27 @@ def _node(name, kind):
     return node, executor
 
 
+STOP = -1.0
+"""The ping that ends the pong (a killed process would leave its shared memory behind)."""
+
+
 def pong(kind, seconds):
     node, executor = _node('bench_pong', kind)
     publisher = node.create_publisher(Float64, 'pong', QOS)
-    node.create_subscription(Float64, 'ping', publisher.publish, QOS)
+    stop = []
+
+    def on_ping(message):
+        if message.data == STOP:
+            stop.append(True)
+        else:
+            publisher.publish(message)
+    node.create_subscription(Float64, 'ping', on_ping, QOS)
     deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
+    while not stop and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.1)
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown()
 
 
 def ping(kind, count):
@@ -66,7 +80,13 @@ def ping(kind, count):
     publisher.publish(message)
     while len(answers) < count:
         executor.spin_once(timeout_sec=1.0)
-    print(f'{count / (answers[count - 1] - start):.1f}')
+    rate = count / (answers[count - 1] - start)
+    publisher.publish(Float64(data=STOP))
+    executor.spin_once(timeout_sec=0.2)
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown()
+    print(f'{rate:.1f}')
 
 
 if __name__ == '__main__':

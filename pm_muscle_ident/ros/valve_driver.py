@@ -22,7 +22,8 @@ class ValveDriver(Node):
 
     def __init__(self, command, node_name='pm_muscle_valve_driver', **kwargs):
         """Create the driver; ``command`` maps (t [s], y [m]) to a voltage [V]."""
-        super().__init__(node_name, **kwargs)
+        # An internal node: no parameter services to wait on in every spin.
+        super().__init__(node_name, start_parameter_services=False, **kwargs)
         self._command = command
         self.samples = []
         self._publisher = self.create_publisher(Float64, topics.VALVE_VOLTAGE,

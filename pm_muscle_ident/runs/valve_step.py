@@ -39,7 +39,8 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
     # The first measurement waits for the driver, so the record starts at t = 0.
     parameters = dict(simulator_parameters or {}, publish_clock=True, lockstep=True,
                       lockstep_subscribers=1)
-    with RosSession(log_dir) as session:
+    # The driver has no timer: the EventsExecutor serves it.
+    with RosSession(log_dir, events=True) as session:
         driver = session.add_node(ValveDriver, lambda t, y: voltage if t >= step_time else 0.0)
         simulator = session.start('simulator', parameters)
         start = time.monotonic()
