@@ -1,0 +1,73 @@
+"""The closed-loop recorder's bookkeeping: the run's window, the pairing, a lost sample named."""
+
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64
+
+from pm_muscle_ident.ros import topics
+from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
+
+PERIOD_NS = 10_000_000
+
+
+class ListWriter:
+    """Stands in for the bag writer: keeps (topic, stamp, data)."""
+
+    def __init__(self):
+        self.records = []
+
+    def write(self, topic, stamp, data):
+        self.records.append((topic, stamp, data))
+
+
+def stamped(message_type, stamp_ns, **fields):
+    message = message_type(**fields)
+    message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp_ns, 10 ** 9)
+    return serialize_message(message)
+
+
+def feed_period(recorder, k, start_ns=5 * 10 ** 9, skip=()):
+    stamp = start_ns + k * PERIOD_NS
+    if 'state' not in skip:
+        recorder._on_state(stamped(JointState, stamp, position=[0.01]))
+    if 'pressure' not in skip:
+        recorder._on_pressure(stamped(FluidPressure, stamp, fluid_pressure=2e5))
+    if 'reference' not in skip:
+        recorder._on_reference(stamped(JointState, stamp, position=[0.02]))
+    if 'command' not in skip:
+        recorder._on_command(serialize_message(Float64(data=float(k))))
+
+
+def test_a_whole_run_is_recorded_within_its_window_and_paired(ros):
+    writer = ListWriter()
+    recorder = ros.node(ClosedLoopRecorder, writer, 5, PERIOD_NS)
+    for k in range(7):          # two periods more than the run: left out
+        feed_period(recorder, k)
+    assert recorder.done and recorder.failure is None
+    by_topic = {}
+    for topic, stamp, data in writer.records:
+        by_topic.setdefault(topic, []).append((stamp, data))
+    assert {topic: len(v) for topic, v in by_topic.items()} == {
+        topics.MUSCLE_STATE: 5, topics.MUSCLE_PRESSURE: 5, topics.TRACKED_REFERENCE: 5,
+        topics.VALVE_VOLTAGE: 5}
+    # the k-th command is stamped with the k-th reference
+    commands = by_topic[topics.VALVE_VOLTAGE]
+    assert [stamp for stamp, _ in commands] == [5 * 10 ** 9 + k * PERIOD_NS for k in range(5)]
+    assert commands[3][1] == serialize_message(Float64(data=3.0))
+
+
+def test_a_lost_measurement_fails_the_run_with_its_time(ros):
+    recorder = ros.node(ClosedLoopRecorder, ListWriter(), 5, PERIOD_NS)
+    feed_period(recorder, 0)
+    feed_period(recorder, 1, skip=('state',))
+    feed_period(recorder, 2)
+    assert recorder.failure == (f'{topics.MUSCLE_STATE}: the sample of 0.01 s was lost (the '
+                                'recorder fell behind the loop)')
+    assert not recorder.done
+
+
+def test_a_lost_reference_fails_the_run(ros):
+    recorder = ros.node(ClosedLoopRecorder, ListWriter(), 5, PERIOD_NS)
+    for k in range(4):
+        feed_period(recorder, k, skip=('reference',) if k == 2 else ())
+    assert recorder.failure.startswith(f'{topics.TRACKED_REFERENCE}: the sample of 0.02 s')
