@@ -2,7 +2,8 @@
 
 Subscribes ``valve_voltage`` (std_msgs/Float64, V); publishes ``muscle_state``
 (sensor_msgs/JointState, m and m/s), ``muscle_pressure`` (sensor_msgs/FluidPressure, absolute
-Pa), ``/diagnostics`` at 1 Hz and, with ``publish_clock:=true``, ``/clock``.
+Pa), ``/diagnostics`` at 1 Hz and, with ``publish_clock:=true``, ``/clock``; the pressure and
+the clock only while something subscribes them (in lockstep every period counts).
 
 Time runs in one of three modes:
 
