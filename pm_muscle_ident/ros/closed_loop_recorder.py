@@ -121,8 +121,10 @@ class ClosedLoopRecorder(Node):
                 self._references_complete_at = time.monotonic()
 
     def _on_command(self, data):
-        # The controller publishes nothing before it answers the first measurement, and a
-        # period's reference before its command: every command received is the run's.
+        # On simulated time the controller publishes nothing before it answers the run's
+        # first measurement, so every command is the run's, kept even when it arrives before
+        # its reference (the controller sends the command first; the two topics are not
+        # ordered with each other).
         if self._recorded[topics.VALVE_VOLTAGE] + len(self._commands) < self._samples:
             self._commands.append(data)
             self._pair()
