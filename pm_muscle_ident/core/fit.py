@@ -127,8 +127,7 @@ class _PredictionErrors:
         if self._theta is not None and np.array_equal(theta, self._theta):
             return self._errors
         ab, c, d = self._split(theta)
-        n = self._n
-        equation_error = self._output + np.r_[ab, d] @ self._regressors[np.r_[0:2 * n, 2 * n]]
+        equation_error = self._output + np.r_[ab, d] @ self._regressors
         self._errors = scipy.signal.lfilter([1.0], np.r_[1.0, c], equation_error)
         self._theta = np.array(theta)
         return self._errors

@@ -250,9 +250,9 @@ class ControllerNode(LifecycleNode):
         """Create the publishers, subscriptions, service, parameter callbacks and timers."""
         # Deep histories: a recorder listening to a fast lockstep loop must lose nothing.
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
-                                                  topics.RECORDED_COMMAND_QOS)
+                                                  topics.RECORDED_PUBLISHER_QOS)
         self._tracked_pub = self.create_publisher(JointState, topics.TRACKED_REFERENCE,
-                                                  topics.RECORDED_COMMAND_QOS)
+                                                  topics.RECORDED_PUBLISHER_QOS)
         self._command = Float64()
         self._tracked = JointState(header=Header(frame_id=topics.JOINT_NAME),
                                    name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],

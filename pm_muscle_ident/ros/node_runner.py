@@ -24,10 +24,11 @@ def run_node(node_class, name, args=None, events=False):
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
 
     ``events`` spins it with rclpy's ``EventsExecutor``, which takes each message as it comes
-    instead of rebuilding a wait set of every entity each turn: about twice the lockstep rate
-    of a node with parameter services.  Only for nodes whose timers run on the steady clock:
-    under it, a controller's timers on simulated time fired out of turn with its
-    measurements (its watchdog tripped in lockstep).
+    instead of rebuilding a wait set of every entity each turn (the simulator in lockstep:
+    37x against 19.6x real time, measured once on a quiet VM; no difference at a slow hour).
+    Only for nodes whose timers run on the steady clock: under it, a controller's timers on
+    simulated time fired out of turn with its measurements (its watchdog tripped in
+    lockstep).
 
     The signals only set a flag that the spin loop checks between callbacks, and the node is
     destroyed (closing what it writes) before the context shuts down: rclpy's own handlers

@@ -181,7 +181,7 @@ class SimulatorNode(Node):
 
     def _connect(self):
         """Create the publishers, the subscription, the service and the parameter callbacks."""
-        measurement_qos = (topics.LOCKSTEP_MEASUREMENT_PUBLISHER_QOS if self._lockstep
+        measurement_qos = (topics.RECORDED_PUBLISHER_QOS if self._lockstep
                            else topics.MEASUREMENT_PUBLISHER_QOS)
         self._make_messages()
         self._state_pub = self.create_publisher(JointState, topics.MUSCLE_STATE, measurement_qos)

@@ -39,12 +39,10 @@ DIAGNOSTICS_QOS = QoSProfile(depth=10)
 
 RECORDED_HISTORY_DEPTH = 2000
 """Samples a recorded writer keeps: 20 s at 100 Hz, a second of wall time at 20x real time."""
-LOCKSTEP_MEASUREMENT_PUBLISHER_QOS = QoSProfile(
+RECORDED_PUBLISHER_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=RECORDED_HISTORY_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-RECORDED_COMMAND_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=RECORDED_HISTORY_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+"""What a recorded writer publishes with (measurements in lockstep, commands, references)."""
 RECORDER_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE)
