@@ -3,7 +3,7 @@
 #   make test       the whole test suite (lint, cores, nodes over topics, the colcon build)
 #   make demo       a valve step on the simulator node over ROS topics, summarized
 #   make bench      the benchmarks whose results the README reports
-#   make calibrate  re-check the valve calibration against Table 1 (docs/calibration.md)
+#   make calibrate  re-check the rig calibration against Table 1 and Tables 3-5 (docs/calibration.md)
 # Each creates the virtual environment .venv from requirements.txt when it is missing.
 
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
@@ -38,7 +38,7 @@ $(VENV)/.bench-installed: benchmarks/requirements.txt $(STAMP)
 	touch $@
 
 calibrate: $(STAMP)
-	$(PY) scripts/calibrate_valve.py
+	$(PY) scripts/calibrate.py
 
 venv: $(STAMP)
 

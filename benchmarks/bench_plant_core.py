@@ -1,7 +1,9 @@
 """Benchmark: simulated seconds per wall second of the plant core (no ROS).
 
-A 60 s experiment in 10 ms control periods, at each load and internal rate, repeated;
-the table gives the median real-time factor and the spread over the repetitions.
+A 60 s experiment in 10 ms control periods, at each load and internal rate, on the ideal
+model and on the realistic one (every effect on: friction, valve dead band and hysteresis,
+supply droop, transport delay), repeated round-robin; the table gives the median real-time
+factor and the spread over the repetitions.
 """
 
 import statistics
@@ -9,6 +11,7 @@ import time
 
 import numpy as np
 
+from pm_muscle_sim.model.effects import MODELS
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 
 SECONDS = 60.0
@@ -16,8 +19,9 @@ PERIOD = 0.01
 REPEATS = 7
 
 
-def real_time_factor(load_kg, internal_rate_hz, levels):
-    plant = MusclePlant(PlantParameters(load_kg=load_kg), internal_rate_hz=internal_rate_hz)
+def real_time_factor(model, load_kg, internal_rate_hz, levels):
+    plant = MusclePlant(PlantParameters(load_kg=load_kg, effects=MODELS[model]),
+                        internal_rate_hz=internal_rate_hz)
     start = time.perf_counter()
     for voltage in levels:
         plant.advance(voltage, PERIOD)
@@ -34,20 +38,24 @@ def run():
         # Both orifices open, as under feedback control.
         'uniform 0-10 V': np.repeat(rng.uniform(0.0, 10.0, count), clock),
     }
-    cases = [(name, 1000.0, load) for name in inputs for load in (2.0, 4.0, 8.0)]
-    cases += [(name, 2000.0, 4.0) for name in inputs]
+    cases = [(model, name, 1000.0, load) for name in inputs for load in (2.0, 4.0, 8.0)
+             for model in ('ideal', 'realistic')]
+    cases += [(model, name, 2000.0, 4.0) for name in inputs for model in ('ideal', 'realistic')]
     levels = {name: [float(v) for v in values] for name, values in inputs.items()}
     factors = {case: [] for case in cases}
     for _ in range(REPEATS):
         # Round-robin, so that a noisy spell of the machine spreads over every case.
-        for name, rate, load in cases:
-            factors[name, rate, load].append(real_time_factor(load, rate, levels[name]))
+        for model, name, rate, load in cases:
+            factors[model, name, rate, load].append(
+                real_time_factor(model, load, rate, levels[name]))
     rows = []
-    for (name, rate, load), values in factors.items():
-        rows.append((name, f'{rate:g} Hz', f'{load:g} kg', f'{statistics.median(values):.0f}',
-                     f'{min(values):.0f}-{max(values):.0f}'))
-    header = ('valve input', 'internal rate', 'load', 'real-time factor (median)',
-              f'range of {REPEATS} runs')
+    for (model, name, rate, load), values in factors.items():
+        ideal = statistics.median(factors['ideal', name, rate, load])
+        median = statistics.median(values)
+        rows.append((model, name, f'{rate:g} Hz', f'{load:g} kg', f'{median:.0f}',
+                     f'{min(values):.0f}-{max(values):.0f}', f'{median / ideal:.2f}'))
+    header = ('model', 'valve input', 'internal rate', 'load', 'real-time factor (median)',
+              f'range of {REPEATS} runs', 'of the ideal')
     return 'Plant core, 60 s experiment in 10 ms control periods', header, rows
 
 

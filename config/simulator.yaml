@@ -2,6 +2,7 @@
 # --params-file simulator.yaml).  SI units unless the name says otherwise; see the README.
 pm_muscle_sim:
   ros__parameters:
+    model: realistic                # realistic: with the effects below; ideal: without them
     load_kg: 4.0                    # mass on the muscle [kg], 0.1-50; settable at run time
     supply_pressure_bar: 5.0        # supply gauge pressure [bar], 1-7; settable at run time
     noise_stddev_m: 5.0e-5          # potentiometer noise [m]
@@ -26,3 +27,12 @@ pm_muscle_sim:
       volume_per_contraction: 1.650e-3  # dV/dy [m^3/m]
       polytropic_index: 1.2         # [-]
       air_temperature: 293.15       # [K]
+    effects:                        # the rig's imperfections (model: realistic); 0 = off
+      friction_force: 2.0           # braid friction breakaway at 0 bar gauge [N]
+      friction_per_pressure: 3.0e-5  # its growth with gauge pressure [N/Pa]
+      friction_presliding: 2.0e-4   # deflection at which the stiffest element slips [m]
+      friction_elements: 4          # Maxwell-slip elements [-]
+      valve_dead_band: 8000.0       # pressure error within which both orifices stay shut [Pa]
+      valve_hysteresis: 0.1         # play between command and setpoint [V]
+      supply_droop: 20000.0         # inlet pressure drop at full fill flow [Pa]
+      transport_delay: 0.008        # command to valve, from the period's start [s]

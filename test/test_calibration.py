@@ -9,6 +9,7 @@ from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
 from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.model.effects import IDEAL
 from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -34,11 +35,11 @@ def test_identify_is_the_fit_of_the_experiment_in_paper_units():
         (units.plant_gain_si_to_paper(b), a))
 
 
-def test_calibrated_defaults_reproduce_table_1():
-    identified = calibration.identify_conditions(ValveParameters())
+def test_calibrated_valve_reproduces_table_1_on_the_ideal_model():
+    identified = calibration.identify_conditions(ValveParameters(), effects=IDEAL)
     errors = calibration.relative_errors(identified)
     assert set(errors) == set(paper.TABLE_1)
-    # docs/calibration.md: within 7 % everywhere but G1's b (2 kg, 4.5 bar), 15 % low.
+    # The valve's calibration: within 7 % everywhere but G1's b (2 kg, 4.5 bar), 15 % low.
     for condition, (b_error, a_error) in errors.items():
         assert abs(a_error) < 0.07, condition
         assert abs(b_error) < (0.16 if condition == (2.0, 4.5) else 0.07), condition
@@ -48,8 +49,9 @@ def test_search_recovers_a_perturbed_parameter():
     calibrated = ValveParameters()
     start = dataclasses.replace(calibrated,
                                 fill_conductance=1.4 * calibrated.fill_conductance)
-    before = calibration.relative_errors(calibration.identify_conditions(start))
-    result = calibration.calibrate(start, ['fill_conductance'], max_evaluations=16)
+    before = calibration.relative_errors(calibration.identify_conditions(start, effects=IDEAL))
+    result = calibration.calibrate(start, ['fill_conductance'], max_evaluations=16,
+                                   effects=IDEAL)
     worst_before = calibration.worst_error(before)
     assert result.worst_error < 0.7 * worst_before
     assert result.valve.fill_conductance == pytest.approx(calibrated.fill_conductance, rel=0.1)

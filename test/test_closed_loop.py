@@ -2,13 +2,16 @@
 
 import math
 
+import control
 import numpy as np
 import pytest
 
 from pm_muscle_control.core.closed_loop import LoopRecord, rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.laws import paper_hinf
 from pm_muscle_control.core.reference import ReferenceGenerator
+from pm_muscle_control.core.robust import gapmetric
 from pm_muscle_ident.reproduction import sweep
+from pm_muscle_sim.model import paper
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 
 TS = 0.01
@@ -61,23 +64,33 @@ def test_simulate_is_the_lockstep_loop_on_the_plant():
 
 
 def test_sweep_point_of_the_paper_hinf_is_steady_and_accurate():
-    stable, settled, whole = sweep.run_point('hinf', 4.0, 5.0)
-    assert stable
-    assert settled < 0.2e-3 < whole
+    status, settled, whole = sweep.run_point('hinf', 4.0, 5.0)
+    assert status == sweep.STABLE
+    assert settled < 0.3e-3 < whole
 
 
-def test_is_stable_rejects_a_limit_cycle_and_an_offset_not_a_slow_loop():
+def test_stability_criterion_tells_hunting_a_limit_cycle_an_offset_and_saturation():
     test = sweep.SweepTest(samples=2000, period_s=20.0)
     t = np.arange(2000) * TS
     reference = np.full(2000, 0.02)
-    steady = LoopRecord(t, reference, reference + 1e-5, np.zeros(2000))
-    cycling = LoopRecord(t, reference, reference + 1e-3 * np.sin(5 * t), np.zeros(2000))
-    stuck = LoopRecord(t, reference, np.zeros(2000), np.zeros(2000))
-    creeping = LoopRecord(t, reference, reference - 2e-3 * np.exp(-t / 5.0), np.zeros(2000))
-    assert sweep.is_steady(steady, test)
-    assert sweep.is_steady(creeping, test)
-    assert not sweep.is_steady(cycling, test)
-    assert not sweep.is_steady(stuck, test)
+    mid = np.full(2000, 5.0)
+
+    def status(y, u=mid):
+        return sweep.classify(LoopRecord(t, reference, y, u), test)
+    assert status(reference + 1e-5) == sweep.STABLE
+    # A slow loop still creeping towards the reference, and a hunting under 1 mm p-p.
+    assert status(reference - 2e-3 * np.exp(-t / 5.0)) == sweep.STABLE
+    assert status(reference + 0.7e-3 * np.sin(5 * t)) == sweep.STABLE
+    assert status(reference + 0.8e-3 * np.sin(5 * t)) == sweep.UNSTABLE
+    # The first half-period is the start-up from the deflated muscle: not judged.
+    start_up = reference + np.where(t < 10.0, 3e-3 * np.sin(5 * t), 0.0)
+    assert status(start_up) == sweep.STABLE
+    nan = reference.copy()
+    nan[1500] = np.nan
+    assert status(nan) == sweep.UNSTABLE
+    # Far from the reference: out of reach with the valve at full scale, else unstable.
+    assert status(np.zeros(2000), np.full(2000, 10.0)) == sweep.OUT_OF_REACH
+    assert status(np.zeros(2000)) == sweep.UNSTABLE
 
 
 def test_sweep_runs_every_point_in_parallel():
@@ -87,5 +100,43 @@ def test_sweep_runs_every_point_in_parallel():
     for law in ('hinf', 'pid'):
         assert result.stable[law].shape == (2, 1)
         assert np.all(np.isfinite(result.rms_whole[law]))
+    assert result.models[0][0] is not None and result.models[1][0] is not None
     single = sweep.run_point('hinf', 8.0, 4.0, sweep.SweepTest(samples=1500))
     assert result.rms_whole['hinf'][1, 0] == pytest.approx(single[2])
+
+
+@pytest.mark.parametrize('first, second', [
+    ((0.1464, 0.3376), (0.1691, 0.3641)), ((0.1464, 0.3376), (0.05, 1.2)),
+    ((0.1464, 0.3376), (0.4, 0.05)), ((0.1, 0.0), (0.2, 0.5)),
+    ((0.1464, 0.3376), (-0.1, 0.3)), ((0.1464, 0.3376), (0.1464, 0.3376))])
+def test_shaped_first_order_nu_gap_is_the_general_algorithms(first, second):
+    weight = control.tf([49.86], [1.0, 0.0])
+
+    def shaped(model):
+        return control.minreal(control.tf([model[0]], [1.0, model[1]]) * weight, verbose=False)
+    general = gapmetric(shaped(first), shaped(second))[1]
+    assert sweep.shaped_first_order_nu_gap(first, second, 49.86) == pytest.approx(
+        general, abs=1e-9)
+
+
+def test_every_point_inside_the_guaranteed_ball_is_stable():
+    # The paper's H∞ law on the paper's nominal plant G2: the local models of the realistic
+    # rig at conditions near and far from G2, their ν-gaps against b(G0, K) (unweighted and on
+    # the shaped plants), and the loop run wherever the theorem promises stability.
+    nominal = control.tf([paper.TABLE_1[4.0, 4.5][0]], [1.0, paper.TABLE_1[4.0, 4.5][1]])
+    controller = control.tf(*paper.HINF_CONTROLLER)
+    weight = control.tf(*paper.W1)
+    margin = sweep.controller_margin(nominal, controller, +1)
+    shaped_margin = sweep.controller_margin(control.minreal(nominal * weight, verbose=False),
+                                            control.minreal(controller / weight,
+                                                            verbose=False), +1)
+    assert shaped_margin == pytest.approx(paper.B_MAX, abs=2e-3)   # the paper's 0.4112
+    conditions = [(2.0, 4.5), (4.0, 5.0), (8.0, 5.5), (4.0, 3.0), (15.0, 3.0), (30.0, 2.0)]
+    models = [[sweep.local_model(load, bar)] for load, bar in conditions]
+    gaps, shaped, inside = sweep.guarantee(models, nominal, {'hinf': margin}, paper.W1,
+                                           {'hinf': shaped_margin})
+    assert 3 <= int(inside['hinf'].sum()) < len(conditions)    # the test is not vacuous
+    for (load, bar), promised in zip(conditions, inside['hinf'][:, 0]):
+        if promised:
+            status, _, _ = sweep.run_point('hinf', load, bar, sweep.SweepTest(samples=4000))
+            assert status == sweep.STABLE, (load, bar)

@@ -71,7 +71,9 @@ def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
 
 
 def test_hinf_preset_settles_a_10_mm_step_within_half_a_millimetre_in_3_s(ros):
-    observer = run_loop(ros, 8.0, controller_parameters(law='hinf'))
+    # On the paper's model (the ideal plant); the realistic rig's friction slows the last
+    # half millimetre (docs/calibration.md).
+    observer = run_loop(ros, 8.0, controller_parameters(law='hinf'), {'model': 'ideal'})
     t, y = map(np.array, zip(*observer.states))
     metrics = step_metrics(t - t[0], y, 0.5, band=units.mm_to_m(0.5))
     assert metrics.final == pytest.approx(0.01, abs=units.mm_to_m(0.1))
@@ -335,8 +337,10 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
 
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
 def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
+    # On the paper's model (the ideal plant): converged within 0.3 mm; on the realistic rig
+    # the friction makes the laws hunt (test_laws.py bounds that on the core).
     observer = run_loop(ros, 1.0, controller_parameters(
-        law=law, **{'reference.amplitude_m': 0.02}))
+        law=law, **{'reference.amplitude_m': 0.02}), {'model': 'ideal'})
     for load_kg, supply_bar in paper.CONDITIONS:
         results = ros.set_parameters('pm_muscle_sim', [
             Parameter('load_kg', value=load_kg),

@@ -15,15 +15,17 @@ from pm_muscle_control.core.watchdog import Watchdog
 from pm_muscle_ident.files.controller_file import (ControllerFileError, load_controller_file,
                                                    save_controller_file)
 from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.model.effects import IDEAL, REALISTIC
 from pm_muscle_sim.model.plant import PlantParameters
 
 TS = 0.01
 s = control.tf('s')
 
 
-def closed_loop(law, reference_m, seconds, load_kg=4.0, supply_bar=5.0):
+def closed_loop(law, reference_m, seconds, load_kg=4.0, supply_bar=5.0, effects=REALISTIC):
     """Run ``law`` on the plant core; return (time, contraction, voltage) arrays."""
-    params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
+    params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar),
+                             effects=effects)
     record = simulate_loop(law, reference_m, int(round(seconds / TS)), params)
     return record.time, record.contraction, record.voltage
 
@@ -66,11 +68,18 @@ def test_paper_hinf_settles_within_half_a_millimetre_in_3_s(step_m):
 @pytest.mark.parametrize('load_kg, supply_bar', paper.CONDITIONS)
 @pytest.mark.parametrize('name', ['hinf', 'pid'])
 def test_paper_laws_are_stable_at_all_table_1_conditions(name, load_kg, supply_bar):
-    law = paper_hinf(TS) if name == 'hinf' else paper_pid(TS)
-    t, y, _ = closed_loop(law, lambda t: 0.02 if t >= 0.5 else 0.0, 40.0, load_kg, supply_bar)
-    tail = y[t >= 35.0]
-    # Converged, with no sustained oscillation: within 0.2 mm over the last 5 s.
-    assert np.max(np.abs(tail - 0.02)) < units.mm_to_m(0.2)
+    def tail(effects):
+        law = paper_hinf(TS) if name == 'hinf' else paper_pid(TS)
+        t, y, _ = closed_loop(law, lambda t: 0.02 if t >= 0.5 else 0.0, 40.0, load_kg,
+                              supply_bar, effects)
+        return y[t >= 35.0] - 0.02
+    # On the paper's model: converged, with no sustained oscillation, within 0.2 mm over the
+    # last 5 s.  On the realistic rig the friction makes the integrators hunt: a bounded
+    # hunting under the sweep's 1 mm peak to peak, centred on the reference.
+    assert np.max(np.abs(tail(IDEAL))) < units.mm_to_m(0.2)
+    hunting = tail(REALISTIC)
+    assert np.ptp(hunting) < units.mm_to_m(1.0)
+    assert abs(np.mean(hunting)) < units.mm_to_m(0.3)
 
 
 def test_observer_anti_windup_limits_the_overshoot_after_saturation():

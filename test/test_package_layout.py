@@ -110,7 +110,7 @@ def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, 
         assert stop_process(process) == 0
         log.close()
     text = (tmp_path / 'installed-simulator.log').read_text()
-    assert 'simulating 2 kg at 5 bar' in text
+    assert 'simulating the realistic model, 2 kg at 5 bar' in text   # the params file's
 
 
 def test_installed_recorder_validates_its_output(colcon_prefix, ros_domain):

@@ -1,4 +1,8 @@
-"""Unit tests of the plant core: equations (1)-(4), the valve, the integrator, the sensor."""
+"""Unit tests of the plant core: equations (1)-(4), the valve, the integrator, the sensor.
+
+These test the paper's model and our valve, so they run on the ideal model (no rig effects);
+the effects are tested in test_rig_effects.py.
+"""
 
 import dataclasses
 import math
@@ -6,11 +10,21 @@ import math
 import numpy as np
 import pytest
 
-from pm_muscle_sim.model import muscle, units
-from pm_muscle_sim.model.plant import (equilibrium_pressure, MusclePlant, PlantParameters,
-                                       PlantState, static_contraction)
+from pm_muscle_sim.model import muscle, plant as plant_model, units
+from pm_muscle_sim.model.effects import IDEAL
+from pm_muscle_sim.model.plant import equilibrium_pressure, PlantState, static_contraction
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 from pm_muscle_sim.model.valve import orifice_mass_flow, ValveParameters
+
+
+def PlantParameters(**fields):  # noqa: N802 - the core's class, on the ideal model
+    """Return the core's PlantParameters of the ideal model."""
+    return plant_model.PlantParameters(**{'effects': IDEAL, **fields})
+
+
+def MusclePlant(params=None, **options):  # noqa: N802 - the core's class, on the ideal model
+    """Return the core's plant on the ideal model."""
+    return plant_model.MusclePlant(params or PlantParameters(), **options)
 
 
 def settle(plant, voltage, seconds=60.0):

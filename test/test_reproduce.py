@@ -36,7 +36,7 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     lines = []
     for line in first.stdout:
         lines.append(line)
-        if '[5/7 experiments] 2/9' in line:
+        if f'[5/{len(STAGES)} experiments] 2/9' in line:
             first.send_signal(signal.SIGTERM)
             break
     output = ''.join(lines) + first.communicate(timeout=120)[0]
@@ -92,16 +92,30 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
                 assert rms[case][law][label]['settled_mm'] < pid['settled_mm'], (case, law)
     load_controller_file(str(reproduction.designed_controller_path))
     sweep = yaml.safe_load((folder / 'sweep.yaml').read_text())
-    assert set(sweep['controllers']) == set(LAWS)
-    assert np.array(sweep['controllers']['hinf']['stable']).shape == (2, 2)
+    assert set(sweep['controllers']) == set(LAWS) and sweep['model'] == 'realistic'
+    assert np.array(sweep['nugap']).shape == (2, 2)
+    for law, entry in sweep['controllers'].items():
+        status = np.array(entry['status'], dtype=object)
+        assert status.shape == (2, 2) and 0.0 < entry['margin'] < 1.0
+        # The gap-metric guarantee: no point inside the ball is unstable.
+        assert not np.any(np.array(entry['guaranteed']) & (status == 'unstable')), law
+    ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
+    assert ideal['model'] == 'ideal' and len(ideal['table_1']) == 9
+    assert set(ideal['rms_mm']['case1']) == set(LAWS)
+    weights = yaml.safe_load((folder / 'weights.yaml').read_text())
+    b_max = {name: v['b_max'] for name, v in weights['variants'].items()}
+    assert b_max['paper'] == pytest.approx(design['b_max'], rel=1e-6)
+    assert b_max['faster'] < b_max['paper'] < b_max['slower']   # a faster loop, less margin
+    for name in weights['variants']:
+        load_controller_file(str(folder / f'controller_w1_{name}.yaml'))
     for heading in ('## Identification (Table 1)', '## Gap metric', '## Loop-shaping design',
                     '## Closed-loop experiments', '## Robustness beyond the paper',
-                    '## Stages'):
+                    '## Stages', '## The simulated rig', '## The weight W1'):
         assert heading in report
     for name in (m.name for m in models):
         assert f'| {name} |' in report
     # figures written
-    for figure in ('bode', 'gaps', 'case1', 'case2', 'case3', 'sweep'):
+    for figure in ('bode', 'gaps', 'case1', 'case2', 'case3', 'sweep', 'guarantee'):
         path = folder / 'figures' / f'{figure}.png'
         assert path.read_bytes()[:8] == PNG, figure
         assert f'figures/{figure}.png' in report

@@ -17,13 +17,16 @@ from sensor_msgs.msg import FluidPressure, JointState
 from pm_muscle_ident.files.stamps import stamp_ns
 from pm_muscle_ident.ros.valve_driver import ValveDriver
 from pm_muscle_ident.runtime import processes
-from pm_muscle_sim.model import muscle, plant, units
+from pm_muscle_sim.model import effects, muscle, plant, units
 
 LOCKSTEP = {'publish_clock': True, 'lockstep': True}
+IDEAL = {'model': 'ideal'}
+"""The statics of the paper's model and our valve are exact only without the rig's effects."""
 
 
 def static_contraction(load_kg, supply_bar, voltage):
-    params = plant.PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
+    params = plant.PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar),
+                                   effects=effects.IDEAL)
     return plant.static_contraction(voltage, params)
 
 
@@ -58,7 +61,7 @@ def constant_driver(ros, voltage):
 def test_valve_step_reaches_the_static_equilibrium(ros):
     driver = ros.node(ValveDriver, lambda t, y: 5.0 if t >= 1.0 else 0.0)
     listener = ros.node(Listener)
-    ros.start('simulator', dict(LOCKSTEP, load_kg=4.0, supply_pressure_bar=5.0))
+    ros.start('simulator', dict(LOCKSTEP, **IDEAL, load_kg=4.0, supply_pressure_bar=5.0))
     ros.spin_until(lambda: (driver.last_time or 0) >= 40.0, message='40 s of simulated time')
     t, y, u = zip(*driver.samples)
     before = [yi for ti, yi in zip(t, y) if ti < 1.0]
@@ -125,7 +128,7 @@ def test_sim_time_follower_sees_the_published_clock(ros):
 
 def test_run_time_parameter_changes_move_the_equilibrium(ros):
     driver = constant_driver(ros, 6.0)
-    ros.start('simulator', dict(LOCKSTEP, load_kg=2.0, supply_pressure_bar=5.0))
+    ros.start('simulator', dict(LOCKSTEP, **IDEAL, load_kg=2.0, supply_pressure_bar=5.0))
 
     def settled_after(seconds):
         target = driver.last_time + seconds
@@ -150,7 +153,9 @@ def test_run_time_parameter_changes_move_the_equilibrium(ros):
     ('load_kg', -1.0), ('load_kg', math.nan), ('load_kg', math.inf), ('load_kg', 'heavy'),
     ('load_kg', 100.0), ('supply_pressure_bar', 9.0), ('supply_pressure_bar', 2),
     ('noise_stddev_m', -0.001), ('adc_bits', 64), ('valve.fill_conductance', 0.0),
-    ('publish_rate_hz', 50.0), ('lockstep', True)])
+    ('publish_rate_hz', 50.0), ('lockstep', True), ('model', 'perfect'), ('model', 1),
+    ('effects.friction_sliding_ratio', 0.0), ('effects.transport_delay', 0.5),
+    ('effects.friction_elements', 0), ('effects.valve_dead_band', -1.0)])
 def test_bad_parameters_are_rejected_and_change_nothing(ros, name, value):
     ros.node(Node, 'param_probe')
     ros.start('simulator')
@@ -161,12 +166,36 @@ def test_bad_parameters_are_rejected_and_change_nothing(ros, name, value):
     assert ros.get_parameters('pm_muscle_sim', [name]) == before
 
 
+def test_the_realistic_model_is_the_default_and_switches_to_ideal_at_run_time(ros):
+    # The same constant command, approached from above: the realistic rig's friction and
+    # valve hysteresis hold the muscle above the ideal model's equilibrium.
+    driver = ros.node(ValveDriver, lambda t, y: 8.0 if t < 10.0 else 5.0)
+    listener = ros.node(Listener)
+    ros.start('simulator', dict(LOCKSTEP, load_kg=4.0, supply_pressure_bar=5.0))
+    ros.spin_until(lambda: (driver.last_time or 0) >= 40.0, message='40 s of simulated time')
+    realistic = sum(y for _, y, _ in driver.samples[-100:]) / 100
+    n = len(listener.diagnostics)
+    ros.spin_until(lambda: len(listener.diagnostics) > n, message='diagnostics')
+    assert listener.diagnostic('model') == 'realistic'
+    ideal = static_contraction(4.0, 5.0, 5.0)
+    assert realistic > ideal + units.mm_to_m(0.3)
+    results = ros.set_parameters('pm_muscle_sim', [Parameter('model', value='ideal')])
+    assert results[0].successful, results[0].reason
+    target = driver.last_time + 30.0
+    ros.spin_until(lambda: driver.last_time >= target, message='30 s more')
+    settled = sum(y for _, y, _ in driver.samples[-100:]) / 100
+    assert settled == pytest.approx(ideal, abs=units.mm_to_m(0.05))
+    n = len(listener.diagnostics)
+    ros.spin_until(lambda: len(listener.diagnostics) > n, message='diagnostics')
+    assert listener.diagnostic('model') == 'ideal'
+
+
 def test_bad_voltages_are_ignored_or_clamped_and_counted(ros):
     commands = iter([10.0] * 1500 + [math.nan, math.inf, -math.inf] * 100 + [25.0] * 500
                     + [-4.0] * 2000)
     driver = ros.node(ValveDriver, lambda t, y: next(commands, 0.0))
     listener = ros.node(Listener)
-    ros.start('simulator', LOCKSTEP)
+    ros.start('simulator', dict(LOCKSTEP, **IDEAL))
     ros.spin_until(lambda: len(driver.samples) >= 2300, message='bad commands answered')
     expected = static_contraction(4.0, 5.0, 10.0)
     # 300 non-finite commands held the last valid 10 V, and 25 V acted as 10 V.

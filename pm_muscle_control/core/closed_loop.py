@@ -75,6 +75,15 @@ def rms_error(reference, contraction, mask=None):
     return math.sqrt(float(np.mean(errors ** 2)))
 
 
+def jump_indices(reference):
+    """Return the samples at which the reference jumps (see :func:`settled_mask`)."""
+    r = np.asarray(reference, dtype=float)
+    changes = np.abs(np.diff(r))
+    changes[~np.isfinite(changes)] = 0.0   # the last sample of a record has no reference
+    threshold = max(1e-6, 10.0 * float(np.median(changes))) if changes.size else 1e-6
+    return np.flatnonzero(changes > threshold) + 1
+
+
 def settled_mask(reference, sample_time, settle_time):
     """Return the pairs of :func:`rms_error` at least ``settle_time`` after a reference jump.
 
@@ -83,12 +92,33 @@ def settled_mask(reference, sample_time, settle_time):
     run's start counts as one, so a sine is settled ``settle_time`` after its start.
     """
     r = np.asarray(reference, dtype=float)
-    changes = np.abs(np.diff(r))
-    changes[~np.isfinite(changes)] = 0.0   # the last sample of a record has no reference
-    threshold = max(1e-6, 10.0 * float(np.median(changes))) if changes.size else 1e-6
-    jumps = np.flatnonzero(changes > threshold) + 1
     last_jump = np.zeros(r.size)
-    for index in jumps:
+    for index in jump_indices(r):
         last_jump[index:] = index
     since = (np.arange(r.size) - last_jump) * sample_time
     return since[:-1] >= settle_time - 1e-9
+
+
+def settling_times(reference, contraction, sample_time, band):
+    """Return the settling time [s] after the start and after each reference jump.
+
+    The settling time is how long after the jump the error y − r enters the ``band`` [m] for
+    good, until the next jump or the end of the record; NaN where it never does.  For a step
+    or a square wave (Figures 7 and 8: which law settles faster).
+    """
+    r = np.asarray(reference, dtype=float)
+    y = np.asarray(contraction, dtype=float)
+    if r.shape != y.shape or r.ndim != 1:
+        raise ValueError('reference and contraction must be 1-D arrays of the same length')
+    starts = [0, *jump_indices(r)]
+    ends = starts[1:] + [r.size]
+    times = []
+    for start, end in zip(starts, ends):
+        outside = np.flatnonzero(~(np.abs(y[start:end] - r[start:end]) < band))
+        if outside.size == 0:
+            times.append(0.0)
+        elif outside[-1] == end - start - 1:
+            times.append(math.nan)
+        else:
+            times.append((outside[-1] + 1) * sample_time)
+    return np.array(times)

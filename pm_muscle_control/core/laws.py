@@ -266,6 +266,16 @@ def paper_pid(sample_time, derivative_filter_s=0.01, **options):
     return Pid(kp, ki, kd, sample_time, derivative_filter_s=derivative_filter_s, **options)
 
 
+def paper_pid_transfer_function(derivative_filter_s=0.01):
+    """Return the paper's PID as a continuous transfer function in V/cm, error-driven.
+
+    kp + ki/s + kd·s/(τ·s + 1): the law :func:`paper_pid` runs, for the stability margins.
+    """
+    kp, ki, kd = paper.PID_GAINS
+    tau = derivative_filter_s
+    return control.tf([kp * tau + kd, kp + ki * tau, ki], [tau, 1.0, 0.0])
+
+
 LAW_NAMES = ('hinf', 'pid')
 """The preset laws :func:`make_law` knows by name."""
 

@@ -1,22 +1,32 @@
-"""Calibration of the simulator's valve against the paper's Table 1 (no ROS).
+"""Calibration of the simulator against the paper's Table 1 and Tables 3-5 (no ROS).
 
-The identification experiment of the recorder node is replayed on the plant core: the plant is
-reset, held at the PRBS low level for the settling time, then driven by the same PRBS while the
-potentiometer is sampled every period; a first-order model is fitted to the record exactly as
-``pm-muscle fit`` fits a bag.  Calibration tunes a few valve scalars, shared by all nine
-conditions, to bring those fits onto Table 1.  The same functions give the calibrated target
-against which the recorded experiments are checked.
+Open loop: the identification experiment of the recorder node is replayed on the plant core:
+the plant is reset, held at the PRBS low level for the settling time, then driven by the same
+PRBS while the potentiometer is sampled every period; a first-order model is fitted to the
+record exactly as ``pm-muscle fit`` fits a bag.  Closed loop: each run of the paper's cases is
+replayed on the core (:func:`~pm_muscle_control.core.closed_loop.simulate_loop`, the loop the
+nodes run in lockstep) with the paper's laws, and its RMS computed as the report does.
+
+:func:`calibrate` tunes a few scalars shared by all nine conditions (of the valve, or of the
+rig's effects) to bring those fits onto Table 1; the rig's effects are tuned against both at
+once by ``scripts/calibrate.py``.  The same functions give the calibrated target against which
+the recorded experiments are checked.
 """
 
 import dataclasses
 import math
 
+import control
 import numpy as np
 import scipy.optimize
 
+from pm_muscle_control.core.closed_loop import (rms_error, settled_mask, settling_times,
+                                                simulate_loop)
+from pm_muscle_control.core.laws import make_law
+from pm_muscle_control.core.robust import select_nominal
 from pm_muscle_ident.core.experiment import CAMPAIGN, PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
-from pm_muscle_sim.model import paper, plant as plant_model, units
+from pm_muscle_sim.model import effects as effects_model, paper, plant as plant_model, units
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -50,15 +60,16 @@ def identify(params, experiment=None, sensor=None):
     return units.plant_gain_si_to_paper(b), a
 
 
-def identify_conditions(valve, conditions=None, experiment=None, sensor=None, pool=None):
+def identify_conditions(valve, conditions=None, experiment=None, sensor=None, pool=None,
+                        effects=effects_model.REALISTIC):
     """Return {(load kg, supply bar): (b, a)} of the experiments at ``conditions``.
 
     ``conditions`` defaults to Table 1's nine; ``pool`` (a ``multiprocessing`` pool or any
-    object with ``starmap``) runs them in parallel.
+    object with ``starmap``) runs them in parallel; ``effects`` are the rig's.
     """
     conditions = list(conditions or CAMPAIGN)
     jobs = [(plant_model.PlantParameters(load_kg=load, supply_pressure=units.bar_to_pa(bar),
-                                         valve=valve), experiment, sensor)
+                                         valve=valve, effects=effects), experiment, sensor)
             for load, bar in conditions]
     results = pool.starmap(identify, jobs) if pool is not None else [identify(*j) for j in jobs]
     return dict(zip(conditions, results))
@@ -109,7 +120,7 @@ class CalibrationResult:
 
 
 def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluations=200,
-              power=2, bounds=None, log=None):
+              power=2, bounds=None, log=None, effects=effects_model.REALISTIC):
     """Tune the valve parameters ``names`` from ``start`` so the fits match Table 1.
 
     The search varies the logarithms of the parameters (all positive scalars) to minimize the
@@ -117,7 +128,8 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
     least squares, a larger even power approaches the minimax (the worst error), within about
     ``max_evaluations`` simulated campaigns.  ``bounds``
     maps a name to the (low, high) it must stay within (the start must be inside); ``log`` is
-    called with (evaluation, parameters, worst error) after each campaign.
+    called with (evaluation, parameters, worst error) after each campaign; ``effects`` are the
+    rig's, held fixed.
     """
     if power < 2:
         raise ValueError(f'power must be at least 2, got {power!r}')
@@ -139,7 +151,7 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
         if key not in cache:
             valve = dataclasses.replace(start, **dict(zip(names, map(float, np.exp(x)))))
             identified = identify_conditions(valve, experiment=experiment, sensor=sensor,
-                                             pool=pool)
+                                             pool=pool, effects=effects)
             cache[key] = (valve, identified)
             evaluations[0] += 1
             if log is not None:
@@ -161,3 +173,174 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
                                             bounds=(low, high))
     valve, identified = campaign(solution.x)
     return CalibrationResult(valve=valve, identified=identified, evaluations=evaluations[0])
+
+
+SETTLING_BAND_M = 1e-3
+"""The band of :func:`~pm_muscle_control.core.closed_loop.settling_times`: ±1 mm."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RunResult:
+    """One replayed closed-loop run: RMS (eq. 15) whole and settled [m], median settling [s]."""
+
+    whole: float
+    settled: float
+    settling: float
+
+
+def case_rms(case, law, params_of_run, sensor=None):
+    """Return {run label: :class:`RunResult`} of ``law`` on every run of ``case``.
+
+    ``law`` is what :func:`~pm_muscle_control.core.laws.make_law` takes (``hinf``, ``pid`` or
+    a controller), built as the controller node builds it; ``params_of_run`` maps a case run
+    to its :class:`~pm_muscle_sim.model.plant.PlantParameters`; ``sensor`` the potentiometer's
+    (default: the simulator's).  RMS as in the report: eq. (15), whole run and settled part;
+    the settling time is the median over the reference's jumps, into ±1 mm (NaN: never).
+    """
+    sensor = sensor or PotentiometerParameters()
+    ts = case.sample_time_s
+    results = {}
+    for run in case.runs:
+        record = simulate_loop(make_law(law, ts), run.reference_generator(), case.samples,
+                               params_of_run(run), ts, sensor=sensor)
+        mask = settled_mask(record.reference, ts, case.settle_s)
+        times = settling_times(record.reference, record.contraction, ts, SETTLING_BAND_M)
+        results[run.label] = RunResult(
+            rms_error(record.reference, record.contraction),
+            rms_error(record.reference, record.contraction, mask),
+            float(np.median(times)) if not np.any(np.isnan(times)) else math.nan)
+    return results
+
+
+TABLE_1_TOLERANCE = 0.10
+"""Table 1's target: b and a within 10 % at every condition."""
+
+RMS_FACTOR = 1.5
+"""Tables 3-5's target: each settled RMS within this factor of the paper's."""
+
+PAPER_LAWS = ('hinf', 'pid')
+"""The paper's two laws, whose settled RMS Tables 3-5 give."""
+
+NOMINAL_GAP_TOLERANCE = 0.20
+"""Eq. (11)'s target: G2 the nominal plant, its largest gap within 20 % of the paper's."""
+
+STEP_CASES = ('case1', 'case2')
+"""The cases of steps and square waves, whose settling Figures 7 and 8 show."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RigEvaluation:
+    """The rig's open and closed loop beside the paper's.
+
+    Attributes
+    ----------
+    effects:
+        The rig's effects evaluated.
+    identified:
+        {(load, supply): (b, a)} of the replayed identification experiments.
+    settled:
+        {(case, run label, law): settled RMS [mm]} of the replayed closed-loop runs.
+    paper:
+        {(case, run label, law): the paper's RMS [mm]} at the same keys.
+    settling:
+        {(case, run label, law): median settling time into ±1 mm [s]} (NaN: never).
+
+    """
+
+    effects: object
+    identified: dict
+    settled: dict
+    paper: dict
+    settling: dict
+
+    def nominal(self):
+        """Return (name, largest gap) of the min–max nominal plant of the fits (eq. 11)."""
+        name, worst, _ = self.nominal_and_gaps()
+        return name, worst
+
+    def nominal_and_gaps(self):
+        """Return (nominal name, its largest gap, {plant name: its largest gap to the rest})."""
+        names = [paper.PLANT_NAMES[c] for c in self.identified]
+        plants = [control.tf([b], [1.0, a]) for b, a in self.identified.values()]
+        index, worst, distances = select_nominal(plants)
+        return names[index], float(worst), {name: float(max(row))
+                                            for name, row in zip(names, distances)}
+
+    def pid_slower(self):
+        """{(case, run label): whether the PID settles later than the H∞ law} (steps, squares)."""
+        found = {}
+        for (case, label, law), time in self.settling.items():
+            if law == 'hinf' and case in STEP_CASES:
+                pid = self.settling[case, label, 'pid']
+                found[case, label] = bool(np.isnan(pid) and not np.isnan(time)) or pid > time
+        return found
+
+    @property
+    def table_1_errors(self):
+        """{(load, supply): (b error, a error)} relative to Table 1."""
+        return relative_errors(self.identified)
+
+    @property
+    def rms_ratios(self):
+        """{(case, run label, law): settled RMS / the paper's}."""
+        return {key: value / self.paper[key] for key, value in self.settled.items()}
+
+    def hinf_better(self):
+        """{(case, run label): whether the H∞ law's settled RMS is below the PID's}."""
+        return {(case, label): value < self.settled[case, label, 'pid']
+                for (case, label, law), value in self.settled.items() if law == 'hinf'}
+
+    def misses(self):
+        """Return the targets missed, one line each (empty when every target is met)."""
+        found = []
+        for (load, bar), (eb, ea) in self.table_1_errors.items():
+            for name, error in (('b', eb), ('a', ea)):
+                if abs(error) > TABLE_1_TOLERANCE:
+                    found.append(f'Table 1 {paper.PLANT_NAMES[load, bar]} {name} {error:+.1%}')
+        for (case, label, law), ratio in self.rms_ratios.items():
+            if not 1.0 / RMS_FACTOR <= ratio <= RMS_FACTOR:
+                found.append(f"{case} {label} {law} settled RMS ×{ratio:.2f} the paper's")
+        for (case, label), better in self.hinf_better().items():
+            if not better:
+                found.append(f'{case} {label}: H∞ not below the PID')
+        name, worst = self.nominal()
+        if name != paper.NOMINAL:
+            found.append(f'nominal plant {name}, not {paper.NOMINAL}')
+        if abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0) > NOMINAL_GAP_TOLERANCE:
+            found.append(f'largest gap of the nominal {worst:.4f} (paper '
+                         f'{paper.MAX_GAP_OF_NOMINAL})')
+        for (case, label), slower in self.pid_slower().items():
+            if not slower:
+                found.append(f'{case} {label}: the PID does not settle more slowly than H∞')
+        return found
+
+
+def _case_job(item):
+    case, law, effects, valve = item
+    results = case_rms(case, law, lambda run: plant_model.PlantParameters(
+        load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
+        valve=valve, effects=effects))
+    return case.name, law, results
+
+
+def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None):
+    """Replay Table 1's experiments and ``cases``' runs with the paper's laws on ``effects``.
+
+    ``cases`` are :class:`~pm_muscle_ident.files.case_file.Case` objects (Tables 3-5: the
+    built-in three); ``pool`` (with ``map`` and ``starmap``) runs the replays in parallel.
+    Returns a :class:`RigEvaluation`.
+    """
+    valve = valve or ValveParameters()
+    identified = identify_conditions(valve, experiment=experiment, pool=pool, effects=effects)
+    # One job per run, so that the long runs of Cases 2 and 3 spread over the pool.
+    jobs = [(dataclasses.replace(case, runs=(run,)), law, effects, valve)
+            for case in cases for run in case.runs for law in PAPER_LAWS]
+    results = pool.map(_case_job, jobs) if pool is not None else [_case_job(j) for j in jobs]
+    settled, paper_rms, settling = {}, {}, {}
+    runs = {(case.name, run.label): run for case in cases for run in case.runs}
+    for case_name, law, values in results:
+        for label, value in values.items():
+            settled[case_name, label, law] = units.m_to_mm(value.settled)
+            settling[case_name, label, law] = value.settling
+            paper_rms[case_name, label, law] = runs[case_name, label].paper_rms(law)
+    return RigEvaluation(effects, identified, settled, paper_rms, settling)

@@ -13,11 +13,13 @@ import control
 import numpy as np
 import yaml
 
+from pm_muscle_control.core.closed_loop import settling_times
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_ident.reproduction.formatting import polynomial
-from pm_muscle_sim.model import paper, units
+from pm_muscle_ident.reproduction.sweep import OUT_OF_REACH, STABLE, UNSTABLE
+from pm_muscle_sim.model import effects as effects_model, paper, units
 
 LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
 LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
@@ -125,31 +127,82 @@ def _figure_case(case, laws, data, path):
     plt.close(fig)
 
 
+def _grid_axes(ax, loads, supplies):
+    ax.set_xticks(range(len(supplies)), [f'{v:g}' for v in supplies], fontsize=7)
+    ax.set_yticks(range(len(loads)), [f'{v:g}' for v in loads], fontsize=7)
+    ax.set_xlabel('supply [bar]')
+    ax.set_ylabel('load [kg]')
+
+
 def _figure_sweep(sweep, path):
     plt = _pyplot()
     from matplotlib.colors import LogNorm
     laws = list(sweep['controllers'])
     loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
-    fig, axes = plt.subplots(1, len(laws), figsize=(4.5 * len(laws), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(laws), figsize=(4.8 * len(laws), 4.4), squeeze=False)
     values = [units.m_to_mm(np.array(sweep['controllers'][law]['rms_settled_m'], dtype=float))
               for law in laws]
     finite = np.concatenate([v[np.isfinite(v)] for v in values]) if values else np.array([1.0])
+    finite = finite if finite.size else np.array([1.0])
     low, high = max(finite.min(), 1e-3), finite.max()
     for ax, law, rms in zip(axes[0], laws, values):
-        stable = np.array(sweep['controllers'][law]['stable'], dtype=bool)
+        status = np.array(sweep['controllers'][law]['status'], dtype=object)
         image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r',
-                          norm=LogNorm(vmin=low, vmax=max(high, low * 1.01)),
-                          extent=(supplies[0] - 0.25, supplies[-1] + 0.25,
-                                  loads[0] - 0.5, loads[-1] + 0.5))
-        for i, load in enumerate(loads):
-            for j, bar in enumerate(supplies):
-                if not stable[i, j]:
-                    ax.plot(bar, load, 'x', color='cyan', markersize=8, markeredgewidth=2)
-        ax.set_title(f'{law}: settled RMS [mm], x = unstable')
-        ax.set_xlabel('supply [bar]')
-        ax.set_ylabel('load [kg]')
+                          norm=LogNorm(vmin=low, vmax=max(high, low * 1.01)))
+        for (i, j), value in np.ndenumerate(status):
+            if value == UNSTABLE:
+                ax.plot(j, i, 'x', color='cyan', markersize=8, markeredgewidth=2)
+            elif value == OUT_OF_REACH:
+                ax.plot(j, i, 'o', color='grey', markersize=6, fillstyle='none')
+        ax.set_title(f'{law}: settled RMS [mm]\nx unstable, o out of reach', fontsize=9)
+        _grid_axes(ax, loads, supplies)
         fig.colorbar(image, ax=ax, shrink=0.85)
     fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+GUARANTEE_CLASSES = (
+    ('guaranteed and stable', '#2ca02c'),
+    ('stable, not guaranteed', '#ffd54f'),
+    ('out of reach', '#d0d0d0'),
+    ('unstable', '#d62728'),
+    ('guaranteed but unstable', '#000000'),
+)
+
+
+def guarantee_classes(sweep, law):
+    """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices of ``law``."""
+    entry = sweep['controllers'][law]
+    status = np.array(entry['status'], dtype=object)
+    inside = np.array(entry['guaranteed'], dtype=bool)
+    classes = np.where(status == STABLE, np.where(inside, 0, 1),
+                       np.where(status == OUT_OF_REACH, 2, np.where(inside, 4, 3)))
+    return classes.astype(int)
+
+
+def _figure_guarantee(sweep, path):
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+    laws = list(sweep['controllers'])
+    loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
+    nugap = np.array(sweep['nugap'], dtype=float)
+    cmap = ListedColormap([colour for _, colour in GUARANTEE_CLASSES])
+    fig, axes = plt.subplots(1, len(laws), figsize=(4.8 * len(laws), 4.9), squeeze=False)
+    for ax, law in zip(axes[0], laws):
+        ax.imshow(guarantee_classes(sweep, law), origin='lower', aspect='auto', cmap=cmap,
+                  vmin=-0.5, vmax=len(GUARANTEE_CLASSES) - 0.5)
+        for (i, j), value in np.ndenumerate(nugap):
+            ax.text(j, i, f'{value:.2f}'[1:] if value < 1 else '1', ha='center',
+                    va='center', fontsize=5)
+        ax.set_title(f'{law}: ν-gap to G0 in each cell, b(G0, K) = '
+                     f'{sweep["controllers"][law]["margin"]:.3f}', fontsize=9)
+        _grid_axes(ax, loads, supplies)
+    fig.legend(handles=[Patch(color=colour, label=label)
+                        for label, colour in GUARANTEE_CLASSES],
+               loc='lower center', ncol=len(GUARANTEE_CLASSES), fontsize=8)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -161,12 +214,12 @@ REASONS = {
               'figures here include every transient, from the deflated start and after each '
               'edge, so the settled part is the comparable column.'),
     'slow': ('Settled part, above the paper', 'the loop has not converged when the settled part '
-             "starts: the PID's integral action is slow on this plant (8 s after a 10 mm step it "
-             'is still 0.4 mm short).'),
-    'ideal': ('Settled part, below the paper', "the simulator is the paper's muscle model "
-              '(eqs. 1–4) and our valve: it has no friction, hysteresis, valve dead band or '
-              "supply fluctuation, which keep a real rig's error from settling, so its floor is "
-              "the potentiometer's noise (0.05 mm) and ADC step (0.024 mm)."),
+             "starts: the paper's PID leaves a slow closed-loop mode on this plant, which the "
+             "rig's effects do not change (docs/calibration.md measures it)."),
+    'ideal': ('Settled part, below the paper', "the simulated rig's error settles closer than "
+              "the paper's rig's: the effects calibrated in docs/calibration.md (friction, dead "
+              'band, delay) make the loop hunt, but not as much as the paper reports at these '
+              "points; the floor is the potentiometer's noise (0.05 mm) and ADC step (0.024 mm)."),
 }
 """Why a simulated RMS differs from the paper's by more than :data:`FACTOR`, by kind."""
 
@@ -224,8 +277,33 @@ def _stages_section(stages):
     return _heading('Stages') + _table(('stage', 'wall time [s]'), rows) + ['']
 
 
-def _identification_section(profile, models):
-    """Return Table 1 beside the paper's."""
+def _model_section():
+    """Return what the simulator simulates: the realistic model and its effects."""
+    rig = effects_model.REALISTIC
+    lines = _heading('The simulated rig')
+    lines.append(
+        "Every experiment below ran on the realistic model: the paper's muscle (eqs. 1–4), our "
+        'valve (calibrated against Table 1) and the imperfections of a real rig, each a few '
+        'physical scalars shared by every condition (`pm_muscle_sim/model/effects.py`; their '
+        'calibration against Table 1 and Tables 3–5 at once is `docs/calibration.md`). The '
+        'ideal model (the same without the effects, `model: ideal`) is shown beside it: its '
+        'Table 1 and closed-loop figures are replays of the same experiments on the plant core '
+        '(the loop the nodes run in lockstep; the tests check that they agree sample by '
+        'sample).')
+    lines.append('')
+    rows = [('braid friction (Maxwell-slip)',
+             f'breakaway {rig.friction_force:g} N + {rig.friction_per_pressure * 1e5:.3g} N/bar, '
+             f'sliding at {rig.friction_sliding_ratio:.0%} of it, pre-sliding '
+             f'{rig.friction_presliding * 1e3:g} mm, {rig.friction_elements} elements'),
+            ('valve dead band', f'{rig.valve_dead_band:.4g} Pa'),
+            ('valve hysteresis', f'{rig.valve_hysteresis:.3g} V'),
+            ('supply droop at full fill flow', f'{rig.supply_droop:.4g} Pa'),
+            ('transport delay', f'{rig.transport_delay * 1e3:.3g} ms')]
+    return lines + _table(('effect', 'size'), rows) + ['']
+
+
+def _identification_section(profile, models, ideal):
+    """Return Table 1 beside the paper's and the ideal model's."""
     lines = _heading('Identification (Table 1)')
     add = lines.append
     add(f'Nine PRBS experiments (0/10 V, clock 1 s, {profile.prbs_duration_s:g} s after '
@@ -237,13 +315,16 @@ def _identification_section(profile, models):
     for model in models:
         b, a = first_order_coefficients(model.system)
         ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
+        b_ideal, a_ideal = ideal['table_1'].get(model.name, (math.nan, math.nan))
         rows.append((model.name, f'{model.load_kg:g} kg', f'{model.supply_pressure_bar:g} bar',
                      f'{b:.4f}/(s + {a:.4f})', f'{model.fit_percent:.1f}',
                      f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
                      f'{b / ref[0] - 1:+.1%}' if ref else '—',
-                     f'{a / ref[1] - 1:+.1%}' if ref else '—'))
+                     f'{a / ref[1] - 1:+.1%}' if ref else '—',
+                     f'{b_ideal:.4f}/(s + {a_ideal:.4f})',
+                     f'{b_ideal / ref[0] - 1:+.1%}, {a_ideal / ref[1] - 1:+.1%}' if ref else '—'))
     lines += _table(('plant', 'load', 'supply', 'simulator', 'fit %', 'paper', 'b error',
-                     'a error'), rows)
+                     'a error', 'ideal model', 'ideal b, a error'), rows)
     add('')
     add('![Bode plots of the nine models](figures/bode.png)')
     add('')
@@ -300,30 +381,166 @@ def _design_section(design):
     return lines
 
 
+def _targets_section(models, gaps, cases, rms, data):
+    """Return the realistic rig's calibration targets, met or not, as measured on this run."""
+    lines = _heading("The realistic rig's targets, from this run")
+    add = lines.append
+    add('The calibration of the rig (`docs/calibration.md`, on the plant core) aimed at these; '
+        'here they are measured on what the nodes recorded. Why each miss: '
+        '`docs/calibration.md`.')
+    add('')
+    rows = []
+    errors = []
+    for model in models:
+        ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
+        if ref:
+            b, a = first_order_coefficients(model.system)
+            errors.append((model.name, b / ref[0] - 1.0, a / ref[1] - 1.0))
+    off = [f'{name} b {eb:+.1%}' for name, eb, _ in errors if abs(eb) > 0.10]
+    off += [f'{name} a {ea:+.1%}' for name, _, ea in errors if abs(ea) > 0.10]
+    rows.append(('Table 1: b and a within 10 % at all nine',
+                 'met' if not off else 'missed: ' + ', '.join(off)))
+    worst = gaps['nominal_worst_gap']
+    nominal_met = (gaps['nominal'] == paper.NOMINAL
+                   and abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0) <= 0.2)
+    rows.append((f'eq. (11): {paper.NOMINAL} nominal, largest gap within 20 % of '
+                 f'{paper.MAX_GAP_OF_NOMINAL}',
+                 ('met: ' if nominal_met else 'missed: ')
+                 + f"{gaps['nominal']}, {worst:.4f}"))
+    for law, title in (('hinf', "paper's H∞"), ('pid', "paper's PID")):
+        ratios = [(f'{case.name} {run.label}', rms[case.name][law][run.label][1]
+                   / run.paper_rms(law)) for case in cases for run in case.runs
+                  if run.paper_rms(law)]
+        out = [f'{where} ×{ratio:.2f}' for where, ratio in ratios
+               if not 1 / 1.5 <= ratio <= 1.5]
+        rows.append((f"Tables 3–5: settled RMS of the {title} within ×1.5 of the paper's",
+                     f'{len(ratios) - len(out)} of {len(ratios)}'
+                     + (f'; missed: {", ".join(out)}' if out else '')))
+    for law, title in (('hinf', "the paper's H∞"), ('designed', 'the H∞ designed here')):
+        worse = [f'{case.name} {run.label}' for case in cases for run in case.runs
+                 if rms[case.name][law][run.label][1] >= rms[case.name]['pid'][run.label][1]]
+        rows.append((f"{title} below the paper's PID (settled) at every point",
+                     'met' if not worse else 'missed: ' + ', '.join(worse)))
+    slower, compared = [], 0
+    for case in cases:
+        if case.runs[0].reference['mode'] == 'sine':
+            continue
+        for run in case.runs:
+            times = {}
+            for law in ('hinf', 'pid'):
+                record = data[(case.name, law, run.label)]
+                ts = float(np.median(np.diff(record.time)))
+                values = settling_times(record.reference, record.contraction, ts, 1e-3)
+                times[law] = math.inf if np.any(np.isnan(values)) else float(np.median(values))
+            compared += 1
+            if times['pid'] > times['hinf']:
+                slower.append(f'{case.name} {run.label} {times["hinf"]:.1f} s / '
+                              f'{times["pid"]:.1f} s')
+    rows.append(('Figs. 7–8: the PID settles (into ±1 mm) more slowly than the H∞ law',
+                 f'{len(slower)} of {compared} runs (H∞ / PID: {"; ".join(slower)})'))
+    lines += _table(('target', 'this run'), rows)
+    add('')
+    return lines
+
+
+def _weights_section(weights, cases, rms):
+    """Return the design story: how W1 was chosen, and a slower and a faster one."""
+    lines = _heading("The weight W1: the paper's choice and two others")
+    add = lines.append
+    (gain,), _ = paper.W1
+    add(f'The paper shapes the nominal plant with W1 = {gain:g}/s (W2 = 1) and gives no other '
+        'reason for the number than its procedure (section 3.3): the integrator gives zero '
+        'steady error, and the gain sets the crossover of the shaped loop |W1·G0(jω)| = 1 — '
+        "about 2.7 rad/s on G2 — as high as the procedure's second step allows, which asks "
+        'for b_max not much below 1 (the usual rule: above 0.25–0.3); the paper gets 0.41. '
+        'Below: the same design with half and twice the gain, each run through Cases 1–3 '
+        'on the realistic model (plant core), settled RMS in mm.')
+    add('')
+    variants = weights['variants']
+    runs = [(case, run) for case in cases for run in case.runs]
+    rows = []
+    for name, variant in variants.items():
+        values = [weights['rms_mm'][case.name][name][run.label][1] for case, run in runs]
+        rows.append((f'{name}: W1 = {variant["w1_gain"]:g}/s', f'{variant["b_max"]:.4f}',
+                     f'{variant["gamma"]:.3f}', str(variant['order']),
+                     'yes' if variant['robust'] else 'no',
+                     *(f'{v:.3f}' for v in values)))
+    pid = [rms[case.name]['pid'][run.label][1] for case, run in runs]
+    rows.append(("paper's PID (nodes)", '—', '—', '—', '—', *(f'{v:.3f}' for v in pid)))
+    lines += _table(('weight', 'b_max', 'γ', 'order', 'all plants inside',
+                     *(f'{case.name} {run.label}' for case, run in runs)), rows)
+    add('')
+    beats = {name: sum(weights['rms_mm'][case.name][name][run.label][1] < p
+                       for (case, run), p in zip(runs, pid)) for name in variants}
+    add("Settled RMS below the PID's: " + ', '.join(
+        f'{name} {count}/{len(runs)}' for name, count in beats.items()) + '.')
+    add('')
+    return lines
+
+
 def _sweep_section(sweep):
-    """Return the robustness map's summary."""
+    """Return the robustness map, its boundary and the gap-metric guarantee."""
     lines = _heading('Robustness beyond the paper')
     add = lines.append
     test = sweep['test']
     loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
     add(f'Square wave {units.m_to_mm(test["offset_m"]):g} ± '
         f'{units.m_to_mm(test["amplitude_m"]):g} mm, period {test["period_s"]:g} s, '
-        f'{test["samples"]} samples, on the plant core at {len(loads)} loads '
-        f'({loads[0]:g}–{loads[-1]:g} kg) × {len(supplies)} supply pressures '
-        f'({supplies[0]:g}–{supplies[-1]:g} bar), in parallel. Stable = over the last 3 s of '
-        'every half-period, the contraction less its linear trend under 1 mm peak to peak (no '
-        'limit cycle) and its mean within 3 mm of the reference (not diverged).')
+        f'{test["samples"]} samples, on the realistic model (plant core) at {len(loads)} '
+        f'loads ({loads[0]:g}–{loads[-1]:g} kg) × {len(supplies)} supply pressures '
+        f'({supplies[0]:g}–{supplies[-1]:g} bar), and at the midpoints between grid '
+        'neighbours of which one is unstable (the boundary). Criterion, over the last 3 s of '
+        'every half-period after the first (which starts from the deflated muscle): **unstable** '
+        'if the contraction less its linear trend varies by 1.5 mm peak to peak or more (a limit '
+        'cycle above that amplitude, or a divergence), or its mean misses the reference by 3 mm '
+        'or more with the valve not saturated; **out of reach** if it misses by 3 mm or more '
+        'with the valve at a limit for 90 % of the window (the muscle cannot lift the load to '
+        'the reference: a static limit, not instability); **stable** otherwise — the '
+        "stick-slip hunting of the rig's friction (up to 1.03 mm peak to peak at Table 1's "
+        'conditions) counts as stable, the limit cycles of a lost stability measure 1.9 mm and '
+        'more (`pm_muscle_ident/reproduction/sweep.py`).')
     add('')
     rows = []
     for law, entry in sweep['controllers'].items():
-        stable = np.array(entry['stable'], dtype=bool)
+        status = np.array(entry['status'], dtype=object)
         values = units.m_to_mm(np.array(entry['rms_settled_m'], dtype=float))
-        rows.append((law, f'{int(stable.sum())}/{stable.size}', f'{np.nanmedian(values):.3f}',
-                     f'{np.nanmax(values):.3f}'))
-    lines += _table(('controller', 'stable points', 'median settled RMS [mm]',
-                     'worst settled RMS [mm]'), rows)
+        stable = status == STABLE
+        boundary = [f'{load:g} kg {bar:g} bar: {state}' for load, bar, state in entry['boundary']]
+        rows.append((law, f'{int(stable.sum())}/{status.size}',
+                     str(int((status == OUT_OF_REACH).sum())),
+                     str(int((status == UNSTABLE).sum())),
+                     f'{np.nanmedian(values[stable]):.3f}' if stable.any() else '—',
+                     f'{np.nanmax(values[stable]):.3f}' if stable.any() else '—',
+                     str(len(boundary))))
+    lines += _table(('controller', 'stable', 'out of reach', 'unstable',
+                     'median settled RMS of the stable [mm]', 'worst [mm]', 'boundary points'),
+                    rows)
     add('')
     add('![Robustness map](figures/sweep.png)')
+    add('')
+    add("**The gap-metric guarantee.** At every grid point the recorder's PRBS experiment "
+        'identifies the local first-order model G (on the plant core, fitted as `pm-muscle '
+        f'fit` fits a bag), and its ν-gap to the nominal plant {sweep["nominal"]} is held '
+        "against each law's stability margin b(G0, K): Vinnicombe's theorem guarantees a "
+        'stable loop wherever δν(G0, G) < b(G0, K) — for the linear model. How it held on the '
+        'nonlinear rig:')
+    add('')
+    rows = []
+    for law, entry in sweep['controllers'].items():
+        classes = guarantee_classes(sweep, law)
+        counts = [int((classes == k).sum()) for k in range(len(GUARANTEE_CLASSES))]
+        inside = counts[0] + counts[4]
+        rows.append((law, f'{entry["margin"]:.4f}', str(inside), str(counts[4]),
+                     str(counts[1]), str(counts[3]), str(counts[2])))
+    lines += _table(('controller', 'b(G0, K)', 'points guaranteed', 'of which unstable',
+                     'stable, not guaranteed', 'unstable', 'out of reach'), rows)
+    add('')
+    add('The guarantee is sufficient, not necessary: the loop is stable far outside the ball '
+        '(the yellow cells), because b(G0, K) bounds the worst perturbation of any kind at '
+        "any frequency, while the rig's conditions only move b and a. A point guaranteed but "
+        'unstable (black) would be where the linear theory fails on the nonlinear rig.')
+    add('')
+    add('![Gap-metric guarantee](figures/guarantee.png)')
     add('')
     return lines
 
@@ -333,7 +550,9 @@ def _files_section():
     return _heading('Files') + [
         '`models.yaml` (Table 1 models, cm/V), `gaps.yaml`, `design.yaml`, '
         '`controller_designed.yaml` (load it with `controller --ros-args -p law:=<file>`), '
-        "`rms.yaml`, `sweep.yaml`, `bags/` (every experiment), `logs/` (the nodes' logs), "
+        "`rms.yaml`, `sweep.yaml`, `ideal.yaml` (the ideal model's replays), `weights.yaml` "
+        'and `controller_w1_*.yaml` (the design with other weights), `bags/` (every '
+        "experiment), `logs/` (the nodes' logs), "
         '`state.yaml` (stages and wall times).']
 
 
@@ -353,7 +572,7 @@ def hinf_vs_pid_tally(rms, h_infinity_laws=('hinf', 'designed'), pid='pid'):
     return wins, comparisons
 
 
-def _case_section(case, laws, rms):
+def _case_section(case, laws, rms, ideal):
     """Return one case's table and figure, and the notes on its differences from the paper."""
     lines, notes = [], []
     add = lines.append
@@ -374,9 +593,11 @@ def _case_section(case, laws, rms):
             whole, settled = rms[case.name][law][run.label]
             cells += [f'{whole:.3f}', f'{settled:.3f}']
             notes += _differences(case, law, run.label, whole, settled, run.paper_rms(law))
+        cells += [f'{ideal["rms_mm"][case.name][law][run.label][1]:.3f}' for law in laws]
         rows.append(cells + [f"{run.paper_rms_mm.get('hinf', math.nan):.2f}",
                              f"{run.paper_rms_mm.get('pid', math.nan):.2f}"])
     header = ['run'] + [f'{law} {part}' for law in laws for part in ('whole', 'settled')]
+    header += [f'ideal {law} settled' for law in laws]
     lines += _table(header + ['paper H∞', 'paper PID'], rows)
     add('')
     add(f'![{case.title}](figures/{case.name}.png)')
@@ -384,20 +605,21 @@ def _case_section(case, laws, rms):
     return lines, notes
 
 
-def _experiments_section(cases, laws, rms):
+def _experiments_section(cases, laws, rms, ideal):
     """Return Tables 3–5 beside the paper's, the H∞-against-PID tally and the notes."""
     lines = []
     add = lines.append
     lines += _heading('Closed-loop experiments (Tables 3–5)')
-    add('Each run: simulator (lockstep) and controller (`trigger:=measurement`) in their own '
-        'processes, recorded to a bag; RMS = eq. (15), computed from the bag, over the whole '
-        'run and over its settled part (from `settle_s` after each reference jump). '
+    add('Each run: simulator (realistic model, lockstep) and controller (`trigger:=measurement`) '
+        'in their own processes, recorded to a bag; RMS = eq. (15), computed from the bag, over '
+        'the whole run and over its settled part (from `settle_s` after each reference jump). '
         "Controllers: `hinf` the paper's eq. (14), `designed` the controller of the design "
-        "above, `pid` the paper's Ziegler–Nichols PID.")
+        "above, `pid` the paper's Ziegler–Nichols PID. The `ideal` columns: the same runs on "
+        'the ideal model (plant core).')
     add('')
     notes = []
     for case in cases:
-        case_lines, case_notes = _case_section(case, laws, rms)
+        case_lines, case_notes = _case_section(case, laws, rms, ideal)
         lines += case_lines
         notes += case_notes
     wins, comparisons = hinf_vs_pid_tally(rms)
@@ -425,6 +647,7 @@ def _write_figures(reproduction, models, gaps, sweep, data):
     for case in reproduction.cases():
         _figure_case(case, reproduction.laws, data, figures / f'{case.name}.png')
     _figure_sweep(sweep, figures / 'sweep.png')
+    _figure_guarantee(sweep, figures / 'guarantee.png')
 
 
 def write_report(reproduction, log, prefix):
@@ -434,6 +657,8 @@ def write_report(reproduction, log, prefix):
     gaps = yaml.safe_load((folder / 'gaps.yaml').read_text())
     design = yaml.safe_load((folder / 'design.yaml').read_text())
     sweep = yaml.safe_load((folder / 'sweep.yaml').read_text())
+    ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
+    weights = yaml.safe_load((folder / 'weights.yaml').read_text())
     log(f'{prefix} RMS from the bags ...')
     rms, data = collect_rms(reproduction)
     (folder / 'rms.yaml').write_text(yaml.safe_dump(
@@ -443,10 +668,13 @@ def write_report(reproduction, log, prefix):
     log(f'{prefix} figures ...')
     _write_figures(reproduction, models, gaps, sweep, data)
     profile = reproduction.profile
+    cases = reproduction.cases()
     lines = (_header_section(profile) + _stages_section(reproduction.state['stages'])
-             + _identification_section(profile, models) + _gap_section(gaps)
-             + _design_section(design)
-             + _experiments_section(reproduction.cases(), reproduction.laws, rms)
-             + _sweep_section(sweep) + _files_section())
+             + _model_section() + _identification_section(profile, models, ideal)
+             + _gap_section(gaps) + _design_section(design)
+             + _experiments_section(cases, reproduction.laws, rms, ideal)
+             + _targets_section(models, gaps, cases, rms, data)
+             + _weights_section(weights, cases, rms) + _sweep_section(sweep)
+             + _files_section())
     (folder / 'report.md').write_text('\n'.join(lines) + '\n', encoding='utf-8')
     log(f'{prefix} wrote {folder / "report.md"}')

@@ -11,9 +11,18 @@ Stages, each writing its artefacts into the folder before the next starts:
    controller file ``controller_designed.yaml``;
 5. ``experiments``: Cases 1-3 with the paper's H∞ law, the designed controller and the PID,
    through the real nodes, one bag per run under ``bags/<case>``;
-6. ``sweep``: the robustness map over loads and supply pressures (plant core, in parallel),
-   ``sweep.yaml``;
-7. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
+6. ``sweep``: the robustness map over loads and supply pressures on the realistic model
+   (plant core, in parallel), with the local model at every point and its ν-gap to the
+   nominal plant against each law's stability margin, ``sweep.yaml``;
+7. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
+   without the rig's effects), for the report's comparison, ``ideal.yaml``;
+8. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
+   b_max and their settled RMS in Cases 1-3 on the realistic model (core), ``weights.yaml``
+   and a controller file per weight;
+9. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
+
+The simulator is the realistic model (:data:`~pm_muscle_sim.model.effects.REALISTIC`)
+everywhere but in the ``ideal`` stage.
 
 ``state.yaml`` records the finished stages and their wall times.  Run again on the same folder
 and it resumes: finished stages are kept, the experiments stage keeps its finished bags, and
@@ -30,19 +39,27 @@ import pathlib
 import time
 
 import control
+import numpy as np
 import yaml
 
+from pm_muscle_control.core.laws import paper_pid_transfer_function
 from pm_muscle_control.core.robust import gap_matrices, nominal_of
+from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_name
-from pm_muscle_ident.files.controller_file import save_controller_file
+from pm_muscle_ident.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
 from pm_muscle_ident.runtime import isolation
-from pm_muscle_sim.model import paper
+from pm_muscle_sim.model import effects as effects_model, paper, units
+from pm_muscle_sim.model.plant import PlantParameters
+from pm_muscle_sim.model.valve import ValveParameters
 
 FORMAT = 'pm_muscle_reproduce/1'
-STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments', 'sweep', 'report')
+STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments', 'sweep', 'ideal',
+          'weights', 'report')
+WEIGHT_FACTORS = {'slower': 0.5, 'paper': 1.0, 'faster': 2.0}
+"""The weights of the ``weights`` stage: W1 = factor × 49.86/s."""
 LAWS = ('hinf', 'designed', 'pid')
 LAW_TITLES = {'hinf': "H∞, paper's eq. (14)", 'designed': 'H∞, designed here',
               'pid': "PID, paper's"}
@@ -287,27 +304,137 @@ class Reproduction:
     def _stage_sweep(self, prefix):
         specs = {law: self.law_parameter(law) for law in self.laws}
         profile = self.profile
-        points = len(specs) * len(profile.sweep_loads_kg) * len(profile.sweep_supplies_bar)
-        step = max(1, points // 10)
 
         def progress(done, total):
-            if done % step == 0 or done == total:
+            if done % 25 == 0 or done == total:
                 self.log(f'{prefix} {done}/{total} points')
         test = sweep_core.SweepTest(samples=profile.sweep_samples)
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
                                   test, progress=progress)
-        document = {'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
-                    'test': dataclasses.asdict(test),
+        models = self._models()
+        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
+        nominal = models[gaps['names'].index(gaps['nominal'])].system
+        controllers = self._loop_controllers()
+        margins = {law: sweep_core.controller_margin(nominal, controller, sign)
+                   for law, (controller, sign) in controllers.items()}
+        # The loop-shaping laws K = W1·K∞ also carry the guarantee of their shaped plant,
+        # where K∞ = K/W1 is proper (the reduced design's K is biproper, so its K∞ is not).
+        weight = control.tf(*paper.W1)
+        shaped_margins = {}
+        for law, (controller, sign) in controllers.items():
+            inner = control.minreal(controller / weight, verbose=False)
+            if law != 'pid' and _degree(inner.num) <= _degree(inner.den):
+                shaped_margins[law] = sweep_core.controller_margin(
+                    control.minreal(nominal * weight, verbose=False), inner, sign)
+        nugaps, shaped_nugaps, guaranteed = sweep_core.guarantee(
+            result.models, nominal, margins, paper.W1, shaped_margins)
+        document = {'model': 'realistic', 'effects': dataclasses.asdict(effects_model.REALISTIC),
+                    'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
+                    'test': dataclasses.asdict(test), 'nominal': gaps['nominal'],
+                    'local_models': [[None if m is None else [float(f'{v:.6g}') for v in m]
+                                      for m in row] for row in result.models],
+                    'nugap': _rounded(nugaps), 'shaped_nugap': _rounded(shaped_nugaps),
+                    'weight': [list(paper.W1[0]), list(paper.W1[1])],
                     'controllers': {law: {
+                        'status': result.status[law].tolist(),
                         'stable': result.stable[law].tolist(),
+                        'margin': float(f'{margins[law]:.6g}'),
+                        'shaped_margin': (float(f'{shaped_margins[law]:.6g}')
+                                          if law in shaped_margins else None),
+                        'guaranteed': guaranteed[law].tolist(),
+                        'boundary': [[load, bar, status]
+                                     for load, bar, status in result.boundary[law]],
                         'rms_settled_m': _rounded(result.rms_settled[law]),
                         'rms_whole_m': _rounded(result.rms_whole[law])} for law in specs}}
+        broken = [f'{law} at {result.loads_kg[i]:g} kg {result.supplies_bar[j]:g} bar'
+                  for law in specs for i, j in zip(*np.nonzero(guaranteed[law]))
+                  if result.status[law][i, j] == sweep_core.UNSTABLE]
+        if broken:
+            self.log(f'{prefix} unstable inside the guaranteed ball: {", ".join(broken)}')
         _replace(self.folder / 'sweep.yaml',
+                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+
+    def _loop_controllers(self):
+        """Return {law: (controller in V/cm, feedback sign)} for the stability margins."""
+        design = yaml.safe_load((self.folder / 'design.yaml').read_text())
+        return {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1),
+                'designed': (control.tf(design['reduced_numerator'],
+                                        design['reduced_denominator']), +1),
+                'pid': (paper_pid_transfer_function(), -1)}
+
+    def _core_law(self, law):
+        """Return the law ``law`` as :func:`calibration.case_rms` takes it."""
+        if law == 'designed':
+            return load_controller_file(self.designed_controller_path)[0]
+        return law
+
+    def _core_rms(self, laws, effects, pool):
+        """Return {case: {law: {run: [whole, settled] mm}}} of the cases replayed on the core."""
+        jobs = [(case.name, name, dataclasses.replace(case, runs=(run,)), law, effects)
+                for case in self.cases() for run in case.runs for name, law in laws.items()]
+        results = {}
+        for case_name, name, values in pool.map(_core_case_job, jobs):
+            for label, run in values.items():
+                results.setdefault(case_name, {}).setdefault(name, {})[label] = [
+                    float(f'{units.m_to_mm(run.whole):.6g}'),
+                    float(f'{units.m_to_mm(run.settled):.6g}')]
+        return results
+
+    def _stage_ideal(self, prefix):
+        laws = {law: self._core_law(law) for law in self.laws}
+        with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
+            identified = calibration.identify_conditions(
+                ValveParameters(), experiment=self.experiment(), pool=pool,
+                effects=effects_model.IDEAL)
+            rms = self._core_rms(laws, effects_model.IDEAL, pool)
+        document = {'model': 'ideal', 'table_1': {
+            paper.PLANT_NAMES[c]: [float(f'{v:.6g}') for v in identified[c]] for c in CAMPAIGN},
+            'rms_mm': rms}
+        self.log(f'{prefix} {len(identified)} fits and '
+                 f'{sum(len(r) for c in rms.values() for r in c.values())} runs on the core')
+        _replace(self.folder / 'ideal.yaml',
+                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+
+    def _stage_weights(self, prefix):
+        models = self._models()
+        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
+        nominal = gaps['names'].index(gaps['nominal'])
+        (gain,), _ = paper.W1
+        variants, laws = {}, {}
+        for name, factor in WEIGHT_FACTORS.items():
+            weight = control.tf([factor * gain], [1.0, 0.0])
+            design = pipeline.loop_shaping_design(models, weight, nominal=nominal)
+            path = self.folder / f'controller_w1_{name}.yaml'
+            _replace(path, lambda p: save_controller_file(
+                p, design.reduced, f'ncfsyn on {gaps["nominal"]}, W1 = {factor * gain:g}/s '
+                '(pm-muscle reproduce, weights stage)', feedback='positive', input_unit='cm',
+                margins=design.margins))
+            laws[name] = load_controller_file(path)[0]
+            variants[name] = {'w1_gain': float(factor * gain), 'b_max': design.b_max,
+                              'gamma': design.gamma, 'order': int(design.reduced.nstates),
+                              'robust': design.robust, 'controller_file': path.name}
+            self.log(f'{prefix} W1 = {factor * gain:g}/s: b_max {design.b_max:.4f}')
+        with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
+            rms = self._core_rms(laws, effects_model.REALISTIC, pool)
+        document = {'model': 'realistic', 'variants': variants, 'rms_mm': rms}
+        _replace(self.folder / 'weights.yaml',
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 
     def _stage_report(self, prefix):
         from pm_muscle_ident.reproduction import report
         report.write_report(self, self.log, prefix)
+
+
+def _degree(polynomials):
+    """Return the degree of a SISO transfer function's numerator or denominator."""
+    return np.trim_zeros(np.ravel(polynomials[0][0]), 'f').size - 1
+
+
+def _core_case_job(item):
+    case_name, name, case, law, effects = item
+    return case_name, name, calibration.case_rms(case, law, lambda run: PlantParameters(
+        load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
+        effects=effects))
 
 
 def _rounded(array):

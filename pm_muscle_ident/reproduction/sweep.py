@@ -1,33 +1,65 @@
-"""Robustness beyond the paper: closed-loop stability and RMS over a grid of conditions (no ROS).
+"""Robustness beyond the paper: closed-loop stability over a grid of conditions (no ROS).
 
-Every grid point runs the same test on the plant core: a square wave of 20 ± 5 mm with a 20 s
-period, with the potentiometer's noise.  A point counts as stable when, over the last 3 s of
-every half-period, the contraction less its linear trend varies by less than 1 mm peak to peak
-(no limit cycle) and its mean is within 3 mm of the reference (not diverged to an end stop); a
-slow but stable loop, still creeping towards the reference, passes, and shows in its RMS.  The
-RMS of the settled part skips 6 s after each edge.  Points run in parallel over the cores.
+Every grid point runs the same test on the plant core (the realistic model unless told
+otherwise): a square wave of 20 ± 5 mm with a 20 s period, with the potentiometer's noise.
+The stability criterion looks at the last 3 s of every half-period after the first (the
+steady windows; the first half-period starts from the deflated muscle, a start-up transient
+rather than the loop's response at its operating point):
+
+* **unstable**: the record holds a non-finite sample, or in a window the contraction less its
+  linear trend varies by 1.5 mm peak to peak or more (a limit cycle above that amplitude, or a
+  divergence), or its mean misses the reference by 3 mm or more while the valve is not
+  saturated.  1.5 mm lies between the stick-slip hunting that the realistic rig's friction
+  causes where the loop is stable (up to 1.03 mm peak to peak with the paper's H∞ law and PID
+  at Table 1's nine conditions, measured) and the limit cycles where it has lost stability
+  (1.9 mm and more at 30-40 kg, the valve swinging over 2 V and more);
+* **out of reach**: the mean misses the reference by 3 mm or more with the valve command at
+  one of its limits for at least 90 % of the window: the muscle cannot reach the reference
+  under that load and supply (a static limit of the rig, not a stability failure);
+* **stable** otherwise: a bounded hunting under 1.5 mm peak to peak counts as stable, and a
+  slow but stable loop, still creeping towards the reference, passes and shows in its RMS.
+
+The settled RMS skips 6 s after each edge.  Between grid neighbours of which one is unstable
+and the other not, the midpoints are run too (one refinement), which places the boundary.
+
+At every grid point the local first-order model is identified by the recorder's PRBS
+experiment on the core (:func:`~pm_muscle_ident.core.calibration.identify`), and
+:func:`guarantee` holds its ν-gap to the nominal plant against each law's stability margin
+b(G0, K): Vinnicombe's theorem promises a stable loop wherever δν(G0, G) < b(G0, K).  Points
+run in parallel over the cores.
 """
 
 import dataclasses
+import math
 import multiprocessing
 import os
 
+import control
 import numpy as np
+import scipy.optimize
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.reference import ReferenceGenerator
+from pm_muscle_control.core.robust import gapmetric, ncfmargin
+from pm_muscle_ident.core import calibration
+from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.files.controller_file import law_from_spec
-from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.model import effects as effects_model, paper, units, valve
 from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.sensor import PotentiometerParameters
 
-LOADS_KG = tuple(float(m) for m in range(1, 11))
-SUPPLIES_BAR = tuple(3.0 + 0.5 * i for i in range(7))
+LOADS_KG = (1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0)
+SUPPLIES_BAR = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0)
 SAMPLE_TIME = paper.SAMPLE_TIME_S
 SETTLE_S = 6.0
 STEADY_WINDOW_S = 3.0
-OSCILLATION_LIMIT_M = 1e-3
+OSCILLATION_LIMIT_M = 1.5e-3
 OFFSET_LIMIT_M = 3e-3
+SATURATED_FRACTION = 0.9
+
+STABLE, OUT_OF_REACH, UNSTABLE = 'stable', 'out of reach', 'unstable'
+STATUSES = (STABLE, OUT_OF_REACH, UNSTABLE)
+"""A point's outcomes, from best to worst."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,67 +72,225 @@ class SweepTest:
     period_s: float = 20.0
 
 
-def run_point(spec, load_kg, supply_bar, test=SweepTest()):
-    """Return (stable, settled RMS [m], whole-run RMS [m]) of ``spec`` at one condition."""
+def _params(load_kg, supply_bar, effects):
+    return PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar),
+                           effects=effects)
+
+
+def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model.REALISTIC):
+    """Return (status, settled RMS [m], whole-run RMS [m]) of ``spec`` at one condition."""
     reference = ReferenceGenerator('square', test.amplitude_m, test.offset_m, test.period_s, 0.0)
-    params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
-    record = simulate_loop(law_from_spec(spec, SAMPLE_TIME), reference, test.samples, params,
+    record = simulate_loop(law_from_spec(spec, SAMPLE_TIME), reference, test.samples,
+                           _params(load_kg, supply_bar, effects),
                            sensor=PotentiometerParameters())
     mask = settled_mask(record.reference, SAMPLE_TIME, SETTLE_S)
-    return (is_steady(record, test), rms_error(record.reference, record.contraction, mask),
-            rms_error(record.reference, record.contraction))
+    finite = np.all(np.isfinite(record.contraction))
+    return (classify(record, test),
+            rms_error(record.reference, record.contraction, mask) if finite else math.nan,
+            rms_error(record.reference, record.contraction) if finite else math.nan)
 
 
-def is_steady(record, test):
-    """Whether the loop is steady at the end of every half-period (see the module)."""
+def classify(record, test):
+    """Return the point's status by the criterion of the module's docstring."""
     half = int(round(0.5 * test.period_s / SAMPLE_TIME))
     window = int(round(STEADY_WINDOW_S / SAMPLE_TIME))
     t = np.arange(window) * SAMPLE_TIME
-    for end in range(half, record.time.size + 1, half):
+    if not np.all(np.isfinite(record.contraction)):
+        return UNSTABLE
+    status = STABLE
+    for end in range(2 * half, record.time.size + 1, half):
         y = record.contraction[end - window:end]
         r = record.reference[end - window:end]
-        if not np.all(np.isfinite(y)):
-            return False
+        u = record.voltage[end - window:end]
         trend = np.polyval(np.polyfit(t, y, 1), t)
-        if np.ptp(y - trend) >= OSCILLATION_LIMIT_M or \
-                abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
-            return False
-    return True
+        if np.ptp(y - trend) >= OSCILLATION_LIMIT_M:
+            return UNSTABLE
+        if abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
+            at_limit = np.mean((u <= 0.01) | (u >= valve.MAX_VOLTAGE - 0.01))
+            if at_limit < SATURATED_FRACTION:
+                return UNSTABLE
+            status = OUT_OF_REACH
+    return status
+
+
+def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
+    """Return the local first-order model (b [cm/V], a [1/s]) at one condition, or None.
+
+    None when the record cannot be fitted (the muscle does not move: a load it cannot lift).
+    """
+    try:
+        b, a = calibration.identify(_params(load_kg, supply_bar, effects))
+    except (ValueError, ArithmeticError):
+        return None
+    return (b, a) if math.isfinite(b) and math.isfinite(a) and b > 0.0 else None
 
 
 @dataclasses.dataclass(frozen=True)
 class SweepResult:
-    """Per controller, arrays over (load, supply): stability and the RMS figures [m]."""
+    """The grid's outcome.
+
+    ``status``, ``rms_settled`` and ``rms_whole`` map a controller to arrays over (load,
+    supply); ``models`` is the (load, supply) array of local (b, a) or None; ``boundary`` maps
+    a controller to the refinement points [(load, supply, status)].
+    """
 
     loads_kg: tuple
     supplies_bar: tuple
-    stable: dict
+    status: dict
     rms_settled: dict
     rms_whole: dict
+    models: list
+    boundary: dict
+
+    @property
+    def stable(self):
+        """Per controller, the (load, supply) array of stable points."""
+        return {name: status == STABLE for name, status in self.status.items()}
+
+
+def _neighbour_midpoints(status, loads, supplies):
+    """Midpoints between grid neighbours of which exactly one is unstable."""
+    points = []
+    rows, columns = status.shape
+    for i in range(rows):
+        for j in range(columns):
+            for di, dj in ((1, 0), (0, 1)):
+                k, m = i + di, j + dj
+                if k < rows and m < columns and \
+                        (status[i, j] == UNSTABLE) != (status[k, m] == UNSTABLE):
+                    points.append((0.5 * (loads[i] + loads[k]),
+                                   0.5 * (supplies[j] + supplies[m])))
+    return points
 
 
 def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
-          processes=None, progress=None):
+          processes=None, progress=None, effects=effects_model.REALISTIC, refine=True):
     """Run every controller of ``specs`` (name → spec) at every grid point, in parallel.
 
-    ``progress`` is called with (points done, points in all).
+    Also identifies the local model at every point and, with ``refine``, runs the midpoints
+    next to the unstable region.  ``progress`` is called with (points done, points known).
     """
-    jobs = [(name, i, j, spec, load, bar, test) for name, spec in specs.items()
-            for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     shape = (len(loads_kg), len(supplies_bar))
-    stable = {name: np.zeros(shape, dtype=bool) for name in specs}
+    status = {name: np.full(shape, STABLE, dtype=object) for name in specs}
     settled = {name: np.full(shape, np.nan) for name in specs}
     whole = {name: np.full(shape, np.nan) for name in specs}
+    models = [[None] * shape[1] for _ in range(shape[0])]
+    boundary = {name: [] for name in specs}
+    jobs = [('run', name, i, j, spec, load, bar, test, effects)
+            for name, spec in specs.items()
+            for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
+    jobs += [('model', None, i, j, None, load, bar, None, effects)
+             for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
     with multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1) as pool:
-        for done, (name, i, j, values) in enumerate(
-                pool.imap_unordered(_job, jobs), 1):
-            stable[name][i, j], settled[name][i, j], whole[name][i, j] = values
+        done = 0
+        for kind, name, i, j, values in pool.imap_unordered(_job, jobs):
+            if kind == 'model':
+                models[i][j] = values
+            else:
+                status[name][i, j], settled[name][i, j], whole[name][i, j] = values
+            done += 1
             if progress is not None:
                 progress(done, len(jobs))
-    return SweepResult(tuple(loads_kg), tuple(supplies_bar), stable, settled, whole)
+        if refine:
+            extra = [('run', name, load, bar, specs[name], load, bar, test, effects)
+                     for name in specs
+                     for load, bar in _neighbour_midpoints(status[name], loads_kg,
+                                                           supplies_bar)]
+            for _, name, load, bar, values in pool.imap_unordered(_job, extra):
+                boundary[name].append((float(load), float(bar), values[0]))
+                done += 1
+                if progress is not None:
+                    progress(done, len(jobs) + len(extra))
+    for points in boundary.values():
+        points.sort()
+    return SweepResult(tuple(loads_kg), tuple(supplies_bar), status, settled, whole, models,
+                       boundary)
 
 
 def _job(item):
-    name, i, j, spec, load, bar, test = item
-    return name, i, j, run_point(spec, load, bar, test)
+    kind, name, i, j, spec, load, bar, test, effects = item
+    if kind == 'model':
+        return kind, name, i, j, local_model(load, bar, effects)
+    return kind, name, i, j, run_point(spec, load, bar, test, effects)
+
+
+def controller_margin(nominal, controller, sign):
+    """Return b(G0, K), the stability margin of ``controller`` on the ``nominal`` plant."""
+    margin, _ = ncfmargin(nominal, controller, sign)
+    return float(margin)
+
+
+def shaped_first_order_nu_gap(first, second, gain):
+    """Return δν(W·G1, W·G2) for G = b/(s + a) and the integral weight W = gain/s.
+
+    The chordal distance of the shaped plants is, in x = ω²,
+    κ² = gain²·x·((b1·a2 − b2·a1)² + x·(b1 − b2)²) / (D1(x)·D2(x)), Dᵢ = x·(x + aᵢ²) + gain²·bᵢ²,
+    whose peak is found on a logarithmic grid and refined; when b1·b2 > 0 and a1·a2 ≥ 0,
+    conj(W·G2)·W·G1 has a positive real part on the whole axis, so the winding-number
+    condition holds.  Other pairs take :func:`~pm_muscle_control.core.robust.gapmetric`.
+    """
+    (b1, a1), (b2, a2) = first, second
+    if not (b1 * b2 > 0.0 and a1 * a2 >= 0.0):
+        weight = control.tf([gain], [1.0, 0.0])
+        return gapmetric(control.minreal(control.tf([b1], [1.0, a1]) * weight, verbose=False),
+                         control.minreal(control.tf([b2], [1.0, a2]) * weight,
+                                         verbose=False))[1]
+    k2 = gain * gain
+
+    def chordal_squared(x):
+        numerator = k2 * x * ((b1 * a2 - b2 * a1) ** 2 + x * (b1 - b2) ** 2)
+        return numerator / ((x * (x + a1 * a1) + k2 * b1 * b1)
+                            * (x * (x + a2 * a2) + k2 * b2 * b2))
+    log_x = np.linspace(-12.0, 12.0, 2401)
+    values = chordal_squared(10.0 ** log_x)
+    best = int(np.argmax(values))
+    low, high = log_x[max(best - 1, 0)], log_x[min(best + 1, log_x.size - 1)]
+    refined = scipy.optimize.minimize_scalar(lambda t: -chordal_squared(10.0 ** t),
+                                             bounds=(low, high), method='bounded',
+                                             options={'xatol': 1e-10})
+    return math.sqrt(max(float(values[best]), -float(refined.fun)))
+
+
+def nu_gaps(models, nominal, weight=None):
+    """Return the (load, supply) array of ν-gaps δν(G0, G) of the local models to ``nominal``.
+
+    ``models`` is the (load, supply) array of local (b, a) [cm/V, 1/s] or None (then 1, the
+    largest ν-gap); with ``weight`` W1 = gain/s, given as ((gain,), (1, 0)) like
+    :data:`~pm_muscle_sim.model.paper.W1`, the gaps are between the shaped plants,
+    δν(W1·G0, W1·G) (the nominal a first-order plant then).
+    """
+    gaps = np.ones((len(models), len(models[0])))
+    if weight is not None:
+        nominal_first_order = first_order_coefficients(control.tf(nominal))
+        (gain,), _ = weight
+    for i, row in enumerate(models):
+        for j, model in enumerate(row):
+            if model is None:
+                continue
+            if weight is None:
+                gaps[i, j] = gapmetric(control.tf([model[0]], [1.0, model[1]]), nominal)[1]
+            else:
+                gaps[i, j] = shaped_first_order_nu_gap(model, nominal_first_order, gain)
+    return gaps
+
+
+def guarantee(models, nominal, margins, weight=None, shaped_margins=None):
+    """Hold the local models against Vinnicombe's gap-metric guarantee.
+
+    ``models`` is the (load, supply) array of local (b, a) or None, ``nominal`` the nominal
+    plant G0 (cm/V) and ``margins`` maps a controller K to b(G0, K): the loop [G, K] is stable
+    wherever δν(G0, G) < b(G0, K).  For a loop-shaping controller K = W1·K∞, ``weight`` W1
+    (as :func:`nu_gaps` takes it) and ``shaped_margins`` ({controller: b(W1·G0, K∞)}) give
+    the same theorem on the shaped plants, a second sufficient condition.  Returns
+    (δν(G0, G), δν(W1·G0, W1·G) or None, {controller: the array of points where either
+    condition guarantees stability}).
+    """
+    gaps = nu_gaps(models, nominal)
+    shaped = nu_gaps(models, nominal, weight) if weight is not None else None
+    inside = {}
+    for name, margin in margins.items():
+        inside[name] = gaps < margin
+        if shaped is not None and name in (shaped_margins or {}):
+            inside[name] |= shaped < shaped_margins[name]
+    return gaps, shaped, inside

@@ -37,7 +37,7 @@ from std_srvs.srv import Trigger
 from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
-from pm_muscle_sim.model import muscle, plant, units, valve
+from pm_muscle_sim.model import effects, muscle, plant, units, valve
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 
 NODE_NAME = 'pm_muscle_sim'
@@ -54,6 +54,7 @@ _PLANT_FIELDS = {
     'supply_pressure_bar': ('supply_pressure', units.bar_to_pa),
 }
 _VALVE_FIELDS = {f'valve.{name}': name for name in valve.ValveParameters.__dataclass_fields__}
+_EFFECT_FIELDS = {f'effects.{name}': name for name in effects.RigEffects.__dataclass_fields__}
 _SENSOR_FIELDS = {
     'noise_stddev_m': 'noise_stddev',
     'adc_bits': 'adc_bits',
@@ -67,7 +68,16 @@ def _valve(name, description, unit, low, high):
                          high, unit, group=CORE)
 
 
+def _effect(name, description, unit, low, high):
+    default = getattr(effects.REALISTIC, name)
+    return ParameterSpec(f'effects.{name}', default if isinstance(default, int) else
+                         float(default), description, low, high, unit, group=CORE)
+
+
 PARAMETERS = (
+    ParameterSpec('model', 'realistic', "plant model: 'realistic' (the paper's muscle, our "
+                  "valve and the rig's effects.*) or 'ideal' (without the effects)",
+                  group=CORE),
     ParameterSpec('load_kg', 4.0, 'mass hanging on the muscle', plant.MIN_LOAD_KG,
                   plant.MAX_LOAD_KG, 'kg', group=CORE),
     ParameterSpec('supply_pressure_bar', 5.0, 'valve supply pressure (gauge)',
@@ -88,6 +98,23 @@ PARAMETERS = (
     _valve('polytropic_index', 'polytropic exponent of the air (1 isothermal, 1.4 adiabatic)',
            '1', 1.0, 1.4),
     _valve('air_temperature', 'supply air temperature', 'K', 200.0, 400.0),
+    _effect('friction_force', 'braid friction: breakaway force at atmospheric pressure', 'N',
+            0.0, 1000.0),
+    _effect('friction_per_pressure', 'braid friction: growth of the breakaway force with the '
+            'gauge pressure', 'N/Pa', 0.0, 1e-3),
+    _effect('friction_presliding', 'braid friction: deflection at which the stiffest element '
+            'slips', 'm', 1e-7, 0.01),
+    _effect('friction_elements', 'braid friction: number of Maxwell-slip elements', None, 1, 32),
+    _effect('friction_sliding_ratio', 'braid friction: sliding over breakaway force (1: no '
+            'Stribeck drop)', None, 1e-3, 1.0),
+    _effect('valve_dead_band', 'pressure error within which both orifices stay shut', 'Pa',
+            0.0, 1e5),
+    _effect('valve_hysteresis', 'width of the play between command and setpoint', 'V', 0.0,
+            2.0),
+    _effect('supply_droop', "drop of the valve's inlet pressure at its full fill flow", 'Pa',
+            0.0, 2e5),
+    _effect('transport_delay', 'time from the start of a period to the command reaching the '
+            'valve', 's', 0.0, effects.MAX_TRANSPORT_DELAY_S),
     ParameterSpec('noise_stddev_m', _DEFAULT_SENSOR.noise_stddev,
                   'standard deviation of the potentiometer noise', 0.0, 0.01, 'm', group=CORE),
     ParameterSpec('adc_bits', _DEFAULT_SENSOR.adc_bits, 'potentiometer ADC resolution, 0 for none',
@@ -118,13 +145,18 @@ _CORE_PARAMETERS = group(PARAMETERS, CORE)
 def core_parameters(values):
     """Build the plant's and the sensor's core parameters from ROS parameter values.
 
-    ``values`` maps every plant, valve and sensor parameter name to its value.  Raises
+    ``values`` maps every plant, valve, effect and sensor parameter name to its value.  Raises
     ValueError (with the core's reason) if they are not valid.
     """
     valve_params = valve.ValveParameters(
         **{field: float(values[name]) for name, field in _VALVE_FIELDS.items()})
+    if values['model'] not in effects.MODELS:
+        raise ValueError(f"model must be one of {', '.join(map(repr, effects.MODELS))}, got "
+                         f"{values['model']!r}")
+    rig = (effects.RigEffects(**{field: values[name] for name, field in _EFFECT_FIELDS.items()})
+           if values['model'] == 'realistic' else effects.IDEAL)
     plant_params = plant.PlantParameters(
-        valve=valve_params,
+        valve=valve_params, effects=rig,
         **{field: convert(values[name]) for name, (field, convert) in _PLANT_FIELDS.items()})
     sensor_params = PotentiometerParameters(
         **{field: values[name] for name, field in _SENSOR_FIELDS.items()})
@@ -158,7 +190,7 @@ class SimulatorNode(Node):
         self._start_clock()
         mode = 'lockstep' if self._lockstep else 'real time'
         self.get_logger().info(
-            f'simulating {plant_params.load_kg:g} kg at '
+            f'simulating the {values["model"]} model, {plant_params.load_kg:g} kg at '
             f'{units.pa_to_bar(plant_params.supply_pressure):g} bar, '
             f'{values["publish_rate_hz"]:g} Hz, {mode}'
             + (', publishing /clock' if self._publish_clock else ''))
@@ -380,6 +412,7 @@ class SimulatorNode(Node):
             'mode': 'lockstep' if self._lockstep else 'real time',
             'sim_time_s': f'{self._step * self._period:.3f}',
             'real_time_factor': f'{factor:.2f}',
+            'model': self.get_parameter('model').value,
             'load_kg': f'{params.load_kg:g}',
             'supply_pressure_bar': f'{units.pa_to_bar(params.supply_pressure):g}',
             'valve_voltage_v': f'{self._voltage:.4f}',

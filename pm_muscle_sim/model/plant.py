@@ -1,20 +1,25 @@
 """The simulated plant: the paper's muscle (1)-(4) driven by our valve and pressure model.
 
-State: contraction y [m], its rate v [m/s] and the muscle's gauge pressure p [Pa].
+State: contraction y [m], its rate v [m/s] and the muscle's gauge pressure p [Pa]; with the
+rig's effects (:mod:`pm_muscle_sim.model.effects`) also the friction elements' deflections,
+the valve's play and the commands still in transit.
 
 Integration is a fixed-step implicit-explicit scheme.  The pressure, whose dynamics are slow
 (seconds), takes an explicit Euler step.  The mechanics are linear in (y, v) once p is fixed but
 stiff (their fast pole is at −B/M ≈ −2500 rad/s with a 2 kg load), so they take a trapezoidal
 step, which is A-stable, with the coefficients at the step's mean pressure.  The damping branch
 of (4) is chosen each step from the sign of ṗ; the end stop y ≥ 0 is an inelastic contact
-(position held at 0, no extending velocity).  At the default 1 kHz, halving the step changes a
-10 s trajectory by a few micrometres (see the tests).
+(position held at 0, no extending velocity).  The friction force of the Maxwell-slip elements
+enters the same trapezoidal step: the elements that stick add their stiffness to K, those that
+slide their constant force, and each element's deflection then follows the step's
+displacement and is clipped at its slip limit.  At the default 1 kHz, halving the step
+changes a 10 s trajectory by a few micrometres (see the tests).
 """
 
 import dataclasses
 import math
 
-from pm_muscle_sim.model import muscle, units, valve as valve_model
+from pm_muscle_sim.model import effects as effects_model, muscle, units, valve as valve_model
 from pm_muscle_sim.model.checks import check_number
 
 MIN_INTERNAL_RATE_HZ = 1000.0
@@ -40,6 +45,9 @@ class PlantParameters:
         Supply gauge pressure [Pa].
     valve:
         Valve and volume parameters, shared by all operating conditions.
+    effects:
+        The rig's imperfections; :data:`~pm_muscle_sim.model.effects.REALISTIC` by default,
+        :data:`~pm_muscle_sim.model.effects.IDEAL` for the paper's model and our valve alone.
 
     """
 
@@ -47,6 +55,7 @@ class PlantParameters:
     supply_pressure: float = units.bar_to_pa(5.0)
     valve: valve_model.ValveParameters = dataclasses.field(
         default_factory=valve_model.ValveParameters)
+    effects: effects_model.RigEffects = effects_model.REALISTIC
 
     def __post_init__(self):
         """Reject operating conditions outside the model's range."""
@@ -55,6 +64,8 @@ class PlantParameters:
                      MAX_SUPPLY_PRESSURE)
         if not isinstance(self.valve, valve_model.ValveParameters):
             raise TypeError('valve must be a ValveParameters')
+        if not isinstance(self.effects, effects_model.RigEffects):
+            raise TypeError('effects must be a RigEffects')
 
 
 @dataclasses.dataclass
@@ -71,6 +82,18 @@ class PlantState:
         Muscle gauge pressure [Pa].
     inflating:
         Whether the last step used the inflation branch of the damping (4).
+    valve_command:
+        The command acting on the valve [V]: the last one whose transport delay has passed.
+    valve_input:
+        The command after the valve's play (its hysteresis) [V].
+    friction:
+        Deflection of each friction element as a fraction of its breakaway limit, in [-1, 1].
+    friction_sliding:
+        Whether each friction element slides (else it sticks).
+    in_transit:
+        Commands not yet at the valve: [seconds left, voltage] pairs, oldest first.
+    supply_drop:
+        How far the valve's inlet pressure has dropped under the fill flow [Pa].
 
     """
 
@@ -78,6 +101,12 @@ class PlantState:
     velocity: float = 0.0
     pressure: float = 0.0
     inflating: bool = False
+    valve_command: float = 0.0
+    valve_input: float = 0.0
+    friction: list = dataclasses.field(default_factory=list)
+    friction_sliding: list = dataclasses.field(default_factory=list)
+    in_transit: list = dataclasses.field(default_factory=list)
+    supply_drop: float = 0.0
 
 
 def equilibrium_pressure(voltage, params):
@@ -126,6 +155,7 @@ class MusclePlant:
         if not isinstance(params, PlantParameters):
             raise TypeError('params must be a PlantParameters')
         self._params = params
+        self._constants = _integration_constants(params)
 
     def reset(self, state=None):
         """Return to ``state`` (deflated and at rest by default)."""
@@ -139,69 +169,214 @@ class MusclePlant:
         """Hold the valve at ``voltage`` [V] for ``duration`` [s] and return the new state.
 
         The duration is split into equal steps no longer than 1/``internal_rate_hz``.  The
-        voltage saturates at the valve's 0-10 V; a non-finite one is an error.
+        voltage saturates at the valve's 0-10 V; a non-finite one is an error.  With a
+        transport delay the previous command acts until the delay has passed.
         """
         check_number('valve voltage', voltage)
         check_number('duration', duration, above=0.0)
+        voltage = min(max(float(voltage), 0.0), valve_model.MAX_VOLTAGE)
         steps = self.steps_for(duration)
-        self._integrate(voltage, duration / steps, steps)
-        return self.state
-
-    def _integrate(self, voltage, h, steps):
-        # The hot loop of every simulation: constants are hoisted into locals, and the
-        # pressure is advanced by one explicit Euler step whose mean over the step, p + h·ṗ/2,
-        # sets the mechanics' coefficients, consistent with the trapezoidal rule.
-        params = self._params
-        v = params.valve
-        setpoint = valve_model.pressure_setpoint(voltage, params.supply_pressure, v)
-        openings = valve_model.regulator_openings
-        fill_conductance = v.fill_conductance
-        exhaust_conductance = v.exhaust_conductance
-        critical_ratio = v.critical_pressure_ratio
-        supply = units.gauge_to_absolute(params.supply_pressure)
-        atmosphere = units.ATMOSPHERIC_PRESSURE
-        flow = valve_model.orifice_mass_flow
-        flow_gain = v.polytropic_index * valve_model.GAS_CONSTANT_AIR * v.air_temperature
-        expansion_gain = v.polytropic_index * v.volume_per_contraction
-        dead_volume = v.dead_volume
-        volume_per_contraction = v.volume_per_contraction
-        contractile_force, stiffness, damping = (
-            muscle.contractile_force, muscle.stiffness, muscle.damping)
-        mass = params.load_kg
-        weight = mass * units.STANDARD_GRAVITY
-        half = 0.5 * h
-        min_pressure = 1.0 - atmosphere   # keeps the absolute pressure positive
+        h = duration / steps
         s = self.state
+        delay = self._params.effects.transport_delay
+        if not delay and not s.in_transit:
+            self._integrate(((voltage, steps),), h)
+            s.valve_command = voltage
+            return s
+        # Commands in transit reach the valve in order; between arrivals the valve holds.
+        s.in_transit.append([delay, voltage])
+        segments = []
+        remaining = steps
+        while True:
+            while s.in_transit and s.in_transit[0][0] < 0.5 * h:
+                s.valve_command = s.in_transit.pop(0)[1]
+            if not remaining:
+                break
+            chunk = remaining
+            if s.in_transit:
+                chunk = min(remaining, int(round(s.in_transit[0][0] / h)))
+            segments.append((s.valve_command, chunk))
+            for pending in s.in_transit:
+                pending[0] -= chunk * h
+            remaining -= chunk
+        self._integrate(segments, h)
+        return s
+
+    def _integrate(self, segments, h):
+        # The hot loop of every simulation: constants are hoisted into locals and the model's
+        # functions written out, in the same arithmetic as muscle.py and valve.py, which the
+        # tests check; the pressure is advanced by one explicit Euler step whose mean over the
+        # step, p + h·ṗ/2, sets the mechanics' coefficients, consistent with the trapezoidal
+        # rule.  ``segments`` are (voltage at the valve, steps) in order.
+        params = self._params
+        rig = params.effects
+        s = self.state
+        play = 0.5 * rig.valve_hysteresis
+        (band, dead_band, fill_conductance, exhaust_conductance, density, critical, span,
+         laminar, laminar_root, supply, atmosphere, droop, flow_gain, expansion_gain,
+         dead_volume, volume_per_contraction, fc_linear, fc_quadratic, k_constant, k_slope,
+         b_inflate, b_inflate_slope, b_deflate, b_deflate_slope, mass, weight, min_pressure,
+         friction, friction_force, friction_slope, sliding_ratio, share, pairs) = self._constants
+        sqrt = math.sqrt
+        half = 0.5 * h
+        supply_drop = s.supply_drop
+        if friction:
+            if len(s.friction) != len(pairs):
+                s.friction = [0.0] * len(pairs)
+                s.friction_sliding = [False] * len(pairs)
+            deflections, sliding = s.friction, s.friction_sliding
+            # While every element slides one way (gross sliding, most of any large motion) the
+            # friction is a constant force and the elements need no update.
+            gross = (1.0 if deflections[0] > 0.0 else -1.0) if all(sliding) else 0.0
+            gross_total = sliding_ratio * len(pairs)
         y, velocity, p = s.contraction, s.velocity, s.pressure
         rate = 0.0
-        for _ in range(steps):
-            absolute = p + atmosphere
-            fill, exhaust = openings(setpoint, p, v)
-            # At most one orifice is open: call the flow of that one only.
-            if fill:
-                net_flow = flow(fill * fill_conductance, supply, absolute, critical_ratio)
-            elif exhaust:
-                net_flow = -flow(exhaust * exhaust_conductance, absolute, atmosphere,
-                                 critical_ratio)
+        for voltage, steps in segments:
+            if play:
+                s.valve_input = min(max(s.valve_input, voltage - play), voltage + play)
+                voltage = s.valve_input
             else:
-                net_flow = 0.0
-            rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
-                    / (dead_volume + volume_per_contraction * y))
-            p_mean = p + half * rate
-            b = damping(p_mean, rate >= 0.0)
-            k_half = stiffness(p_mean) * half
-            # Trapezoidal rule on M·v' = Fc − M·g − B·v − K·y, y' = v, solved for the new v.
-            v_new = ((h * (contractile_force(p_mean) - weight) - 2.0 * k_half * y
-                      + (mass - half * b - k_half * half) * velocity)
-                     / (mass + half * b + k_half * half))
-            y += half * (velocity + v_new)
-            velocity = v_new
-            if y <= 0.0:
-                y = 0.0
-                if velocity < 0.0:
-                    velocity = 0.0
-            p += h * rate
-            if p < min_pressure:
-                p = min_pressure
+                s.valve_input = voltage
+            setpoint = valve_model.pressure_setpoint(voltage, params.supply_pressure,
+                                                     params.valve)
+            for _ in range(steps):
+                absolute = p + atmosphere
+                error = setpoint - p
+                if dead_band:
+                    error = error - dead_band if error > dead_band else (
+                        error + dead_band if error < -dead_band else 0.0)
+                # valve.regulator_openings and valve.orifice_mass_flow: at most one orifice is
+                # open, and only its flow is computed.
+                if error > 0.0:
+                    opening = error / band
+                    if opening > 1.0:
+                        opening = 1.0
+                    upstream = supply - supply_drop
+                    downstream = absolute
+                    gain = opening * fill_conductance
+                    sign = 1.0
+                elif error < 0.0:
+                    opening = -error / band
+                    if opening > 1.0:
+                        opening = 1.0
+                    upstream = absolute
+                    downstream = atmosphere
+                    gain = opening * exhaust_conductance
+                    sign = -1.0
+                else:
+                    gain = 0.0
+                if gain:
+                    if upstream < downstream:
+                        upstream, downstream = downstream, upstream
+                        sign = -sign
+                    ratio = downstream / upstream
+                    if ratio <= critical:
+                        phi = 1.0
+                    elif ratio < laminar:
+                        x = (ratio - critical) / span
+                        phi = sqrt(1.0 - x * x)
+                    else:
+                        phi = laminar_root * (1.0 - ratio) / (1.0 - laminar)
+                    net_flow = sign * (gain * density * upstream * phi)
+                else:
+                    net_flow = 0.0
+                if droop:
+                    supply_drop = droop * net_flow if net_flow > 0.0 else 0.0
+                rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
+                        / (dead_volume + volume_per_contraction * y))
+                p_mean = p + half * rate
+                if rate >= 0.0:
+                    b = b_inflate + b_inflate_slope * p_mean
+                else:
+                    b = b_deflate + b_deflate_slope * p_mean
+                k_half = (k_constant + k_slope * p_mean) * half
+                force = fc_linear * p_mean + fc_quadratic * p_mean * p_mean - weight
+                if friction:
+                    # Sticking elements act as springs (implicit), sliding ones as constant forces.
+                    breakaway = share * (friction_force
+                                         + friction_slope * (p_mean if p_mean > 0.0 else 0.0))
+                    if gross and gross * velocity > 0.0:
+                        force -= breakaway * gross * gross_total
+                        stiffness_half = k_half
+                    else:
+                        held = 0.0
+                        total = 0.0
+                        for i, inverse_limit in pairs:
+                            d = deflections[i]
+                            total += d
+                            if not (sliding[i] and d * velocity > 0.0):
+                                held += inverse_limit
+                        force -= breakaway * total
+                        stiffness_half = k_half + breakaway * held * half
+                else:
+                    stiffness_half = k_half
+                # Trapezoidal rule on M·v' = Fc − M·g − B·v − K·y (− friction), y' = v, solved for
+                # the new v.
+                kk = stiffness_half * half
+                v_new = ((h * force - 2.0 * k_half * y + (mass - half * b - kk) * velocity)
+                         / (mass + half * b + kk))
+                y_old = y
+                y += half * (velocity + v_new)
+                velocity = v_new
+                if y <= 0.0:
+                    y = 0.0
+                    if velocity < 0.0:
+                        velocity = 0.0
+                if friction:
+                    # An element breaks away at ±1 and then slides at ±ratio (the Stribeck drop
+                    # from static to sliding friction); it sticks again when the motion reverses.
+                    moved = y - y_old
+                    if not (gross and gross * moved >= 0.0):
+                        for i, inverse_limit in pairs:
+                            d = deflections[i] + moved * inverse_limit
+                            if sliding[i]:
+                                if d > sliding_ratio:
+                                    d = sliding_ratio
+                                elif d < -sliding_ratio:
+                                    d = -sliding_ratio
+                                else:
+                                    sliding[i] = False
+                            elif d > 1.0:
+                                d = sliding_ratio
+                                sliding[i] = True
+                            elif d < -1.0:
+                                d = -sliding_ratio
+                                sliding[i] = True
+                            deflections[i] = d
+                        gross = ((1.0 if deflections[0] > 0.0 else -1.0) if all(sliding)
+                                 else 0.0)
+                p += h * rate
+                if p < min_pressure:
+                    p = min_pressure
         s.contraction, s.velocity, s.pressure = y, velocity, p
         s.inflating = rate >= 0.0
+        s.supply_drop = supply_drop
+
+
+def _integration_constants(params):
+    """Return the constants of :meth:`MusclePlant._integrate` for ``params``, in its order."""
+    v = params.valve
+    rig = params.effects
+    critical = v.critical_pressure_ratio
+    span = 1.0 - critical
+    laminar = valve_model.LAMINAR_PRESSURE_RATIO
+    x_laminar = (laminar - critical) / span
+    supply = units.gauge_to_absolute(params.supply_pressure)
+    density = valve_model.ISO_REFERENCE_DENSITY
+    droop = (rig.supply_droop / (v.fill_conductance * density * supply)
+             if rig.supply_droop else 0.0)
+    elements = rig.friction_elements
+    # Element i (from 1) slips at a deflection of δ·i/M: its inverse, per metre.
+    pairs = tuple((i, elements / (rig.friction_presliding * (i + 1))) for i in range(elements))
+    return (v.proportional_band, rig.valve_dead_band, v.fill_conductance,
+            v.exhaust_conductance, density, critical, span, laminar,
+            math.sqrt(1.0 - x_laminar * x_laminar), supply, units.ATMOSPHERIC_PRESSURE, droop,
+            v.polytropic_index * valve_model.GAS_CONSTANT_AIR * v.air_temperature,
+            v.polytropic_index * v.volume_per_contraction, v.dead_volume,
+            v.volume_per_contraction, muscle.FC_LINEAR, muscle.FC_QUADRATIC,
+            muscle.K_CONSTANT, muscle.K_SLOPE, muscle.B_INFLATE_CONSTANT,
+            muscle.B_INFLATE_SLOPE, muscle.B_DEFLATE_CONSTANT, muscle.B_DEFLATE_SLOPE,
+            params.load_kg, params.load_kg * units.STANDARD_GRAVITY,
+            1.0 - units.ATMOSPHERIC_PRESSURE,   # keeps the absolute pressure positive
+            rig.has_friction, rig.friction_force, rig.friction_per_pressure,
+            rig.friction_sliding_ratio, 1.0 / elements, pairs)
