@@ -11,7 +11,7 @@ from pm_muscle_control.core.laws import paper_hinf
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.robust import gapmetric
 from pm_muscle_ident.reproduction import sweep
-from pm_muscle_sim.model import paper
+from pm_muscle_sim.model import effects, paper
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 
 TS = 0.01
@@ -119,10 +119,8 @@ def test_shaped_first_order_nu_gap_is_the_general_algorithms(first, second):
         general, abs=1e-9)
 
 
-def test_every_point_inside_the_guaranteed_ball_is_stable():
-    # The paper's H∞ law on the paper's nominal plant G2: the local models of the realistic
-    # rig at conditions near and far from G2, their ν-gaps against b(G0, K) (unweighted and on
-    # the shaped plants), and the loop run wherever the theorem promises stability.
+def _paper_hinf_guarantee(conditions):
+    """Return (conditions inside the guaranteed ball, the rest) for the paper's H∞ on G2."""
     nominal = control.tf([paper.TABLE_1[4.0, 4.5][0]], [1.0, paper.TABLE_1[4.0, 4.5][1]])
     controller = control.tf(*paper.HINF_CONTROLLER)
     weight = control.tf(*paper.W1)
@@ -131,12 +129,32 @@ def test_every_point_inside_the_guaranteed_ball_is_stable():
                                             control.minreal(controller / weight,
                                                             verbose=False), +1)
     assert shaped_margin == pytest.approx(paper.B_MAX, abs=2e-3)   # the paper's 0.4112
-    conditions = [(2.0, 4.5), (4.0, 5.0), (8.0, 5.5), (4.0, 3.0), (15.0, 3.0), (30.0, 2.0)]
     models = [[sweep.local_model(load, bar)] for load, bar in conditions]
-    gaps, shaped, inside = sweep.guarantee(models, nominal, {'hinf': margin}, paper.W1,
-                                           {'hinf': shaped_margin})
-    assert 3 <= int(inside['hinf'].sum()) < len(conditions)    # the test is not vacuous
-    for (load, bar), promised in zip(conditions, inside['hinf'][:, 0]):
-        if promised:
-            status, _, _ = sweep.run_point('hinf', load, bar, sweep.SweepTest(samples=4000))
-            assert status == sweep.STABLE, (load, bar)
+    _, _, inside = sweep.guarantee(models, nominal, {'hinf': margin}, paper.W1,
+                                   {'hinf': shaped_margin})
+    promised = [c for c, yes in zip(conditions, inside['hinf'][:, 0]) if yes]
+    return promised, [c for c in conditions if c not in promised]
+
+
+def test_every_point_inside_the_guaranteed_ball_is_stable_where_the_rig_was_calibrated():
+    # The paper's H∞ law on the paper's nominal plant G2: the local models of the realistic
+    # rig, their ν-gaps against b(G0, K) (unweighted and on the shaped plants), and the loop
+    # run wherever the theorem promises stability, at the paper's loads and pressures.
+    conditions = [(2.0, 4.5), (4.0, 5.0), (8.0, 5.5), (4.0, 3.0), (2.0, 3.0), (8.0, 3.0),
+                  (30.0, 2.0)]
+    promised, refused = _paper_hinf_guarantee(conditions)
+    assert len(promised) >= 5 and (30.0, 2.0) in refused     # the test is not vacuous
+    for load, bar in promised:
+        status, _, _ = sweep.run_point('hinf', load, bar, sweep.SweepTest(samples=4000))
+        assert status == sweep.STABLE, (load, bar)
+
+
+def test_friction_breaks_the_linear_guarantee_at_heavy_load_and_high_pressure():
+    # At 15 kg and 6 bar the local model lies inside the ball and the linear loop (the ideal
+    # model) is stable, but the rig's friction, growing with the pressure, drives a stick-slip
+    # limit cycle above the criterion's 1.5 mm: what the report's black cells show.
+    promised, _ = _paper_hinf_guarantee([(15.0, 6.0)])
+    assert promised == [(15.0, 6.0)]
+    test = sweep.SweepTest(samples=4000)
+    assert sweep.run_point('hinf', 15.0, 6.0, test)[0] == sweep.UNSTABLE
+    assert sweep.run_point('hinf', 15.0, 6.0, test, effects.IDEAL)[0] == sweep.STABLE

@@ -97,8 +97,11 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     for law, entry in sweep['controllers'].items():
         status = np.array(entry['status'], dtype=object)
         assert status.shape == (2, 2) and 0.0 < entry['margin'] < 1.0
-        # The gap-metric guarantee: no point inside the ball is unstable.
-        assert not np.any(np.array(entry['guaranteed']) & (status == 'unstable')), law
+        # The gap-metric guarantee: every point inside the ball that is unstable on the
+        # realistic rig is listed, and stable on the ideal model (the theorem's linear plant).
+        broken = np.array(entry['guaranteed']) & (status == 'unstable')
+        assert len(entry['guarantee_broken']) == int(broken.sum()), law
+        assert all(ideal == 'stable' for _, _, ideal in entry['guarantee_broken']), law
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     assert ideal['model'] == 'ideal' and len(ideal['table_1']) == 9
     assert set(ideal['rms_mm']['case1']) == set(LAWS)

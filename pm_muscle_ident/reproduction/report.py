@@ -516,6 +516,13 @@ def _sweep_section(sweep):
                      'median settled RMS of the stable [mm]', 'worst [mm]', 'boundary points'),
                     rows)
     add('')
+    calm = [law for law, entry in sweep['controllers'].items()
+            if UNSTABLE not in np.array(entry['status'], dtype=object)]
+    if calm:
+        add(f'No unstable point for {", ".join(calm)} over the whole grid, whose supply range '
+            "ends at the model's limit (the paper's deflation damping, eq. 4, vanishes at "
+            '7.47 bar): where the muscle can reach the reference, the loop holds it.')
+        add('')
     add('![Robustness map](figures/sweep.png)')
     add('')
     add("**The gap-metric guarantee.** At every grid point the recorder's PRBS experiment "
@@ -537,8 +544,21 @@ def _sweep_section(sweep):
     add('')
     add('The guarantee is sufficient, not necessary: the loop is stable far outside the ball '
         '(the yellow cells), because b(G0, K) bounds the worst perturbation of any kind at '
-        "any frequency, while the rig's conditions only move b and a. A point guaranteed but "
-        'unstable (black) would be where the linear theory fails on the nonlinear rig.')
+        "any frequency, while the rig's conditions only move b and a. Where it is broken (black "
+        'cells), the same point on the ideal model tells the linear theory from the rig:')
+    add('')
+    for law, entry in sweep['controllers'].items():
+        broken = entry.get('guarantee_broken') or []
+        if not broken:
+            add(f'- {law}: no point inside the ball is unstable.')
+            continue
+        ideal_stable = sum(status == STABLE for _, _, status in broken)
+        add(f'- {law}: unstable inside the ball at '
+            + ', '.join(f'{load:g} kg {bar:g} bar' for load, bar, _ in broken)
+            + f'; the ideal model is stable at {ideal_stable} of {len(broken)}'
+            + (": there the rig's friction, not the linear loop, makes the law hunt above "
+               'the 1.5 mm of the criterion (a stick-slip limit cycle, which a linear '
+               'guarantee does not cover).' if ideal_stable == len(broken) else '.'))
     add('')
     add('![Gap-metric guarantee](figures/guarantee.png)')
     add('')

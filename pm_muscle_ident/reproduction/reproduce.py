@@ -328,6 +328,18 @@ class Reproduction:
                     control.minreal(nominal * weight, verbose=False), inner, sign)
         nugaps, shaped_nugaps, guaranteed = sweep_core.guarantee(
             result.models, nominal, margins, paper.W1, shaped_margins)
+        # Where the loop is unstable inside the guaranteed ball, the same point on the ideal
+        # model tells whether the linear theory or the rig's effects failed.
+        broken = {law: [] for law in specs}
+        for law in specs:
+            for i, j in zip(*np.nonzero(guaranteed[law])):
+                if result.status[law][i, j] == sweep_core.UNSTABLE:
+                    load, bar = result.loads_kg[i], result.supplies_bar[j]
+                    ideal, _, _ = sweep_core.run_point(specs[law], load, bar, test,
+                                                       effects_model.IDEAL)
+                    broken[law].append([float(load), float(bar), ideal])
+                    self.log(f'{prefix} {law} unstable inside the guaranteed ball at {load:g} '
+                             f'kg {bar:g} bar; on the ideal model: {ideal}')
         document = {'model': 'realistic', 'effects': dataclasses.asdict(effects_model.REALISTIC),
                     'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
                     'test': dataclasses.asdict(test), 'nominal': gaps['nominal'],
@@ -344,13 +356,9 @@ class Reproduction:
                         'guaranteed': guaranteed[law].tolist(),
                         'boundary': [[load, bar, status]
                                      for load, bar, status in result.boundary[law]],
+                        'guarantee_broken': broken[law],
                         'rms_settled_m': _rounded(result.rms_settled[law]),
                         'rms_whole_m': _rounded(result.rms_whole[law])} for law in specs}}
-        broken = [f'{law} at {result.loads_kg[i]:g} kg {result.supplies_bar[j]:g} bar'
-                  for law in specs for i, j in zip(*np.nonzero(guaranteed[law]))
-                  if result.status[law][i, j] == sweep_core.UNSTABLE]
-        if broken:
-            self.log(f'{prefix} unstable inside the guaranteed ball: {", ".join(broken)}')
         _replace(self.folder / 'sweep.yaml',
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 

@@ -49,7 +49,7 @@ from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.sensor import PotentiometerParameters
 
 LOADS_KG = (1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0)
-SUPPLIES_BAR = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0)
+SUPPLIES_BAR = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0)
 SAMPLE_TIME = paper.SAMPLE_TIME_S
 SETTLE_S = 6.0
 STEADY_WINDOW_S = 3.0
