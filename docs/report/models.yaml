@@ -8,88 +8,88 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.14341542156338807
+  - 0.13172823072048567
   denominator:
   - 1.0
-  - 0.3423330860835311
-  fit_percent: 74.69851759605774
+  - 0.31501792227001973
+  fit_percent: 73.48359920287693
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.14181040685323787
+  - 0.13436898785319024
   denominator:
   - 1.0
-  - 0.3480487675958377
-  fit_percent: 69.96065238107508
+  - 0.32291290861028343
+  fit_percent: 71.30322048101236
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12550065377428857
+  - 0.12139543279828331
   denominator:
   - 1.0
-  - 0.3385157648902314
-  fit_percent: 56.94574860337571
+  - 0.3239260879892596
+  fit_percent: 57.464991649931285
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14973289857654265
+  - 0.13793810813533422
   denominator:
   - 1.0
-  - 0.33531820949200836
-  fit_percent: 74.49201163688697
+  - 0.30986325846727514
+  fit_percent: 73.34746039813366
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14885911395969292
+  - 0.14112150246725969
   denominator:
   - 1.0
-  - 0.34024472436805897
-  fit_percent: 70.4812009028469
+  - 0.3169309391902796
+  fit_percent: 71.56066703728578
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.1339825757122034
+  - 0.12958526452636954
   denominator:
   - 1.0
-  - 0.33454760421886237
-  fit_percent: 58.43456914261983
+  - 0.31939205424617806
+  fit_percent: 58.89651591181904
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.15585227314344985
+  - 0.1440701211498846
   denominator:
   - 1.0
-  - 0.329050412300071
-  fit_percent: 74.30541281412786
+  - 0.3054030354583846
+  fit_percent: 73.25414631174229
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.15529559947303015
+  - 0.14728491037484426
   denominator:
   - 1.0
-  - 0.33235329772738537
-  fit_percent: 70.8619566977683
+  - 0.3105367913833536
+  fit_percent: 71.70373851016782
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14119611853856584
+  - 0.13682235758120945
   denominator:
   - 1.0
-  - 0.3288821005447958
-  fit_percent: 59.48722872402266
+  - 0.31385171832936404
+  fit_percent: 60.01193149568456

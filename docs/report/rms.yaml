@@ -1,93 +1,93 @@
 case1:
   hinf:
     10 mm:
-      whole_mm: 2.1205
-      settled_mm: 0.0505
+      whole_mm: 2.1767
+      settled_mm: 0.094
     20 mm:
-      whole_mm: 5.4101
-      settled_mm: 0.0514
+      whole_mm: 5.5177
+      settled_mm: 0.2009
     30 mm:
-      whole_mm: 9.9411
-      settled_mm: 0.1165
+      whole_mm: 10.1101
+      settled_mm: 0.2493
   designed:
     10 mm:
-      whole_mm: 2.1222
-      settled_mm: 0.0507
+      whole_mm: 2.1793
+      settled_mm: 0.0689
     20 mm:
-      whole_mm: 5.413
-      settled_mm: 0.0523
+      whole_mm: 5.5201
+      settled_mm: 0.2339
     30 mm:
-      whole_mm: 9.9429
-      settled_mm: 0.1171
+      whole_mm: 10.1118
+      settled_mm: 0.2818
   pid:
     10 mm:
-      whole_mm: 2.5108
-      settled_mm: 0.3724
+      whole_mm: 2.5686
+      settled_mm: 0.3707
     20 mm:
-      whole_mm: 5.6188
-      settled_mm: 0.6359
+      whole_mm: 5.7117
+      settled_mm: 0.6376
     30 mm:
-      whole_mm: 10.0184
-      settled_mm: 1.125
+      whole_mm: 10.1792
+      settled_mm: 1.1604
 case2:
   hinf:
     2 kg:
-      whole_mm: 3.0291
-      settled_mm: 0.0542
+      whole_mm: 3.1467
+      settled_mm: 0.1527
     4 kg:
-      whole_mm: 3.1603
-      settled_mm: 0.0545
+      whole_mm: 3.264
+      settled_mm: 0.1761
     8 kg:
-      whole_mm: 3.4178
-      settled_mm: 0.0568
+      whole_mm: 3.5267
+      settled_mm: 0.2133
   designed:
     2 kg:
-      whole_mm: 3.0315
-      settled_mm: 0.0544
+      whole_mm: 3.1105
+      settled_mm: 0.1793
     4 kg:
-      whole_mm: 3.1622
-      settled_mm: 0.0544
+      whole_mm: 3.2295
+      settled_mm: 0.1941
     8 kg:
-      whole_mm: 3.4195
-      settled_mm: 0.0573
+      whole_mm: 3.494
+      settled_mm: 0.2353
   pid:
     2 kg:
-      whole_mm: 3.2086
-      settled_mm: 0.4369
+      whole_mm: 3.3095
+      settled_mm: 0.4468
     4 kg:
-      whole_mm: 3.3318
-      settled_mm: 0.454
+      whole_mm: 3.4335
+      settled_mm: 0.463
     8 kg:
-      whole_mm: 3.5721
-      settled_mm: 0.4956
+      whole_mm: 3.6721
+      settled_mm: 0.5122
 case3:
   hinf:
     3.0 bar:
-      whole_mm: 2.3956
-      settled_mm: 0.1004
+      whole_mm: 2.4607
+      settled_mm: 0.139
     4.5 bar:
-      whole_mm: 1.9911
-      settled_mm: 0.082
+      whole_mm: 2.0384
+      settled_mm: 0.1228
     5.5 bar:
-      whole_mm: 1.8132
-      settled_mm: 0.0765
+      whole_mm: 1.8566
+      settled_mm: 0.1539
   designed:
     3.0 bar:
-      whole_mm: 2.3963
-      settled_mm: 0.1005
+      whole_mm: 2.4609
+      settled_mm: 0.139
     4.5 bar:
-      whole_mm: 1.9919
-      settled_mm: 0.0821
+      whole_mm: 2.0391
+      settled_mm: 0.1267
     5.5 bar:
-      whole_mm: 1.8144
-      settled_mm: 0.0767
+      whole_mm: 1.8589
+      settled_mm: 0.1692
   pid:
     3.0 bar:
-      whole_mm: 2.4155
-      settled_mm: 0.211
+      whole_mm: 2.4779
+      settled_mm: 0.2475
     4.5 bar:
-      whole_mm: 2.0304
-      settled_mm: 0.1647
+      whole_mm: 2.0727
+      settled_mm: 0.1896
     5.5 bar:
-      whole_mm: 1.8664
-      settled_mm: 0.1476
+      whole_mm: 1.9014
+      settled_mm: 0.1675

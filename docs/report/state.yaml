@@ -2,30 +2,38 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 78.66
+    wall_s: 127.58
     done: true
-    finished: '2026-12-14T21:30:30+00:00'
+    finished: '2026-12-15T00:07:32+00:00'
   fits:
-    wall_s: 5.03
+    wall_s: 5.3
     done: true
-    finished: '2026-12-14T21:30:35+00:00'
+    finished: '2026-12-15T00:07:38+00:00'
   gaps:
-    wall_s: 0.03
+    wall_s: 0.02
     done: true
-    finished: '2026-12-14T21:30:35+00:00'
+    finished: '2026-12-15T00:07:38+00:00'
   design:
-    wall_s: 4.62
+    wall_s: 4.02
     done: true
-    finished: '2026-12-14T21:30:40+00:00'
+    finished: '2026-12-15T00:07:42+00:00'
   experiments:
-    wall_s: 286.79
+    wall_s: 345.78
     done: true
-    finished: '2026-12-14T21:35:27+00:00'
+    finished: '2026-12-15T00:13:27+00:00'
   sweep:
-    wall_s: 59.29
+    wall_s: 126.93
     done: true
-    finished: '2026-12-14T21:36:26+00:00'
+    finished: '2026-12-15T00:15:34+00:00'
+  ideal:
+    wall_s: 9.96
+    done: true
+    finished: '2026-12-15T00:15:44+00:00'
+  weights:
+    wall_s: 20.06
+    done: true
+    finished: '2026-12-15T00:16:04+00:00'
   report:
-    wall_s: 27.25
+    wall_s: 23.06
     done: true
-    finished: '2026-12-14T21:36:53+00:00'
+    finished: '2026-12-15T00:18:22+00:00'

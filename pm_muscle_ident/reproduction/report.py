@@ -196,8 +196,11 @@ def _figure_guarantee(sweep, path):
         for (i, j), value in np.ndenumerate(nugap):
             ax.text(j, i, f'{value:.2f}'[1:] if value < 1 else '1', ha='center',
                     va='center', fontsize=5)
-        ax.set_title(f'{law}: ν-gap to G0 in each cell, b(G0, K) = '
-                     f'{sweep["controllers"][law]["margin"]:.3f}', fontsize=9)
+        entry = sweep['controllers'][law]
+        shaped = entry.get('shaped_margin')
+        ax.set_title(f'{law}: δν(G0, G) in each cell, b(G0, K) = {entry["margin"]:.3f}'
+                     + (f'\nor shaped: δν(W1G0, W1G) < b(W1G0, K∞) = {shaped:.3f}'
+                        if shaped else ''), fontsize=9)
         _grid_axes(ax, loads, supplies)
     fig.legend(handles=[Patch(color=colour, label=label)
                         for label, colour in GUARANTEE_CLASSES],
@@ -529,18 +532,23 @@ def _sweep_section(sweep):
         'identifies the local first-order model G (on the plant core, fitted as `pm-muscle '
         f'fit` fits a bag), and its ν-gap to the nominal plant {sweep["nominal"]} is held '
         "against each law's stability margin b(G0, K): Vinnicombe's theorem guarantees a "
-        'stable loop wherever δν(G0, G) < b(G0, K) — for the linear model. How it held on the '
-        'nonlinear rig:')
+        'stable loop wherever δν(G0, G) < b(G0, K) — for the linear model. A loop-shaping law '
+        'K = W1·K∞ has a second guarantee on the shaped plants, δν(W1·G0, W1·G) < b(W1·G0, K∞) '
+        "(the paper's b_max), where K∞ = K/W1 is proper (the paper's eq. 14; not the reduced "
+        "design's, whose K is biproper). How it held on the nonlinear rig:")
     add('')
     rows = []
     for law, entry in sweep['controllers'].items():
         classes = guarantee_classes(sweep, law)
         counts = [int((classes == k).sum()) for k in range(len(GUARANTEE_CLASSES))]
         inside = counts[0] + counts[4]
-        rows.append((law, f'{entry["margin"]:.4f}', str(inside), str(counts[4]),
+        shaped = entry.get('shaped_margin')
+        rows.append((law, f'{entry["margin"]:.4f}', f'{shaped:.4f}' if shaped else '—',
+                     str(inside), str(counts[4]),
                      str(counts[1]), str(counts[3]), str(counts[2])))
-    lines += _table(('controller', 'b(G0, K)', 'points guaranteed', 'of which unstable',
-                     'stable, not guaranteed', 'unstable', 'out of reach'), rows)
+    lines += _table(('controller', 'b(G0, K)', 'b(W1·G0, K∞)', 'points guaranteed',
+                     'of which unstable', 'stable, not guaranteed', 'unstable',
+                     'out of reach'), rows)
     add('')
     add('The guarantee is sufficient, not necessary: the loop is stable far outside the ball '
         '(the yellow cells), because b(G0, K) bounds the worst perturbation of any kind at '
@@ -552,13 +560,17 @@ def _sweep_section(sweep):
         if not broken:
             add(f'- {law}: no point inside the ball is unstable.')
             continue
-        ideal_stable = sum(status == STABLE for _, _, status in broken)
+        linear = [f'{load:g} kg {bar:g} bar' for load, bar, status in broken
+                  if status != STABLE]
         add(f'- {law}: unstable inside the ball at '
             + ', '.join(f'{load:g} kg {bar:g} bar' for load, bar, _ in broken)
-            + f'; the ideal model is stable at {ideal_stable} of {len(broken)}'
+            + f'; the ideal model is stable at {len(broken) - len(linear)} of {len(broken)}'
             + (": there the rig's friction, not the linear loop, makes the law hunt above "
                'the 1.5 mm of the criterion (a stick-slip limit cycle, which a linear '
-               'guarantee does not cover).' if ideal_stable == len(broken) else '.'))
+               'guarantee does not cover)' if len(linear) < len(broken) else '')
+            + (f'; at {", ".join(linear)} the ideal model oscillates too: there the guarantee '
+               'itself fails on the nonlinear plant, whose first-order local model does not '
+               'capture what makes the loop oscillate' if linear else '') + '.')
     add('')
     add('![Gap-metric guarantee](figures/guarantee.png)')
     add('')
