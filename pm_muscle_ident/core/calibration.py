@@ -188,21 +188,26 @@ class RunResult:
     settling: float
 
 
-def case_rms(case, law, params_of_run, sensor=None):
+def case_rms(case, law, effects=effects_model.REALISTIC, valve=None, sensor=None):
     """Return {run label: :class:`RunResult`} of ``law`` on every run of ``case``.
 
     ``law`` is what :func:`~pm_muscle_control.core.laws.make_law` takes (``hinf``, ``pid`` or
-    a controller), built as the controller node builds it; ``params_of_run`` maps a case run
-    to its :class:`~pm_muscle_sim.model.plant.PlantParameters`; ``sensor`` the potentiometer's
-    (default: the simulator's).  RMS as in the report: eq. (15), whole run and settled part;
-    the settling time is the median over the reference's jumps, into ±1 mm (NaN: never).
+    a controller), built as the controller node builds it; each run's load and supply with
+    the rig's ``effects`` and ``valve`` (default: the calibrated one) make the plant;
+    ``sensor`` is the potentiometer's (default: the simulator's).  RMS as in the report:
+    eq. (15), whole run and settled part; the settling time is the median over the
+    reference's jumps, into ±1 mm (NaN: never).
     """
     sensor = sensor or PotentiometerParameters()
+    valve = valve or ValveParameters()
     ts = case.sample_time_s
     results = {}
     for run in case.runs:
+        params = plant_model.PlantParameters(
+            load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
+            valve=valve, effects=effects)
         record = simulate_loop(make_law(law, ts), run.reference_generator(), case.samples,
-                               params_of_run(run), ts, sensor=sensor)
+                               params, ts, sensor=sensor)
         mask = settled_mask(record.reference, ts, case.settle_s)
         times = settling_times(record.reference, record.contraction, ts, SETTLING_BAND_M)
         results[run.label] = RunResult(
@@ -317,10 +322,7 @@ class RigEvaluation:
 
 def _case_job(item):
     case, law, effects, valve = item
-    results = case_rms(case, law, lambda run: plant_model.PlantParameters(
-        load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
-        valve=valve, effects=effects))
-    return case.name, law, results
+    return case.name, law, case_rms(case, law, effects, valve)
 
 
 def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None):

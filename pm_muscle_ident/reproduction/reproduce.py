@@ -52,7 +52,6 @@ from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
 from pm_muscle_ident.runtime import isolation
 from pm_muscle_sim.model import effects as effects_model, paper, units
-from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.valve import ValveParameters
 
 FORMAT = 'pm_muscle_reproduce/1'
@@ -440,9 +439,7 @@ def _degree(polynomials):
 
 def _core_case_job(item):
     case_name, name, case, law, effects = item
-    return case_name, name, calibration.case_rms(case, law, lambda run: PlantParameters(
-        load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
-        effects=effects))
+    return case_name, name, calibration.case_rms(case, law, effects)
 
 
 def _rounded(array):
