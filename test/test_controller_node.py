@@ -248,11 +248,13 @@ def test_reset_restarts_the_reference_and_gains_change_at_run_time(ros):
     # Reset: the step reference restarts at its offset (0 m) for reference.start_s, during
     # which the measured 10 mm contraction drives the PID to the valve's 0 V.
     assert min(observer.commands[-50:]) > 0.0
+    # The loop runs on in lockstep while the service answers, so the reset lands somewhere
+    # after the commands seen before the call: look for its 0 V from there.
+    before = len(observer.commands)
     answer = ros.call_trigger('pm_muscle_controller/reset')
     assert answer.success and 'reference restarted' in answer.message
-    reset_at = len(observer.commands)
-    ros.spin_until(lambda: len(observer.commands) > reset_at + 200, message='after the reset')
-    assert 0.0 in observer.commands[reset_at - 5:reset_at + 60]
+    ros.spin_until(lambda: len(observer.commands) > before + 300, message='after the reset')
+    assert 0.0 in observer.commands[before:]
     # Zero gains at run time: the law, switched bumplessly, holds its last output and no
     # longer answers the potentiometer's noise, to which the PID reacted every period.
     assert len(set(observer.commands[-30:])) > 10
