@@ -14,6 +14,7 @@ import numpy as np
 import yaml
 
 from pm_muscle_control.core.closed_loop import settling_times
+from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
@@ -399,14 +400,17 @@ def _targets_section(models, gaps, cases, rms, data):
         if ref:
             b, a = first_order_coefficients(model.system)
             errors.append((model.name, b / ref[0] - 1.0, a / ref[1] - 1.0))
-    off = [f'{name} b {eb:+.1%}' for name, eb, _ in errors if abs(eb) > 0.10]
-    off += [f'{name} a {ea:+.1%}' for name, _, ea in errors if abs(ea) > 0.10]
-    rows.append(('Table 1: b and a within 10 % at all nine',
+    tolerance = calibration.TABLE_1_TOLERANCE
+    off = [f'{name} b {eb:+.1%}' for name, eb, _ in errors if abs(eb) > tolerance]
+    off += [f'{name} a {ea:+.1%}' for name, _, ea in errors if abs(ea) > tolerance]
+    rows.append((f'Table 1: b and a within {tolerance * 100:g} % at all nine',
                  'met' if not off else 'missed: ' + ', '.join(off)))
     worst = gaps['nominal_worst_gap']
     nominal_met = (gaps['nominal'] == paper.NOMINAL
-                   and abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0) <= 0.2)
-    rows.append((f'eq. (11): {paper.NOMINAL} nominal, largest gap within 20 % of '
+                   and abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0)
+                   <= calibration.NOMINAL_GAP_TOLERANCE)
+    rows.append((f'eq. (11): {paper.NOMINAL} nominal, largest gap within '
+                 f'{calibration.NOMINAL_GAP_TOLERANCE * 100:g} % of '
                  f'{paper.MAX_GAP_OF_NOMINAL}',
                  ('met: ' if nominal_met else 'missed: ')
                  + f"{gaps['nominal']}, {worst:.4f}"))
@@ -415,8 +419,9 @@ def _targets_section(models, gaps, cases, rms, data):
                    / run.paper_rms(law)) for case in cases for run in case.runs
                   if run.paper_rms(law)]
         out = [f'{where} ×{ratio:.2f}' for where, ratio in ratios
-               if not 1 / 1.5 <= ratio <= 1.5]
-        rows.append((f"Tables 3–5: settled RMS of the {title} within ×1.5 of the paper's",
+               if not 1 / calibration.RMS_FACTOR <= ratio <= calibration.RMS_FACTOR]
+        rows.append((f'Tables 3–5: settled RMS of the {title} within '
+                     f"×{calibration.RMS_FACTOR:g} of the paper's",
                      f'{len(ratios) - len(out)} of {len(ratios)}'
                      + (f'; missed: {", ".join(out)}' if out else '')))
     for law, title in (('hinf', "the paper's H∞"), ('designed', 'the H∞ designed here')):
@@ -433,13 +438,15 @@ def _targets_section(models, gaps, cases, rms, data):
             for law in ('hinf', 'pid'):
                 record = data[(case.name, law, run.label)]
                 ts = float(np.median(np.diff(record.time)))
-                values = settling_times(record.reference, record.contraction, ts, 1e-3)
+                values = settling_times(record.reference, record.contraction, ts,
+                                        calibration.SETTLING_BAND_M)
                 times[law] = math.inf if np.any(np.isnan(values)) else float(np.median(values))
             compared += 1
             if times['pid'] > times['hinf']:
                 slower.append(f'{case.name} {run.label} {times["hinf"]:.1f} s / '
                               f'{times["pid"]:.1f} s')
-    rows.append(('Figs. 7–8: the PID settles (into ±1 mm) more slowly than the H∞ law',
+    band = units.m_to_mm(calibration.SETTLING_BAND_M)
+    rows.append((f'Figs. 7–8: the PID settles (into ±{band:g} mm) more slowly than the H∞ law',
                  f'{len(slower)} of {compared} runs (H∞ / PID: {"; ".join(slower)})'))
     lines += _table(('target', 'this run'), rows)
     add('')
@@ -508,13 +515,12 @@ def _sweep_section(sweep):
         status = np.array(entry['status'], dtype=object)
         values = units.m_to_mm(np.array(entry['rms_settled_m'], dtype=float))
         stable = status == STABLE
-        boundary = [f'{load:g} kg {bar:g} bar: {state}' for load, bar, state in entry['boundary']]
         rows.append((law, f'{int(stable.sum())}/{status.size}',
                      str(int((status == OUT_OF_REACH).sum())),
                      str(int((status == UNSTABLE).sum())),
                      f'{np.nanmedian(values[stable]):.3f}' if stable.any() else '—',
                      f'{np.nanmax(values[stable]):.3f}' if stable.any() else '—',
-                     str(len(boundary))))
+                     str(len(entry['boundary']))))
     lines += _table(('controller', 'stable', 'out of reach', 'unstable',
                      'median settled RMS of the stable [mm]', 'worst [mm]', 'boundary points'),
                     rows)
