@@ -1,10 +1,12 @@
 """The closed-loop recorder's bookkeeping: the run's window, the pairing, a lost sample named."""
 
+from diagnostic_msgs.msg import DiagnosticStatus
+from rclpy.node import Node
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.ros import topics
+from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 
 PERIOD_NS = 10_000_000
@@ -71,3 +73,14 @@ def test_a_lost_reference_fails_the_run(ros):
     for k in range(4):
         feed_period(recorder, k, skip=('reference',) if k == 2 else ())
     assert recorder.failure.startswith(f'{topics.TRACKED_REFERENCE}: the sample of 0.02 s')
+
+
+def test_the_nodes_counts_of_stalls_and_vents_are_read_from_their_diagnostics(ros):
+    # What a run refuses a bag for, when the nodes run in processes of their own.
+    recorder = ros.node(ClosedLoopRecorder, ListWriter(), 5, PERIOD_NS)
+    node = ros.node(Node, 'diagnosed')
+    for role, key, value in ((diagnostics.PLANT, diagnostics.LOCKSTEP_TIMEOUTS, '2'),
+                             (diagnostics.CONTROL, diagnostics.WATCHDOG_TRIPS, '3')):
+        recorder._on_diagnostics(diagnostics.status_array(
+            node, role, DiagnosticStatus.OK, 'ok', {key: value}, node.get_clock().now().to_msg()))
+    assert (recorder.lockstep_timeouts, recorder.watchdog_trips) == (2, 3)

@@ -649,11 +649,11 @@ def _experiments_section(cases, laws, rms, ideal):
     add = lines.append
     lines += _heading('Closed-loop experiments (Tables 3–5)')
     add('Each run: simulator (realistic model, lockstep) and controller (`trigger:=measurement`) '
-        'in their own processes, recorded to a bag; RMS = eq. (15), computed from the bag, over '
-        'the whole run and over its settled part (from `settle_s` after each reference jump). '
-        "Controllers: `hinf` the paper's eq. (14), `designed` the controller of the design "
-        "above, `pid` the paper's Ziegler–Nichols PID. The `ideal` columns: the same runs on "
-        'the ideal model (plant core).')
+        "nodes, composed into the run's process, recorded to a bag; RMS = eq. (15), computed "
+        'from the bag, over the whole run and over its settled part (from `settle_s` after '
+        "each reference jump). Controllers: `hinf` the paper's eq. (14), `designed` the "
+        "controller of the design above, `pid` the paper's Ziegler–Nichols PID. The `ideal` "
+        'columns: the same runs on the ideal model (plant core).')
     add('')
     notes = []
     for case in cases:

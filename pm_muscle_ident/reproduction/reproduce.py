@@ -2,15 +2,16 @@
 
 Stages, each writing its artefacts into the folder before the next starts:
 
-1. ``identification``: the nine PRBS experiments (simulator and ``ident_recorder`` processes,
-   lockstep) into ``bags/identification``;
+1. ``identification``: the nine PRBS experiments (the simulator and ``ident_recorder`` nodes in
+   lockstep, composed into one process) into ``bags/identification``;
 2. ``fits``: first-order fits of the bags (Table 1) into ``models.yaml``;
 3. ``gaps``: gap and ν-gap between the nine plants and the nominal plant (Table 2),
    ``gaps.yaml``;
 4. ``design``: loop shaping on the nominal plant with the paper's W1, ``design.yaml`` and the
    controller file ``controller_designed.yaml``;
 5. ``experiments``: Cases 1-3 with the paper's H∞ law, the designed controller and the PID,
-   through the real nodes, one bag per run under ``bags/<case>``;
+   through the simulator and controller nodes (composed into the run's process), one bag per
+   run under ``bags/<case>``;
 6. ``sweep``: the robustness map over loads and supply pressures on the realistic model
    (plant core, in parallel), with the local model at every point and its ν-gap to the
    nominal plant against each law's stability margin, ``sweep.yaml``;

@@ -46,6 +46,7 @@ class ClosedLoopRecorder(Node):
         self._references_complete_at = None
         self.failure = None
         self.lockstep_timeouts = 0
+        self.watchdog_trips = 0
         recorded = topics.RECORDER_QOS
         self.create_subscription(JointState, topics.TRACKED_REFERENCE, self._on_reference,
                                  recorded, raw=True)
@@ -62,6 +63,9 @@ class ClosedLoopRecorder(Node):
         plant = diagnostics.find_values(msg, diagnostics.PLANT)
         if plant is not None:
             self.lockstep_timeouts = int(plant[diagnostics.LOCKSTEP_TIMEOUTS])
+        control = diagnostics.find_values(msg, diagnostics.CONTROL)
+        if control is not None:
+            self.watchdog_trips = int(control[diagnostics.WATCHDOG_TRIPS])
 
     @property
     def measurements(self):

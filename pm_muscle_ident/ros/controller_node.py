@@ -177,7 +177,7 @@ class ControllerNode(LifecycleNode):
         self._output = 0.0
         self._reference = math.nan
         self._counts = {'ticks': 0, 'invalid_measurements': 0, 'invalid_references': 0,
-                        'watchdog_trips': 0, 'saturated_ticks': 0, 'law_faults': 0}
+                        diagnostics.WATCHDOG_TRIPS: 0, 'saturated_ticks': 0, 'law_faults': 0}
         self._compute_times = []
         self._tick_periods = []
         self._last_tick_wall = None
@@ -308,6 +308,11 @@ class ControllerNode(LifecycleNode):
             self._reference_generator, self._reference_range = build_reference(
                 self._values(_REFERENCE_PARAMETERS))
 
+    @property
+    def watchdog_trips(self):
+        """How many times the watchdog vented the valve for want of measurements."""
+        return self._counts[diagnostics.WATCHDOG_TRIPS]
+
     # Inputs -------------------------------------------------------------------------------
 
     def _on_state(self, msg):
@@ -368,7 +373,7 @@ class ControllerNode(LifecycleNode):
             return
         if self._measurement is None or tripped:
             if not self._venting and self._measurement is not None:
-                self._counts['watchdog_trips'] += 1
+                self._counts[diagnostics.WATCHDOG_TRIPS] += 1
                 self.get_logger().error(f'no muscle_state for {self._watchdog.periods} '
                                         'periods: venting the valve')
             self._venting = True

@@ -16,6 +16,8 @@ CONTROL = 'control'
 
 LOCKSTEP_TIMEOUTS = 'lockstep_timeouts'
 """Simulator: periods advanced in lockstep without a command (after the first one)."""
+WATCHDOG_TRIPS = 'watchdog_trips'
+"""Controller: times its watchdog vented the valve for want of measurements."""
 LOOP_JITTER_P99 = 'loop_jitter_p99_s'
 """Controller: p99 of |tick period − control period| over the last diagnostics period [s]."""
 COMPUTE_TIME_P99 = 'compute_time_p99_s'

@@ -249,6 +249,11 @@ class SimulatorNode(Node):
         if not self._awaiting_subscribers:
             self._publish_measurement()
 
+    @property
+    def lockstep_timeouts(self):
+        """Periods advanced in lockstep without a command (after the first one)."""
+        return self._lockstep_timeouts
+
     # Parameters ---------------------------------------------------------------------------
 
     def _validate_parameters(self, params):

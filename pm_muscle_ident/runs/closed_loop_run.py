@@ -1,13 +1,19 @@
 """Closed-loop experiments through the real nodes, recorded to rosbag2 bags.
 
-For each run of a case the simulator and the controller run in their own processes, as
-``ros2 run`` starts them, on a domain ID of their own: the simulator in lockstep publishing
-``/clock``, the controller answering each measurement (``trigger:=measurement``) with the
-case's reference wave at the measurement's stamp.  A
-:class:`~pm_muscle_ident.ros.closed_loop_recorder.ClosedLoopRecorder` in this process listens
-to the loop and records it until the run has its N samples.  The simulator holds its first
+For each run of a case the simulator and the controller nodes run on a domain ID of their
+own: the simulator in lockstep publishing ``/clock``, the controller answering each
+measurement (``trigger:=measurement``) with the case's reference wave at the measurement's
+stamp.  A :class:`~pm_muscle_ident.ros.closed_loop_recorder.ClosedLoopRecorder` listens to the
+loop and records it until the run has its N samples.  The simulator holds its first
 measurement until the controller and the recorder subscribe, and the run starts at the
 controller's first answer.
+
+The two nodes are composed into this process by default (the executables' node classes and
+parameters, spun with the recorder by one ``EventsExecutor``: about 20x real time against 3-4x
+for separate processes, measured); ``processes=True`` starts them as ``ros2 run`` would, each
+in its own process.  Either way the loop is in lockstep, so the bag is the same byte for byte
+(a test).  A run in which the controller's watchdog vented the valve is refused: in lockstep
+that extra command would have stepped the simulator.
 """
 
 import os
@@ -57,13 +63,14 @@ def node_parameters(case, run, law):
 
 
 def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
-                    storage='mcap'):
+                    storage='mcap', processes=False):
     """Run one closed-loop experiment and record it to ``bag``; return the wall time [s].
 
     ``case`` is a :class:`~pm_muscle_ident.files.case_file.Case` and ``run`` one of its runs;
     ``law`` is the controller's ``law`` parameter (``hinf``, ``pid`` or a controller file),
     ``law_label`` its name in the bag's condition.  Raises :class:`ClosedLoopRunError` if a node
     dies, fails to start, or the run exceeds ``wall_timeout``; the bag is then not written.
+    ``processes`` runs the nodes in processes of their own instead of composing them here.
     The bag is recorded under :func:`recording_path` and renamed when complete, so ``bag``
     exists only whole; an unfinished recording that a killed run left there is discarded.
     """
@@ -77,7 +84,8 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
     writer = JournalBagWriter(recording, run_condition(case, run, law_label, law),
                               storage=storage)
     try:
-        _record(case, run, law, writer, pathlib.Path(log_dir), bag.name, wall_timeout)
+        _record(case, run, law, writer, pathlib.Path(log_dir), bag.name, wall_timeout,
+                processes)
     except BaseException:
         writer.abort()
         raise
@@ -86,7 +94,7 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
     return time.monotonic() - started
 
 
-def _record(case, run, law, writer, log_dir, name, wall_timeout):
+def _record(case, run, law, writer, log_dir, name, wall_timeout, processes):
     """Run the nodes and the recorder until ``writer`` holds the whole run."""
     controller_parameters, simulator_parameters = node_parameters(case, run, law)
     with RosSession(log_dir, events=True, error=ClosedLoopRunError) as session:
@@ -95,14 +103,27 @@ def _record(case, run, law, writer, log_dir, name, wall_timeout):
         # The controller first: the recorder must know its publishers before the simulator,
         # which holds its first measurement for the controller and the recorder
         # (lockstep_subscribers), starts the loop, or the first command could be missed.
-        session.start('controller', controller_parameters, name=f'{name}.controller')
+        if processes:
+            session.start('controller', controller_parameters, name=f'{name}.controller')
+        else:
+            controller = session.compose('controller', controller_parameters, name=name)
         session.spin_until(recorder.controller_is_up, STARTUP_TIMEOUT_S, 'the controller')
-        session.start('simulator', simulator_parameters, name=f'{name}.simulator')
+        if processes:
+            session.start('simulator', simulator_parameters, name=f'{name}.simulator')
+        else:
+            simulator = session.compose('simulator', simulator_parameters)
         session.spin_until(lambda: recorder.done or recorder.failure, wall_timeout,
                            'the run to finish')
         if recorder.failure:
             raise ClosedLoopRunError(f'the recording is incomplete: {recorder.failure}')
-        if recorder.lockstep_timeouts:
+        # Composed, the nodes' own counts are exact; from processes, their last diagnostics.
+        timeouts = recorder.lockstep_timeouts if processes else simulator.lockstep_timeouts
+        trips = recorder.watchdog_trips if processes else controller.watchdog_trips
+        if timeouts:
             raise ClosedLoopRunError(
-                f'the loop stalled: the simulator advanced {recorder.lockstep_timeouts} '
-                f'period(s) without a command; see the logs in {log_dir}')
+                f'the loop stalled: the simulator advanced {timeouts} period(s) without a '
+                f'command; see the logs in {log_dir}')
+        if trips:
+            raise ClosedLoopRunError(
+                f'the controller vented the valve {trips} time(s) (its watchdog tripped): '
+                f'the run is not a closed loop; see the logs in {log_dir}')

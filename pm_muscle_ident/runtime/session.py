@@ -6,17 +6,36 @@ run, isolate itself to it before rclpy initializes, create a context and an exec
 nodes as processes with their logs in one folder, spin until something happens while watching
 that no process died, and stop everything on the way out, whatever happened.
 :class:`RosSession` is that, once.
+
+A session can also compose the nodes into its own process (:meth:`RosSession.compose`): the
+same node classes with the same parameters, spun by the session's executor, as a component
+container would run them.  A lockstep loop then costs no process start-up, discovery or
+wake-up of another process per message (measured: a closed-loop run 3-4x faster, its bag
+byte for byte the same).
 """
 
+import contextlib
+import os
 import pathlib
+import sys
 import tempfile
 import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
+from rclpy.parameter import Parameter
 
+from pm_muscle_ident.ros import controller_node, recorder_node, simulator_node
 from pm_muscle_ident.runtime import isolation, processes
+
+COMPONENTS = {
+    'simulator': (simulator_node.SimulatorNode, simulator_node),
+    'controller': (controller_node.ControllerNode, controller_node),
+    'ident_recorder': (recorder_node.RecorderNode, recorder_node),
+}
+"""The executables' node classes and their modules (``NODE_NAME``, ``PARAMETERS``)."""
+_BUILT_IN_PARAMETERS = {'use_sim_time': False}
 
 SPIN_STEP_S = 0.05
 """Longest wait for work in one spin, so that deadlines and processes are checked often."""
@@ -41,6 +60,28 @@ def domain_for_run():
             return claim
         busy.append(claim.domain_id)
         claim.release()
+
+
+def component_parameters(table, values, executable='the node'):
+    """Return the rclpy Parameters of ``values`` for a node whose table is ``table``.
+
+    Raises ValueError for a name the node does not declare, or a value of another type.
+    """
+    rows = {row.name: row.default for row in table}
+    rows.update(_BUILT_IN_PARAMETERS)
+    result = []
+    for name, value in values.items():
+        if name not in rows:
+            raise ValueError(f'{executable} has no parameter {name!r}')
+        default = rows[name]
+        if (isinstance(default, float) and isinstance(value, int)
+                and not isinstance(value, bool)):
+            value = float(value)
+        if type(value) is not type(default):
+            raise ValueError(f'{executable} parameter {name!r} takes a '
+                             f'{type(default).__name__}, got {value!r}')
+        result.append(Parameter(name, value=value))
+    return result
 
 
 def foreign_nodes(claim, seconds=PROBE_S):
@@ -72,8 +113,9 @@ class RosSession:
     ``log_dir`` receives one log per started process (a temporary folder by default);
     ``claim`` is a :class:`~pm_muscle_ident.runtime.isolation.DomainClaim` to use (by default
     :func:`domain_for_run`'s, released with the session); ``events`` selects rclpy's
-    ``EventsExecutor`` (for nodes without timers; it hung here with steady-clock timers)
-    instead of the ``SingleThreadedExecutor``; ``error`` is the exception a failed wait
+    ``EventsExecutor`` (it takes each event as it comes instead of rebuilding a wait set of
+    every entity each turn; spun with ``spin_once``, as here, its timers work on either
+    clock) instead of the ``SingleThreadedExecutor``; ``error`` is the exception a failed wait
     raises.
     """
 
@@ -87,6 +129,8 @@ class RosSession:
         self.context = self.executor = None
         self._processes = []
         self._nodes = []
+        self._output = contextlib.ExitStack()
+        self._log_path = None
 
     def __enter__(self):
         """Claim the domain, isolate this process to it and create the context and executor."""
@@ -114,6 +158,8 @@ class RosSession:
         for node in self._nodes:
             node.destroy_node()
         self._nodes = []
+        self._output.close()
+        self._log_path = None
         if self.context is not None:
             rclpy.try_shutdown(context=self.context)
             isolation.restore_environment(self._saved_environment)
@@ -127,6 +173,40 @@ class RosSession:
         self._nodes.append(node)
         self.executor.add_node(node)
         return node
+
+    def compose(self, executable, parameters=None, name=None):
+        """Create the node of ``executable`` in this process with ``parameters``; return it.
+
+        ``parameters`` are checked against the node's table (a name it does not declare is an
+        error, an integer is taken for a floating-point parameter), as a params file would be.
+        The composed nodes' output, from rcutils as from a process, goes to
+        ``<log_dir>/<name>.log`` (``name`` defaults to the executable) until the session
+        closes.  A :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's
+        parameter exception from the node's constructor propagates.
+        """
+        node_class, module = COMPONENTS[executable]
+        overrides = component_parameters(module.PARAMETERS, parameters or {}, executable)
+        self._redirect_output(self.log_dir / f'{name or executable}.log')
+        node = node_class(context=self.context, parameter_overrides=overrides)
+        self._nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def _redirect_output(self, log_path):
+        """Send this process's standard error (where rcutils logs) to ``log_path``, once."""
+        if self._log_path is not None:
+            return
+        self._log_path = log_path
+        log = self._output.enter_context(open(log_path, 'ab'))
+        sys.stderr.flush()
+        saved = os.dup(2)
+        os.dup2(log.fileno(), 2)
+
+        def restore():
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+        self._output.callback(restore)
 
     def start(self, executable, parameters=None, remaps=None, ros_args=(), name=None,
               may_exit=False):
