@@ -10,6 +10,9 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# The compiled plant steps, built in place so that this checkout runs as installed.
+PLANT_STEPS := pm_muscle_sim/model/_plant_steps$(shell $(PYTHON) -c \
+	'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
 
 # No process started from here may multicast DDS discovery on the machine's network; each run
 # also claims a ROS domain ID of its own (pm_muscle_ident/runtime/isolation.py).
@@ -21,26 +24,29 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 REPORT ?= pm_muscle_report
 
-reproduce: $(STAMP)
+reproduce: $(STAMP) $(PLANT_STEPS)
 	$(PY) -m pm_muscle_ident.reproduction.cli reproduce --output $(REPORT)
 
-demo: $(STAMP)
+demo: $(STAMP) $(PLANT_STEPS)
 	$(PY) -m pm_muscle_ident.reproduction.cli step
 
-test: $(STAMP)
+test: $(STAMP) $(PLANT_STEPS)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
-bench: $(STAMP) $(VENV)/.bench-installed
+bench: $(STAMP) $(VENV)/.bench-installed $(PLANT_STEPS)
 	$(PY) benchmarks/run_all.py
 
 $(VENV)/.bench-installed: benchmarks/requirements.txt $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r benchmarks/requirements.txt
 	touch $@
 
-calibrate: $(STAMP)
+calibrate: $(STAMP) $(PLANT_STEPS)
 	$(PY) scripts/calibrate.py
 
 venv: $(STAMP)
+
+$(PLANT_STEPS): pm_muscle_sim/model/_plant_steps.c setup.py $(STAMP)
+	$(PY) setup.py --quiet build_ext --inplace
 
 $(STAMP): requirements.txt
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11) and \
@@ -51,4 +57,4 @@ $(STAMP): requirements.txt
 	touch $@
 
 clean:
-	rm -rf $(VENV) build install log .pytest_cache
+	rm -rf $(VENV) build install log .pytest_cache pm_muscle_sim/model/_plant_steps*.so

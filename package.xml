@@ -10,6 +10,9 @@
   <maintainer email="pm_muscle@example.com">pm_muscle developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- the plant core's steps are a C extension (pm_muscle_sim/model/_plant_steps.c) -->
+  <build_depend>python3-dev</build_depend>
+
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>

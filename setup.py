@@ -2,9 +2,14 @@
 
 from glob import glob
 
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
 
 PACKAGE = 'pm_muscle'
+
+# The plant core's integration steps in C (pm_muscle_sim/model/_plant_steps.c).  No fused
+# multiply-add: the compiled steps must give the Python reference's doubles bit for bit.
+PLANT_STEPS = Extension('pm_muscle_sim.model._plant_steps', ['pm_muscle_sim/model/_plant_steps.c'],
+                        extra_compile_args=['-O2', '-ffp-contract=off', '-fno-fast-math'])
 
 setup(
     name=PACKAGE,
@@ -20,8 +25,9 @@ setup(
     ],
     package_data={'pm_muscle_ident.files': ['cases/*.yaml'],
                   'pm_muscle_ident.runtime': ['*.xml']},
+    ext_modules=[PLANT_STEPS],
     install_requires=['setuptools'],
-    zip_safe=True,
+    zip_safe=False,
     maintainer='pm_muscle developers',
     maintainer_email='pm_muscle@example.com',
     description='Pneumatic muscle simulator, identification and robust control',

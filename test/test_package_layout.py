@@ -26,7 +26,8 @@ def copy_sources(destination):
         source = REPO / name
         if source.is_dir():
             shutil.copytree(source, destination / name,
-                            ignore=shutil.ignore_patterns('__pycache__'))
+                            # the build must compile the plant steps itself
+                            ignore=shutil.ignore_patterns('__pycache__', '*.so'))
         else:
             shutil.copy2(source, destination / name)
 
@@ -87,6 +88,20 @@ def test_colcon_installs_the_ament_layout(colcon_prefix):
     for executable in EXECUTABLES:
         path = ros2_run_path(colcon_prefix, executable)
         assert path.is_file() and os.access(path, os.X_OK), path
+
+
+def test_colcon_compiles_the_plant_steps(colcon_prefix, ros_domain):
+    site = colcon_prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
+        / 'site-packages'
+    assert list((site / 'pm_muscle_sim' / 'model').glob('_plant_steps*.so'))
+    result = subprocess.run(
+        [sys.executable, '-c', 'from pm_muscle_sim.model import plant; '
+         'print(plant.DEFAULT_CORE, plant.__file__)'],
+        env=installed_environment(colcon_prefix, ros_domain), capture_output=True, text=True,
+        timeout=60, cwd=colcon_prefix)     # not this checkout's copy
+    assert result.returncode == 0, result.stderr
+    core, where = result.stdout.split()
+    assert core == 'compiled' and where.startswith(str(site))
 
 
 def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, ros, tmp_path):

@@ -177,6 +177,7 @@ def test_the_realistic_model_is_the_default_and_switches_to_ideal_at_run_time(ro
     n = len(listener.diagnostics)
     ros.spin_until(lambda: len(listener.diagnostics) > n, message='diagnostics')
     assert listener.diagnostic('model') == 'realistic'
+    assert listener.diagnostic('core') == 'compiled'
     ideal = static_contraction(4.0, 5.0, 5.0)
     assert realistic > ideal + units.mm_to_m(0.3)
     results = ros.set_parameters('pm_muscle_sim', [Parameter('model', value='ideal')])

@@ -418,6 +418,7 @@ class SimulatorNode(Node):
             'sim_time_s': f'{self._step * self._period:.3f}',
             'real_time_factor': f'{factor:.2f}',
             'model': self.get_parameter('model').value,
+            'core': self._plant.core,
             'load_kg': f'{params.load_kg:g}',
             'supply_pressure_bar': f'{units.pa_to_bar(params.supply_pressure):g}',
             'valve_voltage_v': f'{self._voltage:.4f}',

@@ -22,6 +22,18 @@ import math
 from pm_muscle_sim.model import effects as effects_model, muscle, units, valve as valve_model
 from pm_muscle_sim.model.checks import check_number
 
+try:
+    from pm_muscle_sim.model._plant_steps import run_steps as _compiled_run_steps
+except ImportError:     # not built (a checkout run without its build step)
+    _compiled_run_steps = None
+
+CORES = ('compiled', 'python')
+"""The implementations of the integration steps: the same doubles (tested bit for bit).
+``compiled`` is ``_plant_steps.c``, built with the package; ``python`` the reference."""
+DEFAULT_CORE = 'compiled' if _compiled_run_steps is not None else 'python'
+"""The core a plant uses unless told: the compiled one where it was built."""
+
+_INFINITY = math.inf
 MIN_INTERNAL_RATE_HZ = 1000.0
 """The slowest internal integration rate allowed [Hz]."""
 
@@ -135,15 +147,32 @@ class MusclePlant:
         Integration rate [Hz], at least :data:`MIN_INTERNAL_RATE_HZ`.
     state:
         Initial state; deflated and at rest by default.
+    core:
+        One of :data:`CORES`; :data:`DEFAULT_CORE` by default.
 
     """
 
-    def __init__(self, params=None, internal_rate_hz=MIN_INTERNAL_RATE_HZ, state=None):
+    def __init__(self, params=None, internal_rate_hz=MIN_INTERNAL_RATE_HZ, state=None,
+                 core=None):
         """Create the plant at ``state`` (deflated and at rest by default)."""
         check_number('internal_rate_hz', internal_rate_hz, MIN_INTERNAL_RATE_HZ, 1.0e7)
+        core = DEFAULT_CORE if core is None else core
+        if core not in CORES:
+            raise ValueError(f'core must be one of {CORES}, got {core!r}')
+        if core == 'compiled' and _compiled_run_steps is None:
+            raise ValueError('the compiled core is not built (pm_muscle_sim/model/'
+                             '_plant_steps.c: build the package, or `make`)')
+        self.core = core
+        self._run_steps = _compiled_run_steps if core == 'compiled' else _python_run_steps
         self.params = params if params is not None else PlantParameters()
-        self.internal_rate_hz = float(internal_rate_hz)
+        self._internal_rate_hz = float(internal_rate_hz)
+        self._duration = self._steps = self._h = None     # the last duration's split
         self.state = state if state is not None else PlantState()
+
+    @property
+    def internal_rate_hz(self):
+        """The integration rate [Hz] (fixed at creation)."""
+        return self._internal_rate_hz
 
     @property
     def params(self):
@@ -172,11 +201,15 @@ class MusclePlant:
         voltage saturates at the valve's 0-10 V; a non-finite one is an error.  With a
         transport delay the previous command acts until the delay has passed.
         """
-        check_number('valve voltage', voltage)
-        check_number('duration', duration, above=0.0)
-        voltage = min(max(float(voltage), 0.0), valve_model.MAX_VOLTAGE)
-        steps = self.steps_for(duration)
-        h = duration / steps
+        # check_number's checks, the common case first: this runs once per control period.
+        if type(voltage) is not float or not -_INFINITY < voltage < _INFINITY:
+            voltage = check_number('valve voltage', voltage)
+        if duration != self._duration:
+            check_number('duration', duration, above=0.0)
+            steps = self.steps_for(duration)
+            self._duration, self._steps, self._h = duration, steps, duration / steps
+        steps, h = self._steps, self._h
+        voltage = min(max(voltage, 0.0), valve_model.MAX_VOLTAGE)
         s = self.state
         delay = self._params.effects.transport_delay
         if not delay and not s.in_transit:
@@ -184,173 +217,187 @@ class MusclePlant:
             s.valve_command = voltage
             return s
         # Commands in transit reach the valve in order; between arrivals the valve holds.
-        s.in_transit.append([delay, voltage])
+        transit = s.in_transit
+        transit.append([delay, voltage])
         segments = []
         remaining = steps
+        arrived = 0.5 * h
+        command = s.valve_command
         while True:
-            while s.in_transit and s.in_transit[0][0] < 0.5 * h:
-                s.valve_command = s.in_transit.pop(0)[1]
+            while transit and transit[0][0] < arrived:
+                command = transit.pop(0)[1]
             if not remaining:
                 break
             chunk = remaining
-            if s.in_transit:
-                chunk = min(remaining, int(round(s.in_transit[0][0] / h)))
-            segments.append((s.valve_command, chunk))
-            for pending in s.in_transit:
-                pending[0] -= chunk * h
+            if transit:
+                chunk = min(remaining, int(round(transit[0][0] / h)))
+            segments.append((command, chunk))
+            elapsed = chunk * h
+            for pending in transit:
+                pending[0] -= elapsed
             remaining -= chunk
+        s.valve_command = command
         self._integrate(segments, h)
         return s
 
     def _integrate(self, segments, h):
-        # The hot loop of every simulation: constants are hoisted into locals and the model's
-        # functions written out, in the same arithmetic as muscle.py and valve.py, which the
-        # tests check; the pressure is advanced by one explicit Euler step whose mean over the
-        # step, p + h·ṗ/2, sets the mechanics' coefficients, consistent with the trapezoidal
-        # rule.  ``segments`` are (voltage at the valve, steps) in order.
-        params = self._params
-        rig = params.effects
+        # ``segments`` are (voltage sent to the valve, steps) in order.
         s = self.state
-        play = 0.5 * rig.valve_hysteresis
-        (band, dead_band, fill_conductance, exhaust_conductance, density, critical, span,
-         laminar, laminar_root, supply, atmosphere, droop, flow_gain, expansion_gain,
-         dead_volume, volume_per_contraction, fc_linear, fc_quadratic, k_constant, k_slope,
-         b_inflate, b_inflate_slope, b_deflate, b_deflate_slope, mass, weight, min_pressure,
-         friction, friction_force, friction_slope, sliding_ratio, share, pairs) = self._constants
-        sqrt = math.sqrt
-        half = 0.5 * h
-        supply_drop = s.supply_drop
-        if friction:
-            if len(s.friction) != len(pairs):
-                s.friction = [0.0] * len(pairs)
-                s.friction_sliding = [False] * len(pairs)
-            deflections, sliding = s.friction, s.friction_sliding
-            # While every element slides one way (gross sliding, most of any large motion) the
-            # friction is a constant force and the elements need no update.
-            gross = (1.0 if deflections[0] > 0.0 else -1.0) if all(sliding) else 0.0
-            gross_total = sliding_ratio * len(pairs)
-        y, velocity, p = s.contraction, s.velocity, s.pressure
-        rate = 0.0
-        for voltage, steps in segments:
-            if play:
-                s.valve_input = min(max(s.valve_input, voltage - play), voltage + play)
-                voltage = s.valve_input
-            else:
-                s.valve_input = voltage
-            setpoint = valve_model.pressure_setpoint(voltage, params.supply_pressure,
-                                                     params.valve)
-            for _ in range(steps):
-                absolute = p + atmosphere
-                error = setpoint - p
-                if dead_band:
-                    error = error - dead_band if error > dead_band else (
-                        error + dead_band if error < -dead_band else 0.0)
-                # valve.regulator_openings and valve.orifice_mass_flow: at most one orifice is
-                # open, and only its flow is computed.
-                if error > 0.0:
-                    opening = error / band
-                    if opening > 1.0:
-                        opening = 1.0
-                    upstream = supply - supply_drop
-                    downstream = absolute
-                    gain = opening * fill_conductance
-                    sign = 1.0
-                elif error < 0.0:
-                    opening = -error / band
-                    if opening > 1.0:
-                        opening = 1.0
-                    upstream = absolute
-                    downstream = atmosphere
-                    gain = opening * exhaust_conductance
-                    sign = -1.0
-                else:
-                    gain = 0.0
-                if gain:
-                    if upstream < downstream:
-                        upstream, downstream = downstream, upstream
-                        sign = -sign
-                    ratio = downstream / upstream
-                    if ratio <= critical:
-                        phi = 1.0
-                    elif ratio < laminar:
-                        x = (ratio - critical) / span
-                        phi = sqrt(1.0 - x * x)
-                    else:
-                        phi = laminar_root * (1.0 - ratio) / (1.0 - laminar)
-                    net_flow = sign * (gain * density * upstream * phi)
-                else:
-                    net_flow = 0.0
-                if droop:
-                    supply_drop = droop * net_flow if net_flow > 0.0 else 0.0
-                rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
-                        / (dead_volume + volume_per_contraction * y))
-                p_mean = p + half * rate
-                if rate >= 0.0:
-                    b = b_inflate + b_inflate_slope * p_mean
-                else:
-                    b = b_deflate + b_deflate_slope * p_mean
-                k_half = (k_constant + k_slope * p_mean) * half
-                force = fc_linear * p_mean + fc_quadratic * p_mean * p_mean - weight
-                if friction:
-                    # Sticking elements act as springs (implicit), sliding ones as constant forces.
-                    breakaway = share * (friction_force
-                                         + friction_slope * (p_mean if p_mean > 0.0 else 0.0))
-                    if gross and gross * velocity > 0.0:
-                        force -= breakaway * gross * gross_total
-                        stiffness_half = k_half
-                    else:
-                        held = 0.0
-                        total = 0.0
-                        for i, inverse_limit in pairs:
-                            d = deflections[i]
-                            total += d
-                            if not (sliding[i] and d * velocity > 0.0):
-                                held += inverse_limit
-                        force -= breakaway * total
-                        stiffness_half = k_half + breakaway * held * half
-                else:
-                    stiffness_half = k_half
-                # Trapezoidal rule on M·v' = Fc − M·g − B·v − K·y (− friction), y' = v, solved for
-                # the new v.
-                kk = stiffness_half * half
-                v_new = ((h * force - 2.0 * k_half * y + (mass - half * b - kk) * velocity)
-                         / (mass + half * b + kk))
-                y_old = y
-                y += half * (velocity + v_new)
-                velocity = v_new
-                if y <= 0.0:
-                    y = 0.0
-                    if velocity < 0.0:
-                        velocity = 0.0
-                if friction:
-                    # An element breaks away at ±1 and then slides at ±ratio (the Stribeck drop
-                    # from static to sliding friction); it sticks again when the motion reverses.
-                    moved = y - y_old
-                    if not (gross and gross * moved >= 0.0):
-                        for i, inverse_limit in pairs:
-                            d = deflections[i] + moved * inverse_limit
-                            if sliding[i]:
-                                if d > sliding_ratio:
-                                    d = sliding_ratio
-                                elif d < -sliding_ratio:
-                                    d = -sliding_ratio
-                                else:
-                                    sliding[i] = False
-                            elif d > 1.0:
-                                d = sliding_ratio
-                                sliding[i] = True
-                            elif d < -1.0:
-                                d = -sliding_ratio
-                                sliding[i] = True
-                            deflections[i] = d
-                        gross = ((1.0 if deflections[0] > 0.0 else -1.0) if all(sliding)
-                                 else 0.0)
-                p += h * rate
-                if p < min_pressure:
-                    p = min_pressure
-        s.contraction, s.velocity, s.pressure = y, velocity, p
+        if self._params.effects.has_friction and len(s.friction) != len(self._constants[-1]):
+            s.friction = [0.0] * len(self._constants[-1])
+            s.friction_sliding = [False] * len(self._constants[-1])
+        (s.contraction, s.velocity, s.pressure, rate, s.supply_drop,
+         s.valve_input) = self._run_steps(
+            self._constants, segments, h, s.contraction, s.velocity, s.pressure,
+            s.supply_drop, s.valve_input, s.friction, s.friction_sliding)
         s.inflating = rate >= 0.0
-        s.supply_drop = supply_drop
+
+
+def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve_input,
+                      deflections, sliding):
+    """Integrate over ``segments`` of (voltage [V], steps): the reference implementation.
+
+    Returns (y, velocity, p, rate, supply_drop, valve_input); the friction elements'
+    ``deflections`` and ``sliding`` lists are updated in place.  ``_plant_steps.run_steps``
+    is this function in C.
+    """
+    # The hot loop of every simulation: constants are hoisted into locals and the model's
+    # functions written out, in the same arithmetic as muscle.py and valve.py, which the
+    # tests check; the pressure is advanced by one explicit Euler step whose mean over the
+    # step, p + h·ṗ/2, sets the mechanics' coefficients, consistent with the trapezoidal
+    # rule.
+    (band, dead_band, fill_conductance, exhaust_conductance, density, critical, span,
+     laminar, laminar_root, supply, atmosphere, droop, flow_gain, expansion_gain,
+     dead_volume, volume_per_contraction, fc_linear, fc_quadratic, k_constant, k_slope,
+     b_inflate, b_inflate_slope, b_deflate, b_deflate_slope, mass, weight, min_pressure,
+     friction, friction_force, friction_slope, sliding_ratio, share, supply_pressure,
+     exponent, max_voltage, play, pairs) = constants
+    sqrt = math.sqrt
+    half = 0.5 * h
+    if friction:
+        # While every element slides one way (gross sliding, most of any large motion) the
+        # friction is a constant force and the elements need no update.
+        gross = (1.0 if deflections[0] > 0.0 else -1.0) if all(sliding) else 0.0
+        gross_total = sliding_ratio * len(pairs)
+    rate = 0.0
+    for voltage, steps in segments:
+        # The valve's play (its hysteresis) acts on the command, then its setpoint follows:
+        # valve.pressure_setpoint.
+        if play:
+            valve_input = min(max(valve_input, voltage - play), voltage + play)
+        else:
+            valve_input = voltage
+        setpoint = supply_pressure * min(max(valve_input / max_voltage, 0.0), 1.0) ** exponent
+        for _ in range(steps):
+            absolute = p + atmosphere
+            error = setpoint - p
+            if dead_band:
+                error = error - dead_band if error > dead_band else (
+                    error + dead_band if error < -dead_band else 0.0)
+            # valve.regulator_openings and valve.orifice_mass_flow: at most one orifice is
+            # open, and only its flow is computed.
+            if error > 0.0:
+                opening = error / band
+                if opening > 1.0:
+                    opening = 1.0
+                upstream = supply - supply_drop
+                downstream = absolute
+                gain = opening * fill_conductance
+                sign = 1.0
+            elif error < 0.0:
+                opening = -error / band
+                if opening > 1.0:
+                    opening = 1.0
+                upstream = absolute
+                downstream = atmosphere
+                gain = opening * exhaust_conductance
+                sign = -1.0
+            else:
+                gain = 0.0
+            if gain:
+                if upstream < downstream:
+                    upstream, downstream = downstream, upstream
+                    sign = -sign
+                ratio = downstream / upstream
+                if ratio <= critical:
+                    phi = 1.0
+                elif ratio < laminar:
+                    x = (ratio - critical) / span
+                    phi = sqrt(1.0 - x * x)
+                else:
+                    phi = laminar_root * (1.0 - ratio) / (1.0 - laminar)
+                net_flow = sign * (gain * density * upstream * phi)
+            else:
+                net_flow = 0.0
+            if droop:
+                supply_drop = droop * net_flow if net_flow > 0.0 else 0.0
+            rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
+                    / (dead_volume + volume_per_contraction * y))
+            p_mean = p + half * rate
+            if rate >= 0.0:
+                b = b_inflate + b_inflate_slope * p_mean
+            else:
+                b = b_deflate + b_deflate_slope * p_mean
+            k_half = (k_constant + k_slope * p_mean) * half
+            force = fc_linear * p_mean + fc_quadratic * p_mean * p_mean - weight
+            if friction:
+                # Sticking elements act as springs (implicit), sliding ones as constant forces.
+                breakaway = share * (friction_force
+                                     + friction_slope * (p_mean if p_mean > 0.0 else 0.0))
+                if gross and gross * velocity > 0.0:
+                    force -= breakaway * gross * gross_total
+                    stiffness_half = k_half
+                else:
+                    held = 0.0
+                    total = 0.0
+                    for i, inverse_limit in pairs:
+                        d = deflections[i]
+                        total += d
+                        if not (sliding[i] and d * velocity > 0.0):
+                            held += inverse_limit
+                    force -= breakaway * total
+                    stiffness_half = k_half + breakaway * held * half
+            else:
+                stiffness_half = k_half
+            # Trapezoidal rule on M·v' = Fc − M·g − B·v − K·y (− friction), y' = v, solved for
+            # the new v.
+            kk = stiffness_half * half
+            v_new = ((h * force - 2.0 * k_half * y + (mass - half * b - kk) * velocity)
+                     / (mass + half * b + kk))
+            y_old = y
+            y += half * (velocity + v_new)
+            velocity = v_new
+            if y <= 0.0:
+                y = 0.0
+                if velocity < 0.0:
+                    velocity = 0.0
+            if friction:
+                # An element breaks away at ±1 and then slides at ±ratio (the Stribeck drop
+                # from static to sliding friction); it sticks again when the motion reverses.
+                moved = y - y_old
+                if not (gross and gross * moved >= 0.0):
+                    for i, inverse_limit in pairs:
+                        d = deflections[i] + moved * inverse_limit
+                        if sliding[i]:
+                            if d > sliding_ratio:
+                                d = sliding_ratio
+                            elif d < -sliding_ratio:
+                                d = -sliding_ratio
+                            else:
+                                sliding[i] = False
+                        elif d > 1.0:
+                            d = sliding_ratio
+                            sliding[i] = True
+                        elif d < -1.0:
+                            d = -sliding_ratio
+                            sliding[i] = True
+                        deflections[i] = d
+                    gross = ((1.0 if deflections[0] > 0.0 else -1.0) if all(sliding)
+                             else 0.0)
+            p += h * rate
+            if p < min_pressure:
+                p = min_pressure
+    return y, velocity, p, rate, supply_drop, valve_input
 
 
 def _integration_constants(params):
@@ -379,4 +426,6 @@ def _integration_constants(params):
             params.load_kg, params.load_kg * units.STANDARD_GRAVITY,
             1.0 - units.ATMOSPHERIC_PRESSURE,   # keeps the absolute pressure positive
             rig.has_friction, rig.friction_force, rig.friction_per_pressure,
-            rig.friction_sliding_ratio, 1.0 / elements, pairs)
+            rig.friction_sliding_ratio, 1.0 / elements, params.supply_pressure,
+            v.characteristic_exponent, valve_model.MAX_VOLTAGE, 0.5 * rig.valve_hysteresis,
+            pairs)
