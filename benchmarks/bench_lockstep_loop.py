@@ -1,13 +1,15 @@
-"""Benchmark: a closed loop in lockstep over DDS, simulator and driver in separate processes.
+"""Benchmark: a closed loop in lockstep over DDS, the simulator in its own process or composed.
 
-The simulator node runs in its own process in lockstep at a 100 Hz control rate; the valve
-driver in this process answers every measurement (publishing one command per period, as a
-controller does).  The real-time factor is simulated time over the wall time between the first
-and the last answered measurement, so process start-up and discovery are reported apart.
+The simulator node runs in lockstep at a 100 Hz control rate, in its own process or composed
+into this one (as the reproduction's runs compose their nodes); the valve driver in this
+process answers every measurement (publishing one command per period, as a controller does).
+The real-time factor is simulated time over the wall time between the first and the last
+answered measurement, so start-up and discovery are reported apart.
 
-Its peer, in the same run: a bare rclpy ping-pong between two processes
-(:mod:`pingpong`), with either executor.  One round trip per period makes round trips per
-second / 100 the ceiling of a 100 Hz lockstep loop; the table gives the loop's share of it.
+Its peers, in the same run: a bare rclpy ping-pong (:mod:`pingpong`) between two processes
+with either executor, and composed in one process with the EventsExecutor.  One round trip
+per period makes round trips per second / 100 the ceiling of a 100 Hz lockstep loop; the table
+gives each loop's share of the ceiling of its own layout and executor (the EventsExecutor).
 """
 
 import os
@@ -25,10 +27,16 @@ ROUND_TRIPS = 6000
 PINGPONG = str(pathlib.Path(__file__).with_name('pingpong.py'))
 
 
-def ping_pong(kind):
+def ping_pong(kind, composed=False):
     """Return round trips per second of the bare ping-pong with executor ``kind``."""
     with isolation.claim_domain_id() as claim:
         env = claim.environment()
+        if composed:
+            done = subprocess.run([sys.executable, PINGPONG, 'both', kind, str(ROUND_TRIPS)],
+                                  env=env, capture_output=True, text=True, timeout=120)
+            if done.returncode != 0:
+                raise RuntimeError(f'ping-pong (composed) failed: {done.stderr.strip()[-300:]}')
+            return float(done.stdout.split()[-1])
         pong = subprocess.Popen([sys.executable, PINGPONG, 'pong', kind, '120'], env=env,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
@@ -46,25 +54,33 @@ def ping_pong(kind):
 
 
 def run():
-    factors, startups = [], []
-    ceilings = {'single': [], 'events': []}
+    layouts = {'two processes': False, 'one process (composed)': True}
+    factors = {layout: [] for layout in layouts}
+    startups = {layout: [] for layout in layouts}
+    ceilings = {('single', False): [], ('events', False): [], ('events', True): []}
     for seed in range(REPEATS):
-        result = run_valve_step(10.0, 1.0, SECONDS, simulator_parameters={'seed': seed})
-        factors.append((result.time[-1] - result.time[0]) / result.wall_time)
-        startups.append(result.startup_time)
-        for kind in ceilings:       # interleaved, so that both see the same machine
-            ceilings[kind].append(ping_pong(kind) / 100.0)
-    loop = statistics.median(factors)
-    rows = [('lockstep loop (simulator node + driver)', f'{loop:.1f}',
-             f'{min(factors):.1f}-{max(factors):.1f}', '1.00',
-             f'{statistics.median(startups):.2f} s')]
-    for kind, name in (('single', 'SingleThreadedExecutor'), ('events', 'EventsExecutor')):
-        ceiling = statistics.median(ceilings[kind])
-        rows.append((f'bare ping-pong ceiling, {name}', f'{ceiling:.1f}',
-                     f'{min(ceilings[kind]):.1f}-{max(ceilings[kind]):.1f}',
-                     f'{loop / ceiling:.2f}', '—'))
-    header = ('100 Hz, two processes', 'real-time factor (median)', f'range of {REPEATS} runs',
-              'loop / this', 'start-up (median)')
+        for layout, composed in layouts.items():
+            result = run_valve_step(10.0, 1.0, SECONDS, simulator_parameters={'seed': seed},
+                                    composed=composed)
+            factors[layout].append((result.time[-1] - result.time[0]) / result.wall_time)
+            startups[layout].append(result.startup_time)
+        for kind, composed in ceilings:     # interleaved, so that all see the same machine
+            ceilings[kind, composed].append(ping_pong(kind, composed) / 100.0)
+    rows = []
+    for layout, composed in layouts.items():
+        loop = statistics.median(factors[layout])
+        ceiling = statistics.median(ceilings['events', composed])
+        rows.append((f'lockstep loop (simulator node + driver), {layout}', f'{loop:.1f}',
+                     f'{min(factors[layout]):.1f}-{max(factors[layout]):.1f}',
+                     f'{loop / ceiling:.2f}', f'{statistics.median(startups[layout]):.2f} s'))
+    names = {'single': 'SingleThreadedExecutor', 'events': 'EventsExecutor'}
+    for (kind, composed), values in ceilings.items():
+        layout = 'one process' if composed else 'two processes'
+        rows.append((f'bare ping-pong ceiling, {names[kind]}, {layout}',
+                     f'{statistics.median(values):.1f}', f'{min(values):.1f}-{max(values):.1f}',
+                     '—', '—'))
+    header = ('100 Hz', 'real-time factor (median)', f'range of {REPEATS} runs',
+              'loop / its ceiling (EventsExecutor)', 'start-up (median)')
     return (f'Closed loop in lockstep over DDS ({SECONDS:g} s simulated), and its ceiling',
             header, rows)
 

@@ -1,12 +1,13 @@
-"""The peer of the lockstep benchmark: a bare rclpy ping-pong between two processes.
+"""The peer of the lockstep benchmark: a bare rclpy ping-pong, two processes or one.
 
 ``pingpong.py pong EXECUTOR SECONDS`` answers every ``ping`` (std_msgs/Float64, reliable) on
 ``pong`` for SECONDS; ``pingpong.py ping EXECUTOR COUNT`` sends pings until the first answer
 (discovery done), then COUNT round trips one after the other, one ping in flight, and prints
-the round trips per second.  EXECUTOR is ``single`` (SingleThreadedExecutor) or ``events``
-(rclpy.experimental.EventsExecutor, spun with spin_once: its spin() busy-waits without
-answering here).  Nodes without parameter services, as lean as rclpy allows: one round trip per
-control period makes this the ceiling of a lockstep loop of two processes.
+the round trips per second.  ``pingpong.py both EXECUTOR COUNT`` is the two nodes composed in
+one process, spun by one executor.  EXECUTOR is ``single`` (SingleThreadedExecutor) or
+``events`` (rclpy.experimental.EventsExecutor, spun with spin_once: its spin() busy-waits
+without answering here).  Nodes without parameter services, as lean as rclpy allows: one round
+trip per control period makes this the ceiling of a lockstep loop of the same layout.
 """
 
 import sys
@@ -22,10 +23,11 @@ QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 EXECUTORS = {'single': SingleThreadedExecutor, 'events': EventsExecutor}
 
 
-def _node(name, kind):
-    rclpy.init()
+def _node(name, kind, executor=None):
+    if executor is None:
+        rclpy.init()
+        executor = EXECUTORS[kind]()
     node = rclpy.create_node(name, start_parameter_services=False)
-    executor = EXECUTORS[kind]()
     executor.add_node(node)
     return node, executor
 
@@ -34,8 +36,8 @@ STOP = -1.0
 """The ping that ends the pong (a killed process would leave its shared memory behind)."""
 
 
-def pong(kind, seconds):
-    node, executor = _node('bench_pong', kind)
+def _answer_pings(node):
+    """Make ``node`` answer every ping; return the list that a STOP ping appends to."""
     publisher = node.create_publisher(Float64, 'pong', QOS)
     stop = []
 
@@ -45,6 +47,12 @@ def pong(kind, seconds):
         else:
             publisher.publish(message)
     node.create_subscription(Float64, 'ping', on_ping, QOS)
+    return stop
+
+
+def pong(kind, seconds):
+    node, executor = _node('bench_pong', kind)
+    stop = _answer_pings(node)
     deadline = time.monotonic() + seconds
     while not stop and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.1)
@@ -53,8 +61,10 @@ def pong(kind, seconds):
     rclpy.shutdown()
 
 
-def ping(kind, count):
+def ping(kind, count, composed=False):
     node, executor = _node('bench_ping', kind)
+    if composed:
+        _answer_pings(_node('bench_pong', kind, executor)[0])
     publisher = node.create_publisher(Float64, 'ping', QOS)
     message = Float64()
     answers = []
@@ -94,4 +104,4 @@ if __name__ == '__main__':
     if role == 'pong':
         pong(kind, float(amount))
     else:
-        ping(kind, int(amount))
+        ping(kind, int(amount), composed=role == 'both')

@@ -1,8 +1,9 @@
 """A valve step on the simulator node, over ROS topics: the package's first end-to-end job.
 
-The simulator runs in its own process in lockstep; a :class:`ValveDriver` in this process
-holds the valve at 0 V, steps it at ``step_time`` and answers every measurement, so the run is
-deterministic and as fast as the two processes allow.
+The simulator runs in its own process in lockstep (or, with ``composed=True``, its node in
+this process); a :class:`ValveDriver` in this process holds the valve at 0 V, steps it at
+``step_time`` and answers every measurement, so the run is deterministic and as fast as the
+loop allows.
 """
 
 import dataclasses
@@ -30,11 +31,12 @@ class StepRun:
 
 
 def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_dir=None,
-                   wall_timeout=600.0):
+                   wall_timeout=600.0, composed=False):
     """Step the simulator's valve from 0 V to ``voltage`` at ``step_time``; record ``duration``.
 
-    ``simulator_parameters`` are extra ROS parameters of the simulator (``load_kg``, ...).
-    Raises RuntimeError if the simulator dies or the run exceeds ``wall_timeout``.
+    ``simulator_parameters`` are extra ROS parameters of the simulator (``load_kg``, ...);
+    ``composed`` creates the simulator node in this process instead of starting its
+    executable.  Raises RuntimeError if the simulator dies or the run exceeds ``wall_timeout``.
     """
     # The first measurement waits for the driver, so the record starts at t = 0.
     parameters = dict(simulator_parameters or {}, publish_clock=True, lockstep=True,
@@ -42,8 +44,12 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
     # The driver has no timer: the EventsExecutor serves it.
     with RosSession(log_dir, events=True) as session:
         driver = session.add_node(ValveDriver, lambda t, y: voltage if t >= step_time else 0.0)
-        simulator = session.start('simulator', parameters)
         start = time.monotonic()
+        if composed:
+            session.compose('simulator', parameters)
+            log_path = session.log_dir / 'simulator.log'
+        else:
+            log_path = session.start('simulator', parameters).log_path
         first = []
 
         def done():
@@ -55,7 +61,7 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
     t, y, u = (list(column) for column in zip(*driver.samples))
     period = 1.0 / parameters.get('publish_rate_hz', 100.0)
     check_lockstep_record(t, period, session.claim.domain_id)
-    return StepRun(t, y, u, end - first[0], first[0] - start, str(simulator.log_path))
+    return StepRun(t, y, u, end - first[0], first[0] - start, str(log_path))
 
 
 def check_lockstep_record(times, period, domain_id):
