@@ -276,3 +276,15 @@ def test_select_nominal_of_table_1_matches_the_general_algorithms():
     assert distances == pytest.approx(general, rel=1e-3, abs=1e-6)
     assert (index, worst) == (int(np.argmin(general.max(axis=1))),
                               pytest.approx(general.max(axis=1).min(), rel=1e-3))
+
+
+@pytest.mark.parametrize('states, outputs, inputs', [(0, 1, 1), (1, 1, 1), (4, 2, 2), (6, 2, 3)])
+def test_the_batched_frequency_response_is_python_controls(states, outputs, inputs):
+    rng = np.random.default_rng(states)
+    system = (control.ss([], [], [], rng.normal(size=(outputs, inputs))) if not states
+              else control.rss(states, outputs, inputs, strictly_proper=False))
+    omega = np.concatenate([[0.0], np.logspace(-3, 3, 200)])
+    expected = control.frequency_response(system, omega).complex.reshape(
+        outputs, inputs, omega.size)
+    assert np.allclose(robust._frequency_response(system, omega), expected, rtol=1e-12,
+                       atol=1e-14)

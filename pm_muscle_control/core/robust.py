@@ -232,8 +232,8 @@ def _nugap(P1, P2):
     omega = np.concatenate([[0.0], np.logspace(np.log10(magnitudes.min()) - 4,
                                                np.log10(magnitudes.max()) + 4, 4001)])
     for _ in range(4):
-        g1 = control.frequency_response(G1, omega).complex
-        g2 = control.frequency_response(G2, omega).complex
+        g1 = _frequency_response(G1, omega)
+        g2 = _frequency_response(G2, omega)
         det = np.append(np.linalg.det(np.einsum('jik,jlk->kil', g2.conj(), g1)),
                         np.linalg.det(G2.D.T @ G1.D))
         if np.min(np.abs(det)) < 1e-10:
@@ -260,9 +260,23 @@ def _nugap(P1, P2):
 
 
 def _chordal(G1, G2_left, omega):
-    product = np.einsum('ijk,jlk->kil', control.frequency_response(G2_left, omega).complex,
-                        control.frequency_response(G1, omega).complex)
+    product = np.einsum('ijk,jlk->kil', _frequency_response(G2_left, omega),
+                        _frequency_response(G1, omega))
     return np.linalg.norm(product, ord=2, axis=(1, 2))
+
+
+def _frequency_response(system, omega):
+    """Return C(jωI − A)⁻¹B + D of a continuous state-space system, shape (p, m, len(ω)).
+
+    One batched LU solve over the whole grid (python-control's evaluates point by point,
+    through SLICOT, about 50x slower on the ν-gap's grids; the same values to rounding).
+    """
+    A, B, C, D = system.A, system.B, system.C, system.D
+    if not system.nstates:
+        return np.repeat(D.astype(complex)[:, :, None], len(omega), axis=2)
+    shifted = 1j * np.asarray(omega, dtype=float)[:, None, None] * np.eye(A.shape[0]) - A
+    response = C @ np.linalg.solve(shifted, np.broadcast_to(B, (len(omega),) + B.shape)) + D
+    return np.moveaxis(response, 0, 2)
 
 
 def _first_order(system):
