@@ -10,16 +10,21 @@ output goes to the run's log, not to the console.
 import os
 import pathlib
 
+import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_typestore, Stores
 
-from pm_muscle_ident.core.experiment import PrbsExperiment
+from pm_muscle_ident.core import calibration
+from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.files.case_file import load_case
+from pm_muscle_ident.files.records import identification_data
 from pm_muscle_ident.ros import controller_node
 from pm_muscle_ident.runs.campaign import run_campaign
 from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
 from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_sim.model import units
+from pm_muscle_sim.model.plant import PlantParameters
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
@@ -53,21 +58,29 @@ def test_a_composed_closed_loop_run_records_what_processes_record(tmp_path, ros_
     assert 'pm_muscle_controller' in log and 'pm_muscle_sim' in log
 
 
-def test_a_composed_campaign_records_what_processes_record(tmp_path, ros_domain):
+def test_a_campaign_is_the_cores_experiment_however_its_nodes_run(tmp_path, ros_domain,
+                                                                  monkeypatch):
+    # Each condition on a simulator of its own: its bag depends on the condition alone, not on
+    # the layout, the order or the machine's load; and it is the core's replay of the
+    # experiment sample by sample (the noise keyed from the condition's start).
     experiment = PrbsExperiment(duration_s=1.5, settle_s=0.5)
     folders = {}
-    for processes in (True, False):
+    for processes, workers in ((True, 1), (False, 2)):
+        if workers > 1:     # side by side, each condition claims a domain of its own
+            monkeypatch.delenv('ROS_DOMAIN_ID')
         folder = tmp_path / f'processes_{processes}'
         run_campaign(folder, experiment, tmp_path / 'logs', log=lambda text: None,
-                     processes=processes)
+                     processes=processes, workers=workers)
         folders[processes] = folder
-    names = sorted(path.name for path in folders[True].iterdir())
-    assert len(names) == 9
-    assert sorted(path.name for path in folders[False].iterdir()) == names
-    for name in names:
+    names = [campaign_bag_name(*condition) for condition in CAMPAIGN]
+    assert sorted(path.name for path in folders[True].iterdir()) == sorted(names)
+    for condition, name in zip(CAMPAIGN, names):
         expected = bag_messages(folders[True] / name)
         assert bag_messages(folders[False] / name) == expected, name
-        assert len(expected['/muscle_state']) == experiment.samples
+        data = identification_data(folders[False] / name)
+        u, y = calibration.simulate_experiment(PlantParameters(
+            load_kg=condition[0], supply_pressure=units.bar_to_pa(condition[1])), experiment)
+        assert np.array_equal(data.u, u) and np.array_equal(data.y, y), name
 
 
 def test_composed_parameters_are_checked_as_a_params_file_is(tmp_path, ros_domain):

@@ -47,32 +47,36 @@ def bag_condition(path, condition, load_kg=None, supply_bar=None):
     return float(load), float(supply)
 
 
-def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, **selection):
+def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, pool=None,
+             **selection):
     """Fit a model of ``order`` to each bag; return a :class:`FittedBag` per bag.
 
     ``load_kg`` and ``supply_bar`` give the condition of bags that record none (or override
     it); ``selection`` (``command_topic``, ``measurement_topic``, ``joint``, ``time``) goes to
-    :func:`~pm_muscle_ident.files.records.identification_data`.  Raises
+    :func:`~pm_muscle_ident.files.records.identification_data`; ``pool`` (a
+    ``multiprocessing`` pool) reads and fits the bags in parallel.  Raises
     :class:`~pm_muscle_ident.files.bags.BagError` or a ValueError naming the bag.
     """
-    fitted = []
-    for path in paths:
-        data = identification_data(path, sample_time, **selection)
-        load, supply = bag_condition(path, data.condition, load_kg, supply_bar)
-        try:
-            result = fit_pem(data.u, data.y, sample_time, order=order)
-        except ValueError as error:
-            raise ValueError(f'{path}: {error}') from error
-        tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
-        name = os.path.basename(os.path.normpath(str(path)))
-        first_order = None
-        if order == 1:
-            b, a = first_order_coefficients(result.continuous)
-            first_order = (units.plant_gain_si_to_paper(b), a)
-        fitted.append(FittedBag(str(path), Model(name, load, supply, tf, result.fit_percent),
-                                order, first_order, paper.TABLE_1.get((load, supply)),
-                                data.timing))
-    return fitted
+    jobs = [(path, order, sample_time, load_kg, supply_bar, selection) for path in paths]
+    return list(pool.map(_fit_bag, jobs) if pool is not None else map(_fit_bag, jobs))
+
+
+def _fit_bag(job):
+    path, order, sample_time, load_kg, supply_bar, selection = job
+    data = identification_data(path, sample_time, **selection)
+    load, supply = bag_condition(path, data.condition, load_kg, supply_bar)
+    try:
+        result = fit_pem(data.u, data.y, sample_time, order=order)
+    except ValueError as error:
+        raise ValueError(f'{path}: {error}') from error
+    tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
+    name = os.path.basename(os.path.normpath(str(path)))
+    first_order = None
+    if order == 1:
+        b, a = first_order_coefficients(result.continuous)
+        first_order = (units.plant_gain_si_to_paper(b), a)
+    return FittedBag(str(path), Model(name, load, supply, tf, result.fit_percent), order,
+                     first_order, paper.TABLE_1.get((load, supply)), data.timing)
 
 
 @dataclasses.dataclass(frozen=True)

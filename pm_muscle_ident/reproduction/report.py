@@ -35,20 +35,28 @@ def _pyplot():
     return plt
 
 
-def collect_rms(reproduction):
-    """Return {case name: {law: {run label: (whole, settled) RMS [mm]}}} and the data read."""
+def collect_rms(reproduction, pool=None):
+    """Return {case name: {law: {run label: (whole, settled) RMS [mm]}}} and the data read.
+
+    ``pool`` (a ``multiprocessing`` pool) reads the bags in parallel.
+    """
+    runs = [(case, law, run) for case in reproduction.cases() for law in reproduction.laws
+            for run in case.runs]
+    jobs = [(reproduction.closed_loop_bag(case, law, run), case.samples)
+            for case, law, run in runs]
+    records = (pool.map(_read_closed_loop, jobs) if pool is not None
+               else map(_read_closed_loop, jobs))
     results, data = {}, {}
-    for case in reproduction.cases():
-        results[case.name] = {}
-        for law in reproduction.laws:
-            results[case.name][law] = {}
-            for run in case.runs:
-                record = closed_loop_data(reproduction.closed_loop_bag(case, law, run),
-                                          case.samples)
-                data[(case.name, law, run.label)] = record
-                results[case.name][law][run.label] = (
-                    units.m_to_mm(record.rms()), units.m_to_mm(record.rms(case.settle_s)))
+    for (case, law, run), record in zip(runs, records):
+        data[(case.name, law, run.label)] = record
+        results.setdefault(case.name, {}).setdefault(law, {})[run.label] = (
+            units.m_to_mm(record.rms()), units.m_to_mm(record.rms(case.settle_s)))
     return results, data
+
+
+def _read_closed_loop(job):
+    bag, samples = job
+    return closed_loop_data(bag, samples)
 
 
 def _figure_bode(models, path):
@@ -698,7 +706,7 @@ def write_report(reproduction, log, prefix):
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     weights = yaml.safe_load((folder / 'weights.yaml').read_text())
     log(f'{prefix} RMS from the bags ...')
-    rms, data = collect_rms(reproduction)
+    rms, data = collect_rms(reproduction, reproduction.pool())
     (folder / 'rms.yaml').write_text(yaml.safe_dump(
         {case: {law: {label: {'whole_mm': round(v[0], 4), 'settled_mm': round(v[1], 4)}
                       for label, v in runs.items()} for law, runs in laws.items()}

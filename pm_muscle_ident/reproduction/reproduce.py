@@ -51,7 +51,7 @@ from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_na
 from pm_muscle_ident.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
-from pm_muscle_ident.runtime import isolation
+from pm_muscle_ident.runtime.isolation import side_by_side
 from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -106,6 +106,7 @@ class Reproduction:
             raise ValueError(f'{self.folder} is not a folder')
         self.profile = PROFILES[profile]
         self.log = log
+        self._pool = None
         self.folder.mkdir(parents=True, exist_ok=True)
         self.state_path = self.folder / 'state.yaml'
         self.state = {'format': FORMAT, 'profile': profile, 'stages': {}}
@@ -142,8 +143,28 @@ class Reproduction:
         """Whether ``stage`` finished in this folder."""
         return bool(self.state['stages'].get(stage, {}).get('done'))
 
+    def pool(self):
+        """Return the run's pool of worker processes, one per core (started on first use).
+
+        Spawned, not forked (a stage may hold ROS contexts and their threads), and shared by
+        the stages, so that its workers import the cores once.
+        """
+        if self._pool is None:
+            self._pool = multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1)
+        return self._pool
+
     def run(self, stages=STAGES):
         """Run the ``stages`` not yet done, in order; return the report's path."""
+        try:
+            self._run(stages)
+        finally:
+            if self._pool is not None:
+                self._pool.terminate()
+                self._pool.join()
+                self._pool = None
+        return self.folder / 'report.md'
+
+    def _run(self, stages):
         for number, stage in enumerate(stages, 1):
             prefix = f'[{number}/{len(stages)} {stage}]'
             if self.is_done(stage) and stage != 'report':
@@ -161,7 +182,6 @@ class Reproduction:
             finally:
                 self._add_time(stage, time.monotonic() - started, done)
             self.log(f'{prefix} finished in {time.monotonic() - started:.1f} s')
-        return self.folder / 'report.md'
 
     # Paths --------------------------------------------------------------------------------
 
@@ -209,11 +229,12 @@ class Reproduction:
     def _stage_identification(self, prefix):
         from pm_muscle_ident.runs.campaign import run_campaign
         run_campaign(self.identification_folder, self.experiment(), self.folder / 'logs',
-                     log=lambda text: self.log(f'{prefix} {text}'), error=ReproduceError)
+                     log=lambda text: self.log(f'{prefix} {text}'), error=ReproduceError,
+                     workers=None)
 
     def _stage_fits(self, prefix):
         fitted = pipeline.fit_bags([self.identification_folder / campaign_bag_name(*c)
-                                    for c in CAMPAIGN])
+                                    for c in CAMPAIGN], pool=self.pool())
         models = [dataclasses.replace(item.model, name=paper.PLANT_NAMES[c])
                   for item, c in zip(fitted, CAMPAIGN)]
         for model, item in zip(models, fitted):
@@ -280,11 +301,7 @@ class Reproduction:
                     else:
                         pending[where] = (case, run, law, self.law_parameter(law), bag,
                                           self.folder / 'logs')
-        # Each run is one loop in lockstep, a core's work at most, on a domain of its own:
-        # as many run side by side as there are cores (their records do not depend on it).
-        # On the user's ROS_DOMAIN_ID they would share one domain, so they run one by one.
-        workers = 1 if isolation.user_domain() is not None else os.cpu_count() or 1
-        workers = min(len(pending), workers)
+        workers = min(len(pending), side_by_side(None))
         if workers <= 1:
             for where, arguments in pending.items():
                 self.log(f'{where}: {run_closed_loop(*arguments):.1f} s')
@@ -310,7 +327,7 @@ class Reproduction:
                 self.log(f'{prefix} {done}/{total} points')
         test = sweep_core.SweepTest(samples=profile.sweep_samples)
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
-                                  test, progress=progress)
+                                  test, progress=progress, pool=self.pool())
         models = self._models()
         gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
         nominal = models[gaps['names'].index(gaps['nominal'])].system
@@ -390,11 +407,10 @@ class Reproduction:
 
     def _stage_ideal(self, prefix):
         laws = {law: self._core_law(law) for law in self.laws}
-        with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
-            identified = calibration.identify_conditions(
-                ValveParameters(), experiment=self.experiment(), pool=pool,
-                effects=effects_model.IDEAL)
-            rms = self._core_rms(laws, effects_model.IDEAL, pool)
+        identified = calibration.identify_conditions(
+            ValveParameters(), experiment=self.experiment(), pool=self.pool(),
+            effects=effects_model.IDEAL)
+        rms = self._core_rms(laws, effects_model.IDEAL, self.pool())
         document = {'model': 'ideal', 'table_1': {
             paper.PLANT_NAMES[c]: [float(f'{v:.6g}') for v in identified[c]] for c in CAMPAIGN},
             'rms_mm': rms}
@@ -422,8 +438,7 @@ class Reproduction:
                               'gamma': design.gamma, 'order': int(design.reduced.nstates),
                               'robust': design.robust, 'controller_file': path.name}
             self.log(f'{prefix} W1 = {factor * gain:g}/s: b_max {design.b_max:.4f}')
-        with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
-            rms = self._core_rms(laws, effects_model.REALISTIC, pool)
+        rms = self._core_rms(laws, effects_model.REALISTIC, self.pool())
         document = {'model': 'realistic', 'variants': variants, 'rms_mm': rms}
         _replace(self.folder / 'weights.yaml',
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))

@@ -29,6 +29,7 @@ b(G0, K): Vinnicombe's theorem promises a stable loop wherever δν(G0, G) < b(G
 run in parallel over the cores.
 """
 
+import contextlib
 import dataclasses
 import math
 import multiprocessing
@@ -164,11 +165,14 @@ def _neighbour_midpoints(status, loads, supplies):
 
 
 def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
-          processes=None, progress=None, effects=effects_model.REALISTIC, refine=True):
+          processes=None, progress=None, effects=effects_model.REALISTIC, refine=True,
+          pool=None):
     """Run every controller of ``specs`` (name → spec) at every grid point, in parallel.
 
     Also identifies the local model at every point and, with ``refine``, runs the midpoints
     next to the unstable region.  ``progress`` is called with (points done, points known).
+    The points run on ``pool`` (an open ``multiprocessing`` pool) if given, else on a pool of
+    ``processes`` (default: one per core) started for the sweep.
     """
     shape = (len(loads_kg), len(supplies_bar))
     status = {name: np.full(shape, STABLE, dtype=object) for name in specs}
@@ -182,7 +186,8 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     jobs += [('model', None, i, j, None, load, bar, None, effects)
              for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
-    with multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1) as pool:
+    with (contextlib.nullcontext(pool) if pool is not None else
+          multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1)) as pool:
         done = 0
         for kind, name, i, j, values in pool.imap_unordered(_job, jobs):
             if kind == 'model':

@@ -1,10 +1,12 @@
 """The ``ident_recorder`` executable: node ``pm_muscle_ident``, PRBS experiments into bags.
 
-For each operating condition it sets ``load_kg`` and ``supply_pressure_bar`` on the simulator
-through the ROS parameter service (skipped with ``set_simulator:=false``, against real
-hardware), resets it, holds the valve at the PRBS's low level for ``settle_s`` so the muscle
-settles, then drives ``valve_voltage`` with the PRBS for ``prbs.duration_s`` and records
-``valve_voltage``, ``muscle_state`` and ``muscle_pressure`` into a rosbag2 bag
+It starts at the first measurement.  For each operating condition it sets ``load_kg`` and
+``supply_pressure_bar`` on the simulator through the ROS parameter service (skipped with
+``set_simulator:=false``, against real hardware), resets it, holds the valve at the PRBS's
+low level for ``settle_s`` so the muscle settles (the first command answering the measurement
+taken before the change: at least one period), then drives ``valve_voltage`` with the PRBS
+for ``prbs.duration_s`` and records ``valve_voltage``, ``muscle_state`` and ``muscle_pressure``
+into a rosbag2 bag
 (:mod:`pm_muscle_ident.files.bags`: version 9, MCAP or sqlite3, the Jazzy type store, the
 offered QoS, the condition in the bag). The valve is answered measurement by measurement and
 every message is recorded at its measurement's stamp (the node clock plays no part), so with
@@ -108,7 +110,10 @@ class RecorderNode(Node):
         self._writer = None
         self.finished = False
         self.failed = None
-        self._next_condition()
+        # The first condition starts at the first measurement: the command that ends its
+        # settling's first period then always answers one, whatever the order in which the
+        # simulator and this node came up (else the record's noise could shift by a sample).
+        self._state = 'waiting'
 
     @staticmethod
     def _plan(values):
@@ -179,13 +184,17 @@ class RecorderNode(Node):
             self._start_settling()
 
     def _start_settling(self):
-        self._state = 'settling'
-        self._count = 0
         load, supply = self._conditions[self._index]
         self.get_logger().info(f'experiment {self._index + 1}/{len(self._conditions)}: '
                                f'{load:g} kg, {supply:g} bar: settling')
-        # Answer the measurement a lockstep simulator is waiting on since the condition changed.
+        # Answer the measurement a lockstep simulator is waiting on since the condition changed:
+        # the first period at the low level.  With at least one such period, the record is the
+        # experiment from the reset on, as the core replays it.
+        self._state = 'settling'
+        self._count = 1
         self._command_pub.publish(Float64(data=self._experiment.low_v))
+        if self._count >= self._experiment.settle_samples:
+            self._start_recording()
 
     def _start_recording(self):
         condition = self._experiment.condition(*self._conditions[self._index])
@@ -211,6 +220,9 @@ class RecorderNode(Node):
     # Measurements -------------------------------------------------------------------------
 
     def _on_state(self, msg):
+        if self._state == 'waiting':
+            self._next_condition()
+            return
         if self.finished or self._state == 'configuring':
             return
         if self._state == 'settling':

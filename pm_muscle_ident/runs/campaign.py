@@ -1,23 +1,34 @@
 """The paper's identification campaign through the real nodes: nine PRBS bags.
 
-The simulator (lockstep, publishing ``/clock``) and ``ident_recorder`` (``campaign:=true``,
-``resume:=true``; it stamps with the measurements, so it needs no ``/clock``) run on a domain
-of their own, composed into this process by default (their node classes and parameters, one
-``EventsExecutor``), or with ``processes=True`` each in its own process as a user would start
-them.  The recorder sets each condition on the simulator through its parameter service and
-answers every measurement, so the campaign runs deterministically, the same bags either way,
-and as fast as the loop allows.  Bags that an interrupted campaign left unfinished are
-discarded first and recorded again.
+Each condition is one experiment on a simulator of its own, started for it: the simulator
+(lockstep, publishing ``/clock``) and ``ident_recorder`` (one experiment: it sets the condition
+on the simulator through its parameter service, resets it, settles and records; it stamps with
+the measurements, so it needs no ``/clock``) on a domain of their own.  A bag therefore depends
+on its condition alone, not on the conditions before it nor on the timing of the run: the
+same bags one condition at a time or several side by side (``workers``), and the noise of each
+keyed from its own start, as the core's replay of the experiment
+(:func:`pm_muscle_ident.core.calibration.simulate_experiment`) keys it.
+
+The two nodes are composed into the worker's process by default (their node classes and
+parameters, one ``EventsExecutor``), or with ``processes=True`` each in its own process as a
+user would start them; the bags hold the same messages either way (a test).  A user runs the
+whole campaign with one simulator and ``ident_recorder`` with ``campaign:=true``.  Bags that an
+interrupted campaign left unfinished are discarded first and recorded again.
 """
 
+import concurrent.futures
+import multiprocessing
 import shutil
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name
 from pm_muscle_ident.files.bags import message_count, partial_path
+from pm_muscle_ident.runtime.isolation import side_by_side
 from pm_muscle_ident.runtime.session import RosSession
 
 SIMULATOR_LOCKSTEP = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.5}
-CAMPAIGN_TIMEOUT_S = 3600.0
+"""A simulator in lockstep for a campaign of ``ident_recorder`` (as the tests start it)."""
+CONDITION_TIMEOUT_S = 1200.0
+"""Wall time one condition's experiment may take."""
 
 
 def campaign_bags(folder):
@@ -36,38 +47,75 @@ def discard_unfinished(folder, experiment, log):
             shutil.rmtree(bag)
 
 
-def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, processes=False):
+def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, processes=False,
+                 workers=1):
     """Record the campaign's missing bags into ``folder``; ``log`` is told the progress.
 
     ``experiment`` is the :class:`~pm_muscle_ident.core.experiment.PrbsExperiment` (its
-    duration and settling time are passed to the recorder).  Raises ``error`` if a node fails.
-    ``processes`` runs the two nodes in processes of their own instead of composing them.
+    duration and settling time are passed to the recorder); ``workers`` conditions run side by
+    side, each in a process and on a domain of its own (``None``: one per core; one at a time
+    on the user's ``ROS_DOMAIN_ID``, see :func:`~pm_muscle_ident.runtime.isolation.side_by_side`);
+    ``processes`` runs each condition's nodes in processes of their own instead of composing
+    them.  Raises ``error`` if a node fails.
     """
     folder.mkdir(parents=True, exist_ok=True)
     discard_unfinished(folder, experiment, log)
     bags = campaign_bags(folder)
-    if all(bag.exists() for bag in bags):
+    pending = [(condition, bag) for condition, bag in zip(CAMPAIGN, bags) if not bag.exists()]
+    done = len(bags) - len(pending)
+    log(f'{done}/{len(bags)} bags')
+    jobs = [(condition, bag, experiment, log_dir, processes, error)
+            for condition, bag in pending]
+    workers = side_by_side(workers)
+    if workers <= 1 or len(jobs) <= 1:
+        for job in jobs:
+            record_condition(*job)
+            done += 1
+            log(f'{done}/{len(bags)} bags')
         return
-    reported = []
-    recorder_parameters = {'output': str(folder.resolve()), 'campaign': True, 'resume': True,
+    context = multiprocessing.get_context('spawn')   # the caller may hold ROS contexts
+    with concurrent.futures.ProcessPoolExecutor(min(workers, len(jobs)),
+                                                mp_context=context) as pool:
+        futures = [pool.submit(record_condition, *job) for job in jobs]
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                future.result()
+                done += 1
+                log(f'{done}/{len(bags)} bags')
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+
+
+def record_condition(condition, bag, experiment, log_dir, processes=False, error=RuntimeError):
+    """Record the experiment of ``condition`` (load [kg], supply [bar]) to ``bag``.
+
+    On a simulator started for it; the nodes composed into this process, or with
+    ``processes`` each in its own.  Raises ``error`` if a node fails.
+    """
+    load, supply = condition
+    recorder_parameters = {'output': str(bag.resolve()), 'load_kg': float(load),
+                           'supply_pressure_bar': float(supply),
                            'prbs.duration_s': experiment.duration_s,
                            'settle_s': experiment.settle_s}
-
-    def finished():
-        count = sum(bag.exists() for bag in bags)
-        if not reported or reported[-1] != count:
-            log(f'{count}/{len(bags)} bags')
-            reported.append(count)
-        return recorder.poll() == 0 if processes else recorder.finished
-
+    # The first measurement waits for the recorder, and the simulator for the recorder's first
+    # command while it sets the condition: a lockstep timeout there (a loaded machine) would
+    # advance the simulator a period, and shift the noise of the whole record by one sample.
+    simulator_parameters = dict(SIMULATOR_LOCKSTEP, lockstep_subscribers=1,
+                                lockstep_timeout_s=10.0)
     with RosSession(log_dir, events=not processes, error=error) as session:
         if processes:
-            session.start('simulator', SIMULATOR_LOCKSTEP, name='ident_simulator')
-            recorder = session.start('ident_recorder', recorder_parameters, may_exit=True)
-        else:
-            session.compose('simulator', SIMULATOR_LOCKSTEP, name='identification')
-            recorder = session.compose('ident_recorder', recorder_parameters)
-        session.spin_until(finished, CAMPAIGN_TIMEOUT_S, 'the campaign')
-        if not processes and recorder.failed:
-            raise error(f'the campaign failed: {recorder.failed}; see the log in {log_dir}')
-    log(f'{len(bags)}/{len(bags)} bags')
+            session.start('simulator', simulator_parameters, name=f'{bag.name}.simulator')
+            recorder = session.start('ident_recorder', recorder_parameters,
+                                     name=f'{bag.name}.recorder', may_exit=True)
+            session.spin_until(lambda: recorder.poll() == 0, CONDITION_TIMEOUT_S,
+                               f'the experiment {bag.name}')
+            return
+        session.compose('simulator', simulator_parameters, name=bag.name)
+        recorder = session.compose('ident_recorder', recorder_parameters)
+        session.spin_until(lambda: recorder.finished, CONDITION_TIMEOUT_S,
+                           f'the experiment {bag.name}')
+        if recorder.failed:
+            raise error(f'the experiment {bag.name} failed: {recorder.failed}; see the log '
+                        f'in {log_dir}')

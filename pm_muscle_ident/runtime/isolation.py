@@ -66,6 +66,17 @@ def user_domain(env=None):
     return int(text)
 
 
+def side_by_side(requested):
+    """Return how many runs may go side by side, each on a claimed domain of its own.
+
+    ``requested`` (``None``: one per core), or 1 on the user's ``ROS_DOMAIN_ID``: runs would
+    share that one domain and take each other's messages.
+    """
+    if user_domain() is not None:
+        return 1
+    return max(1, requested if requested is not None else os.cpu_count() or 1)
+
+
 def claim_domain_id(seed=None, skip=()):
     """Claim a free domain ID from :data:`DOMAIN_IDS` (less ``skip``); RuntimeError if none is."""
     os.makedirs(LOCK_DIRECTORY, exist_ok=True)
