@@ -8,88 +8,88 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13172823072048567
+  - 0.13179862933817718
   denominator:
   - 1.0
-  - 0.31501792227001973
-  fit_percent: 73.48359920287693
+  - 0.31508696236273265
+  fit_percent: 73.48351564068658
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13436898785319024
+  - 0.13419150663261112
   denominator:
   - 1.0
-  - 0.32291290861028343
-  fit_percent: 71.30322048101236
+  - 0.32250169698662706
+  fit_percent: 71.24003180711732
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12139543279828331
+  - 0.12149325429502932
   denominator:
   - 1.0
-  - 0.3239260879892596
-  fit_percent: 57.464991649931285
+  - 0.3240064554855857
+  fit_percent: 57.453949046220586
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.13793810813533422
+  - 0.13824918730148328
   denominator:
   - 1.0
-  - 0.30986325846727514
-  fit_percent: 73.34746039813366
+  - 0.3104216632993997
+  fit_percent: 73.38273410560284
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14112150246725969
+  - 0.14113030046691566
   denominator:
   - 1.0
-  - 0.3169309391902796
-  fit_percent: 71.56066703728578
+  - 0.3167806268241783
+  fit_percent: 71.51221604313227
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12958526452636954
+  - 0.1296235938132546
   denominator:
   - 1.0
-  - 0.31939205424617806
-  fit_percent: 58.89651591181904
+  - 0.31947144484086976
+  fit_percent: 58.84265563261659
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1440701211498846
+  - 0.1439765850206799
   denominator:
   - 1.0
-  - 0.3054030354583846
-  fit_percent: 73.25414631174229
+  - 0.3050553201347309
+  fit_percent: 73.21817918068314
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14728491037484426
+  - 0.1474174785115511
   denominator:
   - 1.0
-  - 0.3105367913833536
-  fit_percent: 71.70373851016782
+  - 0.31072485993298254
+  fit_percent: 71.70148714919094
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13682235758120945
+  - 0.13697743139584537
   denominator:
   - 1.0
-  - 0.31385171832936404
-  fit_percent: 60.01193149568456
+  - 0.3140701713397131
+  fit_percent: 60.01127599733018

@@ -11,14 +11,14 @@ case1:
       settled_mm: 0.2493
   designed:
     10 mm:
-      whole_mm: 2.1793
+      whole_mm: 2.1792
       settled_mm: 0.0689
     20 mm:
-      whole_mm: 5.5201
-      settled_mm: 0.2339
+      whole_mm: 5.52
+      settled_mm: 0.2298
     30 mm:
       whole_mm: 10.1118
-      settled_mm: 0.2818
+      settled_mm: 0.2816
   pid:
     10 mm:
       whole_mm: 2.5686
@@ -42,14 +42,14 @@ case2:
       settled_mm: 0.2133
   designed:
     2 kg:
-      whole_mm: 3.1105
-      settled_mm: 0.1793
+      whole_mm: 3.1118
+      settled_mm: 0.1795
     4 kg:
-      whole_mm: 3.2295
-      settled_mm: 0.1941
+      whole_mm: 3.2265
+      settled_mm: 0.1983
     8 kg:
-      whole_mm: 3.494
-      settled_mm: 0.2353
+      whole_mm: 3.4957
+      settled_mm: 0.2365
   pid:
     2 kg:
       whole_mm: 3.3095
@@ -74,13 +74,13 @@ case3:
   designed:
     3.0 bar:
       whole_mm: 2.4609
-      settled_mm: 0.139
+      settled_mm: 0.1393
     4.5 bar:
       whole_mm: 2.0391
-      settled_mm: 0.1267
+      settled_mm: 0.1264
     5.5 bar:
-      whole_mm: 1.8589
-      settled_mm: 0.1692
+      whole_mm: 1.8601
+      settled_mm: 0.1854
   pid:
     3.0 bar:
       whole_mm: 2.4779
