@@ -36,6 +36,8 @@ def ping_pong(kind, composed=False):
                                   env=env, capture_output=True, text=True, timeout=120)
             if done.returncode != 0:
                 raise RuntimeError(f'ping-pong (composed) failed: {done.stderr.strip()[-300:]}')
+            if 'lost' in done.stderr:
+                print(f'ping-pong (composed): {done.stderr.strip()}', file=sys.stderr)
             return float(done.stdout.split()[-1])
         pong = subprocess.Popen([sys.executable, PINGPONG, 'pong', kind, '120'], env=env,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -50,6 +52,8 @@ def ping_pong(kind, composed=False):
                 pong.wait()
     if done.returncode != 0:
         raise RuntimeError(f'ping-pong ({kind}) failed: {done.stderr.strip()[-300:]}')
+    if 'lost' in done.stderr:
+        print(f'ping-pong ({kind}): {done.stderr.strip()}', file=sys.stderr)
     return float(done.stdout.split()[-1])
 
 

@@ -88,14 +88,23 @@ def ping(kind, count, composed=False):
     measuring.append(True)
     start = time.perf_counter()
     publisher.publish(message)
+    resent = 0
     while len(answers) < count:
-        executor.spin_once(timeout_sec=1.0)
+        before = len(answers)
+        executor.spin_once(timeout_sec=0.5)
+        if len(answers) == before:
+            # Nothing for 0.5 s: a round trip was lost (seen here, rarely, with the
+            # EventsExecutor); send again rather than hang, and say so.
+            resent += 1
+            publisher.publish(message)
     rate = count / (answers[count - 1] - start)
     publisher.publish(Float64(data=STOP))
     executor.spin_once(timeout_sec=0.2)
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown()
+    if resent:
+        print(f'{resent} round trip(s) lost and sent again', file=sys.stderr)
     print(f'{rate:.1f}')
 
 

@@ -112,10 +112,16 @@ def record_condition(condition, bag, experiment, log_dir, processes=False, error
             session.spin_until(lambda: recorder.poll() == 0, CONDITION_TIMEOUT_S,
                                f'the experiment {bag.name}')
             return
-        session.compose('simulator', simulator_parameters, name=bag.name)
+        simulator = session.compose('simulator', simulator_parameters, name=bag.name)
         recorder = session.compose('ident_recorder', recorder_parameters)
         session.spin_until(lambda: recorder.finished, CONDITION_TIMEOUT_S,
                            f'the experiment {bag.name}')
         if recorder.failed:
             raise error(f'the experiment {bag.name} failed: {recorder.failed}; see the log '
                         f'in {log_dir}')
+        if simulator.lockstep_timeouts:
+            # The simulator advanced without a command: the record is not the experiment.
+            shutil.rmtree(bag, ignore_errors=True)
+            raise error(f'the experiment {bag.name} stalled: the simulator advanced '
+                        f'{simulator.lockstep_timeouts} period(s) without a command; see the '
+                        f'log in {log_dir}')
