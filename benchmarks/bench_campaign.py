@@ -18,7 +18,7 @@ from pm_muscle_ident.runtime.session import RosSession
 
 
 def user_campaign(folder, experiment):
-    """The campaign as a user runs it: two processes, ``campaign:=true``."""
+    """Run the campaign as a user does: two processes, ``campaign:=true``."""
     with RosSession(folder / 'logs') as session:
         session.start('simulator', SIMULATOR_LOCKSTEP)
         recorder = session.start('ident_recorder', {
