@@ -89,13 +89,17 @@ def ping(kind, count, composed=False):
     start = time.perf_counter()
     publisher.publish(message)
     resent = 0
+    answered, since = 0, time.perf_counter()
     while len(answers) < count:
-        before = len(answers)
-        executor.spin_once(timeout_sec=0.5)
-        if len(answers) == before:
-            # Nothing for 0.5 s: a round trip was lost (seen here, rarely, with the
+        executor.spin_once(timeout_sec=0.1)
+        now = time.perf_counter()
+        if len(answers) != answered:
+            answered, since = len(answers), now
+        elif now - since > 0.5:
+            # No answer for 0.5 s: a round trip was lost (seen here, rarely, with the
             # EventsExecutor); send again rather than hang, and say so.
             resent += 1
+            since = now
             publisher.publish(message)
     rate = count / (answers[count - 1] - start)
     publisher.publish(Float64(data=STOP))
