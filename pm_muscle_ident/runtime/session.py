@@ -11,7 +11,7 @@ A session can also compose the nodes into its own process (:meth:`RosSession.com
 same node classes with the same parameters, spun by the session's executor, as a component
 container would run them.  A lockstep loop then costs no process start-up, discovery or
 wake-up of another process per message (measured: a closed-loop run 3-4x faster, its bag
-byte for byte the same).
+holding the same messages: a test).
 """
 
 import contextlib
@@ -179,9 +179,9 @@ class RosSession:
 
         ``parameters`` are checked against the node's table (a name it does not declare is an
         error, an integer is taken for a floating-point parameter), as a params file would be.
-        The composed nodes' output, from rcutils as from a process, goes to
-        ``<log_dir>/<name>.log`` (``name`` defaults to the executable) until the session
-        closes.  A :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's
+        The composed nodes' output (rcutils writes it to this process's standard error, as a
+        node process's) goes to one log, ``<log_dir>/<name>.log``, named by the first call's
+        ``name`` (default: its executable), until the session closes.  A :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's
         parameter exception from the node's constructor propagates.
         """
         node_class, module = COMPONENTS[executable]
