@@ -181,8 +181,9 @@ class RosSession:
         error, an integer is taken for a floating-point parameter), as a params file would be.
         The composed nodes' output (rcutils writes it to this process's standard error, as a
         node process's) goes to one log, ``<log_dir>/<name>.log``, named by the first call's
-        ``name`` (default: its executable), until the session closes.  A :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's
-        parameter exception from the node's constructor propagates.
+        ``name`` (default: its executable), until the session closes.  A
+        :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's parameter
+        exception from the node's constructor propagates.
         """
         node_class, module = COMPONENTS[executable]
         overrides = component_parameters(module.PARAMETERS, parameters or {}, executable)
