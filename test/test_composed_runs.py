@@ -89,6 +89,12 @@ def test_composed_parameters_are_checked_as_a_params_file_is(tmp_path, ros_domai
             session.compose('controller', {'rate_hx': 50.0})
         with pytest.raises(ValueError, match="'law' takes a str"):
             session.compose('controller', {'law': 3})
+        # A node that refuses its configuration is the session's error, with the reason.
+        with pytest.raises(RuntimeError, match='controller node refused its configuration.*'
+                           'no-such-law'):
+            session.compose('controller', {'law': str(tmp_path / 'no-such-law.yaml')})
+        with pytest.raises(RuntimeError, match='simulator node refused'):
+            session.compose('simulator', {'load_kg': 500.0})      # outside its range
         # An integer is a floating-point parameter's value, as in a params file.
         node = session.compose('controller', {'rate_hz': 50, 'use_sim_time': True})
         assert node.get_parameter('rate_hz').value == 50.0

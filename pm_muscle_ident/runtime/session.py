@@ -22,11 +22,13 @@ import tempfile
 import time
 
 import rclpy
+import rclpy.exceptions
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
 from pm_muscle_ident.ros import controller_node, recorder_node, simulator_node
+from pm_muscle_ident.ros.node_runner import ConfigurationError
 from pm_muscle_ident.runtime import isolation, processes
 
 COMPONENTS = {
@@ -181,14 +183,18 @@ class RosSession:
         error, an integer is taken for a floating-point parameter), as a params file would be.
         The composed nodes' output (rcutils writes it to this process's standard error, as a
         node process's) goes to one log, ``<log_dir>/<name>.log``, named by the first call's
-        ``name`` (default: its executable), until the session closes.  A
-        :class:`~pm_muscle_ident.ros.node_runner.ConfigurationError` or rclpy's parameter
-        exception from the node's constructor propagates.
+        ``name`` (default: its executable), until the session closes.  A node that refuses its
+        configuration raises :attr:`error` with the reason, where its process would exit with
+        status 2.
         """
         node_class, module = COMPONENTS[executable]
         overrides = component_parameters(module.PARAMETERS, parameters or {}, executable)
         self._redirect_output(self.log_dir / f'{name or executable}.log')
-        node = node_class(context=self.context, parameter_overrides=overrides)
+        try:
+            node = node_class(context=self.context, parameter_overrides=overrides)
+        except (ConfigurationError, rclpy.exceptions.ParameterException) as problem:
+            raise self.error(f'the {executable} node refused its configuration: '
+                             f'{problem}') from problem
         self._nodes.append(node)
         self.executor.add_node(node)
         return node
