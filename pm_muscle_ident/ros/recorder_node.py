@@ -114,6 +114,8 @@ class RecorderNode(Node):
         # settling's first period then always answers one, whatever the order in which the
         # simulator and this node came up (else the record's noise could shift by a sample).
         self._state = 'waiting'
+        self.get_logger().info(f'{len(self._conditions)} experiment(s); waiting for the first '
+                               f'{topics.MUSCLE_STATE}')
 
     @staticmethod
     def _plan(values):

@@ -11,7 +11,7 @@ controller's first answer.
 The two nodes are composed into this process by default (the executables' node classes and
 parameters, spun with the recorder by one ``EventsExecutor``: about 20x real time against 3-4x
 for separate processes, measured); ``processes=True`` starts them as ``ros2 run`` would, each
-in its own process.  Either way the loop is in lockstep, so the bag is the same byte for byte
+in its own process.  Either way the loop is in lockstep, so the bag holds the same messages
 (a test).  A run in which the controller's watchdog vented the valve is refused: in lockstep
 that extra command would have stepped the simulator.
 """
