@@ -292,7 +292,10 @@ def test_a_non_finite_law_vents_reports_and_starts_again(ros, tmp_path):
     ros.spin_until(lambda: status in observer.diagnostics
                    and int(observer.value(status, 'law_faults')) >= 1,
                    message='the fault counted')
-    # An absurd measurement is refused at the door, as a non-finite one is.
+    # An absurd measurement is refused at the door, as a non-finite one is.  (Until its first
+    # measurement the controller vents on its timer, so an answer of the loop above may still
+    # be on its way: let it arrive before counting.)
+    ros.spin_for(1.0)
     before = len(observer.commands)
     state_pub.publish(JointState(name=['pm_muscle'], position=[1e300]))
     ros.spin_until(lambda: status in observer.diagnostics
