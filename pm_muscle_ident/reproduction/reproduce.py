@@ -30,7 +30,6 @@ and it resumes: finished stages are kept, the experiments stage keeps its finish
 only what an interruption cut short is redone (an interrupted bag is discarded, never used).
 """
 
-import concurrent.futures
 import dataclasses
 import datetime
 import math
@@ -51,7 +50,6 @@ from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_na
 from pm_muscle_ident.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
-from pm_muscle_ident.runtime.isolation import side_by_side
 from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -286,6 +284,7 @@ class Reproduction:
 
     def _stage_experiments(self, prefix):
         from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
+        from pm_muscle_ident.runs.side_by_side import run_side_by_side
         cases = self.cases()
         total = sum(len(c.runs) for c in cases) * len(self.laws)
         pending = {}
@@ -301,22 +300,8 @@ class Reproduction:
                     else:
                         pending[where] = (case, run, law, self.law_parameter(law), bag,
                                           self.folder / 'logs')
-        workers = min(len(pending), side_by_side(None))
-        if workers <= 1:
-            for where, arguments in pending.items():
-                self.log(f'{where}: {run_closed_loop(*arguments):.1f} s')
-            return
-        context = multiprocessing.get_context('spawn')
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
-            futures = {pool.submit(run_closed_loop, *arguments): where
-                       for where, arguments in pending.items()}
-            try:
-                for future in concurrent.futures.as_completed(futures):
-                    self.log(f'{futures[future]}: {future.result():.1f} s')
-            except BaseException:
-                for future in futures:
-                    future.cancel()
-                raise
+        run_side_by_side(run_closed_loop, pending,
+                         finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
 
     def _stage_sweep(self, prefix):
         specs = {law: self.law_parameter(law) for law in self.laws}

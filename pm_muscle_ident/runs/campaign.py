@@ -16,13 +16,11 @@ whole campaign with one simulator and ``ident_recorder`` with ``campaign:=true``
 interrupted campaign left unfinished are discarded first and recorded again.
 """
 
-import concurrent.futures
-import multiprocessing
 import shutil
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name
 from pm_muscle_ident.files.bags import message_count, partial_path
-from pm_muscle_ident.runtime.isolation import side_by_side
+from pm_muscle_ident.runs.side_by_side import run_side_by_side
 from pm_muscle_ident.runtime.session import RosSession
 
 SIMULATOR_LOCKSTEP = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.5}
@@ -62,30 +60,15 @@ def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, pro
     discard_unfinished(folder, experiment, log)
     bags = campaign_bags(folder)
     pending = [(condition, bag) for condition, bag in zip(CAMPAIGN, bags) if not bag.exists()]
-    done = len(bags) - len(pending)
-    log(f'{done}/{len(bags)} bags')
-    jobs = [(condition, bag, experiment, log_dir, processes, error)
-            for condition, bag in pending]
-    workers = side_by_side(workers)
-    if workers <= 1 or len(jobs) <= 1:
-        for job in jobs:
-            record_condition(*job)
-            done += 1
-            log(f'{done}/{len(bags)} bags')
-        return
-    context = multiprocessing.get_context('spawn')   # the caller may hold ROS contexts
-    with concurrent.futures.ProcessPoolExecutor(min(workers, len(jobs)),
-                                                mp_context=context) as pool:
-        futures = [pool.submit(record_condition, *job) for job in jobs]
-        try:
-            for future in concurrent.futures.as_completed(futures):
-                future.result()
-                done += 1
-                log(f'{done}/{len(bags)} bags')
-        except BaseException:
-            for future in futures:
-                future.cancel()
-            raise
+    progress = [len(bags) - len(pending)]
+    log(f'{progress[0]}/{len(bags)} bags')
+
+    def finished(bag, result):
+        progress[0] += 1
+        log(f'{progress[0]}/{len(bags)} bags')
+    run_side_by_side(record_condition, {bag: (condition, bag, experiment, log_dir, processes,
+                                              error) for condition, bag in pending},
+                     workers, finished)
 
 
 def record_condition(condition, bag, experiment, log_dir, processes=False, error=RuntimeError):

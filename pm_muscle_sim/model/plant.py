@@ -243,9 +243,10 @@ class MusclePlant:
     def _integrate(self, segments, h):
         # ``segments`` are (voltage sent to the valve, steps) in order.
         s = self.state
-        if self._params.effects.has_friction and len(s.friction) != len(self._constants[-1]):
-            s.friction = [0.0] * len(self._constants[-1])
-            s.friction_sliding = [False] * len(self._constants[-1])
+        elements = self._params.effects.friction_elements
+        if self._params.effects.has_friction and len(s.friction) != elements:
+            s.friction = [0.0] * elements
+            s.friction_sliding = [False] * elements
         (s.contraction, s.velocity, s.pressure, rate, s.supply_drop,
          s.valve_input) = self._run_steps(
             self._constants, segments, h, s.contraction, s.velocity, s.pressure,
