@@ -219,10 +219,16 @@ def test_switching_the_law_at_run_time_is_bumpless_both_ways(ros):
 def test_the_reference_topic_is_tracked(ros):
     node = ros.node(Node, 'reference_source')
     reference_pub = node.create_publisher(Float64, 'reference', 10)
+    # The periods' references as the controller used them: the loop runs far faster than
+    # real time, so the step's simulated time is when the controller took it, not when sent.
+    tracked = []
+    node.create_subscription(JointState, 'tracked_reference', lambda m: tracked.append(
+        (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m.position[0])), 1000)
     observer = run_loop(ros, 0.5, {'use_sim_time': True, 'reference.mode': 'topic'})
     ros.spin_until(lambda: node.count_subscribers('reference') > 0, message='discovery')
     reference_pub.publish(Float64(data=0.015))
-    start = observer.states[-1][0]
+    ros.spin_until(lambda: any(r == 0.015 for _, r in tracked), message='the reference taken')
+    start = next(t for t, r in tracked if r == 0.015)
     ros.spin_until(lambda: observer.states[-1][0] >= start + 8.0, timeout=120.0,
                    message='8 s on the topic reference')
     tail = [y for t, y in observer.states if t >= start + 6.0]
