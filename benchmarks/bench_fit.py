@@ -4,8 +4,10 @@ Synthetic data: Table 1's G2 (in m/V) under a 0/10 V PRBS (clock 1 s) with 0.05 
 noise; median of repeated fits.  On the 12,000-sample record (the paper's 120 s at 100 Hz) the
 same fit is timed beside its peers, each identifying b/(s + a) from the identical record:
 
-* the previous implementation of ``fit_pem`` (finite-difference Jacobian, the simulated output
-  by ``control.forced_response``), rebuilt here from the same residual;
+* ``fit_pem`` minimizing with scipy's MINPACK Levenberg-Marquardt (``least_squares``, 'lm',
+  the same tolerances and analytic Jacobian), which its own minimizer replaced;
+* the implementation before that (finite-difference Jacobian, the simulated output by
+  ``control.forced_response``), rebuilt here from the same residual;
 * SIPPY (``sippy-unipi``, benchmarks/requirements.txt): N4SID of order 1 and its output-error
   model OE(1, 1), both on mean-centred data as ours.
 
@@ -15,6 +17,7 @@ Each row gives the b and a it found (continuous time, ZOH), for the same accurac
 import math
 import statistics
 import time
+import unittest.mock
 import warnings
 
 import control
@@ -52,6 +55,17 @@ def continuous(b, pole):
 
 def ours(u, y):
     return fit.first_order_coefficients(fit.fit_pem(u, y, TS).continuous)
+
+
+def with_minpack(u, y):
+    """Fit as fit_pem did before its own minimizer: scipy's MINPACK driver, same tolerances."""
+    def minpack(residuals, jacobian, start, max_evaluations):
+        solution = scipy.optimize.least_squares(residuals, start, jac=jacobian, method='lm',
+                                                max_nfev=max_evaluations, xtol=1e-12,
+                                                ftol=1e-12)
+        return fit.Minimum(solution.x, solution.fun, solution.nfev)
+    with unittest.mock.patch.object(fit, 'levenberg_marquardt', minpack):
+        return ours(u, y)
 
 
 def previous(u, y):
@@ -98,7 +112,9 @@ def run():
     base, (b, a) = timed(lambda: ours(u, y), 7)
     rows.append(('fit_pem (this)', '12,000', f'{base * 1e3:.1f} ms', '', f'{b:.6f}',
                  f'{a:.4f}', '7'))
-    peers = (('fit_pem (previous)', previous, 7), ('SIPPY N4SID(1)', sippy('N4SID'), 3),
+    peers = (('fit_pem with MINPACK (previous)', with_minpack, 7),
+             ('finite differences (before that)', previous, 7),
+             ('SIPPY N4SID(1)', sippy('N4SID'), 3),
              ('SIPPY OE(1, 1)', sippy('OE'), 3))
     for name, identify, repeats in peers:
         try:

@@ -5,9 +5,11 @@ import math
 import control
 import numpy as np
 import pytest
+import scipy.optimize
 
-from pm_muscle_ident.core.fit import (_PredictionErrors, first_order_coefficients, fit_pem,
-                                      FitError, nrmse_fit, simulated_output)
+from pm_muscle_ident.core.fit import (_arx, _PredictionErrors, first_order_coefficients,
+                                      fit_pem, FitError, levenberg_marquardt, nrmse_fit,
+                                      simulated_output)
 from pm_muscle_ident.core.prbs import prbs
 
 TS = 0.01
@@ -95,3 +97,46 @@ def test_simulated_output_is_the_state_space_simulation(order):
     expected = np.asarray(control.forced_response(result.discrete, U=u - result.u_offset,
                                                   X0=x0).outputs).ravel() + result.y_offset
     assert simulated_output(result, u, y0=y[0]) == pytest.approx(expected, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize('order, plant', [
+    (1, control.tf(0.001464, [1.0, 0.3376])),
+    (2, control.tf(0.01, [1.0, 3.0, 0.5])),
+    (3, control.tf(0.05, [1.0, 4.0, 3.5, 0.5])),
+])
+def test_the_minimizer_finds_minpacks_minimum(order, plant):
+    # The fit's own Levenberg-Marquardt against MINPACK's (scipy's least_squares, 'lm'),
+    # with the same tolerances from the same ARX start: the same minimum.
+    u, y = synthetic(control.c2d(plant, TS, 'zoh'), samples=6000, noise=2e-5)
+    u, y = u - u.mean(), y - y.mean()
+    arx = _arx(u, y, order)
+    start = np.r_[arx[:2 * order], np.zeros(order), arx[2 * order]]
+    errors = _PredictionErrors(u, y, order)
+    ours = levenberg_marquardt(errors.residuals, errors.jacobian, start, 2000)
+    minpack = scipy.optimize.least_squares(errors.residuals, start, jac=errors.jacobian,
+                                           method='lm', xtol=1e-12, ftol=1e-12)
+    assert minpack.success
+    assert ours.x == pytest.approx(minpack.x, rel=1e-6, abs=1e-12)
+    assert ours.fun @ ours.fun == pytest.approx(minpack.fun @ minpack.fun, rel=1e-12)
+    assert np.array_equal(ours.fun, errors.residuals(ours.x))
+
+
+def test_the_minimizer_rejects_steps_into_non_finite_errors_and_gives_up_in_time():
+    # Rosenbrock's valley, with errors that are not finite below x2 = -0.5, where the first
+    # Gauss-Newton step lands: the damping must grow past them and still reach (1, 1); a
+    # budget too small to get there is an error.
+    rejected = []
+
+    def residuals(x):
+        if x[1] < -0.5:
+            rejected.append(x)
+            return np.array([np.inf, np.nan])
+        return np.array([10.0 * (x[1] - x[0] ** 2), 1.0 - x[0]])
+
+    def jacobian(x):
+        return np.array([[-20.0 * x[0], 10.0], [-1.0, 0.0]])
+    found = levenberg_marquardt(residuals, jacobian, [-1.2, 1.0], 500)
+    assert found.x == pytest.approx([1.0, 1.0], abs=1e-9)
+    assert np.all(np.isfinite(found.fun)) and rejected
+    with pytest.raises(FitError, match='did not converge in 3 evaluations'):
+        levenberg_marquardt(residuals, jacobian, [-1.2, 1.0], 3)

@@ -184,6 +184,20 @@ def test_d2c_recovers_table_1_from_its_zoh_model():
     assert den[-1] / den[0] == pytest.approx(0.3376, rel=1e-9)
 
 
+@pytest.mark.parametrize('pole', [0.9966310167822235, 0.5, 1e-3, 1.0, 1.2])
+def test_d2c_first_order_shortcut_equals_the_matrix_logarithm(pole):
+    # Two inputs and two outputs: the shortcut holds for any B, C and D of one state.
+    sysd = control.ss([[pole]], [[1.4612e-5, -3.0]], [[1.0], [2.0]], [[0.0, 1.0], [0.5, 0.0]],
+                      0.01)
+    back = d2c(sysd)
+    block = np.block([[sysd.A, sysd.B], [np.zeros((2, 1)), np.eye(2)]])
+    logarithm = np.real(scipy.linalg.logm(block)) / 0.01
+    assert not control.isdtime(back, strict=True)
+    assert np.allclose(back.A, logarithm[:1, :1], rtol=1e-12, atol=0.0)
+    assert np.allclose(back.B, logarithm[:1, 1:], rtol=1e-10, atol=1e-14)
+    assert np.array_equal(back.C, sysd.C) and np.array_equal(back.D, sysd.D)
+
+
 def test_feedback_four_block_matches_python_control():
     G = control.ss(1 / (s + 1))
     K = control.ss(control.tf(2, [1, 3]))

@@ -396,6 +396,12 @@ def d2c(sysd, method='zoh'):
         if negative.size:
             raise ValueError(f'a negative real pole (z = {negative[0].real:.6g}) has no real '
                              'continuous ZOH equivalent; try method="tustin"')
+        if n == 1:
+            # logm([[p, b], [0, I]]) = [[ln p, b·ln p/(p − 1)], [0, 0]]: no Schur–Padé needed.
+            pole = float(A[0, 0])
+            rate = math.log(pole)
+            gain = math.log1p(pole - 1.0) / (pole - 1.0) if pole != 1.0 else 1.0
+            return control.ss([[rate / dt]], B * (gain / dt), C, D, 0)
         block = np.block([[A, B], [np.zeros((m, n)), np.eye(m)]])
         logarithm = scipy.linalg.logm(block) / dt
         if np.max(np.abs(np.imag(logarithm))) > 1e-8 * max(1.0, np.max(np.abs(logarithm))):

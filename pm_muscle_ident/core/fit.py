@@ -19,7 +19,8 @@ import math
 
 import control
 import numpy as np
-import scipy.optimize
+import scipy.linalg
+import scipy.linalg.lapack
 import scipy.signal
 
 from pm_muscle_control.core.robust import d2c
@@ -142,6 +143,73 @@ class _PredictionErrors:
         return scipy.signal.lfilter([1.0], np.r_[1.0, c], columns, axis=1).T
 
 
+@dataclasses.dataclass(frozen=True)
+class Minimum:
+    """Where :func:`levenberg_marquardt` stopped: θ, ε(θ) and the evaluations of ε it took."""
+
+    x: np.ndarray
+    fun: np.ndarray
+    evaluations: int
+
+
+def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12, ftol=1e-12,
+                        gtol=1e-8):
+    """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
+
+    The method of MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) with its
+    stopping tests: Moré's column scaling (the largest column norms of the Jacobian so far),
+    each step from the QR factor of [J, ε] and a damped (2p × p) least-squares problem, the
+    damping adapted by the ratio of actual to predicted reduction (Nielsen's rule).  It stops
+    when the scaled step is within ``xtol`` of the scaled θ, when both the actual and the
+    predicted relative reductions are within ``ftol``, or when ε is within ``gtol`` (cosine)
+    of orthogonal to every column of J.  On a fit's few parameters and thousands of samples
+    MINPACK's own QR costs more than the filters of ε and J; one LAPACK QR per iteration
+    takes a fraction of that (measured in benchmarks/bench_fit.py), to the same minimum.
+    Raises FitError if ``max_evaluations`` of ``residuals`` do not reach a stopping test.
+    """
+    x = np.array(start, dtype=float)
+    count = x.size
+    errors = residuals(x)
+    cost = float(errors @ errors)
+    evaluations, damping, scale = 1, 1e-3, np.zeros(count)
+    while True:
+        J = jacobian(x)
+        norms = np.sqrt(np.einsum('ij,ij->j', J, J))
+        scale = np.maximum(scale, norms)
+        scale[scale == 0.0] = 1.0
+        factor = scipy.linalg.lapack.dgeqrf(np.column_stack([J, errors]))[0]
+        R, projected = np.triu(factor[:count, :count]), factor[:count, count]
+        gradient = R.T @ projected
+        if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
+            return Minimum(x, errors, evaluations)
+        while True:
+            system = np.vstack([R, math.sqrt(damping) * np.diag(scale)])
+            step = np.linalg.lstsq(system, np.r_[-projected, np.zeros(count)], rcond=None)[0]
+            predicted = float(projected @ projected - np.sum((projected + R @ step) ** 2))
+            trial = x + step
+            trial_errors = residuals(trial)
+            evaluations += 1
+            with np.errstate(over='ignore', invalid='ignore'):   # a step into instability
+                trial_cost = float(trial_errors @ trial_errors)
+            actual = cost - trial_cost       # NaN where the trial's errors are not finite
+            ratio = actual / predicted if predicted > 0.0 else -1.0
+            if ratio > 1e-4:
+                break
+            if evaluations >= max_evaluations:
+                raise FitError('the prediction-error minimization did not converge in '
+                               f'{max_evaluations} evaluations')
+            damping *= 4.0
+        previous_cost = cost
+        x, errors, cost = trial, trial_errors, trial_cost
+        damping *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
+        if (np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x)
+                or (abs(actual) <= ftol * previous_cost and predicted <= ftol * previous_cost)):
+            return Minimum(x, errors, evaluations)
+        if evaluations >= max_evaluations:
+            raise FitError('the prediction-error minimization did not converge in '
+                           f'{max_evaluations} evaluations')
+
+
 def _arx(u, y, n):
     # y(k) = −Σ a_i y(k−i) + Σ b_i u(k−i) + d: the constant d absorbs the operating point.
     count = y.size - n
@@ -232,12 +300,7 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000):
     arx = _arx(ue, ye, n)
     start = np.r_[arx[:2 * n], np.zeros(n), arx[2 * n]]
     errors = _PredictionErrors(ue, ye, n)
-    solution = scipy.optimize.least_squares(errors.residuals, start, jac=errors.jacobian,
-                                            method='lm',
-                                            max_nfev=max_evaluations, xtol=1e-12, ftol=1e-12)
-    if not solution.success:
-        raise FitError(f'the prediction-error minimization did not converge: '
-                       f'{solution.message}')
+    solution = levenberg_marquardt(errors.residuals, errors.jacobian, start, max_evaluations)
     a, b = solution.x[:n], solution.x[n:2 * n]
     c, d = _stabilize(solution.x[2 * n:3 * n]), solution.x[3 * n]
     discrete, noise_gain = _canonical(a, b, c, ts)
@@ -253,7 +316,8 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000):
                        b=tuple(map(float, b)), c=tuple(map(float, c)), discrete=discrete,
                        noise_gain=noise_gain, continuous=continuous, fit_percent=math.nan,
                        u_offset=u_offset, y_offset=y_offset + d / (1.0 + float(np.sum(a))),
-                       noise_variance=float(np.var(solution.fun)), iterations=solution.nfev)
+                       noise_variance=float(np.var(solution.fun)),
+                       iterations=solution.evaluations)
     fit = nrmse_fit(y[split:], simulated_output(result, u[split:], measured=y[split:]))
     return dataclasses.replace(result, fit_percent=fit)
 
