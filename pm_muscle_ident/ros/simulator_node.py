@@ -24,6 +24,7 @@ Time runs in one of three modes:
 
 import math
 import sys
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
@@ -313,8 +314,11 @@ class SimulatorNode(Node):
 
     # Time ---------------------------------------------------------------------------------
 
-    def _steady_seconds(self):
-        return self._steady.now().nanoseconds * 1e-9
+    @staticmethod
+    def _steady_seconds():
+        # The clock of the steady timers (CLOCK_MONOTONIC), read without building a ROS Time:
+        # in lockstep this runs every period.
+        return time.monotonic()
 
     def _real_time_tick(self):
         due = int((self._steady_seconds() - self._wall_start) / self._period)
@@ -375,26 +379,33 @@ class SimulatorNode(Node):
         self._pressure = FluidPressure()
         self._pressure.header.frame_id = self._frame_id
         self._clock_message = ClockMsg()
+        # The fields filled every period, held directly: each attribute of a message is a
+        # checking property, and the arrays and stamps are the message's own objects.
+        self._joint_stamp = self._joint.header.stamp
+        self._joint_values = (self._joint.position, self._joint.velocity, self._joint.effort)
+        self._pressure_stamp = self._pressure.header.stamp
+        self._clock_stamp = self._clock_message.clock
 
     def _publish_measurement(self):
         seconds, nanoseconds = self._sim_stamp_parts()
         state = self._plant.state
-        joint = self._joint
-        joint.header.stamp.sec, joint.header.stamp.nanosec = seconds, nanoseconds
-        joint.position[0] = self._sensor.measure(state.contraction, self._step)
-        joint.velocity[0] = state.velocity
-        joint.effort[0] = muscle.contractile_force(state.pressure)
-        self._state_pub.publish(joint)
+        stamp = self._joint_stamp
+        stamp.sec, stamp.nanosec = seconds, nanoseconds
+        position, velocity, effort = self._joint_values
+        position[0] = self._sensor.measure(state.contraction, self._step)
+        velocity[0] = state.velocity
+        effort[0] = muscle.contractile_force(state.pressure)
+        self._state_pub.publish(self._joint)
         # Topics nobody listens to are not published: in lockstep every period counts.
         if self._pressure_pub.get_subscription_count():
-            pressure = self._pressure
-            pressure.header.stamp.sec, pressure.header.stamp.nanosec = seconds, nanoseconds
-            pressure.fluid_pressure = units.gauge_to_absolute(state.pressure)
-            self._pressure_pub.publish(pressure)
+            stamp = self._pressure_stamp
+            stamp.sec, stamp.nanosec = seconds, nanoseconds
+            self._pressure.fluid_pressure = units.gauge_to_absolute(state.pressure)
+            self._pressure_pub.publish(self._pressure)
         if self._clock_pub is not None and self._clock_pub.get_subscription_count():
             # After the measurement, so that a node woken by this tick already has it queued.
-            clock = self._clock_message.clock
-            clock.sec, clock.nanosec = seconds, nanoseconds
+            stamp = self._clock_stamp
+            stamp.sec, stamp.nanosec = seconds, nanoseconds
             self._clock_pub.publish(self._clock_message)
         self._last_publish_wall = self._steady_seconds()
 

@@ -28,6 +28,7 @@ class ValveDriver(Node):
         self.samples = []
         self._publisher = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                 topics.COMMAND_QOS)
+        self._message = Float64()     # publishing serializes it: one object serves every answer
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
                                  topics.MEASUREMENT_PUBLISHER_QOS)
 
@@ -41,4 +42,5 @@ class ValveDriver(Node):
         y = msg.position[0]
         voltage = float(self._command(t, y))
         self.samples.append((t, y, voltage))
-        self._publisher.publish(Float64(data=voltage))
+        self._message.data = voltage
+        self._publisher.publish(self._message)
