@@ -45,7 +45,9 @@ def test_campaign_writes_nine_complete_bags(ros, tmp_path):
         condition, topics = read_bag(bag)
         assert condition['load_kg'] == load and condition['supply_pressure_bar'] == supply
         assert len(topics['muscle_state']) == len(topics['valve_voltage']) == 600
-        assert len(topics['muscle_pressure']) >= 590
+        # Every recorded period's pressure, and only those: the same stamps as the states.
+        assert ([stamp_ns(m) for _, m in topics['muscle_pressure']]
+                == [stamp_ns(m) for _, m in topics['muscle_state']])
         data = identification_data(bag)
         u, y = data.u, data.y
         assert len(u) == len(y) == 600

@@ -37,6 +37,9 @@ from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import declare_parameters, ParameterSpec
 
 NODE_NAME = 'pm_muscle_ident'
+CLOSE_WAIT_S = 1.0
+"""Wall time a finished bag waits for its last period's pressure."""
+MAX_EARLY_PRESSURES = 16
 _DEFAULT = PrbsExperiment()
 
 PARAMETERS = (
@@ -107,8 +110,11 @@ class RecorderNode(Node):
         self._pending = None
         self.create_timer(1.0, self._retry_condition, clock=self._steady)
         self._index = -1
-        self._writer = None
-        self.finished = False
+        self._record = None         # the bag being recorded
+        self._closing = None        # the last one, until its last period's pressure is in
+        self._closing_since = 0
+        self.create_timer(CLOSE_WAIT_S / 4, self._close_overdue, clock=self._steady)
+        self._all_done = False
         self.failed = None
         # The first condition starts at the first measurement: the command that ends its
         # settling's first period then always answers one, whatever the order in which the
@@ -136,11 +142,15 @@ class RecorderNode(Node):
 
     # Experiments --------------------------------------------------------------------------
 
+    @property
+    def finished(self):
+        """Whether the node is done: every bag written and closed, or a failure."""
+        return self._all_done and self._closing is None
+
     def _next_condition(self):
-        self._close_bag()
         self._index += 1
         if self._index >= len(self._conditions):
-            self.finished = True
+            self._all_done = True
             self.get_logger().info(f'done: {len(self._bags)} bag(s) in '
                                    f'{self._config["output"]}')
             return
@@ -199,24 +209,45 @@ class RecorderNode(Node):
             self._start_recording()
 
     def _start_recording(self):
+        self._close_bag()
         condition = self._experiment.condition(*self._conditions[self._index])
         bag = self._bags[self._index]
         bag.parent.mkdir(parents=True, exist_ok=True)
-        self._writer = JournalBagWriter(bag, condition, storage=self._config['storage'],
-                                        namespace=self.get_namespace())
+        self._record = _Record(JournalBagWriter(bag, condition, storage=self._config['storage'],
+                                                namespace=self.get_namespace()))
         self._state = 'recording'
         self._count = 0
 
+    def _end_recording(self):
+        # The last period's pressure is published after its measurement, on its own topic:
+        # keep the bag open until it is in (or for CLOSE_WAIT_S), so that every recorded
+        # measurement has its pressure.
+        record, self._record = self._record, None
+        self._close_bag()           # the one before, if it still waits
+        self._closing = record
+        self._closing_since = self._steady.now().nanoseconds
+        if self._closing.complete or not self.count_publishers(topics.MUSCLE_PRESSURE):
+            self._close_bag()
+
+    def _close_overdue(self):
+        if (self._closing is not None and self._steady.now().nanoseconds
+                - self._closing_since > CLOSE_WAIT_S * 1e9):
+            self.get_logger().warning(f'no {topics.MUSCLE_PRESSURE} of the last period within '
+                                      f'{CLOSE_WAIT_S:g} s: the bag closes without it')
+            self._close_bag()
+
     def _close_bag(self):
-        if self._writer is not None:
-            self._writer.close()
-            self.get_logger().info(f'wrote {self._writer.path} '
-                                   f'({self._writer.messages} messages)')
-            self._writer = None
+        """Close the bag waiting for its last pressure, and the one being recorded, if any."""
+        for record in (self._closing, self._record):
+            if record is not None:
+                record.writer.close()
+                self.get_logger().info(f'wrote {record.writer.path} '
+                                       f'({record.writer.messages} messages)')
+        self._closing = self._record = None
 
     def _fail(self, reason):
         self.failed = reason
-        self.finished = True
+        self._all_done = True
         self.get_logger().error(reason)
 
     # Measurements -------------------------------------------------------------------------
@@ -225,7 +256,7 @@ class RecorderNode(Node):
         if self._state == 'waiting':
             self._next_condition()
             return
-        if self.finished or self._state == 'configuring':
+        if self._all_done or self._state == 'configuring':
             return
         if self._state == 'settling':
             self._command_pub.publish(Float64(data=self._experiment.low_v))
@@ -233,28 +264,82 @@ class RecorderNode(Node):
             if self._count >= self._experiment.settle_samples:
                 self._start_recording()
             return
-        stamp = stamp_ns(msg)
         voltage = float(self._sequence[self._count])
         command = Float64(data=voltage)
-        self._writer.write(topics.MUSCLE_STATE, stamp, serialize_message(msg))
-        # Stamped with the measurement it answers (records.identification_data).
-        self._writer.write(topics.VALVE_VOLTAGE, stamp, serialize_message(command))
+        self._record.measurement(stamp_ns(msg), serialize_message(msg),
+                                 serialize_message(command))
         self._command_pub.publish(command)
         self._count += 1
         if self._count % max(1, self._experiment.samples // 10) == 0:
             self.get_logger().info(f'experiment {self._index + 1}/{len(self._conditions)}: '
                                    f'{100 * self._count // self._experiment.samples} %')
         if self._count >= self._experiment.samples:
+            self._end_recording()
             self._next_condition()
 
     def _on_pressure(self, msg):
-        if self._writer is not None and self._state == 'recording':
-            self._writer.write(topics.MUSCLE_PRESSURE, stamp_ns(msg), serialize_message(msg))
+        stamp = stamp_ns(msg)
+        if self._closing is not None and self._closing.pressure(stamp, msg):
+            if self._closing.complete:
+                self._close_bag()
+        elif self._record is not None:
+            self._record.pressure(stamp, msg)
 
     def destroy_node(self):
         """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy."""
         self._close_bag()
         return super().destroy_node()
+
+
+class _Record:
+    """One bag being recorded: measurements as they come, each period's pressure at its stamp.
+
+    The pressure of a period is published just after its measurement, on a topic of its own,
+    so it may arrive before or after it: one that comes first waits here for its measurement;
+    one of a period before the record's first (the settling's last) is left out.
+    """
+
+    def __init__(self, writer):
+        self.writer = writer
+        self.first = self.last = None
+        self._pressure_last = None
+        self._early = {}
+
+    @property
+    def complete(self):
+        """Whether the last recorded measurement has its pressure."""
+        return self.last is not None and self._pressure_last == self.last
+
+    def measurement(self, stamp, state, command):
+        """Record a measurement and the command answering it (serialized), at ``stamp``."""
+        if self.first is None:
+            self.first = stamp
+        self.last = stamp
+        self.writer.write(topics.MUSCLE_STATE, stamp, state)
+        # Stamped with the measurement it answers (records.identification_data).
+        self.writer.write(topics.VALVE_VOLTAGE, stamp, command)
+        early = self._early.pop(stamp, None)
+        if early is not None:
+            self._write_pressure(stamp, early)
+        for old in [t for t in self._early if t < stamp]:
+            del self._early[old]
+
+    def pressure(self, stamp, message):
+        """Record ``message`` if a recorded measurement has ``stamp``; return whether it did.
+
+        One of a later stamp is kept until its measurement comes.
+        """
+        if self.first is not None and self.first <= stamp <= self.last:
+            self._write_pressure(stamp, message)
+            return True
+        if self.last is None or stamp > self.last:
+            if len(self._early) < MAX_EARLY_PRESSURES:
+                self._early[stamp] = message
+        return False
+
+    def _write_pressure(self, stamp, message):
+        self.writer.write(topics.MUSCLE_PRESSURE, stamp, serialize_message(message))
+        self._pressure_last = max(stamp, self._pressure_last or stamp)
 
 
 class _Runner(RecorderNode):
