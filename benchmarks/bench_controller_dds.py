@@ -2,12 +2,13 @@
 
 The simulator (real time, 100 Hz) and the controller (paper's H∞ law, 10 mm step) run in their
 own processes.  The controller's own timing comes from its diagnostics, once a second: the p99
-of |tick period − 10 ms| and of the law's compute time per tick, over that second (the table gives
-the median second and the worst).  An observer in this process timestamps every muscle_state and
-valve_voltage it receives: latency is the time from a measurement's arrival to the arrival of
-the next command, which includes the observer's own delivery delays (an upper bound on the
-controller's).  20 s per case; the timer case also with ``realtime:=true`` (SCHED_FIFO 80 and
-locked memory where the OS grants them: the column says what it granted).
+of |tick period − 10 ms| and of the law's compute time per tick, over that second (the table
+gives the median second of all runs and the worst second of each).  An observer in this process
+timestamps every muscle_state and valve_voltage it receives: latency is the time from a
+measurement's arrival to the arrival of the next command, which includes the observer's own
+delivery delays (an upper bound on the controller's).  Three runs of 20 s per case,
+interleaved; the timer case also with ``realtime:=true`` (SCHED_FIFO 80 and locked memory where
+the OS grants them: the column says what it granted).
 """
 
 import time
@@ -22,6 +23,7 @@ from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.runtime.session import RosSession
 
 SECONDS = 20.0
+REPEATS = 3
 
 
 class Observer(Node):
@@ -67,18 +69,27 @@ def measure(trigger, realtime=False):
 
 
 def run():
+    cases = (('timer', False), ('timer', True), ('measurement', False))
+    results = {case: [] for case in cases}
+    for _ in range(REPEATS):            # interleaved, so that every case sees the same machine
+        for case in cases:
+            results[case].append(measure(*case))
     rows = []
-    for trigger, realtime in (('timer', False), ('timer', True), ('measurement', False)):
-        jitter, compute, latency, count, granted = measure(trigger, realtime)
-        rows.append((trigger, granted, str(count),
-                     f'{np.median(jitter) * 1e3:.3f} ms ({max(jitter) * 1e3:.3f} ms)',
+    for (trigger, _), runs in results.items():
+        jitter = [j for run in runs for j in run[0]]
+        compute = [c for run in runs for c in run[1]]
+        latency = np.concatenate([run[2] for run in runs])
+        worst = ' / '.join(f'{max(run[0]) * 1e3:.2f}' for run in runs)
+        rows.append((trigger, runs[-1][4], '/'.join(str(run[3]) for run in runs),
+                     f'{np.median(jitter) * 1e3:.3f} ms', f'{worst} ms',
                      f'{np.median(compute) * 1e6:.0f} µs ({max(compute) * 1e6:.0f} µs)',
                      f'{np.median(latency) * 1e3:.3f} ms',
                      f'{np.percentile(latency, 99) * 1e3:.3f} ms'))
-    header = ('trigger', 'realtime option', 'commands', 'tick jitter p99: median s (worst s)',
-              'law compute p99: median s (worst s)',
-              'latency median', 'latency p99')
-    return 'Controller over DDS, real time, 100 Hz, 20 s', header, rows
+    header = ('trigger', 'realtime option', 'commands per run',
+              'tick jitter p99: median second', 'worst second of each run',
+              'law compute p99: median s (worst s)', 'latency median', 'latency p99')
+    return (f'Controller over DDS, real time, 100 Hz, {REPEATS} runs of {SECONDS:g} s each',
+            header, rows)
 
 
 if __name__ == '__main__':
