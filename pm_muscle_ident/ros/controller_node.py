@@ -41,6 +41,7 @@ from pm_muscle_ident.files.stamps import time_ns
 from pm_muscle_ident.ros import diagnostics, realtime, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_ident.ros.serialized import PatchedMessage
 
 NODE_NAME = 'pm_muscle_controller'
 _KP, _KI, _KD = laws.paper_pid_gains()
@@ -253,10 +254,12 @@ class ControllerNode(LifecycleNode):
                                                   topics.RECORDED_PUBLISHER_QOS)
         self._tracked_pub = self.create_publisher(JointState, topics.TRACKED_REFERENCE,
                                                   topics.RECORDED_PUBLISHER_QOS)
-        self._command = Float64()
-        self._tracked = JointState(header=Header(frame_id=topics.JOINT_NAME),
-                                   name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],
-                                   effort=[0.0])
+        # Published every period: serialized once, their numbers patched (serialized.py).
+        self._command = PatchedMessage(Float64(), ('data',))
+        self._tracked = PatchedMessage(
+            JointState(header=Header(frame_id=topics.JOINT_NAME), name=[topics.JOINT_NAME],
+                       position=[0.0], velocity=[0.0], effort=[0.0]),
+            ('header.stamp.sec', 'header.stamp.nanosec', 'position[0]'))
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                       topics.DIAGNOSTICS_QOS)
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
@@ -407,9 +410,7 @@ class ControllerNode(LifecycleNode):
         stamp = (self._measurement_stamp if self._measurement_triggered
                  else self.get_clock().now().to_msg())
         self._publish(output)    # the valve first: the loop waits for it, not for the record
-        self._tracked.header.stamp = stamp
-        self._tracked.position[0] = reference
-        self._tracked_pub.publish(self._tracked)
+        self._tracked_pub.publish(self._tracked.pack(stamp.sec, stamp.nanosec, reference))
 
     def _law_fault(self, reference):
         # Never a NaN on the valve: vent, and start the law afresh from 0 V.
@@ -423,8 +424,7 @@ class ControllerNode(LifecycleNode):
 
     def _publish(self, voltage):
         self._output = voltage
-        self._command.data = voltage
-        self._command_pub.publish(self._command)
+        self._command_pub.publish(self._command.pack(voltage))
 
     # Diagnostics --------------------------------------------------------------------------
 

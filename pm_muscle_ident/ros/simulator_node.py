@@ -38,6 +38,7 @@ from std_srvs.srv import Trigger
 from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_ident.ros.serialized import PatchedMessage
 from pm_muscle_sim.model import effects, muscle, plant, units, valve
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 
@@ -368,45 +369,36 @@ class SimulatorNode(Node):
         return divmod(nanoseconds, 1_000_000_000)
 
     def _make_messages(self):
-        """Create the messages published every period, filled in place from then on.
+        """Prepare the messages published every period, as bytes with their numbers patched.
 
-        A publication serializes its message at once, so one object per topic serves every
-        period; building new ones cost more than publishing them.
+        Their strings and sizes never change, so each is serialized once and only its stamp
+        and values are written into the bytes per period (:mod:`serialized`): rclpy's
+        conversion and serialization of a JointState cost more than publishing it.
         """
-        self._joint = JointState(name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],
-                                 effort=[0.0])
-        self._joint.header.frame_id = self._frame_id
-        self._pressure = FluidPressure()
-        self._pressure.header.frame_id = self._frame_id
-        self._clock_message = ClockMsg()
-        # The fields filled every period, held directly: each attribute of a message is a
-        # checking property, and the arrays and stamps are the message's own objects.
-        self._joint_stamp = self._joint.header.stamp
-        self._joint_values = (self._joint.position, self._joint.velocity, self._joint.effort)
-        self._pressure_stamp = self._pressure.header.stamp
-        self._clock_stamp = self._clock_message.clock
+        joint = JointState(name=[topics.JOINT_NAME], position=[0.0], velocity=[0.0],
+                           effort=[0.0])
+        joint.header.frame_id = self._frame_id
+        self._joint = PatchedMessage(joint, ('header.stamp.sec', 'header.stamp.nanosec',
+                                             'position[0]', 'velocity[0]', 'effort[0]'))
+        pressure = FluidPressure()
+        pressure.header.frame_id = self._frame_id
+        self._pressure = PatchedMessage(pressure, ('header.stamp.sec', 'header.stamp.nanosec',
+                                                   'fluid_pressure'))
+        self._clock_message = PatchedMessage(ClockMsg(), ('clock.sec', 'clock.nanosec'))
 
     def _publish_measurement(self):
         seconds, nanoseconds = self._sim_stamp_parts()
         state = self._plant.state
-        stamp = self._joint_stamp
-        stamp.sec, stamp.nanosec = seconds, nanoseconds
-        position, velocity, effort = self._joint_values
-        position[0] = self._sensor.measure(state.contraction, self._step)
-        velocity[0] = state.velocity
-        effort[0] = muscle.contractile_force(state.pressure)
-        self._state_pub.publish(self._joint)
+        self._state_pub.publish(self._joint.pack(
+            seconds, nanoseconds, self._sensor.measure(state.contraction, self._step),
+            state.velocity, muscle.contractile_force(state.pressure)))
         # Topics nobody listens to are not published: in lockstep every period counts.
         if self._pressure_pub.get_subscription_count():
-            stamp = self._pressure_stamp
-            stamp.sec, stamp.nanosec = seconds, nanoseconds
-            self._pressure.fluid_pressure = units.gauge_to_absolute(state.pressure)
-            self._pressure_pub.publish(self._pressure)
+            self._pressure_pub.publish(self._pressure.pack(
+                seconds, nanoseconds, units.gauge_to_absolute(state.pressure)))
         if self._clock_pub is not None and self._clock_pub.get_subscription_count():
             # After the measurement, so that a node woken by this tick already has it queued.
-            stamp = self._clock_stamp
-            stamp.sec, stamp.nanosec = seconds, nanoseconds
-            self._clock_pub.publish(self._clock_message)
+            self._clock_pub.publish(self._clock_message.pack(seconds, nanoseconds))
         self._last_publish_wall = self._steady_seconds()
 
     # Diagnostics --------------------------------------------------------------------------
