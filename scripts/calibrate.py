@@ -74,7 +74,7 @@ def residuals(evaluation):
     values += [error / calibration.TABLE_1_TOLERANCE
                for pair in evaluation.table_1_errors.values() for error in pair]
     settled = evaluation.settled
-    for (case, label), _ in evaluation.hinf_better().items():
+    for (case, label), _ in evaluation.better_than_pid().items():
         gap = math.log(settled[case, label, 'hinf'] / settled[case, label, 'pid'])
         values.append(max(0.0, gap / math.log(calibration.RMS_FACTOR) + 1.0))
     return np.array(values)

@@ -67,3 +67,36 @@ def test_calibrate_rejects_bad_arguments():
     with pytest.raises(ValueError, match='outside the bounds'):
         calibration.calibrate(ValveParameters(), ['proportional_band'],
                               bounds={'proportional_band': (1e6, 2e6)})
+
+
+def test_the_rig_evaluation_names_every_missed_target():
+    # Table 1 exactly, but G1's b 20 % low; one H∞ run twice the paper's RMS; a law of
+    # the report's own (not the paper's) worse than the PID at one run, which no paper RMS
+    # covers; at one step run the PID never settles (slower), at the other it settles first.
+    identified = dict(paper.TABLE_1)
+    identified[2.0, 4.5] = (paper.TABLE_1[2.0, 4.5][0] * 0.8, paper.TABLE_1[2.0, 4.5][1])
+    settled = {('case1', '10 mm', 'hinf'): 0.4, ('case1', '10 mm', 'pid'): 0.3,
+               ('case1', '10 mm', 'designed'): 0.35,
+               ('case2', '4 kg', 'hinf'): 0.1, ('case2', '4 kg', 'pid'): 0.3,
+               ('case2', '4 kg', 'designed'): 0.05}
+    paper_rms = {('case1', '10 mm', 'hinf'): 0.2, ('case1', '10 mm', 'pid'): 0.3,
+                 ('case2', '4 kg', 'hinf'): 0.1, ('case2', '4 kg', 'pid'): 0.3}
+    settling = {('case1', '10 mm', 'hinf'): 2.0, ('case1', '10 mm', 'pid'): float('nan'),
+                ('case2', '4 kg', 'hinf'): 3.0, ('case2', '4 kg', 'pid'): 2.5}
+    rig = calibration.RigEvaluation(None, identified, settled, paper_rms, settling)
+    assert rig.table_1_errors[2.0, 4.5] == pytest.approx((-0.2, 0.0))
+    assert set(rig.rms_ratios) == set(paper_rms)
+    assert rig.rms_ratios['case1', '10 mm', 'hinf'] == pytest.approx(2.0)
+    assert rig.better_than_pid() == {('case1', '10 mm'): False, ('case2', '4 kg'): True}
+    assert rig.better_than_pid('designed') == {('case1', '10 mm'): False,
+                                               ('case2', '4 kg'): True}
+    assert rig.pid_slower() == {('case1', '10 mm'): True, ('case2', '4 kg'): False}
+    misses = rig.misses()
+    assert 'Table 1 G1 b -20.0%' in misses
+    assert "case1 10 mm hinf settled RMS ×2.00 the paper's" in misses
+    assert 'case1 10 mm: H∞ not below the PID' in misses
+    assert 'case2 4 kg: the PID does not settle more slowly than H∞' in misses
+    nominal, worst = rig.nominal()
+    assert (nominal != paper.NOMINAL) == any(m.startswith('nominal plant') for m in misses)
+    assert len(misses) == 4 + sum(m.startswith(('nominal plant', 'largest gap'))
+                                  for m in misses)

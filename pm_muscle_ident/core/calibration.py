@@ -209,12 +209,20 @@ def case_rms(case, law, effects=effects_model.REALISTIC, valve=None, sensor=None
         record = simulate_loop(make_law(law, ts), run.reference_generator(), case.samples,
                                params, ts, sensor=sensor)
         mask = settled_mask(record.reference, ts, case.settle_s)
-        times = settling_times(record.reference, record.contraction, ts, SETTLING_BAND_M)
         results[run.label] = RunResult(
             rms_error(record.reference, record.contraction),
             rms_error(record.reference, record.contraction, mask),
-            float(np.median(times)) if not np.any(np.isnan(times)) else math.nan)
+            median_settling_time(record.reference, record.contraction, ts))
     return results
+
+
+def median_settling_time(reference, contraction, ts):
+    """Return the median time [s] to settle into ±1 mm after the reference's jumps (NaN: never).
+
+    NaN also when the loop never settles after one of them.
+    """
+    times = settling_times(reference, contraction, ts, SETTLING_BAND_M)
+    return float(np.median(times)) if not np.any(np.isnan(times)) else math.nan
 
 
 TABLE_1_TOLERANCE = 0.10
@@ -244,11 +252,13 @@ class RigEvaluation:
     identified:
         {(load, supply): (b, a)} of the replayed identification experiments.
     settled:
-        {(case, run label, law): settled RMS [mm]} of the replayed closed-loop runs.
+        {(case, run label, law): settled RMS [mm]} of the closed-loop runs (the paper's laws,
+        and any other).
     paper:
-        {(case, run label, law): the paper's RMS [mm]} at the same keys.
+        {(case, run label, law): the paper's RMS [mm]} for the paper's laws.
     settling:
-        {(case, run label, law): median settling time into ±1 mm [s]} (NaN: never).
+        {(case, run label, law): median settling time into ±1 mm [s]} (NaN: never) of the
+        paper's laws; :meth:`pid_slower` compares those of the step cases (:data:`STEP_CASES`).
 
     """
 
@@ -287,13 +297,13 @@ class RigEvaluation:
 
     @property
     def rms_ratios(self):
-        """{(case, run label, law): settled RMS / the paper's}."""
-        return {key: value / self.paper[key] for key, value in self.settled.items()}
+        """{(case, run label, law): settled RMS / the paper's}, for the paper's laws."""
+        return {key: self.settled[key] / value for key, value in self.paper.items()}
 
-    def hinf_better(self):
-        """{(case, run label): whether the H∞ law's settled RMS is below the PID's}."""
+    def better_than_pid(self, law='hinf'):
+        """{(case, run label): whether ``law``'s settled RMS is below the PID's}."""
         return {(case, label): value < self.settled[case, label, 'pid']
-                for (case, label, law), value in self.settled.items() if law == 'hinf'}
+                for (case, label, name), value in self.settled.items() if name == law}
 
     def misses(self):
         """Return the targets missed, one line each (empty when every target is met)."""
@@ -305,7 +315,7 @@ class RigEvaluation:
         for (case, label, law), ratio in self.rms_ratios.items():
             if not 1.0 / RMS_FACTOR <= ratio <= RMS_FACTOR:
                 found.append(f"{case} {label} {law} settled RMS ×{ratio:.2f} the paper's")
-        for (case, label), better in self.hinf_better().items():
+        for (case, label), better in self.better_than_pid().items():
             if not better:
                 found.append(f'{case} {label}: H∞ not below the PID')
         name, worst = self.nominal()

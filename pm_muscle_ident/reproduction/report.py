@@ -13,7 +13,6 @@ import control
 import numpy as np
 import yaml
 
-from pm_muscle_control.core.closed_loop import settling_times
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.files.models_file import load_models_file
@@ -393,7 +392,37 @@ def _design_section(design):
     return lines
 
 
-def _targets_section(models, gaps, cases, rms, data):
+def rig_evaluation(models, cases, rms, data):
+    """Return the run as a :class:`~pm_muscle_ident.core.calibration.RigEvaluation`.
+
+    The fits of Table 1's conditions, the settled RMS of every law and the settling times of
+    the paper's laws in the step cases, from what the nodes recorded: the targets are checked
+    by the calibration's own tests.
+    """
+    identified = {(model.load_kg, model.supply_pressure_bar): first_order_coefficients(
+        model.system) for model in models
+        if (model.load_kg, model.supply_pressure_bar) in paper.TABLE_1}
+    settled, paper_rms, settling = {}, {}, {}
+    for case in cases:
+        for run in case.runs:
+            for law, runs in rms[case.name].items():
+                key = (case.name, run.label, law)
+                settled[key] = runs[run.label][1]
+                if law in calibration.PAPER_LAWS and run.paper_rms(law):
+                    paper_rms[key] = run.paper_rms(law)
+                if law in calibration.PAPER_LAWS and case.name in calibration.STEP_CASES:
+                    record = data[(case.name, law, run.label)]
+                    settling[key] = calibration.median_settling_time(
+                        record.reference, record.contraction,
+                        float(np.median(np.diff(record.time))))
+    return calibration.RigEvaluation(None, identified, settled, paper_rms, settling)
+
+
+def _seconds(time):
+    return 'never' if math.isnan(time) else f'{time:.1f} s'
+
+
+def _targets_section(models, cases, rms, data):
     """Return the realistic rig's calibration targets, met or not, as measured on this run."""
     lines = _heading("The realistic rig's targets, from this run")
     add = lines.append
@@ -401,31 +430,26 @@ def _targets_section(models, gaps, cases, rms, data):
         'here they are measured on what the nodes recorded. Why each miss: '
         '`docs/calibration.md`.')
     add('')
+    rig = rig_evaluation(models, cases, rms, data)
     rows = []
-    errors = []
-    for model in models:
-        ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
-        if ref:
-            b, a = first_order_coefficients(model.system)
-            errors.append((model.name, b / ref[0] - 1.0, a / ref[1] - 1.0))
     tolerance = calibration.TABLE_1_TOLERANCE
+    errors = [(paper.PLANT_NAMES[condition], eb, ea)
+              for condition, (eb, ea) in rig.table_1_errors.items()]
     off = [f'{name} b {eb:+.1%}' for name, eb, _ in errors if abs(eb) > tolerance]
     off += [f'{name} a {ea:+.1%}' for name, _, ea in errors if abs(ea) > tolerance]
     rows.append((f'Table 1: b and a within {tolerance * 100:g} % at all nine',
                  'met' if not off else 'missed: ' + ', '.join(off)))
-    worst = gaps['nominal_worst_gap']
-    nominal_met = (gaps['nominal'] == paper.NOMINAL
+    nominal, worst = rig.nominal()
+    nominal_met = (nominal == paper.NOMINAL
                    and abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0)
                    <= calibration.NOMINAL_GAP_TOLERANCE)
     rows.append((f'eq. (11): {paper.NOMINAL} nominal, largest gap within '
                  f'{calibration.NOMINAL_GAP_TOLERANCE * 100:g} % of '
                  f'{paper.MAX_GAP_OF_NOMINAL}',
-                 ('met: ' if nominal_met else 'missed: ')
-                 + f"{gaps['nominal']}, {worst:.4f}"))
+                 ('met: ' if nominal_met else 'missed: ') + f'{nominal}, {worst:.4f}'))
     for law, title in (('hinf', "paper's H∞"), ('pid', "paper's PID")):
-        ratios = [(f'{case.name} {run.label}', rms[case.name][law][run.label][1]
-                   / run.paper_rms(law)) for case in cases for run in case.runs
-                  if run.paper_rms(law)]
+        ratios = [(f'{case} {label}', ratio)
+                  for (case, label, name), ratio in rig.rms_ratios.items() if name == law]
         out = [f'{where} ×{ratio:.2f}' for where, ratio in ratios
                if not 1 / calibration.RMS_FACTOR <= ratio <= calibration.RMS_FACTOR]
         rows.append((f'Tables 3–5: settled RMS of the {title} within '
@@ -433,29 +457,17 @@ def _targets_section(models, gaps, cases, rms, data):
                      f'{len(ratios) - len(out)} of {len(ratios)}'
                      + (f'; missed: {", ".join(out)}' if out else '')))
     for law, title in (('hinf', "the paper's H∞"), ('designed', 'the H∞ designed here')):
-        worse = [f'{case.name} {run.label}' for case in cases for run in case.runs
-                 if rms[case.name][law][run.label][1] >= rms[case.name]['pid'][run.label][1]]
+        worse = [f'{case} {label}' for (case, label), better
+                 in rig.better_than_pid(law).items() if not better]
         rows.append((f"{title} below the paper's PID (settled) at every point",
                      'met' if not worse else 'missed: ' + ', '.join(worse)))
-    slower, compared = [], 0
-    for case in cases:
-        if case.runs[0].reference['mode'] == 'sine':
-            continue
-        for run in case.runs:
-            times = {}
-            for law in ('hinf', 'pid'):
-                record = data[(case.name, law, run.label)]
-                ts = float(np.median(np.diff(record.time)))
-                values = settling_times(record.reference, record.contraction, ts,
-                                        calibration.SETTLING_BAND_M)
-                times[law] = math.inf if np.any(np.isnan(values)) else float(np.median(values))
-            compared += 1
-            if times['pid'] > times['hinf']:
-                slower.append(f'{case.name} {run.label} {times["hinf"]:.1f} s / '
-                              f'{times["pid"]:.1f} s')
+    slower = [f'{case} {label} {_seconds(rig.settling[case, label, "hinf"])} / '
+              f'{_seconds(rig.settling[case, label, "pid"])}'
+              for (case, label), pid_slower in rig.pid_slower().items() if pid_slower]
     band = units.m_to_mm(calibration.SETTLING_BAND_M)
     rows.append((f'Figs. 7–8: the PID settles (into ±{band:g} mm) more slowly than the H∞ law',
-                 f'{len(slower)} of {compared} runs (H∞ / PID: {"; ".join(slower)})'))
+                 f'{len(slower)} of {len(rig.pid_slower())} runs (H∞ / PID: '
+                 f'{"; ".join(slower)})'))
     lines += _table(('target', 'this run'), rows)
     add('')
     return lines
@@ -719,7 +731,7 @@ def write_report(reproduction, log, prefix):
              + _model_section() + _identification_section(profile, models, ideal)
              + _gap_section(gaps) + _design_section(design)
              + _experiments_section(cases, reproduction.laws, rms, ideal)
-             + _targets_section(models, gaps, cases, rms, data)
+             + _targets_section(models, cases, rms, data)
              + _weights_section(weights, cases, rms) + _sweep_section(sweep)
              + _files_section())
     (folder / 'report.md').write_text('\n'.join(lines) + '\n', encoding='utf-8')

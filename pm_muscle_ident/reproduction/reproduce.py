@@ -247,6 +247,12 @@ class Reproduction:
         models, _, _ = load_models_file(self.models_path)
         return models
 
+    def _models_and_nominal(self):
+        """Return the fitted models, the index of the nominal one and its name (gaps stage)."""
+        models = self._models()
+        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
+        return models, gaps['names'].index(gaps['nominal']), gaps['nominal']
+
     def _stage_gaps(self, prefix):
         models = self._models()
         gaps, nugaps = gap_matrices([m.system for m in models])
@@ -260,9 +266,7 @@ class Reproduction:
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 
     def _stage_design(self, prefix):
-        models = self._models()
-        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
-        nominal = gaps['names'].index(gaps['nominal'])
+        models, nominal, nominal_name = self._models_and_nominal()
         weight = control.tf(*paper.W1)
         design = pipeline.loop_shaping_design(models, weight, nominal=nominal)
         reduced = control.tf(design.reduced)
@@ -270,10 +274,10 @@ class Reproduction:
                  f'{design.gamma:.4f}, controller order {design.reduced.nstates}, every plant '
                  f'inside: {design.robust}')
         _replace(self.designed_controller_path, lambda path: save_controller_file(
-            path, design.reduced, f'ncfsyn on {gaps["nominal"]}, W1 = {paper.W1[0][0]:g}/s '
+            path, design.reduced, f'ncfsyn on {nominal_name}, W1 = {paper.W1[0][0]:g}/s '
             '(pm-muscle reproduce)', feedback='positive', input_unit='cm', margins=design.margins))
         document = {
-            'nominal': gaps['nominal'], 'b_max': design.b_max, 'gamma': design.gamma,
+            'nominal': nominal_name, 'b_max': design.b_max, 'gamma': design.gamma,
             'margins': design.margins, 'robust': design.robust,
             'controller_order': int(design.controller.nstates),
             'reduced_numerator': [float(c) for c in reduced.num[0][0]],
@@ -313,9 +317,8 @@ class Reproduction:
         test = sweep_core.SweepTest(samples=profile.sweep_samples)
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
                                   test, progress=progress, pool=self.pool())
-        models = self._models()
-        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
-        nominal = models[gaps['names'].index(gaps['nominal'])].system
+        models, nominal_index, nominal_name = self._models_and_nominal()
+        nominal = models[nominal_index].system
         controllers = self._loop_controllers()
         margins = {law: sweep_core.controller_margin(nominal, controller, sign)
                    for law, (controller, sign) in controllers.items()}
@@ -344,7 +347,7 @@ class Reproduction:
                              f'kg {bar:g} bar; on the ideal model: {ideal}')
         document = {'model': 'realistic', 'effects': dataclasses.asdict(effects_model.REALISTIC),
                     'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
-                    'test': dataclasses.asdict(test), 'nominal': gaps['nominal'],
+                    'test': dataclasses.asdict(test), 'nominal': nominal_name,
                     'local_models': [[None if m is None else [float(f'{v:.6g}') for v in m]
                                       for m in row] for row in result.models],
                     'nugap': _rounded(nugaps), 'shaped_nugap': _rounded(shaped_nugaps),
@@ -405,9 +408,7 @@ class Reproduction:
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 
     def _stage_weights(self, prefix):
-        models = self._models()
-        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
-        nominal = gaps['names'].index(gaps['nominal'])
+        models, nominal, nominal_name = self._models_and_nominal()
         (gain,), _ = paper.W1
         variants, laws = {}, {}
         for name, factor in WEIGHT_FACTORS.items():
@@ -415,7 +416,7 @@ class Reproduction:
             design = pipeline.loop_shaping_design(models, weight, nominal=nominal)
             path = self.folder / f'controller_w1_{name}.yaml'
             _replace(path, lambda p: save_controller_file(
-                p, design.reduced, f'ncfsyn on {gaps["nominal"]}, W1 = {factor * gain:g}/s '
+                p, design.reduced, f'ncfsyn on {nominal_name}, W1 = {factor * gain:g}/s '
                 '(pm-muscle reproduce, weights stage)', feedback='positive', input_unit='cm',
                 margins=design.margins))
             laws[name] = load_controller_file(path)[0]
