@@ -8,9 +8,16 @@ timestamps every muscle_state and valve_voltage it receives: latency is the time
 measurement's arrival to the arrival of the next command, which includes the observer's own
 delivery delays (an upper bound on the controller's).  Three runs of 20 s per case,
 interleaved; the timer case also with ``realtime:=true`` (SCHED_FIFO 80 and locked memory where
-the OS grants them: the column says what it granted).
+the OS grants them: the column says what it granted).  Its peers, interleaved with it, run the
+same option (:mod:`timer_floor`): a bare 100 Hz ``time.sleep`` loop, the platform's floor, and a
+bare rclpy timer spun as the controller's.
 """
 
+import json
+import os
+import pathlib
+import subprocess
+import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -20,10 +27,15 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from pm_muscle_ident.ros import diagnostics, topics
+from pm_muscle_ident.runtime import isolation
 from pm_muscle_ident.runtime.session import RosSession
 
 SECONDS = 20.0
 REPEATS = 3
+TIMER_FLOOR = str(pathlib.Path(__file__).with_name('timer_floor.py'))
+REPOSITORY = str(pathlib.Path(__file__).resolve().parent.parent)
+FLOORS = {'sleep': 'peer: bare time.sleep loop, no ROS',
+          'rclpy': 'peer: bare rclpy timer, SingleThreadedExecutor'}
 
 
 class Observer(Node):
@@ -68,12 +80,28 @@ def measure(trigger, realtime=False):
     return jitter, compute, latency, commands.size, granted
 
 
+def floor(kind):
+    """Return (per-second p99 jitter, what was granted) of the bare loop ``kind``."""
+    with isolation.claim_domain_id() as claim:
+        env = claim.environment()
+        env['PYTHONPATH'] = os.pathsep.join(filter(None, (REPOSITORY, env.get('PYTHONPATH'))))
+        done = subprocess.run([sys.executable, TIMER_FLOOR, kind, str(SECONDS + 1.0)],
+                              env=env, capture_output=True, text=True, timeout=SECONDS + 60.0)
+    if done.returncode != 0:
+        raise RuntimeError(f'timer_floor.py {kind} failed: {done.stderr.strip()[-300:]}')
+    result = json.loads(done.stdout)
+    return result['p99'], result['granted']
+
+
 def run():
     cases = (('timer', False), ('timer', True), ('measurement', False))
     results = {case: [] for case in cases}
+    floors = {kind: [] for kind in FLOORS}
     for _ in range(REPEATS):            # interleaved, so that every case sees the same machine
         for case in cases:
             results[case].append(measure(*case))
+        for kind in FLOORS:
+            floors[kind].append(floor(kind))
     rows = []
     for (trigger, _), runs in results.items():
         jitter = [j for run in runs for j in run[0]]
@@ -85,6 +113,12 @@ def run():
                      f'{np.median(compute) * 1e6:.0f} µs ({max(compute) * 1e6:.0f} µs)',
                      f'{np.median(latency) * 1e3:.3f} ms',
                      f'{np.percentile(latency, 99) * 1e3:.3f} ms'))
+    for kind, title in FLOORS.items():
+        runs = floors[kind]
+        jitter = [j for p99, _ in runs for j in p99]
+        rows.append((title, runs[-1][1], '—', f'{np.median(jitter) * 1e3:.3f} ms',
+                     ' / '.join(f'{max(p99) * 1e3:.2f}' for p99, _ in runs) + ' ms',
+                     '—', '—', '—'))
     header = ('trigger', 'realtime option', 'commands per run',
               'tick jitter p99: median second', 'worst second of each run',
               'law compute p99: median s (worst s)', 'latency median', 'latency p99')
