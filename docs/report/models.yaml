@@ -8,88 +8,88 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13179862933817718
+  - 0.1317986294654588
   denominator:
   - 1.0
-  - 0.31508696236273265
-  fit_percent: 73.48351564068658
+  - 0.3150869627657346
+  fit_percent: 73.48351567575192
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13419150663261112
+  - 0.13419150682392056
   denominator:
   - 1.0
-  - 0.32250169698662706
-  fit_percent: 71.24003180711732
+  - 0.3225016976444985
+  fit_percent: 71.24003185886201
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12149325429502932
+  - 0.12149325410746376
   denominator:
   - 1.0
-  - 0.3240064554855857
-  fit_percent: 57.453949046220586
+  - 0.32400645451475263
+  fit_percent: 57.45394897213506
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.13824918730148328
+  - 0.13824918743925296
   denominator:
   - 1.0
-  - 0.3104216632993997
-  fit_percent: 73.38273410560284
+  - 0.31042166370786217
+  fit_percent: 73.38273413719311
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14113030046691566
+  - 0.14113030061869045
   denominator:
   - 1.0
-  - 0.3167806268241783
-  fit_percent: 71.51221604313227
+  - 0.3167806273068088
+  fit_percent: 71.5122160776707
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.1296235938132546
+  - 0.12962359398514475
   denominator:
   - 1.0
-  - 0.31947144484086976
-  fit_percent: 58.84265563261659
+  - 0.31947144565145336
+  fit_percent: 58.84265569143901
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1439765850206799
+  - 0.14397658520330264
   denominator:
   - 1.0
-  - 0.3050553201347309
-  fit_percent: 73.21817918068314
+  - 0.3050553206465595
+  fit_percent: 73.21817921536717
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1474174785115511
+  - 0.14741748351903866
   denominator:
   - 1.0
-  - 0.31072485993298254
-  fit_percent: 71.70148714919094
+  - 0.3107248742175528
+  fit_percent: 71.70148808965926
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13697743139584537
+  - 0.13697742774242191
   denominator:
   - 1.0
-  - 0.3140701713397131
-  fit_percent: 60.01127599733018
+  - 0.3140701563129194
+  fit_percent: 60.011274925690614

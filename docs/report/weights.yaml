@@ -2,22 +2,22 @@ model: realistic
 variants:
   slower:
     w1_gain: 24.93
-    b_max: 0.42221243260293173
-    gamma: 2.3708444439422443
+    b_max: 0.4222124326337121
+    gamma: 2.3708444437694034
     order: 2
     robust: true
     controller_file: controller_w1_slower.yaml
   paper:
     w1_gain: 49.86
-    b_max: 0.4107998284947289
-    gamma: 2.436709878063749
+    b_max: 0.4107998285168249
+    gamma: 2.436709877932684
     order: 2
     robust: true
     controller_file: controller_w1_paper.yaml
   faster:
     w1_gain: 99.72
-    b_max: 0.4026345418621629
-    gamma: 2.486125495767028
+    b_max: 0.40263454187792336
+    gamma: 2.4861254956697127
     order: 2
     robust: true
     controller_file: controller_w1_faster.yaml
