@@ -1,4 +1,4 @@
-"""Messages published as patched bytes are the bytes rclpy serializes for the same values."""
+"""Messages published as patched bytes are the messages rclpy serializes for the same values."""
 
 import random
 import struct
@@ -32,11 +32,48 @@ def test_a_patched_joint_state_is_what_rclpy_serializes(frame_id):
         message.header.stamp.sec, message.header.stamp.nanosec = values[:2]
         message.position[0], message.velocity[0], message.effort[0] = values[2:]
         data = patched.pack(*values)
-        assert data == serialize_message(message)
+        # Equal but for the alignment padding, which rclpy leaves uninitialized.
+        assert len(data) == len(serialize_message(message))
         back = deserialize_message(data, JointState)
+        assert back == message
         assert (back.header.stamp.sec, back.header.stamp.nanosec, back.position[0],
                 back.velocity[0], back.effort[0]) == values
         assert back.header.frame_id == frame_id and back.name == ['pm_muscle']
+
+
+def padding(data, message_type):
+    """Return the byte positions of ``data`` that its deserialization does not read."""
+    reference = deserialize_message(data, message_type)
+    unread = []
+    for position in range(4, len(data)):
+        changed = bytearray(data)
+        changed[position] ^= 0xA5
+        try:
+            if deserialize_message(bytes(changed), message_type) == reference:
+                unread.append(position)
+        except Exception:       # a length or a string broken: read, not padding
+            pass
+    return unread
+
+
+def test_uninitialized_padding_does_not_mislead_the_probes(monkeypatch):
+    # As rclpy may: every serialization with other bytes in the padding (seen in CI).
+    message = joint_state('rig1/pm_muscle_frame')
+    unread = padding(serialize_message(message), JointState)
+    assert unread      # this frame id and name leave padding before the sequences
+    chooser = random.Random(1)
+
+    def noisy_serialize(msg):
+        data = bytearray(serialize_message(msg))
+        for position in unread:
+            data[position] = chooser.randrange(256)
+        return bytes(data)
+    monkeypatch.setattr('pm_muscle_ident.ros.serialized.serialize_message', noisy_serialize)
+    patched = PatchedMessage(message, STATE_FIELDS)
+    back = deserialize_message(patched.pack(5, 6, 0.25, -1.5, 300.0), JointState)
+    assert (back.header.stamp.sec, back.header.stamp.nanosec, back.position[0],
+            back.velocity[0], back.effort[0]) == (5, 6, 0.25, -1.5, 300.0)
+    assert back.header.frame_id == 'rig1/pm_muscle_frame'
 
 
 def test_pressure_and_clock():
@@ -69,3 +106,5 @@ def test_a_value_the_field_cannot_hold_is_an_error():
     patched = PatchedMessage(joint_state(), STATE_FIELDS)
     with pytest.raises(struct.error):
         patched.pack(2 ** 31, 0, 0.0, 0.0, 0.0)
+    with pytest.raises(TypeError, match='5 values expected, got 4'):
+        patched.pack(1, 0, 0.0, 0.0)

@@ -156,10 +156,11 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
                         gtol=1e-8):
     """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
 
-    The method of MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) with its
-    stopping tests: Moré's column scaling (the largest column norms of the Jacobian so far),
-    each step from the QR factor of [J, ε] and a damped (2p × p) least-squares problem, the
-    damping adapted by the ratio of actual to predicted reduction (Nielsen's rule).  It stops
+    MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) in outline, with its stopping
+    tests: Moré's column scaling (the largest column norms of the Jacobian so far), each step
+    from the QR factor of [J, ε] and a damped (2p × p) least-squares problem; the damping is
+    adapted by the ratio of actual to predicted reduction by Nielsen's rule, where MINPACK
+    adjusts a trust radius.  It stops
     when the scaled step is within ``xtol`` of the scaled θ, when both the actual and the
     predicted relative reductions are within ``ftol``, or when ε is within ``gtol`` (cosine)
     of orthogonal to every column of J.  On a fit's few parameters and thousands of samples
@@ -183,6 +184,9 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
         if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
             return Minimum(x, errors, evaluations)
         while True:
+            if evaluations >= max_evaluations:
+                raise FitError('the prediction-error minimization did not converge in '
+                               f'{max_evaluations} evaluations')
             system = np.vstack([R, math.sqrt(damping) * np.diag(scale)])
             step = np.linalg.lstsq(system, np.r_[-projected, np.zeros(count)], rcond=None)[0]
             predicted = float(projected @ projected - np.sum((projected + R @ step) ** 2))
@@ -195,9 +199,6 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
             ratio = actual / predicted if predicted > 0.0 else -1.0
             if ratio > 1e-4:
                 break
-            if evaluations >= max_evaluations:
-                raise FitError('the prediction-error minimization did not converge in '
-                               f'{max_evaluations} evaluations')
             damping *= 4.0
         previous_cost = cost
         x, errors, cost = trial, trial_errors, trial_cost
@@ -205,9 +206,6 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
         if (np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x)
                 or (abs(actual) <= ftol * previous_cost and predicted <= ftol * previous_cost)):
             return Minimum(x, errors, evaluations)
-        if evaluations >= max_evaluations:
-            raise FitError('the prediction-error minimization did not converge in '
-                           f'{max_evaluations} evaluations')
 
 
 def _arx(u, y, n):

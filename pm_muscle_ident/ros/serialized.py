@@ -5,8 +5,9 @@ publishes every period with the same strings and sequence lengths differs from o
 the next only in a few numbers at fixed places of its CDR bytes, so :class:`PatchedMessage`
 serializes it once, finds where each named field lies (by serializing it with two probe
 values and comparing) and then writes the new numbers there; ``Publisher.publish`` takes the
-bytes as they are.  Subscribers receive exactly what rclpy would have serialized (tested
-against ``serialize_message``).
+bytes as they are.  Subscribers receive the message that rclpy would have serialized, byte
+for byte but for the alignment padding, which rclpy leaves uninitialized too (tested against
+``serialize_message``).
 """
 
 import re
@@ -16,6 +17,12 @@ from rclpy.serialization import serialize_message
 
 _FORMATS = {'int8': 'b', 'uint8': 'B', 'int16': 'h', 'uint16': 'H', 'int32': 'i',
             'uint32': 'I', 'int64': 'q', 'uint64': 'Q', 'float': 'f', 'double': 'd'}
+# Two values per field kind that no padding or neighbouring field is likely to hold.
+_PROBES = {'b': (0x5A, 0x3C), 'B': (0x5A, 0x3C), 'h': (0x5A3C, 0x3C5A), 'H': (0x5A3C, 0x3C5A),
+           'i': (0x5A3C1B2D, 0x3C5A2D1B), 'I': (0x5A3C1B2D, 0x3C5A2D1B),
+           'q': (0x5A3C1B2D4E6F7081, 0x3C5A2D1B6F4E8170),
+           'Q': (0x5A3C1B2D4E6F7081, 0x3C5A2D1B6F4E8170),
+           'f': (1.0 / 3.0, -2.0 / 7.0), 'd': (1.0 / 3.0, -2.0 / 7.0)}
 _PATH = re.compile(r'^([a-z_][a-z0-9_]*)(?:\[(\d+)\])?$')
 
 
@@ -29,7 +36,6 @@ class PatchedMessage:
 
     def __init__(self, message, fields):
         """Serialize ``message`` and locate ``fields`` in its bytes (ValueError if one is not)."""
-        self.message_type = type(message)
         self._bytes = bytearray(serialize_message(message))
         byte_order = {b'\x00\x01': '<', b'\x00\x00': '>'}.get(bytes(self._bytes[:2]))
         if byte_order is None:
@@ -39,34 +45,40 @@ class PatchedMessage:
             parent, name, index, kind = _resolve(message, path)
             packer = struct.Struct(byte_order + _FORMATS[kind])
             original = _get(parent, name, index)
-            self._fields.append((self._locate(message, parent, name, index, packer, path),
-                                 packer))
-            _set(parent, name, index, original)
+            try:
+                offset = self._locate(message, parent, name, index, packer, path, original)
+            finally:
+                _set(parent, name, index, original)
+            self._fields.append((offset, packer))
 
-    def _locate(self, message, parent, name, index, packer, path):
-        probes = (1, 2) if packer.format[-1] not in 'fd' else (1.0 / 3.0, -2.0 / 7.0)
+    def _locate(self, message, parent, name, index, packer, path, original):
+        # rclpy leaves the CDR's alignment padding uninitialized, so two serializations may
+        # differ there too: the field is where both probes, and the original value in the
+        # template, are found at the same offset, and nowhere else.
+        probes = _PROBES[packer.format[-1]]
         images = []
         for probe in probes:
-            _set(parent, name, index, type(probes[0])(probe))
+            _set(parent, name, index, probe)
             images.append(serialize_message(message))
-        first, second = images
-        if len(first) != len(self._bytes) or len(second) != len(self._bytes):
+        if any(len(image) != len(self._bytes) for image in images):
             raise ValueError(f'{path}: changing it changes the message size')
-        differing = [i for i, (a, b) in enumerate(zip(first, second)) if a != b]
-        if not differing:
+        wanted = [(image, packer.pack(value)) for image, value
+                  in zip((*images, bytes(self._bytes)), (*probes, original))]
+        found = [offset for offset in range(4, len(self._bytes) - packer.size + 1)
+                 if all(image[offset:offset + packer.size] == packed
+                        for image, packed in wanted)]
+        if len(found) != 1:
             raise ValueError(f'{path}: not found in the serialized message')
-        for offset in range(max(0, differing[-1] - packer.size + 1), differing[0] + 1):
-            trial = bytearray(second)
-            packer.pack_into(trial, offset, probes[0])
-            if trial == first:
-                return offset
-        raise ValueError(f'{path}: not found in the serialized message')
+        return found[0]
 
     def pack(self, *values):
         """Return the message's bytes with the fields set to ``values``, in their order.
 
-        Raises struct.error for a value that the field's type cannot hold.
+        Raises struct.error for a value that the field's type cannot hold, TypeError for a
+        number of values other than the fields'.
         """
+        if len(values) != len(self._fields):
+            raise TypeError(f'{len(self._fields)} values expected, got {len(values)}')
         buffer = self._bytes
         for (offset, packer), value in zip(self._fields, values):
             packer.pack_into(buffer, offset, value)
