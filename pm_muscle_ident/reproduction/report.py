@@ -461,12 +461,13 @@ def _targets_section(models, cases, rms, data):
                  in rig.better_than_pid(law).items() if not better]
         rows.append((f"{title} below the paper's PID (settled) at every point",
                      'met' if not worse else 'missed: ' + ', '.join(worse)))
+    compared = rig.pid_slower()
     slower = [f'{case} {label} {_seconds(rig.settling[case, label, "hinf"])} / '
               f'{_seconds(rig.settling[case, label, "pid"])}'
-              for (case, label), pid_slower in rig.pid_slower().items() if pid_slower]
+              for (case, label), pid_slower in compared.items() if pid_slower]
     band = units.m_to_mm(calibration.SETTLING_BAND_M)
     rows.append((f'Figs. 7–8: the PID settles (into ±{band:g} mm) more slowly than the H∞ law',
-                 f'{len(slower)} of {len(rig.pid_slower())} runs (H∞ / PID: '
+                 f'{len(slower)} of {len(compared)} runs (H∞ / PID: '
                  f'{"; ".join(slower)})'))
     lines += _table(('target', 'this run'), rows)
     add('')
