@@ -1,14 +1,19 @@
 """Messages published as patched bytes are the messages rclpy serializes for the same values."""
 
+import math
 import random
 import struct
 
+import numpy as np
+
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
+from rosbags.typesys import get_typestore, Stores
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64
 
-from pm_muscle_ident.ros.serialized import PatchedMessage
+from pm_muscle_ident.ros.serialized import PatchedMessage, read_float64, read_joint_state
 
 STATE_FIELDS = ('header.stamp.sec', 'header.stamp.nanosec', 'position[0]', 'velocity[0]',
                 'effort[0]')
@@ -108,3 +113,73 @@ def test_a_value_the_field_cannot_hold_is_an_error():
         patched.pack(2 ** 31, 0, 0.0, 0.0, 0.0)
     with pytest.raises(TypeError, match='5 values expected, got 4'):
         patched.pack(1, 0, 0.0, 0.0)
+
+
+def test_joint_states_of_any_shape_are_read_as_rclpy_reads_them():
+    # Another driver's muscle_state: any frame id, joint names and number of positions.
+    chooser = random.Random(4)
+    for _ in range(300):
+        message = JointState(
+            name=[''.join(chooser.choices('abc_/', k=chooser.randrange(12)))
+                  for _ in range(chooser.randrange(4))],
+            position=[chooser.uniform(-1, 1) for _ in range(chooser.randrange(4))],
+            velocity=[chooser.uniform(-1, 1) for _ in range(chooser.randrange(3))])
+        message.header.frame_id = 'x' * chooser.randrange(20)
+        message.header.stamp.sec = chooser.randint(-2 ** 31, 2 ** 31 - 1)
+        message.header.stamp.nanosec = chooser.randint(0, 999_999_999)
+        reading = read_joint_state(serialize_message(message))
+        assert reading == (message.header.stamp.sec, message.header.stamp.nanosec,
+                           tuple(message.position))
+
+
+def test_big_endian_bytes_are_read_too():
+    # rclpy writes little endian here; another machine's rmw may not.
+    store = get_typestore(Stores.ROS2_JAZZY)
+    joint_type = store.types['sensor_msgs/msg/JointState']
+    header = store.types['std_msgs/msg/Header'](
+        stamp=store.types['builtin_interfaces/msg/Time'](sec=12, nanosec=345), frame_id='rig')
+    message = joint_type(header=header, name=['a', 'bc'], position=np.array([0.25, -0.5]),
+                         velocity=np.array([], dtype=float), effort=np.array([], dtype=float))
+    data = store.serialize_cdr(message, 'sensor_msgs/msg/JointState', little_endian=False)
+    assert data[:2] == b'\x00\x00'
+    assert read_joint_state(data) == (12, 345, (0.25, -0.5))
+    value = store.serialize_cdr(store.types['std_msgs/msg/Float64'](data=7.5),
+                                'std_msgs/msg/Float64', little_endian=False)
+    assert read_float64(value) == 7.5
+
+
+def test_floats_are_read_as_rclpy_reads_them():
+    for value in (0.0, -3.25, 1e300, math.inf):
+        assert read_float64(serialize_message(Float64(data=value))) == value
+    assert math.isnan(read_float64(serialize_message(Float64(data=math.nan))))
+
+
+@pytest.mark.parametrize('cut', [3, 8, 14, 30, 44, 51])   # the positions end at 52
+def test_truncated_bytes_are_a_value_error(cut):
+    data = serialize_message(JointState(name=['pm_muscle'], position=[0.1]))
+    with pytest.raises(ValueError):
+        read_joint_state(data[:cut])
+    with pytest.raises(ValueError):
+        read_float64(serialize_message(Float64(data=1.0))[:min(cut, 10)])
+
+
+def test_a_length_beyond_the_bytes_is_a_value_error():
+    data = bytearray(serialize_message(JointState(name=['pm_muscle'], position=[0.1])))
+    struct.pack_into('<I', data, 12, 1_000_000)          # the frame id's length
+    with pytest.raises(ValueError, match='does not fit'):
+        read_joint_state(bytes(data))
+    data = bytearray(serialize_message(JointState(position=[0.1])))
+    struct.pack_into('<I', data, 24, 2 ** 31)            # the number of positions
+    with pytest.raises(ValueError, match='do not fit'):
+        read_joint_state(bytes(data))
+
+
+def test_other_encapsulations_go_to_rclpy():
+    data = bytearray(serialize_message(JointState(position=[0.1])))
+    data[1] = 0x07            # XCDR2 little endian: not ours to parse, rclpy's
+    data = bytes(data)
+    message = deserialize_message(data, JointState)
+    assert read_joint_state(data) == (message.header.stamp.sec, message.header.stamp.nanosec,
+                                      tuple(message.position))
+    assert read_float64(b'\x00\x07\x00\x00' + struct.pack('<d', 2.5)) == deserialize_message(
+        b'\x00\x07\x00\x00' + struct.pack('<d', 2.5), Float64).data

@@ -16,15 +16,17 @@ saturated to the valve's range, with anti-windup, bumpless initialization and re
 
 The paper's laws are presets (:func:`paper_hinf`, :func:`paper_pid`), converted from its V/cm
 to SI V/m at this one boundary.
+
+Building and running a law needs numpy alone (:mod:`siso`): the controller node does not load
+python-control.  The functions that return python-control systems, for the offline tools,
+load it when called.
 """
 
 import math
 
-import control
 import numpy as np
-import scipy.signal
 
-from pm_muscle_control.core.lti import as_statespace, is_discrete
+from pm_muscle_control.core import siso
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.checks import check_number
 from pm_muscle_sim.model.valve import MAX_VOLTAGE
@@ -45,8 +47,9 @@ class LtiLaw:
     Parameters
     ----------
     controller:
-        A proper SISO python-control system, continuous (discretized here) or discrete with
-        sample time ``sample_time``; input in metres, output in volts.
+        A proper SISO transfer function (:data:`siso.TransferFunction`) or python-control
+        system, continuous (discretized here) or discrete with sample time ``sample_time``;
+        input in metres, output in volts.
     sample_time:
         Ts [s].
     method:
@@ -65,25 +68,13 @@ class LtiLaw:
                  anti_windup='observer', observer_poles=None):
         """Discretize ``controller`` and prepare its anti-windup observer."""
         self.sample_time = check_number('sample_time', sample_time, 1e-6, 10.0)
-        system = as_statespace(controller, 'controller')
-        if system.ninputs != 1 or system.noutputs != 1:
-            raise ValueError('the controller must be SISO (error in, voltage out)')
+        tf = siso.from_lti(controller, 'the controller')
         if method not in ('tustin', 'zoh'):
             raise ValueError(f"method must be 'tustin' or 'zoh', got {method!r}")
         if anti_windup not in ('observer', 'none'):
             raise ValueError(f"anti_windup must be 'observer' or 'none', got {anti_windup!r}")
-        system = control.minreal(system, verbose=False) if system.nstates else system
-        if is_discrete(system):
-            if not math.isclose(float(system.dt), self.sample_time, rel_tol=1e-9):
-                raise ValueError(f'the controller is discrete at {system.dt} s, not at the '
-                                 f'sample time {self.sample_time} s')
-            discrete = system
-        else:
-            discrete = control.c2d(system, self.sample_time, method)
-        self.A = np.asarray(discrete.A, dtype=float)
-        self.B = np.asarray(discrete.B, dtype=float).ravel()
-        self.C = np.asarray(discrete.C, dtype=float).ravel()
-        self.D = float(np.asarray(discrete.D).item())
+        self.A, self.B, self.C, self.D = siso.realize(siso.cancel_common_roots(tf),
+                                                      self.sample_time, method)
         self.limits = _check_limits(limits)
         self.anti_windup = anti_windup
         self.L = (self._observer_gain(observer_poles) if anti_windup == 'observer'
@@ -99,11 +90,7 @@ class LtiLaw:
         poles = np.linspace(0.1, 0.3, n) if poles is None else np.asarray(poles, dtype=float)
         if poles.shape != (n,) or np.any(np.abs(poles) >= 1.0):
             raise ValueError(f'observer_poles must be {n} values inside the unit circle')
-        try:
-            placed = scipy.signal.place_poles(self.A.T, self.C.reshape(n, 1), poles)
-        except ValueError as error:
-            raise ValueError(f'cannot place the anti-windup observer poles: {error}') from error
-        return placed.gain_matrix.ravel()
+        return siso.observer_gain(self.A, self.C, poles)
 
     def update(self, reference, measurement):
         """Return the voltage for this sample and advance the controller's state."""
@@ -239,17 +226,24 @@ class Pid:
         self.output = output
 
 
-def paper_hinf_controller():
-    """Return the paper's H∞ controller, eq. (14), error-driven and in SI (V/m)."""
+def paper_hinf_transfer_function():
+    """Return the paper's H∞ controller, eq. (14), error-driven and in SI (V/m), as ours."""
     numerator, denominator = paper.HINF_CONTROLLER
     # Eq. (14) is for positive feedback, u = K·y: the error-driven law is −K.
-    return control.tf([-units.controller_gain_paper_to_si(c) for c in numerator],
-                      list(denominator))
+    return siso.transfer_function([-units.controller_gain_paper_to_si(c) for c in numerator],
+                                  denominator)
+
+
+def paper_hinf_controller():
+    """Return the paper's H∞ controller, eq. (14), error-driven, SI, as a python-control tf."""
+    import control      # for the offline tools: the law itself does not need it
+    numerator, denominator, _ = paper_hinf_transfer_function()
+    return control.tf(numerator, denominator)
 
 
 def paper_hinf(sample_time, **options):
     """Return the paper's H∞ law, eq. (14), as an :class:`LtiLaw`."""
-    return LtiLaw(paper_hinf_controller(), sample_time, **options)
+    return LtiLaw(paper_hinf_transfer_function(), sample_time, **options)
 
 
 def paper_pid_gains():
@@ -271,6 +265,7 @@ def paper_pid_transfer_function(derivative_filter_s=0.01):
 
     kp + ki/s + kd·s/(τ·s + 1): the law :func:`paper_pid` runs, for the stability margins.
     """
+    import control      # for the offline tools: the law itself does not need it
     kp, ki, kd = paper.PID_GAINS
     tau = derivative_filter_s
     return control.tf([kp * tau + kd, kp + ki * tau, ki], [tau, 1.0, 0.0])
@@ -295,6 +290,6 @@ def make_law(law, sample_time, limits=VALVE_LIMITS, lti_method='tustin',
     if isinstance(law, str):
         if law != 'hinf':
             raise ValueError(f'law must be one of {LAW_NAMES} or a controller, got {law!r}')
-        law = paper_hinf_controller()
+        law = paper_hinf_transfer_function()
     return LtiLaw(law, sample_time, method=lti_method, limits=limits,
                   anti_windup=lti_anti_windup)

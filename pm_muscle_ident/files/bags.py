@@ -32,15 +32,11 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
+from pm_muscle_ident.files.names import (  # noqa: F401  (the bags' topics, here too)
+    JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
 from pm_muscle_ident.files.stamps import NS_PER_S
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-VALVE_VOLTAGE = 'valve_voltage'
-MUSCLE_STATE = 'muscle_state'
-MUSCLE_PRESSURE = 'muscle_pressure'
-TRACKED_REFERENCE = 'tracked_reference'
-JOINT_NAME = 'pm_muscle'
-"""The interface contract's topic names (relative) and the one joint of ``muscle_state``."""
 
 TOPICS = {
     VALVE_VOLTAGE: 'std_msgs/msg/Float64',

@@ -10,15 +10,16 @@
     denominator: [1.0, 6.383, 0.0]
     margins: {b_max: 0.4112}         # optional, reported only
 
-Loading converts to the error-driven law in SI (V/m) that :class:`LtiLaw` runs; the conversion
-of units is :mod:`pm_muscle_sim.model.units`'.
+Reading converts to the error-driven law in SI (V/m) that :class:`LtiLaw` runs; the conversion
+of units is :mod:`pm_muscle_sim.model.units`'.  :func:`read_controller_file` (the controller
+node's) needs numpy alone; :func:`load_controller_file` gives a python-control system for the
+offline tools.
 """
 
-import control
 import yaml
 
+from pm_muscle_control.core import siso
 from pm_muscle_control.core.laws import LAW_NAMES, make_law
-from pm_muscle_control.core.lti import as_statespace
 from pm_muscle_ident.files.yaml_file import read_coefficients, read_yaml_mapping
 from pm_muscle_sim.model import units
 from pm_muscle_sim.model.checks import check_number
@@ -33,8 +34,8 @@ class ControllerFileError(ValueError):
     """A controller file that cannot be used, with the reason."""
 
 
-def load_controller_file(path):
-    """Read a controller file; return (error-driven SI controller, the document).
+def read_controller_file(path):
+    """Read a controller file; return (the error-driven SI transfer function, the document).
 
     Raises :class:`ControllerFileError` naming the problem for a missing file, invalid YAML, a
     missing or wrong field, or an improper controller.
@@ -62,17 +63,28 @@ def load_controller_file(path):
     scale = 1.0 / _INPUT_UNITS[document['input_unit']]
     if document['feedback'] == 'positive':
         scale = -scale
-    controller = control.tf([scale * c for c in numerator], denominator, dt or 0)
     try:
-        as_statespace(controller, f'{path}: the controller')
+        controller = siso.transfer_function([scale * c for c in numerator], denominator, dt,
+                                            f'{path}: the controller')
     except ValueError as error:
         raise ControllerFileError(str(error)) from error
     return controller, document
 
 
+def load_controller_file(path):
+    """Read a controller file; return (the controller as a python-control tf, the document).
+
+    Raises :class:`ControllerFileError` as :func:`read_controller_file`.
+    """
+    import control      # the offline tools' form; the law needs numpy alone
+    (numerator, denominator, dt), document = read_controller_file(path)
+    return control.tf(numerator, denominator, dt), document
+
+
 def save_controller_file(path, controller, name, feedback='negative', input_unit='m',
                          margins=None):
-    """Write a SISO ``controller`` (input in ``input_unit``, output in V) to ``path``."""
+    """Write a SISO python-control ``controller`` (input in ``input_unit``, output in V)."""
+    import control      # the offline tools' form; the law needs numpy alone
     if feedback not in ('negative', 'positive') or input_unit not in _INPUT_UNITS:
         raise ValueError('feedback must be negative or positive, input_unit m, cm or mm')
     tf = control.tf(controller)
@@ -104,5 +116,5 @@ def law_from_spec(spec, sample_time, **options):
         return make_law(spec, sample_time, **options)
     if not spec.endswith(('.yaml', '.yml')):
         raise ValueError(f"law must be 'hinf', 'pid' or a controller file (.yaml), got {spec!r}")
-    controller, _ = load_controller_file(spec)
+    controller, _ = read_controller_file(spec)
     return make_law(controller, sample_time, **options)

@@ -37,11 +37,11 @@ from pm_muscle_control.core import laws
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.core.watchdog import Watchdog
 from pm_muscle_ident.files.controller_file import law_from_spec
-from pm_muscle_ident.files.stamps import time_ns
+from pm_muscle_ident.files.stamps import NS_PER_S
 from pm_muscle_ident.ros import diagnostics, realtime, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
-from pm_muscle_ident.ros.serialized import PatchedMessage
+from pm_muscle_ident.ros.serialized import PatchedMessage, read_joint_state
 
 NODE_NAME = 'pm_muscle_controller'
 _KP, _KI, _KD = laws.paper_pid_gains()
@@ -262,8 +262,10 @@ class ControllerNode(LifecycleNode):
             ('header.stamp.sec', 'header.stamp.nanosec', 'position[0]'))
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                       topics.DIAGNOSTICS_QOS)
+        # Taken as bytes, its stamp and position read from them (serialized.py): rclpy's
+        # conversion of a JointState costs more than the law.
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
-                                 topics.MEASUREMENT_SUBSCRIBER_QOS)
+                                 topics.MEASUREMENT_SUBSCRIBER_QOS, raw=True)
         self.create_subscription(Float64, topics.REFERENCE, self._on_reference,
                                  topics.COMMAND_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)
@@ -318,15 +320,22 @@ class ControllerNode(LifecycleNode):
 
     # Inputs -------------------------------------------------------------------------------
 
-    def _on_state(self, msg):
-        if len(msg.position) != 1 or not abs(msg.position[0]) <= MAX_MEASUREMENT_M:
+    def _on_state(self, data):
+        try:
+            reading = read_joint_state(data)
+            problem = None
+        except ValueError as error:
+            problem = str(error)
+        if problem is None and (len(reading.position) != 1
+                                or not abs(reading.position[0]) <= MAX_MEASUREMENT_M):
+            problem = f'need one finite position within ±{MAX_MEASUREMENT_M:g} m'
+        if problem is not None:
             self._counts['invalid_measurements'] += 1
-            self.get_logger().warning('ignoring an invalid muscle_state (need one finite '
-                                      f'position within ±{MAX_MEASUREMENT_M:g} m)',
+            self.get_logger().warning(f'ignoring an invalid muscle_state ({problem})',
                                       throttle_duration_sec=1.0)
             return
-        self._measurement = msg.position[0]
-        self._measurement_stamp = msg.header.stamp
+        self._measurement = reading.position[0]
+        self._measurement_stamp = (reading.sec, reading.nanosec)
         self._watchdog.feed()
         if self._measurement_triggered and self._active:
             self._control()
@@ -352,7 +361,8 @@ class ControllerNode(LifecycleNode):
         # A measurement-triggered period is the measurement's: its reference is r(stamp),
         # whatever clock the node runs on; a timer period is the node clock's.
         if self._measurement_triggered and self._measurement_stamp is not None:
-            return time_ns(self._measurement_stamp)
+            sec, nanosec = self._measurement_stamp
+            return sec * NS_PER_S + nanosec
         return self.get_clock().now().nanoseconds
 
     def _on_reset(self, request, response):
@@ -407,10 +417,10 @@ class ControllerNode(LifecycleNode):
             return
         if self._law.saturated:
             self._counts['saturated_ticks'] += 1
-        stamp = (self._measurement_stamp if self._measurement_triggered
-                 else self.get_clock().now().to_msg())
+        sec, nanosec = (self._measurement_stamp if self._measurement_triggered
+                        else self.get_clock().now().seconds_nanoseconds())
         self._publish(output)    # the valve first: the loop waits for it, not for the record
-        self._tracked_pub.publish(self._tracked.pack(stamp.sec, stamp.nanosec, reference))
+        self._tracked_pub.publish(self._tracked.pack(sec, nanosec, reference))
 
     def _law_fault(self, reference):
         # Never a NaN on the valve: vent, and start the law afresh from 0 V.

@@ -24,17 +24,17 @@ from rcl_interfaces.srv import SetParameters
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.serialization import serialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.files.bags import JournalBagWriter, partial_path, STORAGES
-from pm_muscle_ident.files.stamps import stamp_ns
+from pm_muscle_ident.files.stamps import serialized_stamp_ns
 from pm_muscle_ident.ros import topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import declare_parameters, ParameterSpec
+from pm_muscle_ident.ros.serialized import PatchedMessage
 
 NODE_NAME = 'pm_muscle_ident'
 CLOSE_WAIT_S = 1.0
@@ -99,10 +99,13 @@ class RecorderNode(Node):
         self._sequence = self._experiment.sequence()
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                   topics.COMMAND_QOS)
+        # The bag takes serialized messages: recorded as they come, as ros2 bag record does,
+        # and the commands as patched bytes (serialized.py), without rclpy's conversions.
+        self._command = PatchedMessage(Float64(), ('data',))
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
-                                 topics.MEASUREMENT_PUBLISHER_QOS)
+                                 topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
         self.create_subscription(FluidPressure, topics.MUSCLE_PRESSURE, self._on_pressure,
-                                 topics.MEASUREMENT_PUBLISHER_QOS)
+                                 topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
         simulator = values['simulator']
         self._set_client = self.create_client(SetParameters, f'/{simulator}/set_parameters')
         self._reset_client = self.create_client(Trigger, f'/{simulator}/reset')
@@ -252,22 +255,31 @@ class RecorderNode(Node):
 
     # Measurements -------------------------------------------------------------------------
 
-    def _on_state(self, msg):
+    def _stamp(self, topic, data):
+        try:
+            return serialized_stamp_ns(data)
+        except ValueError as error:
+            self.get_logger().warning(f'ignoring an unreadable {topic}: {error}',
+                                      throttle_duration_sec=1.0)
+            return None
+
+    def _on_state(self, data):
+        stamp = self._stamp(topics.MUSCLE_STATE, data)
+        if stamp is None:
+            return
         if self._state == 'waiting':
             self._next_condition()
             return
         if self._all_done or self._state == 'configuring':
             return
         if self._state == 'settling':
-            self._command_pub.publish(Float64(data=self._experiment.low_v))
+            self._command_pub.publish(self._command.pack(self._experiment.low_v))
             self._count += 1
             if self._count >= self._experiment.settle_samples:
                 self._start_recording()
             return
-        voltage = float(self._sequence[self._count])
-        command = Float64(data=voltage)
-        self._record.measurement(stamp_ns(msg), serialize_message(msg),
-                                 serialize_message(command))
+        command = self._command.pack(float(self._sequence[self._count]))
+        self._record.measurement(stamp, data, command)
         self._command_pub.publish(command)
         self._count += 1
         if self._count % max(1, self._experiment.samples // 10) == 0:
@@ -277,13 +289,15 @@ class RecorderNode(Node):
             self._end_recording()
             self._next_condition()
 
-    def _on_pressure(self, msg):
-        stamp = stamp_ns(msg)
-        if self._closing is not None and self._closing.pressure(stamp, msg):
+    def _on_pressure(self, data):
+        stamp = self._stamp(topics.MUSCLE_PRESSURE, data)
+        if stamp is None:
+            return
+        if self._closing is not None and self._closing.pressure(stamp, data):
             if self._closing.complete:
                 self._close_bag()
         elif self._record is not None:
-            self._record.pressure(stamp, msg)
+            self._record.pressure(stamp, data)
 
     def destroy_node(self):
         """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy."""
@@ -325,7 +339,7 @@ class _Record:
             del self._early[old]
 
     def pressure(self, stamp, message):
-        """Record ``message`` if a recorded measurement has ``stamp``; return whether it did.
+        """Record ``message`` (bytes) if a recorded measurement has ``stamp``; say if it did.
 
         One of a later stamp is kept until its measurement comes.
         """
@@ -338,7 +352,7 @@ class _Record:
         return False
 
     def _write_pressure(self, stamp, message):
-        self.writer.write(topics.MUSCLE_PRESSURE, stamp, serialize_message(message))
+        self.writer.write(topics.MUSCLE_PRESSURE, stamp, message)
         self._pressure_last = max(stamp, self._pressure_last or stamp)
 
 

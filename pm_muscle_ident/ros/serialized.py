@@ -1,4 +1,4 @@
-"""A message published as its serialized bytes, the fields that change patched in place.
+"""Messages as their serialized bytes: published with numbers patched in, read without rclpy.
 
 rclpy converts a message to C and serializes it on every publish.  A message that a node
 publishes every period with the same strings and sequence lengths differs from one period to
@@ -8,12 +8,22 @@ values and comparing) and then writes the new numbers there; ``Publisher.publish
 bytes as they are.  Subscribers receive the message that rclpy would have serialized, byte
 for byte but for the alignment padding, which rclpy leaves uninitialized too (tested against
 ``serialize_message``).
+
+The other way, taking a message into Python costs rclpy more than the rest of a control
+period's work (a JointState about 30 us here): a node that needs a few numbers of each
+measurement subscribes with ``raw=True`` and reads them from the bytes
+(:func:`read_joint_state`, :func:`read_float64`).  Bytes in an encapsulation other than
+XCDR1's plain CDR are handed to rclpy's deserialization, so nothing an rmw sends is refused
+that rclpy would take.
 """
 
+import collections
 import re
 import struct
 
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
 
 _FORMATS = {'int8': 'b', 'uint8': 'B', 'int16': 'h', 'uint16': 'H', 'int32': 'i',
             'uint32': 'I', 'int64': 'q', 'uint64': 'Q', 'float': 'f', 'double': 'd'}
@@ -119,3 +129,76 @@ def _set(parent, name, index, value):
         setattr(parent, name, value)
     else:
         getattr(parent, name)[index] = value
+
+
+_BYTE_ORDERS = {b'\x00\x01': '<', b'\x00\x00': '>'}
+"""XCDR1 plain CDR encapsulations: little and big endian."""
+_LENGTH = {order: struct.Struct(order + 'I') for order in '<>'}
+_STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
+_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
+
+JointStateReading = collections.namedtuple('JointStateReading', 'sec nanosec position')
+"""What a controller needs of a sensor_msgs/JointState: its header stamp and positions."""
+
+
+def read_joint_state(data):
+    """Return the :data:`JointStateReading` of a serialized sensor_msgs/JointState.
+
+    Raises ValueError if ``data`` is not a JointState whose strings and sequences up to its
+    positions fit in it (the velocities and efforts after them are not read).
+    """
+    order = _BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        message = _deserialize(data, JointState)
+        stamp = message.header.stamp
+        return JointStateReading(stamp.sec, stamp.nanosec, tuple(message.position))
+    try:
+        sec, nanosec = _STAMP[order].unpack_from(data, 4)
+        length = _LENGTH[order]
+        offset = _skip_string(data, 12, length)                        # header.frame_id
+        names, = length.unpack_from(data, _aligned(offset, 4))
+        offset = _aligned(offset, 4) + 4
+        if names > len(data) // 4:
+            raise ValueError(f'{names} names cannot fit in {len(data)} bytes')
+        for _ in range(names):
+            offset = _skip_string(data, _aligned(offset, 4), length)
+        count, = length.unpack_from(data, _aligned(offset, 4))
+        start = _aligned(_aligned(offset, 4) + 4, 8)
+        if start + 8 * count > len(data):
+            raise ValueError(f'{count} positions do not fit in {len(data)} bytes')
+        position = struct.unpack_from(f'{order}{count}d', data, start)
+    except struct.error as error:
+        raise ValueError(f'not a serialized JointState: {error}') from None
+    return JointStateReading(sec, nanosec, position)
+
+
+def read_float64(data):
+    """Return the value of a serialized std_msgs/Float64 (ValueError if it is not one)."""
+    order = _BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        return _deserialize(data, Float64).data
+    try:
+        return _DOUBLE[order].unpack_from(data, 4)[0]
+    except struct.error as error:
+        raise ValueError(f'not a serialized Float64: {error}') from None
+
+
+def _deserialize(data, message_type):
+    try:
+        return deserialize_message(bytes(data), message_type)
+    except Exception as error:      # rclpy raises its own error types for bad bytes
+        raise ValueError(f'not a serialized {message_type.__name__}: {error}') from None
+
+
+def _aligned(offset, size):
+    # CDR aligns every primitive to its size, counted from the end of the 4-byte
+    # encapsulation header.
+    return offset + (-(offset - 4) % size)
+
+
+def _skip_string(data, offset, length):
+    size, = length.unpack_from(data, offset)
+    end = offset + 4 + size
+    if end > len(data):
+        raise ValueError(f'a string of {size} bytes does not fit in {len(data)} bytes')
+    return end

@@ -38,7 +38,7 @@ from std_srvs.srv import Trigger
 from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
-from pm_muscle_ident.ros.serialized import PatchedMessage
+from pm_muscle_ident.ros.serialized import PatchedMessage, read_float64
 from pm_muscle_sim.model import effects, muscle, plant, units, valve
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 
@@ -225,8 +225,10 @@ class SimulatorNode(Node):
                            if self._publish_clock else None)
         self._diagnostics_pub = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, topics.DIAGNOSTICS_QOS)
+        # Taken as bytes and read without rclpy's conversion (serialized.py): in lockstep the
+        # loop waits for every one.
         self.create_subscription(Float64, topics.VALVE_VOLTAGE, self._on_valve_voltage,
-                                 topics.COMMAND_QOS)
+                                 topics.COMMAND_QOS, raw=True)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
@@ -286,15 +288,18 @@ class SimulatorNode(Node):
 
     # Commands -----------------------------------------------------------------------------
 
-    def _on_valve_voltage(self, msg):
-        voltage = msg.data
+    def _on_valve_voltage(self, data):
+        try:
+            voltage = read_float64(data)
+            problem = None if math.isfinite(voltage) else f'a non-finite valve voltage ({voltage})'
+        except ValueError as error:
+            problem = f'an unreadable valve_voltage ({error})'
         self._commands += 1
-        if not math.isfinite(voltage):
+        if problem is not None:
             self._invalid_commands += 1
             self.get_logger().warning(
-                f'ignoring a non-finite valve voltage ({voltage}); holding '
-                f'{self._voltage:g} V ({self._invalid_commands} ignored so far)',
-                throttle_duration_sec=1.0)
+                f'ignoring {problem}; holding {self._voltage:g} V '
+                f'({self._invalid_commands} ignored so far)', throttle_duration_sec=1.0)
         else:
             clamped = min(max(voltage, 0.0), valve.MAX_VOLTAGE)
             if clamped != voltage:

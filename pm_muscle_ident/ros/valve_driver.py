@@ -9,8 +9,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.files.stamps import stamp_seconds
+from pm_muscle_ident.files.stamps import NS_PER_S
 from pm_muscle_ident.ros import topics
+from pm_muscle_ident.ros.serialized import PatchedMessage, read_joint_state
 
 
 class ValveDriver(Node):
@@ -28,19 +29,20 @@ class ValveDriver(Node):
         self.samples = []
         self._publisher = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                 topics.COMMAND_QOS)
-        self._message = Float64()     # publishing serializes it: one object serves every answer
+        # Both ways as bytes (serialized.py): rclpy's conversions cost more than the answer.
+        self._message = PatchedMessage(Float64(), ('data',))
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
-                                 topics.MEASUREMENT_PUBLISHER_QOS)
+                                 topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
 
     @property
     def last_time(self):
         """Stamp [s] of the last answered measurement, or None."""
         return self.samples[-1][0] if self.samples else None
 
-    def _on_state(self, msg):
-        t = stamp_seconds(msg)
-        y = msg.position[0]
+    def _on_state(self, data):
+        reading = read_joint_state(data)
+        t = (reading.sec * NS_PER_S + reading.nanosec) / NS_PER_S
+        y = reading.position[0]
         voltage = float(self._command(t, y))
         self.samples.append((t, y, voltage))
-        self._message.data = voltage
-        self._publisher.publish(self._message)
+        self._publisher.publish(self._message.pack(voltage))
