@@ -10,6 +10,11 @@ Its peers, in the same run: a bare rclpy ping-pong (:mod:`pingpong`) between two
 with either executor, and composed in one process with the EventsExecutor.  One round trip
 per period makes round trips per second / 100 the ceiling of a 100 Hz lockstep loop; the table
 gives each loop's share of the ceiling of its own layout and executor (the EventsExecutor).
+
+Start-up, in the same runs: a closed loop as a launch file starts it (the controller and the
+simulator executables, each in its own process) from the start to its first command; and the
+controller's process alone (Python and its imports), beside the same with python-control
+loaded, as the controller loaded it before its laws were built with numpy alone.
 """
 
 import os
@@ -17,9 +22,17 @@ import pathlib
 import statistics
 import subprocess
 import sys
+import time
 
+from rclpy.node import Node
+from std_msgs.msg import Float64
+
+from pm_muscle_ident.files.case_file import load_case
+from pm_muscle_ident.ros import topics
+from pm_muscle_ident.runs.closed_loop_run import node_parameters
 from pm_muscle_ident.runs.valve_step import run_valve_step
 from pm_muscle_ident.runtime import isolation
+from pm_muscle_ident.runtime.session import RosSession
 
 SECONDS = 60.0
 REPEATS = 3
@@ -57,11 +70,57 @@ def ping_pong(kind, composed=False):
     return float(done.stdout.split()[-1])
 
 
+class _FirstCommand(Node):
+    """Notes the wall time of the first valve command it hears."""
+
+    def __init__(self, **kwargs):
+        super().__init__('bench_first_command', start_parameter_services=False, **kwargs)
+        self.first = None
+        self.create_subscription(Float64, topics.VALVE_VOLTAGE, self._on_command,
+                                 topics.RECORDER_QOS, raw=True)
+
+    def _on_command(self, data):
+        if self.first is None:
+            self.first = time.monotonic()
+
+
+def closed_loop_startup():
+    """Return the wall time [s] from starting the controller and the simulator executables.
+
+    Each in its own process, as a launch file starts them, to the loop's first command.
+    """
+    case = load_case('case1')
+    controller, simulator = node_parameters(case, case.runs[0], 'hinf')
+    simulator['lockstep_subscribers'] = 1       # the controller: no recorder here
+    with RosSession(events=True) as session:
+        probe = session.add_node(_FirstCommand)
+        start = time.monotonic()
+        session.start('controller', controller)
+        session.start('simulator', simulator)
+        session.spin_until(lambda: probe.first is not None, 60.0, 'the first command')
+        return probe.first - start
+
+
+def import_time(modules):
+    """Return the wall time [s] of a Python process that imports ``modules`` and exits."""
+    start = time.monotonic()
+    subprocess.run([sys.executable, '-c', f'import {modules}'], check=True)
+    return time.monotonic() - start
+
+
+CONTROLLER_MODULE = 'pm_muscle_ident.ros.controller_node'
+
+
 def run():
     layouts = {'two processes': False, 'one process (composed)': True}
     factors = {layout: [] for layout in layouts}
     startups = {layout: [] for layout in layouts}
     ceilings = {('single', False): [], ('events', False): [], ('events', True): []}
+    closed = ('closed loop (controller + simulator executables, two processes): start to the '
+              'first command')
+    alone = 'the controller process: Python and its imports'
+    previous = 'the same with python-control loaded, as before (previous)'
+    startups.update({closed: [], alone: [], previous: []})
     for seed in range(REPEATS):
         for layout, composed in layouts.items():
             result = run_valve_step(10.0, 1.0, SECONDS, simulator_parameters={'seed': seed},
@@ -70,6 +129,9 @@ def run():
             startups[layout].append(result.startup_time)
         for kind, composed in ceilings:     # interleaved, so that all see the same machine
             ceilings[kind, composed].append(ping_pong(kind, composed) / 100.0)
+        startups[closed].append(closed_loop_startup())
+        startups[alone].append(import_time(CONTROLLER_MODULE))
+        startups[previous].append(import_time(f'control, {CONTROLLER_MODULE}'))
     rows = []
     for layout, composed in layouts.items():
         loop = statistics.median(factors[layout])
@@ -83,6 +145,10 @@ def run():
         rows.append((f'bare ping-pong ceiling, {names[kind]}, {layout}',
                      f'{statistics.median(values):.1f}', f'{min(values):.1f}-{max(values):.1f}',
                      '—', '—'))
+    for label in (closed, alone, previous):
+        values = startups[label]
+        rows.append((f'start-up: {label}', '—', f'{min(values):.2f}-{max(values):.2f} s', '—',
+                     f'{statistics.median(values):.2f} s'))
     header = ('100 Hz', 'real-time factor (median)', f'range of {REPEATS} runs',
               'loop / its ceiling (EventsExecutor)', 'start-up (median)')
     return (f'Closed loop in lockstep over DDS ({SECONDS:g} s simulated), and its ceiling',

@@ -93,7 +93,8 @@ PARAMETERS = (
                   'or wave)', -1.0, 1.0, 'm', group=REFERENCE),
     ParameterSpec('realtime', False, 'run the control loop with a SCHED_FIFO priority and locked '
                   'memory where the OS permits (a warning where it does not)', read_only=True),
-    ParameterSpec('realtime_priority', 80, 'SCHED_FIFO priority of the control loop', 1, 98,
+    ParameterSpec('realtime_priority', 80, 'SCHED_FIFO priority of the control loop (the '
+                  "process's other threads, the middleware's, one below)", 2, 98,
                   read_only=True),
     ParameterSpec('autostart', True, 'configure and activate at start-up (false: start '
                   'unconfigured, disarmed, for a lifecycle manager or ros2 lifecycle set)',
@@ -263,9 +264,14 @@ class ControllerNode(LifecycleNode):
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                       topics.DIAGNOSTICS_QOS)
         # Taken as bytes, its stamp and position read from them (serialized.py): rclpy's
-        # conversion of a JointState costs more than the law.
-        self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
-                                 topics.MEASUREMENT_SUBSCRIBER_QOS, raw=True)
+        # conversion of a JointState costs more than the law.  On the timer the freshest
+        # measurement is what counts (sensor-data QoS); triggered by them, every one must
+        # be answered: reliably, or a simulator in lockstep whose first measurement goes out
+        # before this reader has matched its writer waits out its lockstep timeout.
+        qos = (topics.MEASUREMENT_PUBLISHER_QOS if self._measurement_triggered
+               else topics.MEASUREMENT_SUBSCRIBER_QOS)
+        self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state, qos,
+                                 raw=True)
         self.create_subscription(Float64, topics.REFERENCE, self._on_reference,
                                  topics.COMMAND_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)

@@ -29,6 +29,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
@@ -187,6 +188,7 @@ class SimulatorNode(Node):
         self._commands = 0
         self._lockstep_timeouts = 0
         self._startup_timeouts = 0
+        self._awaiting_subscribers = False
         self._behind_periods = 0
         self._connect()
         self._start_clock()
@@ -218,7 +220,10 @@ class SimulatorNode(Node):
         measurement_qos = (topics.RECORDED_PUBLISHER_QOS if self._lockstep
                            else topics.MEASUREMENT_PUBLISHER_QOS)
         self._make_messages()
-        self._state_pub = self.create_publisher(JointState, topics.MUSCLE_STATE, measurement_qos)
+        # In lockstep the run starts when its subscribers are matched: at once, by the event.
+        self._state_pub = self.create_publisher(
+            JointState, topics.MUSCLE_STATE, measurement_qos,
+            event_callbacks=PublisherEventCallbacks(matched=self._on_state_matched))
         self._pressure_pub = self.create_publisher(FluidPressure, topics.MUSCLE_PRESSURE,
                                                    measurement_qos)
         self._clock_pub = (self.create_publisher(ClockMsg, topics.CLOCK, topics.CLOCK_QOS)
@@ -339,9 +344,7 @@ class SimulatorNode(Node):
 
     def _check_lockstep_timeout(self):
         if self._awaiting_subscribers:
-            if self._state_pub.get_subscription_count() >= self._lockstep_subscribers:
-                self._awaiting_subscribers = False
-                self._publish_measurement()
+            self._start_if_subscribed()     # the matched event's fallback
             return
         if self._steady_seconds() - self._last_publish_wall < self._lockstep_timeout:
             return
@@ -354,6 +357,15 @@ class SimulatorNode(Node):
         else:
             self._startup_timeouts += 1
         self._advance(1)
+
+    def _on_state_matched(self, info):
+        self._start_if_subscribed()
+
+    def _start_if_subscribed(self):
+        if (self._awaiting_subscribers
+                and self._state_pub.get_subscription_count() >= self._lockstep_subscribers):
+            self._awaiting_subscribers = False
+            self._publish_measurement()
 
     def _advance(self, periods):
         for _ in range(periods):
