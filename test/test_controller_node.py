@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
@@ -59,6 +60,36 @@ def run_loop(ros, seconds, controller, simulator=None):
     ros.spin_until(lambda: observer.states and observer.states[-1][0] >= seconds,
                    timeout=120.0, message=f'{seconds} s of closed loop')
     return observer
+
+
+class DiagnosticsProbe(Node):
+    """Records the diagnostics only: it is no subscriber of muscle_state."""
+
+    def __init__(self, **kwargs):
+        super().__init__('diagnostics_probe', **kwargs)
+        self.diagnostics = {}
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
+
+    _on_diagnostics = LoopObserver._on_diagnostics
+    value = LoopObserver.value
+
+
+def test_a_measurement_triggered_controller_answers_the_first_measurement(ros):
+    # Reliably subscribed: a best-effort reader lost the lockstep simulator's first
+    # measurement whenever it went out before the reader had matched the writer, and the
+    # loop started only after the simulator's lockstep timeout (a start-up timeout).
+    probe = ros.node(DiagnosticsProbe)
+    ros.start('controller', controller_parameters(trigger='measurement'))
+    ros.start('simulator', dict(LOCKSTEP_SIM, lockstep_subscribers=1, lockstep_timeout_s=1.0))
+    status = 'pm_muscle_sim: plant'
+    ros.spin_until(lambda: status in probe.diagnostics
+                   and float(probe.value(status, 'sim_time_s')) > 5.0,
+                   timeout=60.0, message='the loop running')
+    assert probe.value(status, 'startup_timeouts') == '0'
+    assert probe.value(status, 'lockstep_timeouts') == '0'
+    (reader,) = [info for info in probe.get_subscriptions_info_by_topic('/muscle_state')
+                 if info.node_name == 'pm_muscle_controller']
+    assert reader.qos_profile.reliability == ReliabilityPolicy.RELIABLE
 
 
 def test_pid_preset_settles_a_10_mm_step_over_topics(ros):

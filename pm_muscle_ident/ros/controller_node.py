@@ -1,12 +1,13 @@
 """The ``controller`` executable: node ``pm_muscle_controller``, the H∞ or PID law on a timer.
 
-Subscribes ``muscle_state`` (sensor-data QoS) and ``reference`` (std_msgs/Float64, m, used when
-``reference.mode`` is ``topic``); publishes ``valve_voltage`` every 1/``rate_hz`` on the node
-clock (so it follows ``/clock`` with ``use_sim_time:=true``, and the simulator's lockstep) and
-``/diagnostics`` at 1 Hz.  With each command it publishes ``tracked_reference``
-(sensor_msgs/JointState, position = the reference of that period [m]), stamped with the
-measurement the command answers, or with the node clock in timer mode, so that a recorded
-experiment pairs every reference with its measurement exactly (the RMS of eq. 15).
+Subscribes ``muscle_state`` (sensor-data QoS; reliably with ``trigger:=measurement``) and
+``reference`` (std_msgs/Float64, m, used when ``reference.mode`` is ``topic``); publishes
+``valve_voltage`` every 1/``rate_hz`` on the node clock (so it follows ``/clock`` with
+``use_sim_time:=true``, and the simulator's lockstep) and ``/diagnostics`` at 1 Hz.  With each
+command it publishes ``tracked_reference`` (sensor_msgs/JointState, position = the reference
+of that period [m]), stamped with the measurement the command answers, or with the node clock
+in timer mode, so that a recorded experiment pairs every reference with its measurement
+exactly (the RMS of eq. 15).
 
 With ``trigger:=measurement`` the law runs on each measurement instead, which removes up to a
 period of latency against a free-running sensor; the timer then only runs the watchdog, and
