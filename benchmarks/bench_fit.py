@@ -123,7 +123,9 @@ def run():
             rows.append((name, '12,000', 'not installed (pip install -r '
                          'benchmarks/requirements.txt)', '', '', '', ''))
             continue
-        rows.append((name, '12,000', f'{median * 1e3:.1f} ms ({median / base:.0f}x ours)', '',
+        ratio = median / base
+        shown = f'{ratio:.1f}' if ratio < 10 else f'{ratio:.0f}'     # not "1x" for 1.25x
+        rows.append((name, '12,000', f'{median * 1e3:.1f} ms ({shown}x ours)', '',
                      f'{b:.6f}', f'{a:.4f}', f'{repeats}'))
     rows.append(('truth', '', '', '', f'{TRUTH[0]:.6f}', f'{TRUTH[1]:.4f}', ''))
     return ('First-order PEM fit, and its peers on the same record',

@@ -3,12 +3,14 @@
 import math
 import subprocess
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
@@ -87,9 +89,12 @@ def test_a_measurement_triggered_controller_answers_the_first_measurement(ros):
                    timeout=60.0, message='the loop running')
     assert probe.value(status, 'startup_timeouts') == '0'
     assert probe.value(status, 'lockstep_timeouts') == '0'
-    (reader,) = [info for info in probe.get_subscriptions_info_by_topic('/muscle_state')
-                 if info.node_name == 'pm_muscle_controller']
-    assert reader.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+
+    def controller_reader():
+        return [info for info in probe.get_subscriptions_info_by_topic('/muscle_state')
+                if info.node_name == 'pm_muscle_controller']
+    ros.spin_until(controller_reader, timeout=30.0, message="the controller's reader in the graph")
+    assert controller_reader()[0].qos_profile.reliability == ReliabilityPolicy.RELIABLE
 
 
 def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
@@ -123,25 +128,42 @@ def test_presets_track_a_square_wave_at_4_kg(ros, law):
 
 
 class FakeSensor(Node):
-    """Publishes a constant measurement on a timer until told to stop."""
+    """Publishes a constant measurement on a timer until told to stop.
 
-    def __init__(self, **kwargs):
+    With ``clock`` it also publishes /clock, 10 ms a tick, and stamps the measurements with it:
+    a simulator whose time runs on when its measurements stop.
+    """
+
+    def __init__(self, clock=False, **kwargs):
         super().__init__('fake_sensor', **kwargs)
         self.publisher = self.create_publisher(JointState, 'muscle_state', 10)
-        self.active, self.sent, self.value = True, 0, 0.005
+        self.clock = self.create_publisher(Clock, '/clock', 10) if clock else None
+        self.active, self.sent, self.value, self.ticks = True, 0, 0.005, 0
         self.create_timer(0.01, self._tick)
 
     def _tick(self):
+        self.ticks += 1
+        stamp = Time(sec=self.ticks // 100, nanosec=(self.ticks % 100) * 10_000_000)
         if self.active:
-            self.publisher.publish(JointState(name=['pm_muscle'], position=[self.value],
-                                              velocity=[0.0]))
+            message = JointState(name=['pm_muscle'], position=[self.value], velocity=[0.0])
+            if self.clock is not None:
+                message.header.stamp = stamp
+            self.publisher.publish(message)
             self.sent += 1
+        if self.clock is not None:
+            self.clock.publish(Clock(clock=stamp))
 
 
-def test_watchdog_vents_and_resumes_bumplessly(ros):
+@pytest.mark.parametrize('trigger', ['timer', 'measurement'])
+def test_watchdog_vents_and_resumes_bumplessly(ros, trigger):
     observer = ros.node(LoopObserver)
-    sensor = ros.node(FakeSensor)
-    ros.start('controller', {'reference.mode': 'step', 'reference.amplitude_m': 0.02})
+    # Triggered by measurements on simulated time, the controller counts its periods off
+    # /clock: the watchdog must trip while /clock runs on without measurements.
+    sensor = ros.node(FakeSensor, clock=trigger == 'measurement')
+    parameters = {'reference.mode': 'step', 'reference.amplitude_m': 0.02}
+    if trigger == 'measurement':
+        parameters.update(trigger='measurement', use_sim_time=True)
+    ros.start('controller', parameters)
     ros.spin_until(lambda: len([u for u in observer.commands if u > 0]) > 50,
                    message='control commands')
     sensor.active = False

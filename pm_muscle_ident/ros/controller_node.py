@@ -30,6 +30,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
@@ -38,7 +39,7 @@ from pm_muscle_control.core import laws
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.core.watchdog import Watchdog
 from pm_muscle_ident.files.controller_file import law_from_spec
-from pm_muscle_ident.files.stamps import NS_PER_S
+from pm_muscle_ident.files.stamps import NS_PER_S, serialized_stamp_ns
 from pm_muscle_ident.ros import diagnostics, realtime, topics
 from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
@@ -167,6 +168,13 @@ class ControllerNode(LifecycleNode):
         if trigger not in ('timer', 'measurement'):
             raise ConfigurationError(f"trigger must be 'timer' or 'measurement', got {trigger!r}")
         self._measurement_triggered = trigger == 'measurement'
+        # Triggered by measurements on simulated time, the periods are counted off /clock
+        # (below) and the node can be spun by the EventsExecutor (run_node): its timers on
+        # simulated time fire out of turn across processes.
+        self.periods_from_clock = (self._measurement_triggered
+                                   and self.get_parameter('use_sim_time').value)
+        self._period_ns = int(round(1e9 / rate))
+        self._next_period_ns = None
         self._law = self._reference_generator = None
         self._reference_range = (values['reference.min_m'], values['reference.max_m'])
         self._active = False
@@ -278,7 +286,11 @@ class ControllerNode(LifecycleNode):
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
-        self.create_timer(self._period, self._tick)
+        if self.periods_from_clock:
+            self.create_subscription(ClockMsg, topics.CLOCK, self._on_clock, topics.CLOCK_QOS,
+                                     raw=True)
+        else:
+            self.create_timer(self._period, self._tick)
         self.create_timer(diagnostics.PERIOD_S, self._publish_diagnostics,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -346,6 +358,20 @@ class ControllerNode(LifecycleNode):
         self._watchdog.feed()
         if self._measurement_triggered and self._active:
             self._control()
+
+    def _on_clock(self, data):
+        # The periods of the node's timer, ended as /clock passes them, in the order the
+        # messages come: each multiple of the period since the first /clock is one tick.
+        try:
+            now = serialized_stamp_ns(data)
+        except ValueError:
+            return
+        if self._next_period_ns is None or now < self._next_period_ns - self._period_ns:
+            self._next_period_ns = now + self._period_ns      # the first, or a jump back
+            return
+        while now >= self._next_period_ns:
+            self._next_period_ns += self._period_ns
+            self._tick()
 
     def _on_reference(self, msg):
         low, high = self._reference_range
@@ -500,7 +526,8 @@ def _p99(values):
 
 def main(args=None):
     """Run the node until SIGINT or SIGTERM; return the exit status."""
-    return run_node(ControllerNode, NODE_NAME, args)
+    return run_node(ControllerNode, NODE_NAME, args,
+                    events=lambda node: node.periods_from_clock)
 
 
 if __name__ == '__main__':

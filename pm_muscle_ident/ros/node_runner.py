@@ -28,7 +28,8 @@ def run_node(node_class, name, args=None, events=False):
     37x against 19.6x real time, measured once on a quiet VM; no difference at a slow hour).
     Only for nodes whose timers run on the steady clock: under it, a controller's timers on
     simulated time fired out of turn with its measurements (its watchdog tripped in
-    lockstep).
+    lockstep).  ``events`` may be a function of the created node that decides (the
+    controller: when it counts its periods off /clock instead of a timer).
 
     The signals only set a flag that the spin loop checks between callbacks, and the node is
     destroyed (closing what it writes) before the context shuts down: rclpy's own handlers
@@ -44,6 +45,8 @@ def run_node(node_class, name, args=None, events=False):
     node = None
     try:
         node = node_class()
+        if callable(events):            # the node's configuration decides
+            events = events(node)
         executor = EventsExecutor() if events else SingleThreadedExecutor()
         executor.add_node(node)
         while not stop and rclpy.ok():
