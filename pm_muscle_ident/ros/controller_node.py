@@ -10,9 +10,10 @@ in timer mode, so that a recorded experiment pairs every reference with its meas
 exactly (the RMS of eq. 15).
 
 With ``trigger:=measurement`` the law runs on each measurement instead, which removes up to a
-period of latency against a free-running sensor; the timer then only runs the watchdog, and
-the reference generator runs on the measurements' stamps, so that the reference of a period is
-r(stamp) on whatever clock the node runs (a lockstep experiment need not follow ``/clock``).
+period of latency against a free-running sensor; the timer (on simulated time, the periods
+that /clock passes) then only runs the watchdog, and the reference generator runs on the
+measurements' stamps, so that the reference of a period is r(stamp) on whatever clock the node
+runs (a lockstep experiment need not follow ``/clock``).
 
 Safety: when no ``muscle_state`` has arrived for ``watchdog_periods`` control periods in a row
 the valve is vented (0 V) and the diagnostics report ERROR; when measurements return the law
@@ -362,6 +363,7 @@ class ControllerNode(LifecycleNode):
     def _on_clock(self, data):
         # The periods of the node's timer, ended as /clock passes them, in the order the
         # messages come: each multiple of the period since the first /clock is one tick.
+        # (/clock's Time sits where a header's stamp does.)
         try:
             now = serialized_stamp_ns(data)
         except ValueError:
@@ -369,8 +371,12 @@ class ControllerNode(LifecycleNode):
         if self._next_period_ns is None or now < self._next_period_ns - self._period_ns:
             self._next_period_ns = now + self._period_ns      # the first, or a jump back
             return
-        while now >= self._next_period_ns:
-            self._next_period_ns += self._period_ns
+        if now < self._next_period_ns:
+            return
+        passed = (now - self._next_period_ns) // self._period_ns + 1
+        self._next_period_ns += passed * self._period_ns
+        # A jump ahead trips the watchdog, but does not burst one vent per period skipped.
+        for _ in range(min(passed, self._watchdog.periods + 1)):
             self._tick()
 
     def _on_reference(self, msg):
