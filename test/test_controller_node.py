@@ -321,9 +321,14 @@ def test_reset_restarts_the_reference_and_gains_change_at_run_time(ros):
         Parameter('pid.kp', value=0.0), Parameter('pid.ki', value=0.0),
         Parameter('pid.kd', value=0.0)])
     assert all(r.successful for r in results), [r.reason for r in results]
+    # The observer may still be taking commands from before the change (the loop runs far
+    # ahead of real time): the output must come to hold, and stay held.
     changed_at = len(observer.commands)
-    ros.spin_until(lambda: len(observer.commands) > changed_at + 50, message='new gains')
-    assert len(set(observer.commands[-40:])) == 1
+    ros.spin_until(lambda: len(observer.commands) > changed_at + 50
+                   and len(set(observer.commands[-40:])) == 1, message='the output held')
+    held_at = len(observer.commands)
+    ros.spin_until(lambda: len(observer.commands) > held_at + 50, message='more commands')
+    assert len(set(observer.commands[held_at - 40:])) == 1
     assert ros.get_parameters('pm_muscle_controller', ['pid.kp', 'pid.ki']) == [0.0, 0.0]
 
 
