@@ -24,10 +24,22 @@ def stamp_seconds(message):
     return stamp_ns(message) / NS_PER_S
 
 
+_CDR_BYTE_ORDERS = {b'\x00\x01': '<', b'\x00\x00': '>'}
+
+
+def cdr_byte_order(data):
+    """Return the struct byte order ('<' or '>') of XCDR1 plain CDR bytes, or None.
+
+    The first two bytes of a serialized message are its encapsulation: 0x0001 little endian,
+    0x0000 big endian; anything else (XCDR2, a parameter list) is not plain CDR.
+    """
+    return _CDR_BYTE_ORDERS.get(bytes(data[:2]))
+
+
 def serialized_stamp_ns(data):
     """Return the header stamp [ns] of a serialized (CDR) message that starts with a Header."""
-    if len(data) < 12 or data[1] not in (0, 1):
+    order = cdr_byte_order(data)
+    if len(data) < 12 or order is None:
         raise ValueError('not a CDR-serialized message with a header')
-    order = '<' if data[1] == 1 else '>'
     sec, nanosec = struct.unpack_from(order + 'iI', data, 4)
     return sec * NS_PER_S + nanosec

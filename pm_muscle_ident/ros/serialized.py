@@ -25,6 +25,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from pm_muscle_ident.files.stamps import cdr_byte_order
+
 _FORMATS = {'int8': 'b', 'uint8': 'B', 'int16': 'h', 'uint16': 'H', 'int32': 'i',
             'uint32': 'I', 'int64': 'q', 'uint64': 'Q', 'float': 'f', 'double': 'd'}
 # Two values per field kind that no padding or neighbouring field is likely to hold.
@@ -47,7 +49,7 @@ class PatchedMessage:
     def __init__(self, message, fields):
         """Serialize ``message`` and locate ``fields`` in its bytes (ValueError if one is not)."""
         self._bytes = bytearray(serialize_message(message))
-        byte_order = {b'\x00\x01': '<', b'\x00\x00': '>'}.get(bytes(self._bytes[:2]))
+        byte_order = cdr_byte_order(self._bytes)
         if byte_order is None:
             raise ValueError(f'unknown CDR encapsulation {bytes(self._bytes[:2])!r}')
         self._fields = []
@@ -131,8 +133,6 @@ def _set(parent, name, index, value):
         getattr(parent, name)[index] = value
 
 
-_BYTE_ORDERS = {b'\x00\x01': '<', b'\x00\x00': '>'}
-"""XCDR1 plain CDR encapsulations: little and big endian."""
 _LENGTH = {order: struct.Struct(order + 'I') for order in '<>'}
 _STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
 _DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
@@ -147,7 +147,7 @@ def read_joint_state(data):
     Raises ValueError if ``data`` is not a JointState whose strings and sequences up to its
     positions fit in it (the velocities and efforts after them are not read).
     """
-    order = _BYTE_ORDERS.get(bytes(data[:2]))
+    order = cdr_byte_order(data)
     if order is None:
         message = _deserialize(data, JointState)
         stamp = message.header.stamp
@@ -155,15 +155,16 @@ def read_joint_state(data):
     try:
         sec, nanosec = _STAMP[order].unpack_from(data, 4)
         length = _LENGTH[order]
-        offset = _skip_string(data, 12, length)                        # header.frame_id
-        names, = length.unpack_from(data, _aligned(offset, 4))
-        offset = _aligned(offset, 4) + 4
+        # Every length and count is a 4-byte integer: aligned to 4 after each string.
+        offset = _aligned(_skip_string(data, 12, length), 4)          # past header.frame_id
+        names, = length.unpack_from(data, offset)
         if names > len(data) // 4:
             raise ValueError(f'{names} names cannot fit in {len(data)} bytes')
+        offset += 4
         for _ in range(names):
-            offset = _skip_string(data, _aligned(offset, 4), length)
-        count, = length.unpack_from(data, _aligned(offset, 4))
-        start = _aligned(_aligned(offset, 4) + 4, 8)
+            offset = _aligned(_skip_string(data, offset, length), 4)
+        count, = length.unpack_from(data, offset)
+        start = _aligned(offset + 4, 8)
         if start + 8 * count > len(data):
             raise ValueError(f'{count} positions do not fit in {len(data)} bytes')
         position = struct.unpack_from(f'{order}{count}d', data, start)
@@ -174,7 +175,7 @@ def read_joint_state(data):
 
 def read_float64(data):
     """Return the value of a serialized std_msgs/Float64 (ValueError if it is not one)."""
-    order = _BYTE_ORDERS.get(bytes(data[:2]))
+    order = cdr_byte_order(data)
     if order is None:
         return _deserialize(data, Float64).data
     try:
