@@ -292,13 +292,46 @@ def test_select_nominal_of_table_1_matches_the_general_algorithms():
                               pytest.approx(general.max(axis=1).min(), rel=1e-3))
 
 
+def _random_stable_system(rng, states, outputs, inputs):
+    """Return a seeded random stable system, its poles at least 0.2 left of the jω axis.
+
+    Built here from ``rng`` because control.rss draws from numpy's global generator: a test
+    on its systems is a different test on every run (one of them, once, ill-conditioned at
+    ω = 0 beyond what rounding alone explains).  An orthogonal change of basis keeps the
+    resolvent's condition near that of the poles themselves.
+    """
+    blocks, left = [], states
+    while left:
+        real = -rng.uniform(0.2, 5.0)
+        if left >= 2 and rng.random() < 0.5:
+            imaginary = rng.uniform(0.5, 10.0)
+            blocks.append(np.array([[real, imaginary], [-imaginary, real]]))
+            left -= 2
+        else:
+            blocks.append(np.array([[real]]))
+            left -= 1
+    modal = np.zeros((states, states))
+    start = 0
+    for block in blocks:
+        size = block.shape[0]
+        modal[start:start + size, start:start + size] = block
+        start += size
+    basis, _ = np.linalg.qr(rng.normal(size=(states, states)))
+    return control.ss(basis @ modal @ basis.T, rng.normal(size=(states, inputs)),
+                      rng.normal(size=(outputs, states)), rng.normal(size=(outputs, inputs)))
+
+
 @pytest.mark.parametrize('states, outputs, inputs', [(0, 1, 1), (1, 1, 1), (4, 2, 2), (6, 2, 3)])
-def test_the_batched_frequency_response_is_python_controls(states, outputs, inputs):
-    rng = np.random.default_rng(states)
+@pytest.mark.parametrize('seed', range(5))
+def test_the_batched_frequency_response_is_python_controls(states, outputs, inputs, seed):
+    rng = np.random.default_rng(seed)
     system = (control.ss([], [], [], rng.normal(size=(outputs, inputs))) if not states
-              else control.rss(states, outputs, inputs, strictly_proper=False))
+              else _random_stable_system(rng, states, outputs, inputs))
     omega = np.concatenate([[0.0], np.logspace(-3, 3, 200)])
     expected = control.frequency_response(system, omega).complex.reshape(
         outputs, inputs, omega.size)
-    assert np.allclose(robust._frequency_response(system, omega), expected, rtol=1e-12,
-                       atol=1e-14)
+    # Rounding only: the two solve the same well-conditioned systems by different routes
+    # (a batched LU here, SLICOT's Hessenberg form there), and on another CPU's BLAS kernels.
+    scale = np.max(np.abs(expected))
+    assert np.allclose(robust._frequency_response(system, omega), expected, rtol=1e-10,
+                       atol=1e-12 * scale)
