@@ -21,6 +21,32 @@ def synthetic(system, samples=12000, noise=5e-5, seed=0):
     return u, y + np.random.default_rng(seed).normal(0.0, noise, samples)
 
 
+@pytest.mark.parametrize('seed', [2, 11, 12])
+def test_a_noise_model_at_the_unit_circle_still_converges(seed):
+    # White output noise makes the ARMAX noise model C = A, whose root 1 − a·Ts lies a step
+    # from the unit circle; on these records (60 s, a 0.5 s PRBS clock) the minimizer used to
+    # step past it into an unstable predictor and crawl there until its 2000 evaluations ran
+    # out.  A step that leaves the predictor unstable is now a failed step.
+    truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
+    u = prbs(6000, clock_period=50, levels=(0.0, 10.0), seed=3)
+    y = np.asarray(control.forced_response(truth, U=u).outputs).ravel()
+    y = y + np.random.default_rng(seed).normal(0.0, 2e-5, u.size)
+    result = fit_pem(u, y, TS)
+    b, a = first_order_coefficients(result.continuous)
+    assert b == pytest.approx(0.001464, rel=0.01) and a == pytest.approx(0.3376, rel=0.01)
+    assert abs(result.c[0]) <= 1.0
+
+
+def test_an_unstable_predictor_is_an_infinite_error():
+    u, y = synthetic(control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh'), 2000)
+    errors = _PredictionErrors(u - u.mean(), y - y.mean(), 1)
+    assert np.all(np.isfinite(errors.residuals(np.array([-0.99, 1e-5, -0.999, 0.0]))))
+    assert np.all(np.isinf(errors.residuals(np.array([-0.99, 1e-5, -1.001, 0.0]))))
+    second = _PredictionErrors(u - u.mean(), y - y.mean(), 2)
+    # C = (1 − 0.5 q⁻¹)(1 − 1.2 q⁻¹): one root outside.
+    assert np.all(np.isinf(second.residuals(np.array([0.0, 0.0, 0.0, 0.0, -1.7, 0.6, 0.0]))))
+
+
 def test_recovers_a_known_first_order_system_from_noisy_data():
     # Table 1's G2 in SI (m/V), discretized by ZOH: the continuous b and a come back.
     truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')

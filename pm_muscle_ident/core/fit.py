@@ -19,8 +19,6 @@ import math
 
 import control
 import numpy as np
-import scipy.linalg
-import scipy.linalg.lapack
 import scipy.signal
 
 from pm_muscle_control.core.robust import d2c
@@ -114,33 +112,59 @@ class _PredictionErrors:
         # The first n errors lack their past samples: leave them out rather than let them
         # bias d.
         self._output = y[n:]
-        self._regressors = np.array([y[n - i:n - i + count] for i in range(1, n + 1)]
-                                    + [-u[n - i:n - i + count] for i in range(1, n + 1)]
-                                    + [-np.ones(count)])
+        # Rows a, b, c, d as θ orders them: the c rows (the delayed errors) are filled in for
+        # each Jacobian, the others are the regressors of the equation error.
+        self._columns = np.vstack([[y[n - i:n - i + count] for i in range(1, n + 1)],
+                                   [-u[n - i:n - i + count] for i in range(1, n + 1)],
+                                   np.zeros((n, count)), -np.ones((1, count))])
+        self._linear = np.r_[0:2 * n, 3 * n]            # the rows the equation error is linear in
+        self._regressors = self._columns[self._linear]
+        self._denominator = np.ones(n + 1)
         self._theta = self._errors = None
 
-    def _split(self, theta):
-        n = self._n
-        return theta[:2 * n], theta[2 * n:3 * n], theta[3 * n]
+    def _filter(self, theta, signals):
+        """Return ``signals`` filtered by 1/C(q) of ``theta`` (along the last axis)."""
+        self._denominator[1:] = theta[2 * self._n:3 * self._n]
+        return scipy.signal.lfilter(_ONE, self._denominator, signals)
 
     def residuals(self, theta):
         """Return ε(θ)."""
         if self._theta is not None and np.array_equal(theta, self._theta):
             return self._errors
-        ab, c, d = self._split(theta)
-        equation_error = self._output + np.r_[ab, d] @ self._regressors
-        self._errors = scipy.signal.lfilter([1.0], np.r_[1.0, c], equation_error)
-        self._theta = np.array(theta)
+        theta = np.array(theta, dtype=float)
+        if _predictor_stable(theta[2 * self._n:3 * self._n]):
+            equation_error = self._output + theta[self._linear] @ self._regressors
+            self._errors = self._filter(theta, equation_error)
+        else:
+            self._errors = np.full(self._output.size, np.inf)
+        self._theta = theta
         return self._errors
 
     def jacobian(self, theta):
         """Return ∂ε/∂θ, columns in the order of θ (a, b, c, d)."""
         errors = self.residuals(theta)
-        _, c, _ = self._split(theta)
-        n, count = self._n, errors.size
-        delayed = [-np.r_[np.zeros(i), errors[:count - i]] for i in range(1, n + 1)]
-        columns = np.vstack([self._regressors[:2 * n], delayed, self._regressors[2 * n:]])
-        return scipy.signal.lfilter([1.0], np.r_[1.0, c], columns, axis=1).T
+        n = self._n
+        for i in range(1, n + 1):
+            row = self._columns[2 * n + i - 1]
+            row[:i] = 0.0
+            np.negative(errors[:errors.size - i], out=row[i:])
+        return self._filter(self._theta, self._columns).T
+
+
+_ONE = np.ones(1)
+
+
+def _predictor_stable(c):
+    """Return whether C(q) = 1 + c1 q⁻¹ + … has every root inside the unit circle.
+
+    The predictor filters by 1/C: outside, ε grows without bound along the record, and
+    with white output noise C's root sits next to the plant's pole, at 1 − a·Ts, a step from
+    the circle.  The minimizer treats such a θ as a failed step (as MATLAB's pem keeps the
+    predictor stable).
+    """
+    if c.size == 1:
+        return abs(c[0]) < 1.0
+    return bool(np.all(np.abs(np.roots(np.r_[1.0, c])) < 1.0))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -157,39 +181,39 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
     """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
 
     MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) in outline, with its stopping
-    tests: Moré's column scaling (the largest column norms of the Jacobian so far), each step
-    from the QR factor of [J, ε] and a damped (2p × p) least-squares problem; the damping is
-    adapted by the ratio of actual to predicted reduction by Nielsen's rule, where MINPACK
-    adjusts a trust radius.  It stops
+    tests: Moré's column scaling D (the largest column norms of the Jacobian so far), each
+    step solving (JᵀJ + λD²)·δ = −Jᵀε; the damping λ is adapted by the ratio of actual to
+    predicted reduction by Nielsen's rule, where MINPACK adjusts a trust radius.  It stops
     when the scaled step is within ``xtol`` of the scaled θ, when both the actual and the
     predicted relative reductions are within ``ftol``, or when ε is within ``gtol`` (cosine)
-    of orthogonal to every column of J.  On a fit's few parameters and thousands of samples
-    MINPACK's own QR costs more than the filters of ε and J; one LAPACK QR per iteration
-    takes a fraction of that (measured in benchmarks/bench_fit.py), to the same minimum.
+    of orthogonal to every column of J.  MINPACK factors J itself (a QR of thousands of
+    rows per iteration); on a fit's few parameters the normal equations are a p × p
+    product, solved after the scaling D⁻¹(JᵀJ)D⁻¹ has brought their diagonal to one, to the
+    same minimum (tested against MINPACK; measured in benchmarks/bench_fit.py).
     Raises FitError if ``max_evaluations`` of ``residuals`` do not reach a stopping test.
     """
     x = np.array(start, dtype=float)
     count = x.size
+    identity = np.eye(count)
     errors = residuals(x)
     cost = float(errors @ errors)
     evaluations, damping, scale = 1, 1e-3, np.zeros(count)
     while True:
-        J = jacobian(x)
-        norms = np.sqrt(np.einsum('ij,ij->j', J, J))
-        scale = np.maximum(scale, norms)
+        columns = np.ascontiguousarray(jacobian(x).T)     # a row per parameter
+        gram, gradient = columns @ columns.T, columns @ errors
+        scale = np.maximum(scale, np.sqrt(np.diag(gram)))
         scale[scale == 0.0] = 1.0
-        factor = scipy.linalg.lapack.dgeqrf(np.column_stack([J, errors]))[0]
-        R, projected = np.triu(factor[:count, :count]), factor[:count, count]
-        gradient = R.T @ projected
         if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
             return Minimum(x, errors, evaluations)
+        scaled_gram = gram / np.outer(scale, scale)
+        scaled_gradient = gradient / scale
         while True:
             if evaluations >= max_evaluations:
                 raise FitError('the prediction-error minimization did not converge in '
                                f'{max_evaluations} evaluations')
-            system = np.vstack([R, math.sqrt(damping) * np.diag(scale)])
-            step = np.linalg.lstsq(system, np.r_[-projected, np.zeros(count)], rcond=None)[0]
-            predicted = float(projected @ projected - np.sum((projected + R @ step) ** 2))
+            step = -np.linalg.solve(scaled_gram + damping * identity, scaled_gradient) / scale
+            # |ε + Jδ|² = cost + 2·gᵀδ + δᵀJᵀJδ, which the step lowers by this much.
+            predicted = -float(2.0 * gradient @ step + step @ gram @ step)
             trial = x + step
             trial_errors = residuals(trial)
             evaluations += 1
