@@ -64,9 +64,10 @@ def test_simulate_is_the_lockstep_loop_on_the_plant():
 
 
 def test_sweep_point_of_the_paper_hinf_is_steady_and_accurate():
-    status, settled, whole = sweep.run_point('hinf', 4.0, 5.0)
-    assert status == sweep.STABLE
-    assert settled < 0.3e-3 < whole
+    point = sweep.run_point('hinf', 4.0, 5.0)
+    assert point.status == sweep.STABLE
+    assert point.rms_settled < 0.3e-3 < point.rms_whole
+    assert 0.0 < point.hunting < sweep.OSCILLATION_LIMIT_M
 
 
 def test_stability_criterion_tells_hunting_a_limit_cycle_an_offset_and_saturation():
@@ -78,6 +79,11 @@ def test_stability_criterion_tells_hunting_a_limit_cycle_an_offset_and_saturatio
     def status(y, u=mid):
         return sweep.classify(LoopRecord(t, reference, y, u), test)
     assert status(reference + 1e-5) == sweep.STABLE
+    # The amplitude the criterion judges: the steady windows' largest peak to peak, the
+    # start-up's half-period left out.
+    hunt = reference + np.where(t < 10.0, 3e-3, 0.7e-3) * np.sin(5 * t)
+    assert sweep.hunting(LoopRecord(t, reference, hunt, mid), test) == pytest.approx(
+        1.4e-3, rel=0.02)
     # A slow loop still creeping towards the reference, and a hunting under 1 mm p-p.
     assert status(reference - 2e-3 * np.exp(-t / 5.0)) == sweep.STABLE
     assert status(reference + 0.7e-3 * np.sin(5 * t)) == sweep.STABLE
@@ -95,14 +101,16 @@ def test_stability_criterion_tells_hunting_a_limit_cycle_an_offset_and_saturatio
 
 def test_sweep_runs_every_point_in_parallel():
     result = sweep.sweep({'hinf': 'hinf', 'pid': 'pid'}, loads_kg=(2.0, 8.0),
-                         supplies_bar=(4.0,), test=sweep.SweepTest(samples=1500),
+                         supplies_bar=(4.0,), test=sweep.SweepTest(samples=2100),
                          processes=2)
     for law in ('hinf', 'pid'):
         assert result.stable[law].shape == (2, 1)
         assert np.all(np.isfinite(result.rms_whole[law]))
     assert result.models[0][0] is not None and result.models[1][0] is not None
-    single = sweep.run_point('hinf', 8.0, 4.0, sweep.SweepTest(samples=1500))
-    assert result.rms_whole['hinf'][1, 0] == pytest.approx(single[2])
+    single = sweep.run_point('hinf', 8.0, 4.0, sweep.SweepTest(samples=2100))
+    assert result.rms_whole['hinf'][1, 0] == pytest.approx(single.rms_whole)
+    assert math.isfinite(single.hunting)        # one steady window in 21 s
+    assert result.hunting['hinf'][1, 0] == pytest.approx(single.hunting)
 
 
 @pytest.mark.parametrize('first, second', [
@@ -145,8 +153,8 @@ def test_every_point_inside_the_guaranteed_ball_is_stable_where_the_rig_was_cali
     promised, refused = _paper_hinf_guarantee(conditions)
     assert len(promised) >= 5 and (30.0, 2.0) in refused     # the test is not vacuous
     for load, bar in promised:
-        status, _, _ = sweep.run_point('hinf', load, bar, sweep.SweepTest(samples=4000))
-        assert status == sweep.STABLE, (load, bar)
+        point = sweep.run_point('hinf', load, bar, sweep.SweepTest(samples=4000))
+        assert point.status == sweep.STABLE, (load, bar)
 
 
 def test_friction_breaks_the_linear_guarantee_at_heavy_load_and_high_pressure():
@@ -156,5 +164,7 @@ def test_friction_breaks_the_linear_guarantee_at_heavy_load_and_high_pressure():
     promised, _ = _paper_hinf_guarantee([(15.0, 6.0)])
     assert promised == [(15.0, 6.0)]
     test = sweep.SweepTest(samples=4000)
-    assert sweep.run_point('hinf', 15.0, 6.0, test)[0] == sweep.UNSTABLE
-    assert sweep.run_point('hinf', 15.0, 6.0, test, effects.IDEAL)[0] == sweep.STABLE
+    rig = sweep.run_point('hinf', 15.0, 6.0, test)
+    ideal = sweep.run_point('hinf', 15.0, 6.0, test, effects.IDEAL)
+    assert rig.status == sweep.UNSTABLE and rig.hunting >= sweep.OSCILLATION_LIMIT_M
+    assert ideal.status == sweep.STABLE and ideal.hunting < 0.5 * rig.hunting

@@ -101,7 +101,11 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
         # realistic rig is listed, and stable on the ideal model (the theorem's linear plant).
         broken = np.array(entry['guaranteed']) & (status == 'unstable')
         assert len(entry['guarantee_broken']) == int(broken.sum()), law
-        assert all(ideal == 'stable' for _, _, ideal in entry['guarantee_broken']), law
+        assert all(ideal == 'stable' for _, _, ideal, _ in entry['guarantee_broken']), law
+        # Every point's hunting is kept, and the criterion's verdict follows from it.
+        hunting = np.array(entry['hunting_m'], dtype=float)
+        assert hunting.shape == (2, 2) and np.all(hunting > 0.0), law
+        assert np.all(status[hunting >= 1.5e-3] == 'unstable'), law
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     assert ideal['model'] == 'ideal' and len(ideal['table_1']) == 9
     assert set(ideal['rms_mm']['case1']) == set(LAWS)

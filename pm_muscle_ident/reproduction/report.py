@@ -18,7 +18,8 @@ from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_ident.reproduction.formatting import polynomial
-from pm_muscle_ident.reproduction.sweep import OUT_OF_REACH, STABLE, UNSTABLE
+from pm_muscle_ident.reproduction.sweep import (OSCILLATION_LIMIT_M, OUT_OF_REACH, STABLE,
+                                                UNSTABLE)
 from pm_muscle_sim.model import effects as effects_model, paper, units
 
 LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
@@ -157,12 +158,17 @@ def _figure_sweep(sweep, path):
         status = np.array(sweep['controllers'][law]['status'], dtype=object)
         image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r',
                           norm=LogNorm(vmin=low, vmax=max(high, low * 1.01)))
+        hunting = sweep['controllers'][law].get('hunting_m')
         for (i, j), value in np.ndenumerate(status):
             if value == UNSTABLE:
-                ax.plot(j, i, 'x', color='cyan', markersize=8, markeredgewidth=2)
+                ax.plot(j, i - 0.12, 'x', color='cyan', markersize=6, markeredgewidth=1.5)
             elif value == OUT_OF_REACH:
-                ax.plot(j, i, 'o', color='grey', markersize=6, fillstyle='none')
-        ax.set_title(f'{law}: settled RMS [mm]\nx unstable, o out of reach', fontsize=9)
+                ax.plot(j, i - 0.12, 'o', color='grey', markersize=5, fillstyle='none')
+            if hunting is not None and hunting[i][j] is not None:
+                ax.text(j, i + 0.3, f'{units.m_to_mm(hunting[i][j]):.1f}', ha='center',
+                        va='center', fontsize=4.5, color='tab:blue')
+        ax.set_title(f'{law}: settled RMS [mm] (colour), hunting p-p [mm] (figures)\n'
+                     'x unstable, o out of reach', fontsize=8)
         _grid_axes(ax, loads, supplies)
         fig.colorbar(image, ax=ax, shrink=0.85)
     fig.tight_layout()
@@ -177,6 +183,45 @@ GUARANTEE_CLASSES = (
     ('unstable', '#d62728'),
     ('guaranteed but unstable', '#000000'),
 )
+
+
+def _mm_range(values):
+    low, high = units.m_to_mm(min(values)), units.m_to_mm(max(values))
+    return f'{low:.2f}' if f'{low:.2f}' == f'{high:.2f}' else f'{low:.2f}–{high:.2f}'
+
+
+def _hunting_text(sweep):
+    """Say, from the sweep's measured amplitudes, where the criterion's 1.5 mm lies."""
+    loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
+    table_1 = [(loads.index(load), supplies.index(bar)) for load, bar in paper.CONDITIONS
+               if load in loads and bar in supplies]
+    parts, unstable, highest = [], [], 0.0
+    for law, entry in sweep['controllers'].items():
+        if 'hunting_m' not in entry:
+            return ''
+        hunting = np.array([[math.nan if v is None else v for v in row]
+                            for row in entry['hunting_m']], dtype=float)
+        status = np.array(entry['status'], dtype=object)
+        at_table_1 = [hunting[i, j] for i, j in table_1 if math.isfinite(hunting[i, j])]
+        if at_table_1:
+            parts.append(f'{law} {_mm_range(at_table_1)} mm')
+            highest = max(highest, max(at_table_1))
+        unstable += [v for v in hunting[status == UNSTABLE] if v >= OSCILLATION_LIMIT_M]
+    if not parts:
+        return ''
+    text = ("No law settles exactly on the realistic rig: with integral action the braid's "
+            'friction, whose breakaway force grows with the pressure, makes it hunt, the more '
+            "the higher the supply pressure and the load. Peak to peak (the potentiometer's "
+            f"noise included), at the {len(table_1)} of Table 1's conditions on the grid: "
+            f'{"; ".join(parts)}')
+    if unstable:
+        where = ("above the hunting at the paper's conditions" if highest < OSCILLATION_LIMIT_M
+                 else "which some of the paper's conditions cross")
+        text += (f'; at the points it makes unstable {_mm_range(unstable)} mm. The '
+                 f'{units.m_to_mm(OSCILLATION_LIMIT_M):g} mm is a line drawn on that continuum, '
+                 f"{where}, not a gap between two kinds of motion (the ideal model's hunting "
+                 'at the points where the guarantee is broken is given below)')
+    return text + '.'
 
 
 def guarantee_classes(sweep, law):
@@ -526,10 +571,10 @@ def _sweep_section(sweep):
         'cycle above that amplitude, or a divergence), or its mean misses the reference by 3 mm '
         'or more with the valve not saturated; **out of reach** if it misses by 3 mm or more '
         'with the valve at a limit for 90 % of the window (the muscle cannot lift the load to '
-        'the reference: a static limit, not instability); **stable** otherwise — the '
-        "stick-slip hunting of the rig's friction (up to 1.03 mm peak to peak at Table 1's "
-        'conditions) counts as stable, the limit cycles of a lost stability measure 1.9 mm and '
-        'more (`pm_muscle_ident/reproduction/sweep.py`).')
+        'the reference: a static limit, not instability); **stable** otherwise: a bounded '
+        'hunting under 1.5 mm counts as stable (`pm_muscle_ident/reproduction/sweep.py`).')
+    add('')
+    add(_hunting_text(sweep))
     add('')
     rows = []
     for law, entry in sweep['controllers'].items():
@@ -587,11 +632,13 @@ def _sweep_section(sweep):
         if not broken:
             add(f'- {law}: no point inside the ball is unstable.')
             continue
-        linear = [f'{load:g} kg {bar:g} bar' for load, bar, status in broken
+        linear = [f'{load:g} kg {bar:g} bar' for load, bar, status, *_ in broken
                   if status != STABLE]
+        ideal_hunting = [point[3] for point in broken if len(point) > 3 and point[3] is not None]
         add(f'- {law}: unstable inside the ball at '
-            + ', '.join(f'{load:g} kg {bar:g} bar' for load, bar, _ in broken)
+            + ', '.join(f'{load:g} kg {bar:g} bar' for load, bar, *_ in broken)
             + f'; the ideal model is stable at {len(broken) - len(linear)} of {len(broken)}'
+            + (f' (hunting {_mm_range(ideal_hunting)} mm there)' if ideal_hunting else '')
             + (": there the rig's friction, not the linear loop, makes the law hunt above "
                'the 1.5 mm of the criterion (a stick-slip limit cycle, which a linear '
                'guarantee does not cover)' if len(linear) < len(broken) else '')

@@ -340,11 +340,12 @@ class Reproduction:
             for i, j in zip(*np.nonzero(guaranteed[law])):
                 if result.status[law][i, j] == sweep_core.UNSTABLE:
                     load, bar = result.loads_kg[i], result.supplies_bar[j]
-                    ideal, _, _ = sweep_core.run_point(specs[law], load, bar, test,
-                                                       effects_model.IDEAL)
-                    broken[law].append([float(load), float(bar), ideal])
+                    ideal = sweep_core.run_point(specs[law], load, bar, test,
+                                                 effects_model.IDEAL)
+                    broken[law].append([float(load), float(bar), ideal.status,
+                                        float(f'{ideal.hunting:.6g}')])
                     self.log(f'{prefix} {law} unstable inside the guaranteed ball at {load:g} '
-                             f'kg {bar:g} bar; on the ideal model: {ideal}')
+                             f'kg {bar:g} bar; on the ideal model: {ideal.status}')
         document = {'model': 'realistic', 'effects': dataclasses.asdict(effects_model.REALISTIC),
                     'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
                     'test': dataclasses.asdict(test), 'nominal': nominal_name,
@@ -363,7 +364,8 @@ class Reproduction:
                                      for load, bar, status in result.boundary[law]],
                         'guarantee_broken': broken[law],
                         'rms_settled_m': _rounded(result.rms_settled[law]),
-                        'rms_whole_m': _rounded(result.rms_whole[law])} for law in specs}}
+                        'rms_whole_m': _rounded(result.rms_whole[law]),
+                        'hunting_m': _rounded(result.hunting[law])} for law in specs}}
         _replace(self.folder / 'sweep.yaml',
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 

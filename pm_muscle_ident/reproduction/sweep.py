@@ -9,10 +9,12 @@ rather than the loop's response at its operating point):
 * **unstable**: the record holds a non-finite sample, or in a window the contraction less its
   linear trend varies by 1.5 mm peak to peak or more (a limit cycle above that amplitude, or a
   divergence), or its mean misses the reference by 3 mm or more while the valve is not
-  saturated.  1.5 mm lies between the stick-slip hunting that the realistic rig's friction
-  causes where the loop is stable (up to 1.03 mm peak to peak with the paper's H∞ law and PID
-  at Table 1's nine conditions, measured) and the limit cycles where it has lost stability
-  (1.9 mm and more at 30-40 kg, the valve swinging over 2 V and more);
+  saturated.  On the realistic rig a loop with integral action never settles exactly: the
+  braid's friction, whose breakaway force grows with the pressure, makes it hunt, and the
+  hunting grows with the supply pressure and the load.  1.5 mm is a line drawn on that
+  continuum above the hunting at Table 1's conditions, not a gap between two kinds of
+  motion; every point's amplitude is kept (:attr:`PointResult.hunting`) and the report
+  quotes the measured ones;
 * **out of reach**: the mean misses the reference by 3 mm or more with the valve command at
   one of its limits for at least 90 % of the window: the muscle cannot reach the reference
   under that load and supply (a static limit of the rig, not a stability failure);
@@ -34,6 +36,7 @@ import dataclasses
 import math
 import multiprocessing
 import os
+import typing
 
 import control
 import numpy as np
@@ -78,33 +81,62 @@ def _params(load_kg, supply_bar, effects):
                            effects=effects)
 
 
+class PointResult(typing.NamedTuple):
+    """One grid point's outcome: its status, settled and whole-run RMS [m], hunting [m].
+
+    ``hunting`` is the largest peak-to-peak variation of the contraction less its linear
+    trend over the steady windows (NaN if the record is not finite): the amplitude the
+    criterion compares with 1.5 mm.
+    """
+
+    status: str
+    rms_settled: float
+    rms_whole: float
+    hunting: float
+
+
 def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model.REALISTIC):
-    """Return (status, settled RMS [m], whole-run RMS [m]) of ``spec`` at one condition."""
+    """Return the :class:`PointResult` of ``spec`` at one condition."""
     reference = ReferenceGenerator('square', test.amplitude_m, test.offset_m, test.period_s, 0.0)
     record = simulate_loop(law_from_spec(spec, SAMPLE_TIME), reference, test.samples,
                            _params(load_kg, supply_bar, effects),
                            sensor=PotentiometerParameters())
     mask = settled_mask(record.reference, SAMPLE_TIME, SETTLE_S)
     finite = np.all(np.isfinite(record.contraction))
-    return (classify(record, test),
-            rms_error(record.reference, record.contraction, mask) if finite else math.nan,
-            rms_error(record.reference, record.contraction) if finite else math.nan)
+    return PointResult(classify(record, test),
+                       rms_error(record.reference, record.contraction, mask) if finite
+                       else math.nan,
+                       rms_error(record.reference, record.contraction) if finite else math.nan,
+                       hunting(record, test))
+
+
+def _steady_windows(record, test):
+    """Yield (contraction less its linear trend, contraction, reference, voltage) per window."""
+    half = int(round(0.5 * test.period_s / SAMPLE_TIME))
+    window = int(round(STEADY_WINDOW_S / SAMPLE_TIME))
+    t = np.arange(window) * SAMPLE_TIME
+    for end in range(2 * half, record.time.size + 1, half):
+        y = record.contraction[end - window:end]
+        trend = np.polyval(np.polyfit(t, y, 1), t)
+        yield (y - trend, y, record.reference[end - window:end],
+               record.voltage[end - window:end])
+
+
+def hunting(record, test):
+    """Return the largest peak-to-peak of the detrended contraction over the steady windows."""
+    if not np.all(np.isfinite(record.contraction)):
+        return math.nan
+    return max((float(np.ptp(detrended)) for detrended, *_ in _steady_windows(record, test)),
+               default=math.nan)
 
 
 def classify(record, test):
     """Return the point's status by the criterion of the module's docstring."""
-    half = int(round(0.5 * test.period_s / SAMPLE_TIME))
-    window = int(round(STEADY_WINDOW_S / SAMPLE_TIME))
-    t = np.arange(window) * SAMPLE_TIME
     if not np.all(np.isfinite(record.contraction)):
         return UNSTABLE
     status = STABLE
-    for end in range(2 * half, record.time.size + 1, half):
-        y = record.contraction[end - window:end]
-        r = record.reference[end - window:end]
-        u = record.voltage[end - window:end]
-        trend = np.polyval(np.polyfit(t, y, 1), t)
-        if np.ptp(y - trend) >= OSCILLATION_LIMIT_M:
+    for detrended, y, r, u in _steady_windows(record, test):
+        if np.ptp(detrended) >= OSCILLATION_LIMIT_M:
             return UNSTABLE
         if abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
             at_limit = np.mean((u <= 0.01) | (u >= valve.MAX_VOLTAGE - 0.01))
@@ -130,9 +162,9 @@ def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
 class SweepResult:
     """The grid's outcome.
 
-    ``status``, ``rms_settled`` and ``rms_whole`` map a controller to arrays over (load,
-    supply); ``models`` is the (load, supply) array of local (b, a) or None; ``boundary`` maps
-    a controller to the refinement points [(load, supply, status)].
+    ``status``, ``rms_settled``, ``rms_whole`` and ``hunting`` map a controller to arrays over
+    (load, supply); ``models`` is the (load, supply) array of local (b, a) or None;
+    ``boundary`` maps a controller to the refinement points [(load, supply, status)].
     """
 
     loads_kg: tuple
@@ -140,6 +172,7 @@ class SweepResult:
     status: dict
     rms_settled: dict
     rms_whole: dict
+    hunting: dict
     models: list
     boundary: dict
 
@@ -178,6 +211,7 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     status = {name: np.full(shape, STABLE, dtype=object) for name in specs}
     settled = {name: np.full(shape, np.nan) for name in specs}
     whole = {name: np.full(shape, np.nan) for name in specs}
+    hunts = {name: np.full(shape, np.nan) for name in specs}
     models = [[None] * shape[1] for _ in range(shape[0])]
     boundary = {name: [] for name in specs}
     jobs = [('run', name, i, j, spec, load, bar, test, effects)
@@ -193,7 +227,8 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
             if kind == 'model':
                 models[i][j] = values
             else:
-                status[name][i, j], settled[name][i, j], whole[name][i, j] = values
+                (status[name][i, j], settled[name][i, j], whole[name][i, j],
+                 hunts[name][i, j]) = values
             done += 1
             if progress is not None:
                 progress(done, len(jobs))
@@ -203,14 +238,14 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
                      for load, bar in _neighbour_midpoints(status[name], loads_kg,
                                                            supplies_bar)]
             for _, name, load, bar, values in pool.imap_unordered(_job, extra):
-                boundary[name].append((float(load), float(bar), values[0]))
+                boundary[name].append((float(load), float(bar), values.status))
                 done += 1
                 if progress is not None:
                     progress(done, len(jobs) + len(extra))
     for points in boundary.values():
         points.sort()
-    return SweepResult(tuple(loads_kg), tuple(supplies_bar), status, settled, whole, models,
-                       boundary)
+    return SweepResult(tuple(loads_kg), tuple(supplies_bar), status, settled, whole, hunts,
+                       models, boundary)
 
 
 def _job(item):
