@@ -10,7 +10,10 @@ delivery delays (an upper bound on the controller's).  Three runs of 20 s per ca
 interleaved; the timer case also with ``realtime:=true`` (SCHED_FIFO 80 and locked memory where
 the OS grants them: the column says what it granted).  Its peers, interleaved with it, run the
 same option (:mod:`timer_floor`): a bare 100 Hz ``time.sleep`` loop, the platform's floor, and a
-bare rclpy timer spun as the controller's.
+bare rclpy timer spun as the controller's.  Beside each run's worst second stands the time the
+hypervisor took from the guest in that second (steal, from /proc/stat, both vCPUs): a loop
+late while the host ran something else is late for a reason no priority inside the guest
+reaches.
 """
 
 import json
@@ -19,12 +22,14 @@ import pathlib
 import subprocess
 import sys
 import time
+import typing
 
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from timer_floor import per_second_steal, steal_seconds
 
 from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.runtime import isolation
@@ -42,7 +47,7 @@ class Observer(Node):
 
     def __init__(self, **kwargs):
         super().__init__('bench_observer', **kwargs)
-        self.states, self.commands, self.diagnostics = [], [], []
+        self.states, self.commands, self.diagnostics, self.steal = [], [], [], []
         self.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics, 10)
         self.create_subscription(JointState, topics.MUSCLE_STATE,
                                  lambda m: self.states.append(time.monotonic()),
@@ -55,6 +60,18 @@ class Observer(Node):
         values = diagnostics.find_values(msg, diagnostics.CONTROL)
         if values is not None:
             self.diagnostics.append(values)
+            self.steal.append(steal_seconds())
+
+
+class Run(typing.NamedTuple):
+    """One run's per-second tick jitter p99 and steal [s], and the rest of its figures."""
+
+    jitter: list
+    steal: list
+    compute: list = ()
+    latency: np.ndarray = np.zeros(0)
+    commands: int = 0
+    granted: str = 'off'
 
 
 def measure(trigger, realtime=False):
@@ -68,6 +85,7 @@ def measure(trigger, realtime=False):
         observer.states.clear()
         observer.commands.clear()
         observer.diagnostics.clear()
+        observer.steal.clear()
         session.spin_for(SECONDS)
     states, commands = np.array(observer.states), np.array(observer.commands)
     index = np.searchsorted(commands, states)
@@ -75,13 +93,16 @@ def measure(trigger, realtime=False):
     latency = commands[index[valid]] - states[valid]
     seconds = observer.diagnostics[1:]     # the first window overlaps the start-up
     jitter = [float(d[diagnostics.LOOP_JITTER_P99]) for d in seconds]
+    # Each diagnostics message closes the controller's second: the steal between two
+    # arrivals is that second's (to the message's delivery delay).
+    steal = per_second_steal(observer.steal)
     compute = [float(d[diagnostics.COMPUTE_TIME_P99]) for d in seconds]
     granted = seconds[-1].get('realtime', 'off') if seconds else 'off'
-    return jitter, compute, latency, commands.size, granted
+    return Run(jitter, steal, compute, latency, commands.size, granted)
 
 
 def floor(kind):
-    """Return (per-second p99 jitter, what was granted) of the bare loop ``kind``."""
+    """Return the :class:`Run` of the bare loop ``kind`` (jitter, steal and what was granted)."""
     with isolation.claim_domain_id() as claim:
         env = claim.environment()
         env['PYTHONPATH'] = os.pathsep.join(filter(None, (REPOSITORY, env.get('PYTHONPATH'))))
@@ -90,7 +111,20 @@ def floor(kind):
     if done.returncode != 0:
         raise RuntimeError(f'timer_floor.py {kind} failed: {done.stderr.strip()[-300:]}')
     result = json.loads(done.stdout)
-    return result['p99'], result['granted']
+    return Run(result['p99'], result['steal'], granted=result['granted'])
+
+
+def worst_seconds(runs):
+    """Return the worst second's jitter of each run and the steal in that second, as text."""
+    jitter = ' / '.join(f'{max(run.jitter) * 1e3:.2f}' for run in runs)
+    steal = []
+    for run in runs:
+        value = run.steal[int(np.argmax(run.jitter))] if len(run.steal) == len(run.jitter) \
+            else None
+        steal.append('?' if value is None else f'{value * 1e3:.0f}')
+    total = [sum(run.steal) for run in runs if run.steal and None not in run.steal]
+    whole = f'{sum(total) * 1e3:.0f} ms' if len(total) == len(runs) else '?'
+    return f'{jitter} ms', f'{" / ".join(steal)} ms', whole
 
 
 def run():
@@ -104,23 +138,22 @@ def run():
             floors[kind].append(floor(kind))
     rows = []
     for (trigger, _), runs in results.items():
-        jitter = [j for run in runs for j in run[0]]
-        compute = [c for run in runs for c in run[1]]
-        latency = np.concatenate([run[2] for run in runs])
-        worst = ' / '.join(f'{max(run[0]) * 1e3:.2f}' for run in runs)
-        rows.append((trigger, runs[-1][4], '/'.join(str(run[3]) for run in runs),
-                     f'{np.median(jitter) * 1e3:.3f} ms', f'{worst} ms',
+        jitter = [j for run in runs for j in run.jitter]
+        compute = [c for run in runs for c in run.compute]
+        latency = np.concatenate([run.latency for run in runs])
+        rows.append((trigger, runs[-1].granted, '/'.join(str(run.commands) for run in runs),
+                     f'{np.median(jitter) * 1e3:.3f} ms', *worst_seconds(runs),
                      f'{np.median(compute) * 1e6:.0f} µs ({max(compute) * 1e6:.0f} µs)',
                      f'{np.median(latency) * 1e3:.3f} ms',
                      f'{np.percentile(latency, 99) * 1e3:.3f} ms'))
     for kind, title in FLOORS.items():
         runs = floors[kind]
-        jitter = [j for p99, _ in runs for j in p99]
-        rows.append((title, runs[-1][1], '—', f'{np.median(jitter) * 1e3:.3f} ms',
-                     ' / '.join(f'{max(p99) * 1e3:.2f}' for p99, _ in runs) + ' ms',
-                     '—', '—', '—'))
+        jitter = [j for run in runs for j in run.jitter]
+        rows.append((title, runs[-1].granted, '—', f'{np.median(jitter) * 1e3:.3f} ms',
+                     *worst_seconds(runs), '—', '—', '—'))
     header = ('trigger', 'realtime option', 'commands per run',
               'tick jitter p99: median second', 'worst second of each run',
+              'steal in that second', 'steal over the runs',
               'law compute p99: median s (worst s)', 'latency median', 'latency p99')
     return (f'Controller over DDS, real time, 100 Hz, {REPEATS} runs of {SECONDS:g} s each',
             header, rows)
