@@ -154,10 +154,10 @@ def _figure_sweep(sweep, path):
     finite = np.concatenate([v[np.isfinite(v)] for v in values]) if values else np.array([1.0])
     finite = finite if finite.size else np.array([1.0])
     low, high = max(finite.min(), 1e-3), finite.max()
+    norm = LogNorm(vmin=low, vmax=max(high, low * 1.01))
     for ax, law, rms in zip(axes[0], laws, values):
         status = np.array(sweep['controllers'][law]['status'], dtype=object)
-        image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r',
-                          norm=LogNorm(vmin=low, vmax=max(high, low * 1.01)))
+        image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r', norm=norm)
         hunting = sweep['controllers'][law].get('hunting_m')
         for (i, j), value in np.ndenumerate(status):
             if value == UNSTABLE:
@@ -165,8 +165,9 @@ def _figure_sweep(sweep, path):
             elif value == OUT_OF_REACH:
                 ax.plot(j, i - 0.12, 'o', color='grey', markersize=5, fillstyle='none')
             if hunting is not None and hunting[i][j] is not None:
+                dark = np.isfinite(rms[i, j]) and norm(rms[i, j]) > 0.55
                 ax.text(j, i + 0.3, f'{units.m_to_mm(hunting[i][j]):.1f}', ha='center',
-                        va='center', fontsize=4.5, color='tab:blue')
+                        va='center', fontsize=5, color='white' if dark else 'black')
         ax.set_title(f'{law}: settled RMS [mm] (colour), hunting p-p [mm] (figures)\n'
                      'x unstable, o out of reach', fontsize=8)
         _grid_axes(ax, loads, supplies)
@@ -634,7 +635,8 @@ def _sweep_section(sweep):
             continue
         linear = [f'{load:g} kg {bar:g} bar' for load, bar, status, *_ in broken
                   if status != STABLE]
-        ideal_hunting = [point[3] for point in broken if len(point) > 3 and point[3] is not None]
+        ideal_hunting = [point[3] for point in broken
+                         if point[2] == STABLE and len(point) > 3 and point[3] is not None]
         add(f'- {law}: unstable inside the ball at '
             + ', '.join(f'{load:g} kg {bar:g} bar' for load, bar, *_ in broken)
             + f'; the ideal model is stable at {len(broken) - len(linear)} of {len(broken)}'
