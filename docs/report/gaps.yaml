@@ -173,4 +173,4 @@ nugap:
   - 0.031713
   - 0.0
 nominal: G1
-nominal_worst_gap: 0.04679085483421855
+nominal_worst_gap: 0.04679085483421859

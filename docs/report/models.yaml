@@ -8,31 +8,31 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.1317986294654588
+  - 0.1317986294654589
   denominator:
   - 1.0
   - 0.3150869627657346
-  fit_percent: 73.48351567575192
+  fit_percent: 73.48351567575185
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13419150682392056
+  - 0.13419150682392045
   denominator:
   - 1.0
   - 0.3225016976444985
-  fit_percent: 71.24003185886201
+  fit_percent: 71.24003185886198
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12149325410746376
+  - 0.12149325410746087
   denominator:
   - 1.0
-  - 0.32400645451475263
-  fit_percent: 57.45394897213506
+  - 0.32400645451473037
+  fit_percent: 57.45394897213368
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
@@ -48,21 +48,21 @@ models:
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14113030061869045
+  - 0.14113030061869097
   denominator:
   - 1.0
   - 0.3167806273068088
-  fit_percent: 71.5122160776707
+  fit_percent: 71.51221607767074
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12962359398514475
+  - 0.12962359398514003
   denominator:
   - 1.0
-  - 0.31947144565145336
-  fit_percent: 58.84265569143901
+  - 0.31947144565141994
+  fit_percent: 58.84265569143695
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
@@ -72,24 +72,24 @@ models:
   denominator:
   - 1.0
   - 0.3050553206465595
-  fit_percent: 73.21817921536717
+  fit_percent: 73.21817921536709
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14741748351903866
+  - 0.14741748351903874
   denominator:
   - 1.0
   - 0.3107248742175528
-  fit_percent: 71.70148808965926
+  fit_percent: 71.7014880896592
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13697742774242191
+  - 0.13697742774242128
   denominator:
   - 1.0
   - 0.3140701563129194
-  fit_percent: 60.011274925690614
+  fit_percent: 60.01127492569034

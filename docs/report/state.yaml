@@ -2,38 +2,38 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 13.22
+    wall_s: 15.06
     done: true
-    finished: '2026-12-15T09:31:02+00:00'
+    finished: '2026-12-15T10:26:11+00:00'
   fits:
-    wall_s: 4.91
+    wall_s: 5.78
     done: true
-    finished: '2026-12-15T09:31:07+00:00'
+    finished: '2026-12-15T10:26:17+00:00'
   gaps:
-    wall_s: 0.02
+    wall_s: 0.03
     done: true
-    finished: '2026-12-15T09:31:07+00:00'
+    finished: '2026-12-15T10:26:17+00:00'
   design:
-    wall_s: 1.39
+    wall_s: 1.83
     done: true
-    finished: '2026-12-15T09:31:09+00:00'
+    finished: '2026-12-15T10:26:19+00:00'
   experiments:
-    wall_s: 45.4
+    wall_s: 53.75
     done: true
-    finished: '2026-12-15T09:31:54+00:00'
+    finished: '2026-12-15T10:27:12+00:00'
   sweep:
-    wall_s: 33.38
+    wall_s: 34.46
     done: true
-    finished: '2026-12-15T09:32:28+00:00'
+    finished: '2026-12-15T10:27:47+00:00'
   ideal:
-    wall_s: 2.27
+    wall_s: 2.42
     done: true
-    finished: '2026-12-15T09:32:30+00:00'
+    finished: '2026-12-15T10:27:49+00:00'
   weights:
-    wall_s: 7.25
+    wall_s: 7.73
     done: true
-    finished: '2026-12-15T09:32:37+00:00'
+    finished: '2026-12-15T10:27:57+00:00'
   report:
-    wall_s: 12.01
+    wall_s: 17.38
     done: true
-    finished: '2026-12-15T09:32:49+00:00'
+    finished: '2026-12-15T10:28:14+00:00'

@@ -2,22 +2,22 @@ model: realistic
 variants:
   slower:
     w1_gain: 24.93
-    b_max: 0.4222124326337121
-    gamma: 2.3708444437694034
+    b_max: 0.42221243263371216
+    gamma: 2.370844443769403
     order: 2
     robust: true
     controller_file: controller_w1_slower.yaml
   paper:
     w1_gain: 49.86
-    b_max: 0.4107998285168249
-    gamma: 2.436709877932684
+    b_max: 0.41079982851682517
+    gamma: 2.436709877932682
     order: 2
     robust: true
     controller_file: controller_w1_paper.yaml
   faster:
     w1_gain: 99.72
-    b_max: 0.40263454187792336
-    gamma: 2.4861254956697127
+    b_max: 0.4026345418779232
+    gamma: 2.4861254956697136
     order: 2
     robust: true
     controller_file: controller_w1_faster.yaml
