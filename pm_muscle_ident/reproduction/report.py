@@ -218,7 +218,7 @@ def _hunting_text(sweep):
     if unstable:
         where = ("above the hunting at the paper's conditions" if highest < OSCILLATION_LIMIT_M
                  else "which some of the paper's conditions cross")
-        text += (f'; at the points it makes unstable {_mm_range(unstable)} mm. The '
+        text += (f'; at the points the criterion judges unstable {_mm_range(unstable)} mm. The '
                  f'{units.m_to_mm(OSCILLATION_LIMIT_M):g} mm is a line drawn on that continuum, '
                  f"{where}, not a gap between two kinds of motion (the ideal model's hunting "
                  'at the points where the guarantee is broken is given below)')
@@ -575,8 +575,10 @@ def _sweep_section(sweep):
         'the reference: a static limit, not instability); **stable** otherwise: a bounded '
         'hunting under 1.5 mm counts as stable (`pm_muscle_ident/reproduction/sweep.py`).')
     add('')
-    add(_hunting_text(sweep))
-    add('')
+    hunting = _hunting_text(sweep)
+    if hunting:
+        add(hunting)
+        add('')
     rows = []
     for law, entry in sweep['controllers'].items():
         status = np.array(entry['status'], dtype=object)
