@@ -4,8 +4,10 @@ Synthetic data: Table 1's G2 (in m/V) under a 0/10 V PRBS (clock 1 s) with 0.05 
 noise; median of repeated fits.  On the 12,000-sample record (the paper's 120 s at 100 Hz) the
 same fit is timed beside its peers, each identifying b/(s + a) from the identical record:
 
+* ``fit_pem`` with its minimizer as it was before the normal equations (each step from a QR
+  of [J, ε]), on the same residuals;
 * ``fit_pem`` minimizing with scipy's MINPACK Levenberg-Marquardt (``least_squares``, 'lm',
-  the same tolerances and analytic Jacobian), which its own minimizer replaced;
+  the same tolerances and analytic Jacobian), which its own minimizer replaced before that;
 * the implementation before that (finite-difference Jacobian, the simulated output by
   ``control.forced_response``), rebuilt here from the same residual;
 * SIPPY (``sippy-unipi``, benchmarks/requirements.txt): N4SID of order 1 and its output-error
@@ -22,6 +24,7 @@ import warnings
 
 import control
 import numpy as np
+import scipy.linalg.lapack
 import scipy.optimize
 
 from pm_muscle_ident.core import fit
@@ -68,6 +71,55 @@ def with_minpack(u, y):
         return ours(u, y)
 
 
+def with_qr_step(u, y):
+    """Fit with the minimizer the normal equations replaced (its QR step), same residuals."""
+    with unittest.mock.patch.object(fit, 'levenberg_marquardt', qr_levenberg_marquardt):
+        return ours(u, y)
+
+
+def qr_levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
+                           ftol=1e-12, gtol=1e-8):
+    """Minimize as the fit's minimizer did: each step from a LAPACK QR of [J, ε]."""
+    x = np.array(start, dtype=float)
+    count = x.size
+    errors = residuals(x)
+    cost = float(errors @ errors)
+    evaluations, damping, scale = 1, 1e-3, np.zeros(count)
+    while True:
+        J = jacobian(x)
+        norms = np.sqrt(np.einsum('ij,ij->j', J, J))
+        scale = np.maximum(scale, norms)
+        scale[scale == 0.0] = 1.0
+        factor = scipy.linalg.lapack.dgeqrf(np.column_stack([J, errors]))[0]
+        R, projected = np.triu(factor[:count, :count]), factor[:count, count]
+        gradient = R.T @ projected
+        if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
+            return fit.Minimum(x, errors, evaluations)
+        while True:
+            if evaluations >= max_evaluations:
+                raise fit.FitError('the prediction-error minimization did not converge in '
+                                   f'{max_evaluations} evaluations')
+            system = np.vstack([R, math.sqrt(damping) * np.diag(scale)])
+            step = np.linalg.lstsq(system, np.r_[-projected, np.zeros(count)], rcond=None)[0]
+            predicted = float(projected @ projected - np.sum((projected + R @ step) ** 2))
+            trial = x + step
+            trial_errors = residuals(trial)
+            evaluations += 1
+            with np.errstate(over='ignore', invalid='ignore'):   # a step into instability
+                trial_cost = float(trial_errors @ trial_errors)
+            actual = cost - trial_cost       # NaN where the trial's errors are not finite
+            ratio = actual / predicted if predicted > 0.0 else -1.0
+            if ratio > 1e-4:
+                break
+            damping *= 4.0
+        previous_cost = cost
+        x, errors, cost = trial, trial_errors, trial_cost
+        damping *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
+        if (np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x)
+                or (abs(actual) <= ftol * previous_cost and predicted <= ftol * previous_cost)):
+            return fit.Minimum(x, errors, evaluations)
+
+
 def previous(u, y):
     """Fit as it was done before: finite differences for the Jacobian, output by dlsim."""
     split = int(round(u.size * 0.7))
@@ -112,7 +164,8 @@ def run():
     base, (b, a) = timed(lambda: ours(u, y), 7)
     rows.append(('fit_pem (this)', '12,000', f'{base * 1e3:.1f} ms', '', f'{b:.6f}',
                  f'{a:.4f}', '7'))
-    peers = (('fit_pem with MINPACK (previous)', with_minpack, 7),
+    peers = (('fit_pem with its QR step (previous)', with_qr_step, 7),
+             ('fit_pem with MINPACK (before that)', with_minpack, 7),
              ('finite differences (before that)', previous, 7),
              ('SIPPY N4SID(1)', sippy('N4SID'), 3),
              ('SIPPY OE(1, 1)', sippy('OE'), 3))
