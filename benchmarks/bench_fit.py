@@ -13,7 +13,9 @@ same fit is timed beside its peers, each identifying b/(s + a) from the identica
 * SIPPY (``sippy-unipi``, benchmarks/requirements.txt): N4SID of order 1 and its output-error
   model OE(1, 1), both on mean-centred data as ours.
 
-Each row gives the b and a it found (continuous time, ZOH), for the same accuracy.
+Ours and its previous implementations are timed round-robin, seven rounds, so that their
+medians see the same machine.  Each row gives the b and a it found (continuous time, ZOH),
+for the same accuracy.
 """
 
 import math
@@ -161,20 +163,30 @@ def run():
         rows.append(('fit_pem', f'{samples:,}', f'{median * 1e3:.1f} ms',
                      f'{median / samples * 1e9:.0f} ns', '', '', f'{repeats}'))
     u, y = record(12000)
-    base, (b, a) = timed(lambda: ours(u, y), 7)
-    rows.append(('fit_pem (this)', '12,000', f'{base * 1e3:.1f} ms', '', f'{b:.6f}',
-                 f'{a:.4f}', '7'))
-    peers = (('fit_pem with its QR step (previous)', with_qr_step, 7),
-             ('fit_pem with MINPACK (before that)', with_minpack, 7),
-             ('finite differences (before that)', previous, 7),
-             ('SIPPY N4SID(1)', sippy('N4SID'), 3),
-             ('SIPPY OE(1, 1)', sippy('OE'), 3))
-    for name, identify, repeats in peers:
+    # Ours and its previous implementations round-robin, so that each median sees the same
+    # machine (this VM's speed moves within a minute); SIPPY's, seconds each, after them.
+    mine = (('fit_pem (this)', ours), ('fit_pem with its QR step (previous)', with_qr_step),
+            ('fit_pem with MINPACK (before that)', with_minpack),
+            ('finite differences (before that)', previous))
+    times, found = {name: [] for name, _ in mine}, {}
+    for _ in range(7):
+        for name, identify in mine:
+            median, found[name] = timed(lambda: identify(u, y), 1)
+            times[name].append(median)
+    base = statistics.median(times['fit_pem (this)'])
+    results = [(name, statistics.median(times[name]), found[name], 7) for name, _ in mine]
+    for name, identify in (('SIPPY N4SID(1)', sippy('N4SID')), ('SIPPY OE(1, 1)', sippy('OE'))):
         try:
-            median, (b, a) = timed(lambda: identify(u, y), repeats)
+            median, estimate = timed(lambda: identify(u, y), 3)
         except ImportError:
             rows.append((name, '12,000', 'not installed (pip install -r '
                          'benchmarks/requirements.txt)', '', '', '', ''))
+            continue
+        results.append((name, median, estimate, 3))
+    for name, median, (b, a), repeats in results:
+        if name == 'fit_pem (this)':
+            rows.insert(4, (name, '12,000', f'{median * 1e3:.1f} ms', '', f'{b:.6f}',
+                            f'{a:.4f}', f'{repeats}'))
             continue
         ratio = median / base
         shown = f'{ratio:.1f}' if ratio < 10 else f'{ratio:.0f}'     # not "1x" for 1.25x
