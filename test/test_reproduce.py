@@ -143,3 +143,29 @@ def test_reproduce_refuses_a_foreign_folder_and_a_profile_change(tmp_path, ros_d
     Reproduction(tmp_path / 'quick_run', 'quick')._save_state()
     with pytest.raises(ValueError, match="holds a 'quick' run"):
         Reproduction(tmp_path / 'quick_run', 'full')
+
+
+def test_a_loss_to_the_pid_is_replayed_at_a_gain_one_percent_either_side():
+    # Where an H∞ law's settled RMS is above the PID's, the report replays that run on the
+    # plant core with the law's gain 1 % lower and higher, and says whether the comparison
+    # turns within that: the paper's law at Case 3, 5.5 bar, against PID figures placed
+    # inside and outside the range the replays span.
+    import dataclasses
+    from pm_muscle_control.core.laws import paper_hinf_controller
+    from pm_muscle_ident.core import calibration
+    from pm_muscle_ident.files.case_file import load_case
+    from pm_muscle_ident.reproduction import report
+    case = load_case('case3')
+    run = dataclasses.replace(case, runs=(case.runs[-1],))
+    label = case.runs[-1].label
+    law = paper_hinf_controller()
+    moved = [calibration.case_rms(run, law * gain)[label].settled
+             for gain in report.GAIN_STEPS]
+    inside = 0.5 * (moved[0] + moved[1])
+    text = report._gain_sensitivity("the paper's H∞", law, [case], 'case3', label, 1.0, inside)
+    assert 'turns within ±1 %' in text
+    for value, gain in zip(moved, report.GAIN_STEPS):
+        assert f'{units.m_to_mm(value):.3f} mm with its gain ×{gain:g}' in text
+    outside = report._gain_sensitivity("the paper's H∞", law, [case], 'case3', label, 1.0,
+                                       0.5 * min(moved))
+    assert 'holds over ±1 %' in outside

@@ -4,6 +4,7 @@ Everything is read back from the report folder (models, gaps, design, sweep file
 experiment bags, whose RMS is computed here from the recorded samples), so the report can be
 rebuilt at any time from what the stages wrote.
 """
+import dataclasses
 import datetime
 import math
 import os
@@ -13,8 +14,10 @@ import control
 import numpy as np
 import yaml
 
+from pm_muscle_control.core.laws import paper_hinf_controller
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_ident.reproduction.formatting import polynomial
@@ -468,8 +471,12 @@ def _seconds(time):
     return 'never' if math.isnan(time) else f'{time:.1f} s'
 
 
-def _targets_section(models, cases, rms, data):
-    """Return the realistic rig's calibration targets, met or not, as measured on this run."""
+def _targets_section(models, cases, rms, data, law_systems):
+    """Return the realistic rig's calibration targets, met or not, as measured on this run.
+
+    ``law_systems`` maps an H∞ law's name to its controller (error-driven, SI), with which
+    each run it loses to the PID is replayed at a slightly lower and higher gain.
+    """
     lines = _heading("The realistic rig's targets, from this run")
     add = lines.append
     add('The calibration of the rig (`docs/calibration.md`, on the plant core) aimed at these; '
@@ -517,7 +524,35 @@ def _targets_section(models, cases, rms, data):
                  f'{"; ".join(slower)})'))
     lines += _table(('target', 'this run'), rows)
     add('')
+    for law, title in (('hinf', "the paper's H∞"), ('designed', 'the H∞ designed here')):
+        for (case, label), better in rig.better_than_pid(law).items():
+            if not better and law in law_systems:
+                add(_gain_sensitivity(title, law_systems[law], cases, case, label,
+                                      rig.settled[case, label, law],
+                                      rig.settled[case, label, 'pid']))
+                add('')
     return lines
+
+
+GAIN_STEPS = (0.99, 1.01)
+"""The gain changes of a law whose settled RMS the report measures where it loses to the PID."""
+
+
+def _gain_sensitivity(title, system, cases, case_name, label, settled, pid_settled):
+    """Say how the law's settled RMS at one run moves with its gain (plant core, realistic)."""
+    case = next(c for c in cases if c.name == case_name)
+    case = dataclasses.replace(case, runs=tuple(r for r in case.runs if r.label == label))
+    moved = [units.m_to_mm(calibration.case_rms(case, system * gain)[label].settled)
+             for gain in GAIN_STEPS]
+    steps = ' and '.join(f'{value:.3f} mm with its gain ×{gain:g}'
+                         for gain, value in zip(GAIN_STEPS, moved))
+    turns = min(moved) < units.m_to_mm(pid_settled) < max(moved)
+    return (f'At {case_name} {label}, {title} settles to {units.m_to_mm(settled):.3f} mm RMS '
+            f"against the PID's {units.m_to_mm(pid_settled):.3f} mm; replayed on the plant "
+            f'core, {steps}: '
+            + ("the rig's hunting makes the settled error steep in the law's gain there, and "
+               'the comparison turns within ±1 % of it.' if turns else
+               'the comparison holds over ±1 % of its gain.'))
 
 
 def _weights_section(weights, cases, rms):
@@ -760,6 +795,14 @@ def _write_figures(reproduction, models, gaps, sweep, data):
     _figure_guarantee(sweep, figures / 'guarantee.png')
 
 
+def _law_systems(reproduction):
+    """Return {H∞ law: its controller, error-driven, SI} of the reproduction's laws."""
+    systems = {'hinf': paper_hinf_controller()}
+    if 'designed' in reproduction.laws:
+        systems['designed'] = load_controller_file(reproduction.designed_controller_path)[0]
+    return systems
+
+
 def write_report(reproduction, log, prefix):
     """Write ``report.md``, ``rms.yaml`` and ``figures/`` in the reproduction's folder."""
     folder = reproduction.folder
@@ -783,7 +826,7 @@ def write_report(reproduction, log, prefix):
              + _model_section() + _identification_section(profile, models, ideal)
              + _gap_section(gaps) + _design_section(design)
              + _experiments_section(cases, reproduction.laws, rms, ideal)
-             + _targets_section(models, cases, rms, data)
+             + _targets_section(models, cases, rms, data, _law_systems(reproduction))
              + _weights_section(weights, cases, rms) + _sweep_section(sweep)
              + _files_section())
     (folder / 'report.md').write_text('\n'.join(lines) + '\n', encoding='utf-8')
