@@ -538,17 +538,21 @@ GAIN_STEPS = (0.99, 1.01)
 """The gain changes of a law whose settled RMS the report measures where it loses to the PID."""
 
 
-def _gain_sensitivity(title, system, cases, case_name, label, settled, pid_settled):
-    """Say how the law's settled RMS at one run moves with its gain (plant core, realistic)."""
+def _gain_sensitivity(title, system, cases, case_name, label, settled_mm, pid_settled_mm):
+    """Say how the law's settled RMS at one run moves with its gain (plant core, realistic).
+
+    ``settled_mm`` and ``pid_settled_mm`` are the run's settled RMS of the law and the PID
+    [mm], as the rig's evaluation gives them.
+    """
     case = next(c for c in cases if c.name == case_name)
     case = dataclasses.replace(case, runs=tuple(r for r in case.runs if r.label == label))
     moved = [units.m_to_mm(calibration.case_rms(case, system * gain)[label].settled)
              for gain in GAIN_STEPS]
     steps = ' and '.join(f'{value:.3f} mm with its gain ×{gain:g}'
                          for gain, value in zip(GAIN_STEPS, moved))
-    turns = min(moved) < units.m_to_mm(pid_settled) < max(moved)
-    return (f'At {case_name} {label}, {title} settles to {units.m_to_mm(settled):.3f} mm RMS '
-            f"against the PID's {units.m_to_mm(pid_settled):.3f} mm; replayed on the plant "
+    turns = min(moved) < pid_settled_mm < max(moved)
+    return (f'At {case_name} {label}, {title} settles to {settled_mm:.3f} mm RMS '
+            f"against the PID's {pid_settled_mm:.3f} mm; replayed on the plant "
             f'core, {steps}: '
             + ("the rig's hunting makes the settled error steep in the law's gain there, and "
                'the comparison turns within ±1 % of it.' if turns else
