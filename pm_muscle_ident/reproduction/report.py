@@ -607,12 +607,14 @@ def _sweep_section(sweep):
         f'({supplies[0]:g}–{supplies[-1]:g} bar), and at the midpoints between grid '
         'neighbours of which one is unstable (the boundary). Criterion, over the last 3 s of '
         'every half-period after the first (which starts from the deflated muscle): **unstable** '
-        'if the contraction less its linear trend varies by 1.5 mm peak to peak or more (a limit '
+        'if the contraction less its linear trend varies by '
+        f'{units.m_to_mm(OSCILLATION_LIMIT_M):g} mm peak to peak or more (a limit '
         'cycle above that amplitude, or a divergence), or its mean misses the reference by 3 mm '
         'or more with the valve not saturated; **out of reach** if it misses by 3 mm or more '
         'with the valve at a limit for 90 % of the window (the muscle cannot lift the load to '
         'the reference: a static limit, not instability); **stable** otherwise: a bounded '
-        'hunting under 1.5 mm counts as stable (`pm_muscle_ident/reproduction/sweep.py`).')
+        f'hunting under {units.m_to_mm(OSCILLATION_LIMIT_M):g} mm counts as stable '
+        '(`pm_muscle_ident/reproduction/sweep.py`).')
     add('')
     hunting = _hunting_text(sweep)
     if hunting:
@@ -683,7 +685,8 @@ def _sweep_section(sweep):
             + f'; the ideal model is stable at {len(broken) - len(linear)} of {len(broken)}'
             + (f' (hunting {_mm_range(ideal_hunting)} mm there)' if ideal_hunting else '')
             + (": there the rig's friction, not the linear loop, makes the law hunt above "
-               'the 1.5 mm of the criterion (a stick-slip limit cycle, which a linear '
+               f'the {units.m_to_mm(OSCILLATION_LIMIT_M):g} mm of the criterion (a stick-slip '
+               'limit cycle, which a linear '
                'guarantee does not cover)' if len(linear) < len(broken) else '')
             + (f'; at {", ".join(linear)} the ideal model oscillates too: there the guarantee '
                'itself fails on the nonlinear plant, whose first-order local model does not '

@@ -103,11 +103,12 @@ def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model
                            sensor=PotentiometerParameters())
     mask = settled_mask(record.reference, SAMPLE_TIME, SETTLE_S)
     finite = np.all(np.isfinite(record.contraction))
-    return PointResult(classify(record, test),
+    status, amplitude = assess(record, test)
+    return PointResult(status,
                        rms_error(record.reference, record.contraction, mask) if finite
                        else math.nan,
                        rms_error(record.reference, record.contraction) if finite else math.nan,
-                       hunting(record, test))
+                       amplitude)
 
 
 def _steady_windows(record, test):
@@ -122,28 +123,37 @@ def _steady_windows(record, test):
                record.voltage[end - window:end])
 
 
-def hunting(record, test):
-    """Return the largest peak-to-peak of the detrended contraction over the steady windows."""
+def assess(record, test):
+    """Return (status, hunting [m]) of a record, in one pass over its steady windows.
+
+    The status by the criterion of the module's docstring; the hunting is the windows'
+    largest peak to peak of the detrended contraction (NaN without a window or for a
+    record that is not finite).
+    """
     if not np.all(np.isfinite(record.contraction)):
-        return math.nan
-    return max((float(np.ptp(detrended)) for detrended, *_ in _steady_windows(record, test)),
-               default=math.nan)
+        return UNSTABLE, math.nan
+    status, largest = STABLE, math.nan
+    for detrended, y, r, u in _steady_windows(record, test):
+        swing = float(np.ptp(detrended))
+        largest = swing if math.isnan(largest) else max(largest, swing)
+        if status == UNSTABLE:
+            continue
+        if swing >= OSCILLATION_LIMIT_M:
+            status = UNSTABLE
+        elif abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
+            at_limit = np.mean((u <= 0.01) | (u >= valve.MAX_VOLTAGE - 0.01))
+            status = UNSTABLE if at_limit < SATURATED_FRACTION else OUT_OF_REACH
+    return status, largest
 
 
 def classify(record, test):
     """Return the point's status by the criterion of the module's docstring."""
-    if not np.all(np.isfinite(record.contraction)):
-        return UNSTABLE
-    status = STABLE
-    for detrended, y, r, u in _steady_windows(record, test):
-        if np.ptp(detrended) >= OSCILLATION_LIMIT_M:
-            return UNSTABLE
-        if abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
-            at_limit = np.mean((u <= 0.01) | (u >= valve.MAX_VOLTAGE - 0.01))
-            if at_limit < SATURATED_FRACTION:
-                return UNSTABLE
-            status = OUT_OF_REACH
-    return status
+    return assess(record, test)[0]
+
+
+def hunting(record, test):
+    """Return the largest peak-to-peak of the detrended contraction over the steady windows."""
+    return assess(record, test)[1]
 
 
 def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
