@@ -189,9 +189,14 @@ def test_sigkill_mid_recording_then_recover_restores_the_journal(ros, tmp_path):
     # What the simulator published last, which is at most what the recorder took.
     published = []
     watcher = ros.node(Node, 'watcher')
-    watcher.create_subscription(JointState, 'muscle_state',
-                                lambda msg: published.append(stamp_ns(msg)), 100)
+    watching = watcher.create_subscription(JointState, 'muscle_state',
+                                           lambda msg: published.append(stamp_ns(msg)), 100)
     ros.start('simulator', dict(SIM, lockstep_subscribers=2))   # the recorder and the watcher
+    # The simulator starts when its writer has matched both readers; the watcher's own side
+    # of the match may come later (seconds on a loaded machine, longer than the whole record
+    # here took once in CI): wait for it before the recording starts.
+    ros.spin_until(lambda: watching.get_publisher_count() >= 1, timeout=60.0,
+                   message="the watcher's match with the simulator")
     bag = tmp_path / 'killed'
     recorder = ros.start('ident_recorder', recorder_parameters(
         bag, **{'prbs.duration_s': 600.0, 'settle_s': 0.5}))
