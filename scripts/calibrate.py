@@ -3,10 +3,12 @@
 
 Replays, on the plant core, the recorder's identification experiment at Table 1's nine
 conditions (fitted as ``pm-muscle fit`` fits a bag) and the runs of Tables 3-5 with the paper's
-H∞ law and PID (the loop the nodes run in lockstep), for the realistic model and, beside it,
-the ideal one.  With ``--search`` it tunes the rig's effect scalars shared by every condition
-(friction growth with pressure, valve dead band and hysteresis, supply droop, transport
-delay); the valve stays as calibrated against Table 1 (``ValveParameters``' defaults).  Writes
+H∞ law and PID and with the loop-shaping design made from those fits (the loop the nodes run
+in lockstep), for the realistic model and, beside it, the ideal one.  With ``--search`` it
+tunes the rig's effect scalars shared by every condition (:data:`TUNED`: the friction's
+breakaway, its growth with pressure and its Stribeck drop, the valve's dead band and
+hysteresis); the valve stays as calibrated against Table 1 (``ValveParameters``' defaults).
+Writes
 ``docs/calibration.md`` and prints the tuned values as the ``REALISTIC`` block of
 ``pm_muscle_sim/model/effects.py``.
 
@@ -23,37 +25,79 @@ import pathlib
 import platform
 import sys
 import time
+import typing
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
+import control  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.optimize  # noqa: E402
 
 from pm_muscle_ident.core import calibration  # noqa: E402
 from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case  # noqa: E402
-from pm_muscle_sim.model import effects as effects_model, paper  # noqa: E402
+from pm_muscle_ident.reproduction import pipeline  # noqa: E402
+from pm_muscle_sim.model import effects as effects_model, paper, units  # noqa: E402
+from pm_muscle_sim.model.sensor import PotentiometerParameters  # noqa: E402
 
 TUNED = ('friction_force', 'friction_per_pressure', 'friction_sliding_ratio', 'valve_dead_band',
-         'transport_delay')
-"""The effect scalars the search tunes; the others stay at their committed values."""
+         'valve_hysteresis')
+"""The effect scalars the search tunes; the others stay at their committed values.
+
+Not the potentiometer's noise: it and the rig's hunting both lift the settled RMS, which alone
+cannot tell them apart (a search free to raise the noise explained the paper's settled errors
+by a noise of 0.16 mm, six ADC counts, and took the friction away: the opposite of a rig that
+hunts).  The noise stays at the simulator's two ADC counts (see :data:`NOISE_TEXT`).  Nor the
+transport delay: a search over it drove it to its lower bound (0.17 ms, which the plant's
+1 kHz integration rounds to none); it is fixed at one integration step, 1 ms (see
+:data:`DELAY_TEXT`)."""
+
+DELAY_TEXT = ('The transport delay is not tuned: a search over it (0.1-10 ms) drove it to '
+              "0.17 ms, which the plant's 1 kHz integration rounds to none; it is fixed at "
+              "one integration step, 1 ms, the DAQ's conversion and the PC's compute.")
+
+NOISE_TEXT = ("The potentiometer's noise is not tuned: it and the rig's hunting both lift the "
+              'settled RMS, which alone cannot tell them apart; a search free to raise it (to '
+              '0.2 mm) explained the settled errors by a noise of 0.16 mm, six ADC counts, and '
+              'took the friction away, the opposite of a rig that hunts.  It stays at the '
+              "simulator's σ = {noise:.2g} mm, two counts of its 12-bit ADC over 100 mm.")
 
 BOUNDS = {
     'friction_force': (0.5, 50.0),
     'friction_per_pressure': (1e-6, 1e-4),
     'friction_sliding_ratio': (0.3, 1.0),
     'valve_dead_band': (200.0, 2.0e4),
-    'transport_delay': (1e-4, 0.01),
+    'valve_hysteresis': (0.005, 0.1),
 }
 """The search's limits, kept physically plausible (see :data:`BOUNDS_TEXT`)."""
 
 BOUNDS_TEXT = ('a breakaway force of 0.5-50 N at atmospheric pressure, growing by at most '
                "10 N per bar (4 % of the contractile force's 243 N per bar, eq. 2), sliding at "
-               '30-100 % of it; a dead band of at most 0.2 bar; a delay of at most one 10 ms '
-               'period.')
+               '30-100 % of it; a dead band of at most 0.2 bar; a valve hysteresis of '
+               "0.05-1 % of the 10 V range (proportional pressure valves' data sheets give up "
+               'to about 1 %).')
 
 UNITS = {'friction_force': 'N', 'friction_per_pressure': 'N/Pa', 'friction_presliding': 'm',
          'friction_elements': '-', 'friction_sliding_ratio': '-', 'valve_dead_band': 'Pa',
          'valve_hysteresis': 'V', 'supply_droop': 'Pa', 'transport_delay': 's'}
+
+
+class _Fit(typing.NamedTuple):
+    name: str
+    system: object
+
+
+def designed_controller(identified):
+    """Return the reproduction's loop-shaping design on the fits, error-driven and in SI.
+
+    ``identified`` maps Table 1's conditions to the fitted (b [cm/V], a [1/s]); the design is
+    :func:`~pm_muscle_ident.reproduction.pipeline.loop_shaping_design` with the paper's W1 on
+    the min-max nominal, as ``pm-muscle reproduce`` designs it from the bags.
+    """
+    fits = [_Fit(paper.PLANT_NAMES[condition], control.tf([b], [1.0, a]))
+            for condition, (b, a) in identified.items()]
+    design = pipeline.loop_shaping_design(fits, control.tf(*paper.W1))
+    # Positive feedback on centimetres (u = K·y) to the error-driven law on metres.
+    return -control.tf(design.reduced) / units.M_PER_CM
 
 
 def _positive_int(text):
@@ -74,13 +118,20 @@ def residuals(evaluation):
     values += [error / calibration.TABLE_1_TOLERANCE
                for pair in evaluation.table_1_errors.values() for error in pair]
     settled = evaluation.settled
-    for (case, label), _ in evaluation.better_than_pid().items():
-        gap = math.log(settled[case, label, 'hinf'] / settled[case, label, 'pid'])
-        values.append(max(0.0, gap / math.log(calibration.RMS_FACTOR) + 1.0))
+    for law in ('hinf', calibration.DESIGNED):
+        for (case, label), _ in evaluation.better_than_pid(law).items():
+            gap = math.log(settled[case, label, law] / settled[case, label, 'pid'])
+            values.append(max(0.0, gap / math.log(calibration.RMS_FACTOR) + 1.0))
     return np.array(values)
 
 
-def search(start, cases, pool, evaluations):
+def evaluate(effects, cases, pool, sensor):
+    """Evaluate the rig with the paper's laws and the design made on its own fits."""
+    return calibration.evaluate_rig(effects, cases, pool=pool, sensor=sensor,
+                                    designer=designed_controller)
+
+
+def search(start, sensor, cases, pool, evaluations):
     """Tune :data:`TUNED` from ``start`` within :data:`BOUNDS`; return the best evaluation."""
     x0 = np.log([getattr(start, name) for name in TUNED])
     low = np.log([BOUNDS[name][0] for name in TUNED])
@@ -88,9 +139,9 @@ def search(start, cases, pool, evaluations):
     x0 = np.clip(x0, low + 1e-9, high - 1e-9)
     best = {}
 
-    def evaluate(x):
+    def evaluate_at(x):
         effects = dataclasses.replace(start, **dict(zip(TUNED, map(float, np.exp(x)))))
-        evaluation = calibration.evaluate_rig(effects, cases, pool=pool)
+        evaluation = evaluate(effects, cases, pool, sensor)
         r = residuals(evaluation)
         cost = float(np.sum(r ** 2))
         if not best or cost < best['cost']:
@@ -100,7 +151,7 @@ def search(start, cases, pool, evaluations):
         return r
 
     iterations = max(1, evaluations // (len(TUNED) + 1))
-    scipy.optimize.least_squares(evaluate, x0, bounds=(low, high), diff_step=0.1,
+    scipy.optimize.least_squares(evaluate_at, x0, bounds=(low, high), diff_step=0.1,
                                  max_nfev=iterations, method='trf')
     return best['evaluation']
 
@@ -119,7 +170,8 @@ def _table_1(rig, ideal):
 
 def _closed_loop(rig, ideal):
     lines = ['| case | run | H∞ paper | H∞ realistic | H∞ ideal | PID paper | PID realistic | '
-             'PID ideal |', '|---|---|---|---|---|---|---|---|']
+             'PID ideal | designed realistic | designed ideal |',
+             '|---|---|---|---|---|---|---|---|---|---|']
     for case, label, law in rig.settled:
         if law != 'hinf':
             continue
@@ -129,6 +181,8 @@ def _closed_loop(rig, ideal):
             cells += [f'{rig.paper[key]:.2f}',
                       f'{rig.settled[key]:.3f} (×{rig.rms_ratios[key]:.2f})',
                       f'{ideal.settled[key]:.3f} (×{ideal.rms_ratios[key]:.2f})']
+        cells += [f'{evaluation.settled[case, label, calibration.DESIGNED]:.3f}'
+                  for evaluation in (rig, ideal)]
         lines.append(f'| {case} | {label} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines)
 
@@ -171,28 +225,52 @@ def _evidence():
     return gains, b_at_2kg, tail
 
 
-def why(rig, ideal, raised):
+def _static_gains(identified, load):
+    """Return {supply bar: b/a [cm/V]} of the fits at ``load`` over Table 1's supplies."""
+    return {bar: b / a for (kg, bar), (b, a) in identified.items() if kg == load}
+
+
+def why(rig, ideal, misses):
     """Return the explanations of the targets the realistic model misses, with measurements.
 
-    ``raised`` is the evaluation of the rig with the breakaway force F₀ doubled.
+    ``misses`` are the rig's missed targets (:meth:`RigEvaluation.misses`); a target met
+    needs no explanation.
     """
     gains, b_at_2kg, tail = _evidence()
-    step_ratios = ', '.join(f'{label} ×{raised.rms_ratios["case1", label, "hinf"]:.2f}'
-                            for label in ('10 mm', '20 mm', '30 mm'))
+    missed = ' '.join(misses)
+    bullets = []
     e_g1, ea_g1 = rig.table_1_errors[2.0, 4.5]
     e_ideal = ideal.table_1_errors[2.0, 4.5][0]
-    tau = 3.0 / math.log(tail[6.0] / tail[9.0]) if tail[6.0] / tail[9.0] > 1.0 else math.nan
-    pid_3, pid_55 = (rig.settled['case3', label, 'pid'] for label in ('3.0 bar', '5.5 bar'))
-    return f"""\
-- *Table 1, G1 (2 kg, 4.5 bar), and with it the nominal plant*: Table 1's b at 2 kg falls 10 %
-  from 4.5 to 5.5 bar while at 4 and 8 kg it barely moves with the supply; the simulator's b
-  at 2 kg rises instead ({b_at_2kg[4.5]:.4f} → {b_at_2kg[5.5]:.4f} cm/V), as the ideal model's
-  does, and no scalar shared by every condition reverses that trend at one load alone (the
-  valve's own calibration found the same: G1's b {e_ideal:+.1%} on the ideal model).  The
-  effects lower b a little everywhere (friction and dead band take part of each PRBS swing),
-  most at the lightest load, so G1's b is {e_g1:+.1%} and its a {ea_g1:+.1%} here.  With both
-  low, G1's static gain b/a comes close to G2's, and eq. (11) picks G1 as nominal by a small
-  margin (the largest gaps of both are above).
+    if 'Table 1' in missed:
+        off = ', '.join(line.removeprefix('Table 1 ') for line in misses
+                        if line.startswith('Table 1'))
+        bullets.append(f"""\
+- *Table 1 ({off})*: Table 1's b at 2 kg falls 10 % from 4.5 to 5.5 bar while at 4 and 8 kg
+  it barely moves with the supply; the simulator's b at 2 kg rises instead
+  ({b_at_2kg[4.5]:.4f} → {b_at_2kg[5.5]:.4f} cm/V), as the ideal model's does, and no scalar
+  shared by every condition reverses that trend at one load alone (the valve's own
+  calibration found the same: G1's b {e_ideal:+.1%} on the ideal model).  The effects lower
+  b a little everywhere (friction and dead band take part of each PRBS swing), most at the
+  lightest load, so G1's b is {e_g1:+.1%} and its a {ea_g1:+.1%} here.""")
+    name, worst, _ = rig.nominal_and_gaps()
+    if 'nominal' in missed:
+        sim = {kg: _static_gains(rig.identified, kg) for kg in (2.0, 4.0, 8.0)}
+        ours = ', '.join(f'{kg:g} kg {g[5.5] / g[4.5] - 1.0:+.0%}' for kg, g in sim.items())
+        theirs = ', '.join(
+            f'{kg:g} kg {g[5.5] / g[4.5] - 1.0:+.0%}' for kg, g in
+            ((kg, _static_gains(paper.TABLE_1, kg)) for kg in (2.0, 4.0, 8.0)))
+        bullets.append(f"""\
+- *Eq. (11), the nominal plant ({name}, largest gap {worst:.4f})*: the gaps between the
+  fits grow with how the static gain b/a moves with the supply.  From 4.5 to 5.5 bar the
+  simulator's b/a rises at every load ({ours}), Table 1's hardly moves ({theirs}): the
+  valve's setpoint, a fraction of the supply pressure, gives the loop more gain at a higher
+  supply, and the largest gaps of the nominal are to the 5.5 bar plants.  A valve whose gain
+  did not grow with the supply would in turn miss Table 5, whose PID error doubles from 5.5 to
+  3.0 bar (below).""")
+    if 'pid settled RMS' in missed and 'case1' in missed:
+        tau = (3.0 / math.log(tail[6.0] / tail[9.0]) if tail[6.0] / tail[9.0] > 1.0
+               else math.nan)
+        bullets.append(f"""\
 - *Case 1, the PID's settled RMS*: the PID's zero −ki/kp = −0.34 rad/s nearly cancels the
   identified plant's pole, which leaves a slow closed-loop mode with a small residue; on the
   nonlinear rig the residue is not small: 6 s after the 10 mm step the PID is still
@@ -200,19 +278,21 @@ def why(rig, ideal, raised):
   {tau:.1f} s), inside the settled window of a 12 s run.  The effects do not change it (the
   ideal model's figures are the same within a few %): no plausible friction, dead band or
   delay speeds up that mode.  The paper's rig must have converged faster than its own
-  first-order models predict.
+  first-order models predict.""")
+    if 'case3 3.0 bar pid' in missed:
+        pid_3, pid_55 = (rig.settled['case3', label, 'pid'] for label in ('3.0 bar', '5.5 bar'))
+        bullets.append(f"""\
 - *Case 3 at 3.0 bar, the PID's sine tracking*: the PID's error on the 0.05 Hz sine scales
   as 1/(kp·b); the simulator's local b at 4 kg falls from {gains[5.5]:.4f} to
   {gains[3.0]:.4f} cm/V between 5.5 and 3.0 bar, so its PID error grows
   {pid_3 / pid_55:.1f}× ({pid_55:.3f} → {pid_3:.3f} mm), while the paper's grows 2.2× (0.21 →
   0.46 mm): the paper's rig loses more gain at 3 bar than our valve and muscle do, and Table 1
-  has no model below 4.5 bar to calibrate that on.
-- *Case 1 at 10 mm, the H∞ law's settled RMS*: at 10 mm the muscle runs at a low pressure,
-  where the friction (growing with the pressure) is smallest, and the law holds the muscle
-  within the sensor's noise and a little hunting.  Doubling the friction at low pressure
-  (F₀ = {raised.effects.friction_force:g} N) to lift this point gives the H∞ law's settled RMS
-  of the three steps {step_ratios} the paper's, and Table 1's worst error
-  {max(max(abs(b), abs(a)) for b, a in raised.table_1_errors.values()):.0%}."""
+  has no model below 4.5 bar to calibrate that on.""")
+    others = [line for line in misses if not line.startswith('Table 1')
+              and 'nominal' not in line and 'pid settled RMS' not in line]
+    if others:
+        bullets.append('- *Not explained here*: ' + '; '.join(others) + '.')
+    return '\n'.join(bullets) or '- every target is met.'
 
 
 def main(argv=None):
@@ -231,14 +311,13 @@ def main(argv=None):
         parser.error(f'{args.output.parent} is not a folder')
     cases = [load_case(name) for name in BUILTIN_CASES]
     began = time.monotonic()
+    sensor = PotentiometerParameters()
     with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
         if args.search:
-            rig = search(effects_model.REALISTIC, cases, pool, args.evaluations)
+            rig = search(effects_model.REALISTIC, sensor, cases, pool, args.evaluations)
         else:
-            rig = calibration.evaluate_rig(effects_model.REALISTIC, cases, pool=pool)
-        ideal = calibration.evaluate_rig(effects_model.IDEAL, cases, pool=pool)
-        raised = calibration.evaluate_rig(dataclasses.replace(
-            rig.effects, friction_force=2.0 * rig.effects.friction_force), cases, pool=pool)
+            rig = evaluate(effects_model.REALISTIC, cases, pool, sensor)
+        ideal = evaluate(effects_model.IDEAL, cases, pool, rig.sensor)
     elapsed = time.monotonic() - began
     effects = rig.effects
     parameters = '\n'.join(
@@ -262,14 +341,17 @@ transport delay.  The effects are a few scalars shared by every condition, tuned
 `--search` against the open loop and the closed loop at once: a bounded least-squares search
 over their logarithms, whose residuals are each target's miss in units of its tolerance
 (Table 1's b and a within 10 %; each settled RMS of Tables 3-5 within a factor 1.5 of the
-paper's; the H∞ law below the PID at every operating point).  The ideal model is the same
+paper's; the H∞ law below the PID at every operating point, and so the loop-shaping design
+that `pm-muscle reproduce` makes from the rig's own fits: eq. 11's nominal, W1 = 49.86/s,
+the paper's tables show its design below its PID everywhere).  The ideal model is the same
 without the effects (`model: ideal`).
 
 Open loop: the recorder node's experiment (10 s at 0 V, a 0/10 V PRBS with a 1 s clock for
 120 s, Ts = 0.01 s, the potentiometer's noise) replayed on the plant core and fitted by the
 prediction-error fit of `pm-muscle fit`.  Closed loop: every run of the built-in cases
-(Tables 3-5) replayed on the core with the paper's H∞ law (eq. 14) and PID, built as the
-controller node builds them; settled RMS = eq. (15) over the settled part, in mm.
+(Tables 3-5) replayed on the core with the paper's H∞ law (eq. 14), its PID and the design
+made from the fits (`designed`), built as the controller node builds them; settled RMS =
+eq. (15) over the settled part, in mm.
 
 ## The rig's effects
 
@@ -278,6 +360,8 @@ controller node builds them; settled RMS = eq. (15) over the settled part, in mm
 {parameters}
 
 Bounds: {BOUNDS_TEXT}
+
+{NOISE_TEXT.format(noise=units.m_to_mm(rig.sensor.noise_stddev))}  {DELAY_TEXT}
 
 ## Table 1: first-order fits (b in cm/V, a in 1/s)
 
@@ -297,7 +381,7 @@ Bounds: {BOUNDS_TEXT}
 
 ## Why
 
-{why(rig, ideal, raised)}
+{why(rig, ideal, misses)}
 """
     args.output.write_text(text, encoding='utf-8')
     print(text)

@@ -8,6 +8,7 @@ import pytest
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
+from pm_muscle_ident.files.case_file import load_case
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.effects import IDEAL
 from pm_muscle_sim.model.plant import PlantParameters
@@ -70,15 +71,15 @@ def test_calibrate_rejects_bad_arguments():
 
 
 def test_the_rig_evaluation_names_every_missed_target():
-    # Table 1 exactly, but G1's b 20 % low; one H∞ run twice the paper's RMS; a law of
-    # the report's own (not the paper's) worse than the PID at one run, which no paper RMS
-    # covers; at one step run the PID never settles (slower), at the other it settles first.
+    # Table 1 exactly, but G1's b 20 % low; one H∞ run twice the paper's RMS; the design
+    # made from the fits (no paper RMS of its own) worse than the PID at that run too; at one
+    # step run the PID never settles (slower), at the other it settles first.
     identified = dict(paper.TABLE_1)
     identified[2.0, 4.5] = (paper.TABLE_1[2.0, 4.5][0] * 0.8, paper.TABLE_1[2.0, 4.5][1])
     settled = {('case1', '10 mm', 'hinf'): 0.4, ('case1', '10 mm', 'pid'): 0.3,
-               ('case1', '10 mm', 'designed'): 0.35,
+               ('case1', '10 mm', calibration.DESIGNED): 0.35,
                ('case2', '4 kg', 'hinf'): 0.1, ('case2', '4 kg', 'pid'): 0.3,
-               ('case2', '4 kg', 'designed'): 0.05}
+               ('case2', '4 kg', calibration.DESIGNED): 0.05}
     paper_rms = {('case1', '10 mm', 'hinf'): 0.2, ('case1', '10 mm', 'pid'): 0.3,
                  ('case2', '4 kg', 'hinf'): 0.1, ('case2', '4 kg', 'pid'): 0.3}
     settling = {('case1', '10 mm', 'hinf'): 2.0, ('case1', '10 mm', 'pid'): float('nan'),
@@ -88,15 +89,34 @@ def test_the_rig_evaluation_names_every_missed_target():
     assert set(rig.rms_ratios) == set(paper_rms)
     assert rig.rms_ratios['case1', '10 mm', 'hinf'] == pytest.approx(2.0)
     assert rig.better_than_pid() == {('case1', '10 mm'): False, ('case2', '4 kg'): True}
-    assert rig.better_than_pid('designed') == {('case1', '10 mm'): False,
-                                               ('case2', '4 kg'): True}
+    assert rig.better_than_pid(calibration.DESIGNED) == {('case1', '10 mm'): False,
+                                                         ('case2', '4 kg'): True}
     assert rig.pid_slower() == {('case1', '10 mm'): True, ('case2', '4 kg'): False}
     misses = rig.misses()
     assert 'Table 1 G1 b -20.0%' in misses
     assert "case1 10 mm hinf settled RMS ×2.00 the paper's" in misses
-    assert 'case1 10 mm: H∞ not below the PID' in misses
+    assert "case1 10 mm: the paper's H∞ not below the PID" in misses
+    assert 'case1 10 mm: the designed H∞ not below the PID' in misses
     assert 'case2 4 kg: the PID does not settle more slowly than H∞' in misses
     nominal, worst = rig.nominal()
     assert (nominal != paper.NOMINAL) == any(m.startswith('nominal plant') for m in misses)
-    assert len(misses) == 4 + sum(m.startswith(('nominal plant', 'largest gap'))
+    assert len(misses) == 5 + sum(m.startswith(('nominal plant', 'largest gap'))
                                   for m in misses)
+
+
+def test_the_rig_evaluation_runs_the_design_made_from_its_own_fits():
+    # The designer sees the evaluation's fits and its law runs beside the paper's; here it
+    # returns the paper's H∞ law, so its figures are the H∞ law's, and no paper RMS is its.
+    seen = []
+
+    def designer(identified):
+        seen.append(dict(identified))
+        return 'hinf'
+    case = load_case('case1').shortened(400, runs=2)
+    rig = calibration.evaluate_rig(IDEAL, [case], experiment=SHORT, designer=designer)
+    assert seen == [rig.identified] and len(rig.identified) == 9
+    designed = {key[:2]: value for key, value in rig.settled.items()
+                if key[2] == calibration.DESIGNED}
+    assert designed == {key[:2]: value for key, value in rig.settled.items() if key[2] == 'hinf'}
+    assert len(designed) == 2 and all(key[2] != calibration.DESIGNED for key in rig.paper)
+    assert set(rig.better_than_pid(calibration.DESIGNED)) == set(designed)

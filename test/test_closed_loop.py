@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from pm_muscle_control.core.closed_loop import LoopRecord, rms_error, settled_mask, simulate_loop
-from pm_muscle_control.core.laws import paper_hinf
+from pm_muscle_control.core.laws import (make_law, paper_hinf, paper_hinf_controller, paper_pid,
+                                         paper_pid_gains, Pid)
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.robust import gapmetric
 from pm_muscle_ident.reproduction import sweep
@@ -158,13 +159,41 @@ def test_every_point_inside_the_guaranteed_ball_is_stable_where_the_rig_was_cali
 
 
 def test_friction_breaks_the_linear_guarantee_at_heavy_load_and_high_pressure():
-    # At 15 kg and 6 bar the local model lies inside the ball and the linear loop (the ideal
+    # At 15 kg and 6.5 bar the local model lies inside the ball and the linear loop (the ideal
     # model) is stable, but the rig's friction, growing with the pressure, drives a stick-slip
     # limit cycle above the criterion's 1.5 mm: what the report's black cells show.
-    promised, _ = _paper_hinf_guarantee([(15.0, 6.0)])
-    assert promised == [(15.0, 6.0)]
+    promised, _ = _paper_hinf_guarantee([(15.0, 6.5)])
+    assert promised == [(15.0, 6.5)]
     test = sweep.SweepTest(samples=4000)
-    rig = sweep.run_point('hinf', 15.0, 6.0, test)
-    ideal = sweep.run_point('hinf', 15.0, 6.0, test, effects.IDEAL)
+    rig = sweep.run_point('hinf', 15.0, 6.5, test)
+    ideal = sweep.run_point('hinf', 15.0, 6.5, test, effects.IDEAL)
     assert rig.status == sweep.UNSTABLE and rig.hunting >= sweep.OSCILLATION_LIMIT_M
     assert ideal.status == sweep.STABLE and ideal.hunting < 0.5 * rig.hunting
+
+
+def test_a_scaled_law_is_the_law_with_its_gain_multiplied():
+    # Through the output limits and the anti-windup too: the commands run into both ends.
+    rng = np.random.default_rng(3)
+    reference = rng.uniform(0.0, 0.04, 400)
+    measurement = reference + rng.normal(0.0, 0.01, 400)
+    kp, ki, kd = paper_pid_gains()
+    pairs = [(sweep.ScaledLaw(paper_pid(0.01), 3.0),
+              Pid(3.0 * kp, 3.0 * ki, 3.0 * kd, 0.01, derivative_filter_s=0.01)),
+             (sweep.ScaledLaw(make_law('hinf', 0.01), 3.0),
+              make_law(paper_hinf_controller() * 3.0, 0.01))]
+    for scaled, multiplied in pairs:
+        ours = [scaled.update(r, y) for r, y in zip(reference, measurement)]
+        theirs = [multiplied.update(r, y) for r, y in zip(reference, measurement)]
+        assert min(ours) == 0.0 and max(ours) == 10.0
+        assert ours == pytest.approx(theirs, abs=1e-9)
+    with pytest.raises(ValueError, match='gain factor'):
+        sweep.ScaledLaw(paper_pid(0.01), 0.0)
+
+
+def test_the_gain_probe_runs_every_law_at_every_factor():
+    test = sweep.SweepTest(samples=2500)
+    probe = sweep.gain_probe({'pid': 'pid', 'hinf': 'hinf'}, 4.0, 4.5, (1.0, 4.0), test)
+    assert [factor for factor, _ in probe['pid']] == [1.0, 4.0] == [f for f, _ in probe['hinf']]
+    assert probe['hinf'][0][1] == sweep.run_point('hinf', 4.0, 4.5, test)
+    # A higher gain makes the H∞ law hunt harder, by more than the noise's spread.
+    assert probe['hinf'][1][1].hunting > 1.3 * probe['hinf'][0][1].hunting

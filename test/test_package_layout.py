@@ -90,6 +90,29 @@ def test_colcon_installs_the_ament_layout(colcon_prefix):
         assert path.is_file() and os.access(path, os.X_OK), path
 
 
+def _flattened(tree, prefix=''):
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            yield from _flattened(value, f'{prefix}{key}.')
+        else:
+            yield f'{prefix}{key}', value
+
+
+def test_the_simulators_parameters_file_states_its_defaults():
+    # The file users start from: every parameter the node declares, at the node's default
+    # (it once kept an older rig's effects, and the params file ran another rig than the
+    # calibrated default).
+    import yaml
+    from pm_muscle_ident.ros.simulator_node import PARAMETERS
+    document = yaml.safe_load((REPO / 'config' / 'simulator.yaml').read_text())
+    listed = dict(_flattened(document['pm_muscle_sim']['ros__parameters']))
+    defaults = {row.name: row.default for row in PARAMETERS}
+    assert set(listed) == set(defaults)
+    for name, value in listed.items():
+        assert value == pytest.approx(defaults[name]) if isinstance(value, float) \
+            else value == defaults[name], name
+
+
 def test_colcon_compiles_the_plant_steps(colcon_prefix, ros_domain):
     site = colcon_prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
         / 'site-packages'

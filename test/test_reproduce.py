@@ -12,6 +12,7 @@ from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_n
 from pm_muscle_ident.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data, identification_data
+from pm_muscle_ident.reproduction import sweep as sweep_core
 from pm_muscle_ident.reproduction.reproduce import LAWS, Reproduction, STAGES
 from pm_muscle_sim.model import paper, units
 
@@ -94,6 +95,13 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     sweep = yaml.safe_load((folder / 'sweep.yaml').read_text())
     assert set(sweep['controllers']) == set(LAWS) and sweep['model'] == 'realistic'
     assert np.array(sweep['nugap']).shape == (2, 2)
+    # Each law's gain multiplied at the nominal plant's condition: how far its own edge is.
+    probe = sweep['gain_probe']
+    assert set(probe['laws']) == set(LAWS) and probe['load_kg'] > 0.0
+    for points in probe['laws'].values():
+        assert [factor for factor, _, _ in points] == list(sweep_core.GAIN_FACTORS)
+        assert all(status in sweep_core.STATUSES and hunting > 0.0
+                   for _, status, hunting in points)
     for law, entry in sweep['controllers'].items():
         status = np.array(entry['status'], dtype=object)
         assert status.shape == (2, 2) and 0.0 < entry['margin'] < 1.0

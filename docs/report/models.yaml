@@ -8,88 +8,88 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.1317986294654589
+  - 0.1288775743122314
   denominator:
   - 1.0
-  - 0.3150869627657346
-  fit_percent: 73.48351567575185
+  - 0.31333451159457315
+  fit_percent: 73.06876250920159
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.13419150682392045
+  - 0.13291013181621525
   denominator:
   - 1.0
-  - 0.3225016976444985
-  fit_percent: 71.24003185886198
+  - 0.32033305026927
+  fit_percent: 71.93389735414446
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12149325410746087
+  - 0.12202248628717345
   denominator:
   - 1.0
-  - 0.32400645451473037
-  fit_percent: 57.45394897213368
+  - 0.3261480708239826
+  fit_percent: 58.52252644879117
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.13824918743925296
+  - 0.13533394609285598
   denominator:
   - 1.0
-  - 0.31042166370786217
-  fit_percent: 73.38273413719311
+  - 0.3092289369366807
+  fit_percent: 73.02368234455928
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.14113030061869097
+  - 0.13992913374918708
   denominator:
   - 1.0
-  - 0.3167806273068088
-  fit_percent: 71.51221607767074
+  - 0.3155100117032513
+  fit_percent: 72.13566973300843
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12962359398514003
+  - 0.13012611424423381
   denominator:
   - 1.0
-  - 0.31947144565141994
-  fit_percent: 58.84265569143695
+  - 0.3214691954780253
+  fit_percent: 59.88615096772295
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14397658520330264
+  - 0.14107141167361886
   denominator:
   - 1.0
-  - 0.3050553206465595
-  fit_percent: 73.21817921536709
+  - 0.3043120860346678
+  fit_percent: 72.91133451228458
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14741748351903874
+  - 0.14622237472668373
   denominator:
   - 1.0
-  - 0.3107248742175528
-  fit_percent: 71.7014880896592
+  - 0.31015984960181586
+  fit_percent: 72.23469130638011
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13697742774242128
+  - 0.1375382292106091
   denominator:
   - 1.0
-  - 0.3140701563129194
-  fit_percent: 60.01127492569034
+  - 0.31621064483404715
+  fit_percent: 61.088664269989735

@@ -1,93 +1,93 @@
 case1:
   hinf:
     10 mm:
-      whole_mm: 2.1767
-      settled_mm: 0.094
+      whole_mm: 2.1798
+      settled_mm: 0.1242
     20 mm:
-      whole_mm: 5.5177
-      settled_mm: 0.2009
+      whole_mm: 5.5214
+      settled_mm: 0.1878
     30 mm:
-      whole_mm: 10.1101
-      settled_mm: 0.2493
+      whole_mm: 10.1169
+      settled_mm: 0.2351
   designed:
     10 mm:
-      whole_mm: 2.1792
-      settled_mm: 0.0689
+      whole_mm: 2.1805
+      settled_mm: 0.0627
     20 mm:
-      whole_mm: 5.52
-      settled_mm: 0.2298
+      whole_mm: 5.5232
+      settled_mm: 0.2084
     30 mm:
-      whole_mm: 10.1118
-      settled_mm: 0.2816
+      whole_mm: 10.1183
+      settled_mm: 0.2446
   pid:
     10 mm:
-      whole_mm: 2.5686
-      settled_mm: 0.3707
+      whole_mm: 2.5767
+      settled_mm: 0.3744
     20 mm:
-      whole_mm: 5.7117
-      settled_mm: 0.6376
+      whole_mm: 5.7168
+      settled_mm: 0.6383
     30 mm:
-      whole_mm: 10.1792
-      settled_mm: 1.1604
+      whole_mm: 10.1857
+      settled_mm: 1.1616
 case2:
   hinf:
     2 kg:
-      whole_mm: 3.1467
-      settled_mm: 0.1527
+      whole_mm: 3.1184
+      settled_mm: 0.1544
     4 kg:
-      whole_mm: 3.264
-      settled_mm: 0.1761
+      whole_mm: 3.2275
+      settled_mm: 0.1822
     8 kg:
-      whole_mm: 3.5267
-      settled_mm: 0.2133
+      whole_mm: 3.496
+      settled_mm: 0.1848
   designed:
     2 kg:
-      whole_mm: 3.1118
-      settled_mm: 0.1795
+      whole_mm: 3.1299
+      settled_mm: 0.157
     4 kg:
-      whole_mm: 3.2265
-      settled_mm: 0.1983
+      whole_mm: 3.2543
+      settled_mm: 0.165
     8 kg:
-      whole_mm: 3.4957
-      settled_mm: 0.2365
+      whole_mm: 3.5478
+      settled_mm: 0.2061
   pid:
     2 kg:
-      whole_mm: 3.3095
-      settled_mm: 0.4468
+      whole_mm: 3.3333
+      settled_mm: 0.4494
     4 kg:
-      whole_mm: 3.4335
-      settled_mm: 0.463
+      whole_mm: 3.4423
+      settled_mm: 0.4646
     8 kg:
-      whole_mm: 3.6721
-      settled_mm: 0.5122
+      whole_mm: 3.6562
+      settled_mm: 0.5073
 case3:
   hinf:
     3.0 bar:
-      whole_mm: 2.4607
-      settled_mm: 0.139
+      whole_mm: 2.4648
+      settled_mm: 0.1526
     4.5 bar:
-      whole_mm: 2.0384
-      settled_mm: 0.1228
+      whole_mm: 2.0412
+      settled_mm: 0.1354
     5.5 bar:
-      whole_mm: 1.8566
-      settled_mm: 0.1539
+      whole_mm: 1.8585
+      settled_mm: 0.154
   designed:
     3.0 bar:
-      whole_mm: 2.4609
-      settled_mm: 0.1393
+      whole_mm: 2.4651
+      settled_mm: 0.1529
     4.5 bar:
-      whole_mm: 2.0391
-      settled_mm: 0.1264
+      whole_mm: 2.0417
+      settled_mm: 0.1366
     5.5 bar:
-      whole_mm: 1.8601
-      settled_mm: 0.1854
+      whole_mm: 1.8599
+      settled_mm: 0.1638
   pid:
     3.0 bar:
-      whole_mm: 2.4779
-      settled_mm: 0.2475
+      whole_mm: 2.4828
+      settled_mm: 0.2645
     4.5 bar:
-      whole_mm: 2.0727
-      settled_mm: 0.1896
+      whole_mm: 2.0757
+      settled_mm: 0.2016
     5.5 bar:
-      whole_mm: 1.9014
-      settled_mm: 0.1675
+      whole_mm: 1.9035
+      settled_mm: 0.1776

@@ -2,38 +2,38 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 13.97
+    wall_s: 7.65
     done: true
-    finished: '2026-12-15T11:28:20+00:00'
+    finished: '2026-12-15T13:02:23+00:00'
   fits:
-    wall_s: 5.28
+    wall_s: 2.78
     done: true
-    finished: '2026-12-15T11:28:26+00:00'
+    finished: '2026-12-15T13:02:25+00:00'
   gaps:
-    wall_s: 0.03
+    wall_s: 0.01
     done: true
-    finished: '2026-12-15T11:28:26+00:00'
+    finished: '2026-12-15T13:02:25+00:00'
   design:
-    wall_s: 1.91
+    wall_s: 0.78
     done: true
-    finished: '2026-12-15T11:28:28+00:00'
+    finished: '2026-12-15T13:02:26+00:00'
   experiments:
-    wall_s: 49.11
+    wall_s: 24.58
     done: true
-    finished: '2026-12-15T11:29:17+00:00'
+    finished: '2026-12-15T13:02:51+00:00'
   sweep:
-    wall_s: 28.55
+    wall_s: 26.83
     done: true
-    finished: '2026-12-15T11:29:45+00:00'
+    finished: '2026-12-15T13:03:18+00:00'
   ideal:
-    wall_s: 1.87
+    wall_s: 1.99
     done: true
-    finished: '2026-12-15T11:29:47+00:00'
+    finished: '2026-12-15T13:03:20+00:00'
   weights:
-    wall_s: 7.53
+    wall_s: 6.47
     done: true
-    finished: '2026-12-15T11:29:55+00:00'
+    finished: '2026-12-15T13:03:26+00:00'
   report:
-    wall_s: 15.76
+    wall_s: 15.26
     done: true
-    finished: '2026-12-15T11:30:10+00:00'
+    finished: '2026-12-15T13:03:41+00:00'

@@ -234,6 +234,9 @@ RMS_FACTOR = 1.5
 PAPER_LAWS = ('hinf', 'pid')
 """The paper's two laws, whose settled RMS Tables 3-5 give."""
 
+DESIGNED = 'designed'
+"""The name, in a :class:`RigEvaluation`, of the law a ``designer`` makes from the fits."""
+
 NOMINAL_GAP_TOLERANCE = 0.20
 """Eq. (11)'s target: G2 the nominal plant, its largest gap within 20 % of the paper's."""
 
@@ -259,6 +262,8 @@ class RigEvaluation:
     settling:
         {(case, run label, law): median settling time into ±1 mm [s]} (NaN: never) of the
         paper's laws; :meth:`pid_slower` compares those of the step cases (:data:`STEP_CASES`).
+    sensor:
+        The potentiometer's parameters of the replays.
 
     """
 
@@ -267,6 +272,7 @@ class RigEvaluation:
     settled: dict
     paper: dict
     settling: dict
+    sensor: PotentiometerParameters = PotentiometerParameters()
 
     def nominal(self):
         """Return (name, largest gap) of the min–max nominal plant of the fits (eq. 11)."""
@@ -315,9 +321,10 @@ class RigEvaluation:
         for (case, label, law), ratio in self.rms_ratios.items():
             if not 1.0 / RMS_FACTOR <= ratio <= RMS_FACTOR:
                 found.append(f"{case} {label} {law} settled RMS ×{ratio:.2f} the paper's")
-        for (case, label), better in self.better_than_pid().items():
-            if not better:
-                found.append(f'{case} {label}: H∞ not below the PID')
+        for law, title in (('hinf', "the paper's H∞"), (DESIGNED, 'the designed H∞')):
+            for (case, label), better in self.better_than_pid(law).items():
+                if not better:
+                    found.append(f'{case} {label}: {title} not below the PID')
         name, worst = self.nominal()
         if name != paper.NOMINAL:
             found.append(f'nominal plant {name}, not {paper.NOMINAL}')
@@ -331,28 +338,39 @@ class RigEvaluation:
 
 
 def _case_job(item):
-    case, law, effects, valve = item
-    return case.name, law, case_rms(case, law, effects, valve)
+    case, law_name, law, effects, valve, sensor = item
+    return case.name, law_name, case_rms(case, law, effects, valve, sensor)
 
 
-def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None):
+def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, sensor=None,
+                 designer=None):
     """Replay Table 1's experiments and ``cases``' runs with the paper's laws on ``effects``.
 
     ``cases`` are :class:`~pm_muscle_ident.files.case_file.Case` objects (Tables 3-5: the
-    built-in three); ``pool`` (with ``map`` and ``starmap``) runs the replays in parallel.
+    built-in three); ``pool`` (with ``map`` and ``starmap``) runs the replays in parallel;
+    ``sensor`` is the potentiometer's (default: the simulator's).  ``designer``, if given,
+    maps the fits ({(load, supply): (b, a)}) to a controller (error-driven, SI; what
+    :func:`~pm_muscle_control.core.laws.make_law` takes), which is run as the law
+    :data:`DESIGNED` beside the paper's: the design procedure's law on the rig it identified.
     Returns a :class:`RigEvaluation`.
     """
     valve = valve or ValveParameters()
-    identified = identify_conditions(valve, experiment=experiment, pool=pool, effects=effects)
+    sensor = sensor or PotentiometerParameters()
+    identified = identify_conditions(valve, experiment=experiment, sensor=sensor, pool=pool,
+                                     effects=effects)
+    laws = {name: name for name in PAPER_LAWS}
+    if designer is not None:
+        laws[DESIGNED] = designer(identified)
     # One job per run, so that the long runs of Cases 2 and 3 spread over the pool.
-    jobs = [(dataclasses.replace(case, runs=(run,)), law, effects, valve)
-            for case in cases for run in case.runs for law in PAPER_LAWS]
+    jobs = [(dataclasses.replace(case, runs=(run,)), name, law, effects, valve, sensor)
+            for case in cases for run in case.runs for name, law in laws.items()]
     results = pool.map(_case_job, jobs) if pool is not None else [_case_job(j) for j in jobs]
     settled, paper_rms, settling = {}, {}, {}
     runs = {(case.name, run.label): run for case in cases for run in case.runs}
     for case_name, law, values in results:
         for label, value in values.items():
             settled[case_name, label, law] = units.m_to_mm(value.settled)
-            settling[case_name, label, law] = value.settling
-            paper_rms[case_name, label, law] = runs[case_name, label].paper_rms(law)
-    return RigEvaluation(effects, identified, settled, paper_rms, settling)
+            if law in PAPER_LAWS:
+                settling[case_name, label, law] = value.settling
+                paper_rms[case_name, label, law] = runs[case_name, label].paper_rms(law)
+    return RigEvaluation(effects, identified, settled, paper_rms, settling, sensor)

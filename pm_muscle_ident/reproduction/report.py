@@ -24,6 +24,7 @@ from pm_muscle_ident.reproduction.formatting import polynomial
 from pm_muscle_ident.reproduction.sweep import (OSCILLATION_LIMIT_M, OUT_OF_REACH, STABLE,
                                                 UNSTABLE)
 from pm_muscle_sim.model import effects as effects_model, paper, units
+from pm_muscle_sim.model.sensor import PotentiometerParameters
 
 LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
 LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
@@ -267,6 +268,8 @@ def _figure_guarantee(sweep, path):
     plt.close(fig)
 
 
+_SENSOR = PotentiometerParameters()
+
 REASONS = {
     'whole': ('Whole run, above the paper', 'the paper does not say where its RMS window '
               'starts, but its figures (0.16–0.46 mm) cannot include the transients of its steps: '
@@ -279,7 +282,9 @@ REASONS = {
     'ideal': ('Settled part, below the paper', "the simulated rig's error settles closer than "
               "the paper's rig's: the effects calibrated in docs/calibration.md (friction, dead "
               'band, delay) make the loop hunt, but not as much as the paper reports at these '
-              "points; the floor is the potentiometer's noise (0.05 mm) and ADC step (0.024 mm)."),
+              "points; the floor is the potentiometer's noise "
+              f'({units.m_to_mm(_SENSOR.noise_stddev):.2g} mm) and ADC step '
+              f'({units.m_to_mm(_SENSOR.resolution):.2g} mm).'),
 }
 """Why a simulated RMS differs from the paper's by more than :data:`FACTOR`, by kind."""
 
@@ -635,12 +640,9 @@ def _sweep_section(sweep):
                      'median settled RMS of the stable [mm]', 'worst [mm]', 'boundary points'),
                     rows)
     add('')
-    calm = [law for law, entry in sweep['controllers'].items()
-            if UNSTABLE not in np.array(entry['status'], dtype=object)]
-    if calm:
-        add(f'No unstable point for {", ".join(calm)} over the whole grid, whose supply range '
-            "ends at the model's limit (the paper's deflation damping, eq. 4, vanishes at "
-            '7.47 bar): where the muscle can reach the reference, the loop holds it.')
+    probe = _gain_probe_text(sweep)
+    if probe:
+        add(probe)
         add('')
     add('![Robustness map](figures/sweep.png)')
     add('')
@@ -695,6 +697,57 @@ def _sweep_section(sweep):
     add('![Gap-metric guarantee](figures/guarantee.png)')
     add('')
     return lines
+
+
+def _gain_probe_text(sweep):
+    """Say where each law's own stability edge is: its gain multiplied at the nominal's point."""
+    probe = sweep.get('gain_probe')
+    if not probe:
+        return ''
+    test = sweep['test']
+    swing_mm = 2.0 * units.m_to_mm(test['amplitude_m'])
+    parts, largest = [], 0.0
+    for law, points in probe['laws'].items():
+        parts.append(f'{law} ' + ', '.join(
+            f'×{factor:g} {status} ({units.m_to_mm(hunting):.2f} mm)'
+            for factor, status, hunting in points))
+        largest = max([largest] + [units.m_to_mm(h) for _, _, h in points])
+    calm = [law for law, entry in sweep['controllers'].items()
+            if UNSTABLE not in np.array(entry['status'], dtype=object)]
+    # Where the muscle can reach the reference for some law: elsewhere it hardly moves.
+    reachable = np.any([np.array(entry['status'], dtype=object) != OUT_OF_REACH
+                        for entry in sweep['controllers'].values()], axis=0)
+    fitted = [model for row, keep in zip(sweep['local_models'], reachable)
+              for model, kept in zip(row, keep) if model and kept]
+    b = [model[0] for model in fitted]
+    a = [model[1] for model in fitted]
+    loads, supplies = sweep['loads_kg'], sweep['supplies_bar']
+    nominal = None
+    if probe['load_kg'] in loads and probe['supply_bar'] in supplies:
+        nominal = sweep['local_models'][loads.index(probe['load_kg'])][
+            supplies.index(probe['supply_bar'])]
+    raised = (f' — at most ×{max(b) / nominal[0]:.2f} the {nominal[0]:.3f} cm/V at the '
+              "nominal plant's condition" if nominal else '')
+    text = ("**Where the loops' own edge is.** Where the reference is within reach the local "
+            f"models' b spans {min(b):.3f}–{max(b):.3f} cm/V{raised} — and a "
+            f'{min(a):.2f}–{max(a):.2f} 1/s: the conditions lower the loop gain far more '
+            "than they raise it. So at the nominal plant's condition "
+            f"({probe['load_kg']:g} kg, {probe['supply_bar']:g} bar) each law ran with its "
+            'gain multiplied (peak-to-peak hunting): ' + '; '.join(parts) + '. ')
+    if math.isfinite(largest) and largest < swing_mm:
+        text += ('None of them diverges: the largest hunting, '
+                 f"{largest:.2f} mm, is under the test's own {swing_mm:g} mm swing. "
+                 "The valve's regulator and the muscle's slow pressure dynamics turn a higher "
+                 'gain into a faster, bounded hunting, not into a growing oscillation: on this '
+                 "rig the only stability edge is the hunting's amplitude, which is what the "
+                 'unstable regions of the map are (the criterion above)')
+        if calm:
+            text += (f', and {", ".join(calm)} never reaches it: it has no unstable region '
+                     "over the whole grid, whose supply range ends at the model's limit (the "
+                     "paper's deflation damping, eq. 4, vanishes at 7.47 bar), nor at its gain "
+                     f'×{max(f for f, _, _ in probe["laws"][calm[0]]):g}')
+        text += '.'
+    return text
 
 
 def _files_section():

@@ -319,6 +319,9 @@ class Reproduction:
                                   test, progress=progress, pool=self.pool())
         models, nominal_index, nominal_name = self._models_and_nominal()
         nominal = models[nominal_index].system
+        # The grid moves the plant little; the laws' own edge, at the nominal's condition.
+        at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
+        probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
         controllers = self._loop_controllers()
         margins = {law: sweep_core.controller_margin(nominal, controller, sign)
                    for law, (controller, sign) in controllers.items()}
@@ -353,6 +356,11 @@ class Reproduction:
                                       for m in row] for row in result.models],
                     'nugap': _rounded(nugaps), 'shaped_nugap': _rounded(shaped_nugaps),
                     'weight': [list(paper.W1[0]), list(paper.W1[1])],
+                    'gain_probe': {'load_kg': float(at[0]), 'supply_bar': float(at[1]),
+                                   'laws': {law: [[float(factor), point.status,
+                                                   float(f'{point.hunting:.6g}')]
+                                                  for factor, point in points]
+                                            for law, points in probe.items()}},
                     'controllers': {law: {
                         'status': result.status[law].tolist(),
                         'stable': result.stable[law].tolist(),

@@ -29,6 +29,10 @@ experiment on the core (:func:`~pm_muscle_ident.core.calibration.identify`), and
 :func:`guarantee` holds its ν-gap to the nominal plant against each law's stability margin
 b(G0, K): Vinnicombe's theorem promises a stable loop wherever δν(G0, G) < b(G0, K).  Points
 run in parallel over the cores.
+
+The grid's conditions change the loop gain little (they lower it more than they raise it), so
+:func:`gain_probe` runs each law with its gain multiplied at one condition: how far the law's
+own edge is, where the grid does not reach it.
 """
 
 import contextlib
@@ -60,6 +64,8 @@ STEADY_WINDOW_S = 3.0
 OSCILLATION_LIMIT_M = 1.5e-3
 OFFSET_LIMIT_M = 3e-3
 SATURATED_FRACTION = 0.9
+GAIN_FACTORS = (2.0, 4.0, 8.0)
+"""The multiples of each law's gain that :func:`gain_probe` runs at one condition."""
 
 STABLE, OUT_OF_REACH, UNSTABLE = 'stable', 'out of reach', 'unstable'
 STATUSES = (STABLE, OUT_OF_REACH, UNSTABLE)
@@ -95,10 +101,35 @@ class PointResult(typing.NamedTuple):
     hunting: float
 
 
-def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model.REALISTIC):
-    """Return the :class:`PointResult` of ``spec`` at one condition."""
+class ScaledLaw:
+    """``law`` with its gain multiplied by ``factor``.
+
+    The laws here are linear in the reference and the measurement up to their output limits
+    (the LTI laws act on r − y, the PID without a feedforward on its error and its
+    measurement), so feeding one both scaled is the law with ``factor`` times its gain, its
+    limits and anti-windup unchanged.
+    """
+
+    def __init__(self, law, factor):
+        """Wrap ``law`` (anything with ``update(reference, measurement)``)."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise ValueError(f'the gain factor must be positive and finite, got {factor!r}')
+        self._law = law
+        self._factor = float(factor)
+
+    def update(self, reference, measurement):
+        """Return the command [V] of the scaled law."""
+        return self._law.update(self._factor * reference, self._factor * measurement)
+
+
+def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model.REALISTIC,
+              gain=1.0):
+    """Return the :class:`PointResult` of ``spec`` (its gain × ``gain``) at one condition."""
     reference = ReferenceGenerator('square', test.amplitude_m, test.offset_m, test.period_s, 0.0)
-    record = simulate_loop(law_from_spec(spec, SAMPLE_TIME), reference, test.samples,
+    law = law_from_spec(spec, SAMPLE_TIME)
+    if gain != 1.0:
+        law = ScaledLaw(law, gain)
+    record = simulate_loop(law, reference, test.samples,
                            _params(load_kg, supply_bar, effects),
                            sensor=PotentiometerParameters())
     mask = settled_mask(record.reference, SAMPLE_TIME, SETTLE_S)
@@ -263,6 +294,28 @@ def _job(item):
     if kind == 'model':
         return kind, name, i, j, local_model(load, bar, effects)
     return kind, name, i, j, run_point(spec, load, bar, test, effects)
+
+
+def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(),
+               effects=effects_model.REALISTIC, pool=None):
+    """Run every law of ``specs`` with its gain × each of ``factors`` at one condition.
+
+    Where the grid's conditions move the plant too little to reach a law's own stability
+    edge, this says how far off it is.  Returns {name: [(factor, :class:`PointResult`)]};
+    ``pool`` (with ``map``) runs the points in parallel.
+    """
+    jobs = [(name, spec, load_kg, supply_bar, test, effects, factor)
+            for name, spec in specs.items() for factor in factors]
+    results = pool.map(_gain_job, jobs) if pool is not None else list(map(_gain_job, jobs))
+    probe = {name: [] for name in specs}
+    for (name, *_, factor), result in zip(jobs, results):
+        probe[name].append((factor, result))
+    return probe
+
+
+def _gain_job(item):
+    name, spec, load, bar, test, effects, factor = item
+    return run_point(spec, load, bar, test, effects, gain=factor)
 
 
 def controller_margin(nominal, controller, sign):

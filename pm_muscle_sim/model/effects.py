@@ -113,15 +113,15 @@ IDEAL = RigEffects()
 """No effect: the paper's muscle with our valve, as calibrated against Table 1 alone."""
 
 REALISTIC = RigEffects(
-    friction_force=5.7,
-    friction_per_pressure=3.9e-5,
+    friction_force=7.6,
+    friction_per_pressure=3.2e-5,
     friction_presliding=2.0e-4,
     friction_elements=4,
-    friction_sliding_ratio=0.3,
-    valve_dead_band=4.6e3,
-    valve_hysteresis=0.05,
+    friction_sliding_ratio=0.315,
+    valve_dead_band=6.5e3,
+    valve_hysteresis=0.06,
     supply_droop=1.0e4,
-    transport_delay=0.004,
+    transport_delay=0.001,
 )
 """The rig calibrated against Table 1 and Tables 3-5 at once (``make calibrate``,
 docs/calibration.md)."""
