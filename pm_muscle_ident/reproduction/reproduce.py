@@ -319,7 +319,7 @@ class Reproduction:
                                   test, progress=progress, pool=self.pool())
         models, nominal_index, nominal_name = self._models_and_nominal()
         nominal = models[nominal_index].system
-        # The grid moves the plant little; the laws' own edge, at the nominal's condition.
+        # The grid raises the loop gain little: the laws' own edge, at the nominal's condition.
         at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
         probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
         controllers = self._loop_controllers()

@@ -30,7 +30,7 @@ experiment on the core (:func:`~pm_muscle_ident.core.calibration.identify`), and
 b(G0, K): Vinnicombe's theorem promises a stable loop wherever δν(G0, G) < b(G0, K).  Points
 run in parallel over the cores.
 
-The grid's conditions change the loop gain little (they lower it more than they raise it), so
+The grid's conditions raise the loop gain little (they lower it far more), so
 :func:`gain_probe` runs each law with its gain multiplied at one condition: how far the law's
 own edge is, where the grid does not reach it.
 """
@@ -300,8 +300,8 @@ def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(
                effects=effects_model.REALISTIC, pool=None):
     """Run every law of ``specs`` with its gain × each of ``factors`` at one condition.
 
-    Where the grid's conditions move the plant too little to reach a law's own stability
-    edge, this says how far off it is.  Returns {name: [(factor, :class:`PointResult`)]};
+    Where the grid's conditions do not raise the loop gain enough to reach a law's own
+    stability edge, this says how far off it is.  Returns {name: [(factor, :class:`PointResult`)]};
     ``pool`` (with ``map``) runs the points in parallel.
     """
     jobs = [(name, spec, load_kg, supply_bar, test, effects, factor)
