@@ -43,13 +43,8 @@ TUNED = ('friction_force', 'friction_per_pressure', 'friction_sliding_ratio', 'v
          'valve_hysteresis')
 """The effect scalars the search tunes; the others stay at their committed values.
 
-Not the potentiometer's noise: it and the rig's hunting both lift the settled RMS, which alone
-cannot tell them apart (a search free to raise the noise explained the paper's settled errors
-by a noise of 0.16 mm, six ADC counts, and took the friction away: the opposite of a rig that
-hunts).  The noise stays at the simulator's two ADC counts (see :data:`NOISE_TEXT`).  Nor the
-transport delay: a search over it drove it to its lower bound (0.17 ms, which the plant's
-1 kHz integration rounds to none); it is fixed at one integration step, 1 ms (see
-:data:`DELAY_TEXT`)."""
+Not the potentiometer's noise nor the transport delay: :data:`NOISE_TEXT` and
+:data:`DELAY_TEXT` say why."""
 
 DELAY_TEXT = ('The transport delay is not tuned: a search over it (0.1-10 ms) drove it to '
               "0.17 ms, which the plant's 1 kHz integration rounds to none; it is fixed at "
@@ -125,13 +120,12 @@ def residuals(evaluation):
     return np.array(values)
 
 
-def evaluate(effects, cases, pool, sensor):
+def evaluate(effects, cases, pool):
     """Evaluate the rig with the paper's laws and the design made on its own fits."""
-    return calibration.evaluate_rig(effects, cases, pool=pool, sensor=sensor,
-                                    designer=designed_controller)
+    return calibration.evaluate_rig(effects, cases, pool=pool, designer=designed_controller)
 
 
-def search(start, sensor, cases, pool, evaluations):
+def search(start, cases, pool, evaluations):
     """Tune :data:`TUNED` from ``start`` within :data:`BOUNDS`; return the best evaluation."""
     x0 = np.log([getattr(start, name) for name in TUNED])
     low = np.log([BOUNDS[name][0] for name in TUNED])
@@ -141,7 +135,7 @@ def search(start, sensor, cases, pool, evaluations):
 
     def evaluate_at(x):
         effects = dataclasses.replace(start, **dict(zip(TUNED, map(float, np.exp(x)))))
-        evaluation = evaluate(effects, cases, pool, sensor)
+        evaluation = evaluate(effects, cases, pool)
         r = residuals(evaluation)
         cost = float(np.sum(r ** 2))
         if not best or cost < best['cost']:
@@ -237,13 +231,18 @@ def why(rig, ideal, misses):
     needs no explanation.
     """
     gains, b_at_2kg, tail = _evidence()
-    missed = ' '.join(misses)
+    explained = {
+        'table 1': [line for line in misses if line.startswith('Table 1')],
+        'nominal': [line for line in misses if line.startswith(('nominal plant', 'largest gap'))],
+        'case1 pid': [line for line in misses
+                      if line.startswith('case1') and ' pid settled RMS' in line],
+        'case3 pid': [line for line in misses if line.startswith('case3 3.0 bar pid ')],
+    }
     bullets = []
     e_g1, ea_g1 = rig.table_1_errors[2.0, 4.5]
     e_ideal = ideal.table_1_errors[2.0, 4.5][0]
-    if 'Table 1' in missed:
-        off = ', '.join(line.removeprefix('Table 1 ') for line in misses
-                        if line.startswith('Table 1'))
+    if explained['table 1']:
+        off = ', '.join(line.removeprefix('Table 1 ') for line in explained['table 1'])
         bullets.append(f"""\
 - *Table 1 ({off})*: Table 1's b at 2 kg falls 10 % from 4.5 to 5.5 bar while at 4 and 8 kg
   it barely moves with the supply; the simulator's b at 2 kg rises instead
@@ -253,7 +252,7 @@ def why(rig, ideal, misses):
   b a little everywhere (friction and dead band take part of each PRBS swing), most at the
   lightest load, so G1's b is {e_g1:+.1%} and its a {ea_g1:+.1%} here.""")
     name, worst, _ = rig.nominal_and_gaps()
-    if 'nominal' in missed:
+    if explained['nominal']:
         sim = {kg: _static_gains(rig.identified, kg) for kg in (2.0, 4.0, 8.0)}
         ours = ', '.join(f'{kg:g} kg {g[5.5] / g[4.5] - 1.0:+.0%}' for kg, g in sim.items())
         theirs = ', '.join(
@@ -267,7 +266,7 @@ def why(rig, ideal, misses):
   supply, and the largest gaps of the nominal are to the 5.5 bar plants.  A valve whose gain
   did not grow with the supply would in turn miss Table 5, whose PID error doubles from 5.5 to
   3.0 bar (below).""")
-    if 'pid settled RMS' in missed and 'case1' in missed:
+    if explained['case1 pid']:
         tau = (3.0 / math.log(tail[6.0] / tail[9.0]) if tail[6.0] / tail[9.0] > 1.0
                else math.nan)
         bullets.append(f"""\
@@ -279,7 +278,7 @@ def why(rig, ideal, misses):
   ideal model's figures are the same within a few %): no plausible friction, dead band or
   delay speeds up that mode.  The paper's rig must have converged faster than its own
   first-order models predict.""")
-    if 'case3 3.0 bar pid' in missed:
+    if explained['case3 pid']:
         pid_3, pid_55 = (rig.settled['case3', label, 'pid'] for label in ('3.0 bar', '5.5 bar'))
         bullets.append(f"""\
 - *Case 3 at 3.0 bar, the PID's sine tracking*: the PID's error on the 0.05 Hz sine scales
@@ -288,8 +287,8 @@ def why(rig, ideal, misses):
   {pid_3 / pid_55:.1f}× ({pid_55:.3f} → {pid_3:.3f} mm), while the paper's grows 2.2× (0.21 →
   0.46 mm): the paper's rig loses more gain at 3 bar than our valve and muscle do, and Table 1
   has no model below 4.5 bar to calibrate that on.""")
-    others = [line for line in misses if not line.startswith('Table 1')
-              and 'nominal' not in line and 'pid settled RMS' not in line]
+    covered = {line for lines in explained.values() for line in lines}
+    others = [line for line in misses if line not in covered]
     if others:
         bullets.append('- *Not explained here*: ' + '; '.join(others) + '.')
     return '\n'.join(bullets) or '- every target is met.'
@@ -311,13 +310,12 @@ def main(argv=None):
         parser.error(f'{args.output.parent} is not a folder')
     cases = [load_case(name) for name in BUILTIN_CASES]
     began = time.monotonic()
-    sensor = PotentiometerParameters()
     with multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1) as pool:
         if args.search:
-            rig = search(effects_model.REALISTIC, sensor, cases, pool, args.evaluations)
+            rig = search(effects_model.REALISTIC, cases, pool, args.evaluations)
         else:
-            rig = evaluate(effects_model.REALISTIC, cases, pool, sensor)
-        ideal = evaluate(effects_model.IDEAL, cases, pool, rig.sensor)
+            rig = evaluate(effects_model.REALISTIC, cases, pool)
+        ideal = evaluate(effects_model.IDEAL, cases, pool)
     elapsed = time.monotonic() - began
     effects = rig.effects
     parameters = '\n'.join(
@@ -361,7 +359,7 @@ eq. (15) over the settled part, in mm.
 
 Bounds: {BOUNDS_TEXT}
 
-{NOISE_TEXT.format(noise=units.m_to_mm(rig.sensor.noise_stddev))}  {DELAY_TEXT}
+{NOISE_TEXT.format(noise=units.m_to_mm(PotentiometerParameters().noise_stddev))}  {DELAY_TEXT}
 
 ## Table 1: first-order fits (b in cm/V, a in 1/s)
 

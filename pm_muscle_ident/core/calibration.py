@@ -262,8 +262,6 @@ class RigEvaluation:
     settling:
         {(case, run label, law): median settling time into ±1 mm [s]} (NaN: never) of the
         paper's laws; :meth:`pid_slower` compares those of the step cases (:data:`STEP_CASES`).
-    sensor:
-        The potentiometer's parameters of the replays.
 
     """
 
@@ -272,7 +270,6 @@ class RigEvaluation:
     settled: dict
     paper: dict
     settling: dict
-    sensor: PotentiometerParameters = PotentiometerParameters()
 
     def nominal(self):
         """Return (name, largest gap) of the min–max nominal plant of the fits (eq. 11)."""
@@ -338,31 +335,28 @@ class RigEvaluation:
 
 
 def _case_job(item):
-    case, law_name, law, effects, valve, sensor = item
-    return case.name, law_name, case_rms(case, law, effects, valve, sensor)
+    case, law_name, law, effects, valve = item
+    return case.name, law_name, case_rms(case, law, effects, valve)
 
 
-def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, sensor=None,
-                 designer=None):
+def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, designer=None):
     """Replay Table 1's experiments and ``cases``' runs with the paper's laws on ``effects``.
 
     ``cases`` are :class:`~pm_muscle_ident.files.case_file.Case` objects (Tables 3-5: the
-    built-in three); ``pool`` (with ``map`` and ``starmap``) runs the replays in parallel;
-    ``sensor`` is the potentiometer's (default: the simulator's).  ``designer``, if given,
+    built-in three); ``pool`` (with ``map`` and ``starmap``) runs the replays in parallel.
+    ``designer``, if given,
     maps the fits ({(load, supply): (b, a)}) to a controller (error-driven, SI; what
     :func:`~pm_muscle_control.core.laws.make_law` takes), which is run as the law
     :data:`DESIGNED` beside the paper's: the design procedure's law on the rig it identified.
     Returns a :class:`RigEvaluation`.
     """
     valve = valve or ValveParameters()
-    sensor = sensor or PotentiometerParameters()
-    identified = identify_conditions(valve, experiment=experiment, sensor=sensor, pool=pool,
-                                     effects=effects)
+    identified = identify_conditions(valve, experiment=experiment, pool=pool, effects=effects)
     laws = {name: name for name in PAPER_LAWS}
     if designer is not None:
         laws[DESIGNED] = designer(identified)
     # One job per run, so that the long runs of Cases 2 and 3 spread over the pool.
-    jobs = [(dataclasses.replace(case, runs=(run,)), name, law, effects, valve, sensor)
+    jobs = [(dataclasses.replace(case, runs=(run,)), name, law, effects, valve)
             for case in cases for run in case.runs for name, law in laws.items()]
     results = pool.map(_case_job, jobs) if pool is not None else [_case_job(j) for j in jobs]
     settled, paper_rms, settling = {}, {}, {}
@@ -373,4 +367,4 @@ def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, sensor=
             if law in PAPER_LAWS:
                 settling[case_name, label, law] = value.settling
                 paper_rms[case_name, label, law] = runs[case_name, label].paper_rms(law)
-    return RigEvaluation(effects, identified, settled, paper_rms, settling, sensor)
+    return RigEvaluation(effects, identified, settled, paper_rms, settling)
