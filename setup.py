@@ -35,8 +35,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'simulator = pm_muscle_ident.ros.simulator_node:main',
-            'controller = pm_muscle_ident.ros.controller_node:main',
+            'simulator = pm_muscle_sim.ros.simulator_node:main',
+            'controller = pm_muscle_control.ros.controller_node:main',
             'ident_recorder = pm_muscle_ident.ros.recorder_node:main',
             'pm-muscle = pm_muscle_ident.reproduction.cli:main',
         ],

@@ -28,11 +28,11 @@ from rclpy.node import Node
 from std_msgs.msg import Float64
 
 from pm_muscle_ident.files.case_file import load_case
-from pm_muscle_ident.ros import topics
 from pm_muscle_ident.runs.closed_loop_run import node_parameters
 from pm_muscle_ident.runs.valve_step import run_valve_step
 from pm_muscle_ident.runtime import isolation
 from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_sim.ros import topics
 
 SECONDS = 60.0
 REPEATS = 3
@@ -108,7 +108,7 @@ def import_time(modules):
     return time.monotonic() - start
 
 
-CONTROLLER_MODULE = 'pm_muscle_ident.ros.controller_node'
+CONTROLLER_MODULE = 'pm_muscle_control.ros.controller_node'
 
 
 def run():

@@ -1,7 +1,7 @@
 """The peers of the controller's tick jitter: a bare 100 Hz loop, as precise as this OS allows.
 
 ``timer_floor.py KIND SECONDS`` runs a 100 Hz loop for SECONDS with the controller's real-time
-option (SCHED_FIFO 80 and locked memory, :mod:`pm_muscle_ident.ros.realtime`) and prints, as
+option (SCHED_FIFO 80 and locked memory, :mod:`pm_muscle_control.ros.realtime`) and prints, as
 JSON, the p99 of |tick period − 10 ms| over each second, the hypervisor's steal in each of
 those seconds (:func:`steal_seconds`) and what the OS granted.  KIND is
 ``sleep`` (``time.sleep`` to each deadline: no ROS at all, the platform's floor) or ``rclpy``
@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from pm_muscle_ident.ros import realtime
+from pm_muscle_control.ros import realtime
 
 PERIOD_S = 0.01
 TICKS_PER_SECOND = int(round(1.0 / PERIOD_S))

@@ -1,1 +1,1 @@
-"""Robust-control toolkit, control laws and the controller node."""
+"""Robust control: the toolkit and laws, the controller file and the controller node."""

@@ -1,1 +1,1 @@
-"""Nonlinear pneumatic-muscle plant (pure core) and its ROS 2 simulator node."""
+"""The pneumatic muscle: the plant core, the interface contract and the simulator node."""

@@ -10,7 +10,7 @@ import pytest
 from commands import PM_MUSCLE
 from pm_muscle_control.core.laws import paper_hinf_controller
 from pm_muscle_control.core.robust import gap_matrices, ncfmargin, ncfsyn, nominal_of
-from pm_muscle_ident.files.controller_file import load_controller_file
+from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import (load_models_file, Model, ModelsFileError,
                                                save_models_file)
 from pm_muscle_sim.model import paper, units

@@ -9,8 +9,8 @@ import pytest
 from commands import PM_MUSCLE
 from pm_muscle_control.core.closed_loop import simulate_loop
 from pm_muscle_control.core.laws import LtiLaw, paper_hinf, paper_hinf_controller
+from pm_muscle_control.files.controller_file import save_controller_file
 from pm_muscle_ident.files.case_file import load_case
-from pm_muscle_ident.files.controller_file import save_controller_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.plant import PlantParameters

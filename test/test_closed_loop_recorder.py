@@ -6,8 +6,8 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.ros import diagnostics, topics
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
+from pm_muscle_sim.ros import diagnostics, topics
 
 PERIOD_NS = 10_000_000
 

@@ -334,7 +334,7 @@ def test_reset_restarts_the_reference_and_gains_change_at_run_time(ros):
 
 def test_a_non_finite_law_vents_reports_and_starts_again(ros, tmp_path):
     # An unstable controller without anti-windup: its state overflows within ~700 periods.
-    from pm_muscle_ident.files.controller_file import save_controller_file
+    from pm_muscle_control.files.controller_file import save_controller_file
     import control
     unstable = tmp_path / 'unstable.yaml'
     save_controller_file(unstable, control.tf([1.0], [1.0, -100.0]), 'diverges')

@@ -12,8 +12,8 @@ from pm_muscle_control.core.laws import (LtiLaw, paper_hinf, paper_hinf_controll
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.step_response import step_metrics
 from pm_muscle_control.core.watchdog import Watchdog
-from pm_muscle_ident.files.controller_file import (ControllerFileError, load_controller_file,
-                                                   save_controller_file)
+from pm_muscle_control.files.controller_file import (ControllerFileError, load_controller_file,
+                                                     save_controller_file)
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.effects import IDEAL, REALISTIC
 from pm_muscle_sim.model.plant import PlantParameters

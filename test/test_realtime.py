@@ -7,11 +7,11 @@ import sys
 
 import pytest
 
-from pm_muscle_ident.ros.realtime import enable_realtime
+from pm_muscle_control.ros.realtime import enable_realtime
 
 PROBE = """
 import json, os, threading
-from pm_muscle_ident.ros.realtime import enable_realtime
+from pm_muscle_control.ros.realtime import enable_realtime
 release, ids = threading.Event(), []
 other = threading.Thread(target=lambda: (ids.append(threading.get_native_id()), release.wait()))
 other.start()

@@ -16,7 +16,7 @@ from pm_muscle_ident.files.bags import (bag_topics, BagError, JournalBagWriter, 
                                         read_bag, recover_bag, TOPICS)
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import identification_data
-from pm_muscle_ident.files.stamps import stamp_ns
+from pm_muscle_sim.interface.stamps import stamp_ns
 from pm_muscle_sim.model import units
 from pm_muscle_sim.model.plant import PlantParameters
 

@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from commands import PM_MUSCLE
+from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_name
-from pm_muscle_ident.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data, identification_data
 from pm_muscle_ident.reproduction import sweep as sweep_core

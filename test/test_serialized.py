@@ -13,7 +13,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.ros.serialized import PatchedMessage, read_float64, read_joint_state
+from pm_muscle_sim.ros.serialized import PatchedMessage, read_float64, read_joint_state
 
 STATE_FIELDS = ('header.stamp.sec', 'header.stamp.nanosec', 'position[0]', 'velocity[0]',
                 'effort[0]')
@@ -73,7 +73,7 @@ def test_uninitialized_padding_does_not_mislead_the_probes(monkeypatch):
         for position in unread:
             data[position] = chooser.randrange(256)
         return bytes(data)
-    monkeypatch.setattr('pm_muscle_ident.ros.serialized.serialize_message', noisy_serialize)
+    monkeypatch.setattr('pm_muscle_sim.ros.serialized.serialize_message', noisy_serialize)
     patched = PatchedMessage(message, STATE_FIELDS)
     back = deserialize_message(patched.pack(5, 6, 0.25, -1.5, 300.0), JointState)
     assert (back.header.stamp.sec, back.header.stamp.nanosec, back.position[0],

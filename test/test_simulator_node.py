@@ -14,9 +14,9 @@ from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 
-from pm_muscle_ident.files.stamps import stamp_ns
 from pm_muscle_ident.ros.valve_driver import ValveDriver
 from pm_muscle_ident.runtime import processes
+from pm_muscle_sim.interface.stamps import stamp_ns
 from pm_muscle_sim.model import effects, muscle, plant, units
 
 LOCKSTEP = {'publish_clock': True, 'lockstep': True}

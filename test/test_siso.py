@@ -137,8 +137,8 @@ def test_the_nodes_load_neither_python_control_nor_the_bag_library(tmp_path):
                     'denominator: [1.0, 6.383, 0.0]\n')
     script = (
         'import sys\n'
-        'import pm_muscle_ident.ros.controller_node as c\n'
-        'import pm_muscle_ident.ros.simulator_node\n'
+        'import pm_muscle_control.ros.controller_node as c\n'
+        'import pm_muscle_sim.ros.simulator_node\n'
         'values = {p.name: p.default for p in c.PARAMETERS}\n'
         f'for law in ("hinf", "pid", {str(path)!r}):\n'
         '    c.build_law(dict(values, law=law), 0.01)\n'

@@ -1,1 +1,1 @@
-"""The file formats (no ROS): controller, models and case files, rosbag2 bags and their records."""
+"""The identification's files (no ROS): models and case files, rosbag2 bags and their records."""

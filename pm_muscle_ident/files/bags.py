@@ -32,9 +32,9 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
-from pm_muscle_ident.files.names import (  # noqa: F401  (the bags' topics, here too)
+from pm_muscle_sim.interface.names import (  # noqa: F401  (the bags' topics, here too)
     JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
-from pm_muscle_ident.files.stamps import NS_PER_S
+from pm_muscle_sim.interface.stamps import NS_PER_S
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
@@ -64,7 +64,7 @@ def _qos(reliable, depth):
                avoid_ros_namespace_conventions=False)
 
 
-# The QoS the package's publishers offer (pm_muscle_ident.ros.topics), recorded in metadata.yaml.
+# The QoS the package's publishers offer (pm_muscle_sim.ros.topics), recorded in metadata.yaml.
 OFFERED_QOS = {VALVE_VOLTAGE: _qos(True, 10), MUSCLE_STATE: _qos(True, 5),
                MUSCLE_PRESSURE: _qos(True, 5), TRACKED_REFERENCE: _qos(True, 10)}
 

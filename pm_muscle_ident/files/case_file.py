@@ -12,7 +12,7 @@ import pathlib
 
 
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
-from pm_muscle_ident.files.yaml_file import read_yaml_mapping
+from pm_muscle_control.files.yaml_file import read_yaml_mapping
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_case/1'

@@ -23,7 +23,7 @@ import math
 import control
 import yaml
 
-from pm_muscle_ident.files.yaml_file import read_coefficients, read_yaml_mapping
+from pm_muscle_control.files.yaml_file import read_coefficients, read_yaml_mapping
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_models/1'

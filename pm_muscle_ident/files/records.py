@@ -12,7 +12,7 @@ import numpy as np
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask
 from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
                                         read_bag, read_topics, resolve_topic, VALVE_VOLTAGE)
-from pm_muscle_ident.files.stamps import NS_PER_S, stamp_ns
+from pm_muscle_sim.interface.stamps import NS_PER_S, stamp_ns
 
 
 MAX_MISSING_FRACTION = 0.05

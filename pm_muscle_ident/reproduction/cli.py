@@ -235,7 +235,7 @@ def _run_experiment(args):
     import os
 
     from pm_muscle_ident.files.case_file import load_case, run_bag_name
-    from pm_muscle_ident.files.controller_file import law_from_spec
+    from pm_muscle_control.files.controller_file import law_from_spec
     from pm_muscle_ident.files.records import closed_loop_data
     from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
     case = load_case(args.case)
@@ -329,7 +329,7 @@ def _run_gap(args):
 def _run_design(args):
     import control
 
-    from pm_muscle_ident.files.controller_file import save_controller_file
+    from pm_muscle_control.files.controller_file import save_controller_file
     from pm_muscle_ident.reproduction.pipeline import loop_shaping_design
     _check_output(args.output)
     models, unit, _ = _models(args.models)
@@ -419,7 +419,7 @@ def main(argv=None):
     use_discovery_profile()   # before anything imports rclpy
     from pm_muscle_ident.files.bags import BagError
     from pm_muscle_ident.files.case_file import CaseError
-    from pm_muscle_ident.files.controller_file import ControllerFileError
+    from pm_muscle_control.files.controller_file import ControllerFileError
     from pm_muscle_ident.files.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
     # SIGTERM unwinds like SIGINT: node processes stopped, an unfinished bag removed.

@@ -15,9 +15,9 @@ import numpy as np
 import yaml
 
 from pm_muscle_control.core.laws import paper_hinf_controller
+from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
-from pm_muscle_ident.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_ident.reproduction.formatting import polynomial

@@ -44,10 +44,10 @@ import yaml
 
 from pm_muscle_control.core.laws import paper_pid_transfer_function
 from pm_muscle_control.core.robust import gap_matrices, nominal_of
+from pm_muscle_control.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_name
-from pm_muscle_ident.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
 from pm_muscle_sim.model import effects as effects_model, paper, units

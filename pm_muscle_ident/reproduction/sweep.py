@@ -49,9 +49,9 @@ import scipy.optimize
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.robust import gapmetric, ncfmargin
+from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
-from pm_muscle_ident.files.controller_file import law_from_spec
 from pm_muscle_sim.model import effects as effects_model, paper, units, valve
 from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.sensor import PotentiometerParameters

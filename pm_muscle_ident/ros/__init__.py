@@ -1,1 +1,4 @@
-"""The ROS wiring: the nodes, their runner, parameters, topics and diagnostics."""
+"""The identification's ROS wiring: ``ident_recorder``, the closed-loop recorder, the valve driver.
+
+The valve driver is the one of ``pm-muscle step``.
+"""

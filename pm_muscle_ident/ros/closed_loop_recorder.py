@@ -3,7 +3,7 @@
 It records ``muscle_state``, ``muscle_pressure``, ``tracked_reference`` and ``valve_voltage``
 to a bag, from the controller's first answer until the run has its N periods.  It subscribes
 reliably and keeps every sample, and the writers it records keep the last
-:data:`~pm_muscle_ident.ros.topics.RECORDED_HISTORY_DEPTH` for retransmission, so that it may
+:data:`~pm_muscle_sim.ros.topics.RECORDED_HISTORY_DEPTH` for retransmission, so that it may
 fall behind a lockstep loop running many times faster than real time without losing a sample;
 it does not sit in the loop.  Should a sample be lost all the same, it says so
 (:attr:`ClosedLoopRecorder.failure`) rather than write a bag with a hole.  Messages are taken
@@ -18,8 +18,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.files.stamps import serialized_stamp_ns
-from pm_muscle_ident.ros import diagnostics, topics
+from pm_muscle_sim.interface.stamps import serialized_stamp_ns
+from pm_muscle_sim.ros import diagnostics, topics
 
 COMMAND_GRACE_S = 2.0
 """Wall time the last commands may trail the last reference before they count as lost."""

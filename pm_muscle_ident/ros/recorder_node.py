@@ -30,11 +30,11 @@ from std_srvs.srv import Trigger
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.files.bags import JournalBagWriter, partial_path, STORAGES
-from pm_muscle_ident.files.stamps import serialized_stamp_ns
-from pm_muscle_ident.ros import topics
-from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
-from pm_muscle_ident.ros.parameters import declare_parameters, ParameterSpec
-from pm_muscle_ident.ros.serialized import PatchedMessage
+from pm_muscle_sim.interface.stamps import serialized_stamp_ns
+from pm_muscle_sim.ros import topics
+from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
+from pm_muscle_sim.ros.parameters import declare_parameters, ParameterSpec
+from pm_muscle_sim.ros.serialized import PatchedMessage
 
 NODE_NAME = 'pm_muscle_ident'
 CLOSE_WAIT_S = 1.0

@@ -9,9 +9,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_ident.files.stamps import NS_PER_S
-from pm_muscle_ident.ros import topics
-from pm_muscle_ident.ros.serialized import PatchedMessage, read_joint_state
+from pm_muscle_sim.interface.stamps import NS_PER_S
+from pm_muscle_sim.ros import topics
+from pm_muscle_sim.ros.serialized import PatchedMessage, read_joint_state
 
 
 class ValveDriver(Node):

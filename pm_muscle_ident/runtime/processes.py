@@ -6,7 +6,9 @@ import signal
 import subprocess
 import sys
 
-from pm_muscle_ident.ros import controller_node, recorder_node, simulator_node
+from pm_muscle_control.ros import controller_node
+from pm_muscle_ident.ros import recorder_node
+from pm_muscle_sim.ros import simulator_node
 
 NODE_EXECUTABLES = {
     'simulator': simulator_node,

@@ -27,9 +27,11 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
-from pm_muscle_ident.ros import controller_node, recorder_node, simulator_node
-from pm_muscle_ident.ros.node_runner import ConfigurationError
+from pm_muscle_control.ros import controller_node
+from pm_muscle_ident.ros import recorder_node
 from pm_muscle_ident.runtime import isolation, processes
+from pm_muscle_sim.ros import simulator_node
+from pm_muscle_sim.ros.node_runner import ConfigurationError
 
 COMPONENTS = {
     'simulator': (simulator_node.SimulatorNode, simulator_node),

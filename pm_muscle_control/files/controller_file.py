@@ -20,7 +20,7 @@ import yaml
 
 from pm_muscle_control.core import siso
 from pm_muscle_control.core.laws import LAW_NAMES, make_law
-from pm_muscle_ident.files.yaml_file import read_coefficients, read_yaml_mapping
+from pm_muscle_control.files.yaml_file import read_coefficients, read_yaml_mapping
 from pm_muscle_sim.model import units
 from pm_muscle_sim.model.checks import check_number
 

@@ -1,6 +1,6 @@
 """The interface contract's topic names (relative) and the one joint of ``muscle_state``.
 
-Shared by the nodes (:mod:`pm_muscle_ident.ros.topics`) and the bags
+Shared by the nodes (:mod:`pm_muscle_sim.ros.topics`) and the bags
 (:mod:`pm_muscle_ident.files.bags`); a module of its own, so that a node does not load the
 bag library (rosbags, a quarter of a second) to know its topics' names.
 """

@@ -36,12 +36,12 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from pm_muscle_ident.ros import diagnostics, topics
-from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
-from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
-from pm_muscle_ident.ros.serialized import PatchedMessage, read_float64
 from pm_muscle_sim.model import effects, muscle, plant, units, valve
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
+from pm_muscle_sim.ros import diagnostics, topics
+from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
+from pm_muscle_sim.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_sim.ros.serialized import PatchedMessage, read_float64
 
 NODE_NAME = 'pm_muscle_sim'
 MAX_CATCH_UP_PERIODS = 100

@@ -39,12 +39,13 @@ from std_srvs.srv import Trigger
 from pm_muscle_control.core import laws
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.core.watchdog import Watchdog
-from pm_muscle_ident.files.controller_file import law_from_spec
-from pm_muscle_ident.files.stamps import NS_PER_S, serialized_stamp_ns
-from pm_muscle_ident.ros import diagnostics, realtime, topics
-from pm_muscle_ident.ros.node_runner import ConfigurationError, run_node
-from pm_muscle_ident.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
-from pm_muscle_ident.ros.serialized import PatchedMessage, read_joint_state
+from pm_muscle_control.files.controller_file import law_from_spec
+from pm_muscle_control.ros import realtime
+from pm_muscle_sim.interface.stamps import NS_PER_S, serialized_stamp_ns
+from pm_muscle_sim.ros import diagnostics, topics
+from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
+from pm_muscle_sim.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_sim.ros.serialized import PatchedMessage, read_joint_state
 
 NODE_NAME = 'pm_muscle_controller'
 _KP, _KI, _KD = laws.paper_pid_gains()

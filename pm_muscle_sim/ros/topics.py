@@ -18,7 +18,7 @@ reliably, keeping all.  A writer never blocks on a keep-last history.
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,
                        ReliabilityPolicy)
 
-from pm_muscle_ident.files.names import (  # noqa: F401  (the contract's names, here too)
+from pm_muscle_sim.interface.names import (  # noqa: F401  (the contract's names, here too)
     JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
 
 REFERENCE = 'reference'

@@ -1,0 +1,1 @@
+"""The interface contract without ROS: the topic names, the joint name and header stamps."""
