@@ -92,16 +92,48 @@ def test_the_rig_evaluation_names_every_missed_target():
     assert rig.better_than_pid(calibration.DESIGNED) == {('case1', '10 mm'): False,
                                                          ('case2', '4 kg'): True}
     assert rig.pid_slower() == {('case1', '10 mm'): True, ('case2', '4 kg'): False}
-    misses = rig.misses()
-    assert 'Table 1 G1 b -20.0%' in misses
-    assert "case1 10 mm hinf settled RMS ×2.00 the paper's" in misses
-    assert "case1 10 mm: the paper's H∞ not below the PID" in misses
-    assert 'case1 10 mm: the designed H∞ not below the PID' in misses
-    assert 'case2 4 kg: the PID does not settle more slowly than H∞' in misses
+    targets = {target.name: target for target in rig.targets()}
+    assert tuple(targets) == calibration.TARGETS
+    assert [(m.where, m.text) for m in targets['table_1'].misses] == [
+        (((2.0, 4.5), 'b'), 'Table 1 G1 b -20.0%')]
+    assert targets['table_1'].value == 'missed: G1 b -20.0%'
+    assert [(m.where, m.text) for m in targets['rms_hinf'].misses] == [
+        (('case1', '10 mm', 'hinf'), "case1 10 mm hinf settled RMS ×2.00 the paper's")]
+    assert targets['rms_hinf'].value == '1 of 2; missed: case1 10 mm ×2.00'
+    assert targets['rms_pid'].met and targets['rms_pid'].value == '2 of 2'
+    assert [m.where for m in targets['below_pid_hinf'].misses] == [('case1', '10 mm', 'hinf')]
+    assert targets['below_pid_hinf'].value == 'missed: case1 10 mm'
+    assert [m.text for m in targets[f'below_pid_{calibration.DESIGNED}'].misses] == [
+        'case1 10 mm: the designed H∞ not below the PID']
+    assert [m.where for m in targets['pid_slower'].misses] == [('case2', '4 kg')]
+    assert targets['pid_slower'].value == '1 of 2 runs (H∞ / PID: case1 10 mm 2.0 s / never)'
     nominal, worst = rig.nominal()
-    assert (nominal != paper.NOMINAL) == any(m.startswith('nominal plant') for m in misses)
-    assert len(misses) == 5 + sum(m.startswith(('nominal plant', 'largest gap'))
-                                  for m in misses)
+    assert targets['nominal'].met == (nominal == paper.NOMINAL and abs(
+        worst / paper.MAX_GAP_OF_NOMINAL - 1) <= calibration.NOMINAL_GAP_TOLERANCE)
+    assert targets['nominal'].value.endswith(f'{nominal}, {worst:.4f}')
+    assert rig.misses() == [m for t in targets.values() for m in t.misses]
+    assert all(m.target == name for name, t in targets.items() for m in t.misses)
+
+
+def test_every_target_is_met_on_the_tolerances_and_missed_just_beyond():
+    # At the tolerance a target holds; a hair beyond it, it is missed with that reason.
+    def table_1_with(error):
+        identified = dict(paper.TABLE_1)
+        identified[4.0, 5.0] = (paper.TABLE_1[4.0, 5.0][0] * (1 + error),
+                                paper.TABLE_1[4.0, 5.0][1])
+        return calibration.RigEvaluation(None, identified, {}, {}, {}).targets()[0]
+    assert table_1_with(calibration.TABLE_1_TOLERANCE * 0.999).met
+    assert not table_1_with(-calibration.TABLE_1_TOLERANCE * 1.001).met
+
+    def rms_with(ratio):
+        key = ('case2', '4 kg', 'hinf')
+        settled = {key: 0.2 * ratio, ('case2', '4 kg', 'pid'): 1.0}
+        rig = calibration.RigEvaluation(None, dict(paper.TABLE_1), settled, {key: 0.2}, {})
+        return {t.name: t for t in rig.targets()}['rms_hinf']
+    for ratio in (calibration.RMS_FACTOR * 0.999, 1 / calibration.RMS_FACTOR * 1.001):
+        assert rms_with(ratio).met
+    for ratio in (calibration.RMS_FACTOR * 1.001, 1 / calibration.RMS_FACTOR * 0.999):
+        assert [m.where for m in rms_with(ratio).misses] == [('case2', '4 kg', 'hinf')]
 
 
 def test_the_rig_evaluation_runs_the_design_made_from_its_own_fits():

@@ -11,7 +11,7 @@ from pm_muscle_control.core.laws import (make_law, paper_hinf, paper_hinf_contro
                                          paper_pid_gains, Pid)
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.robust import gapmetric
-from pm_muscle_ident.reproduction import sweep
+from pm_muscle_ident.reproduction import guarantee, sweep
 from pm_muscle_sim.model import effects, paper
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 
@@ -124,7 +124,7 @@ def test_shaped_first_order_nu_gap_is_the_general_algorithms(first, second):
     def shaped(model):
         return control.minreal(control.tf([model[0]], [1.0, model[1]]) * weight, verbose=False)
     general = gapmetric(shaped(first), shaped(second))[1]
-    assert sweep.shaped_first_order_nu_gap(first, second, 49.86) == pytest.approx(
+    assert guarantee.shaped_first_order_nu_gap(first, second, 49.86) == pytest.approx(
         general, abs=1e-9)
 
 
@@ -133,14 +133,14 @@ def _paper_hinf_guarantee(conditions):
     nominal = control.tf([paper.TABLE_1[4.0, 4.5][0]], [1.0, paper.TABLE_1[4.0, 4.5][1]])
     controller = control.tf(*paper.HINF_CONTROLLER)
     weight = control.tf(*paper.W1)
-    margin = sweep.controller_margin(nominal, controller, +1)
-    shaped_margin = sweep.controller_margin(control.minreal(nominal * weight, verbose=False),
-                                            control.minreal(controller / weight,
-                                                            verbose=False), +1)
+    margin = guarantee.controller_margin(nominal, controller, +1)
+    shaped_plant = control.minreal(nominal * weight, verbose=False)
+    inner = control.minreal(controller / weight, verbose=False)
+    shaped_margin = guarantee.controller_margin(shaped_plant, inner, +1)
     assert shaped_margin == pytest.approx(paper.B_MAX, abs=2e-3)   # the paper's 0.4112
     models = [[sweep.local_model(load, bar)] for load, bar in conditions]
-    _, _, inside = sweep.guarantee(models, nominal, {'hinf': margin}, paper.W1,
-                                   {'hinf': shaped_margin})
+    _, _, inside = guarantee.guarantee(models, nominal, {'hinf': margin}, paper.W1,
+                                       {'hinf': shaped_margin})
     promised = [c for c, yes in zip(conditions, inside['hinf'][:, 0]) if yes]
     return promised, [c for c in conditions if c not in promised]
 

@@ -7,34 +7,54 @@ import sys
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 
-LAYERS = ('pm_muscle_sim.model', 'pm_muscle_control.core', 'pm_muscle_ident.core',
-          'pm_muscle_ident.files', 'pm_muscle_ident.ros', 'pm_muscle_ident.runtime',
-          'pm_muscle_ident.runs', 'pm_muscle_ident.reproduction')
-"""The package's folders, lowest first: a module imports only from its own folder or lower."""
+PACKAGES = ('pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident')
+"""The three packages, lowest first: a module imports only from its own package or a lower one."""
 
-ROS_FOLDERS = ('pm_muscle_ident.ros', 'pm_muscle_ident.runtime')
-"""The only folders whose modules may import rclpy and the ROS message packages."""
+FOLDERS = {
+    'pm_muscle_sim': ('model', 'interface', 'ros'),
+    'pm_muscle_control': ('core', 'files', 'ros'),
+    'pm_muscle_ident': ('core', 'files', 'ros', 'runtime', 'runs', 'reproduction'),
+}
+"""Each package's folders, lowest first: inside a package, a module imports only from its own
+folder or a lower one."""
+
+ROS_FOLDERS = ('ros', 'runtime')
+"""The only folders (in any package) whose modules may import rclpy and the ROS messages."""
 
 ROS_MODULES = ('rclpy', 'rcl_interfaces', 'std_msgs', 'sensor_msgs', 'diagnostic_msgs',
-               'rosgraph_msgs', 'std_srvs', 'builtin_interfaces')
+               'rosgraph_msgs', 'std_srvs', 'builtin_interfaces', 'lifecycle_msgs')
+
+MAX_FUNCTION_LINES = 60
+MAX_MODULE_LINES = 600
+LONG_FUNCTIONS = {'pm_muscle_sim.model.plant._python_run_steps'}
+"""The one function allowed over MAX_FUNCTION_LINES: the Python reference of the C steps,
+kept line for line beside ``_plant_steps.c``."""
 
 
 def package_modules():
     """Return {module name: path} of every module of the three packages."""
     modules = {}
-    for top in ('pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident'):
+    for top in PACKAGES:
         for path in sorted((REPO / top).rglob('*.py')):
             parts = path.relative_to(REPO).with_suffix('').parts
             modules['.'.join(parts[:-1] if parts[-1] == '__init__' else parts)] = path
     return modules
 
 
-def layer_of(module):
-    """Return the index in LAYERS of the folder holding ``module``, or None (a package root)."""
-    for index, layer in enumerate(LAYERS):
-        if module == layer or module.startswith(layer + '.'):
-            return index
-    return None
+def folder_of(module):
+    """Return (package, folder) of ``module``, folder None for a package's ``__init__``."""
+    parts = module.split('.')
+    if parts[0] not in FOLDERS:
+        return None
+    if len(parts) == 1:
+        return parts[0], None
+    return parts[0], parts[1] if parts[1] in FOLDERS[parts[0]] else ''
+
+
+def rank(module):
+    """Return the (package, folder) rank of ``module`` by the two ordering rules."""
+    package, folder = folder_of(module)
+    return PACKAGES.index(package), FOLDERS[package].index(folder)
 
 
 def imports_of(path):
@@ -49,6 +69,11 @@ def imports_of(path):
     return names
 
 
+def is_ros_folder(module):
+    """Whether ``module`` lives in a folder allowed to import ROS."""
+    return folder_of(module)[1] in ROS_FOLDERS
+
+
 def test_flake8_and_pep257():
     # setup.cfg holds ament_flake8's settings; flake8-docstrings runs the pep257 checks.
     result = subprocess.run([sys.executable, '-m', 'flake8'], cwd=REPO, capture_output=True,
@@ -56,34 +81,60 @@ def test_flake8_and_pep257():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_every_module_lives_in_a_layer_folder():
-    strays = [name for name in package_modules()
-              if layer_of(name) is None and name not in ('pm_muscle_sim', 'pm_muscle_control',
-                                                         'pm_muscle_ident')]
-    assert not strays, f'modules outside the layer folders: {strays}'
+def test_every_module_lives_in_a_folder_of_its_package():
+    strays = [name for name in package_modules() if folder_of(name)[1] == '']
+    assert not strays, f'modules outside the folders of FOLDERS: {strays}'
 
 
-def test_imports_point_one_way_and_only_the_wiring_imports_ros():
-    modules = package_modules()
+def test_the_packages_and_their_folders_are_ordered():
     problems = []
-    for name, path in modules.items():
-        layer = layer_of(name)
+    for name, path in package_modules().items():
+        if folder_of(name)[1] is None:
+            continue
         for imported in imports_of(path):
-            if imported.split('.')[0] in ROS_MODULES and \
-                    not any(name.startswith(folder) for folder in ROS_FOLDERS):
+            if imported.split('.')[0] in ROS_MODULES and not is_ros_folder(name):
                 problems.append(f'{name} imports {imported}')
-            target = layer_of(imported) if imported.startswith('pm_muscle_') else None
-            if target is not None and layer is not None and target > layer:
-                problems.append(f'{name} ({LAYERS[layer]}) imports {imported} '
-                                f'({LAYERS[target]}), a higher folder')
+            if folder_of(imported) is None or folder_of(imported)[1] in (None, ''):
+                continue
+            (package, folder), (other, its) = rank(name), rank(imported)
+            if other > package:
+                problems.append(f'{name} imports {imported}, from a higher package')
+            elif other == package and its > folder:
+                problems.append(f'{name} imports {imported}, from a higher folder')
     assert not problems, '\n'.join(problems)
+
+
+def test_the_folders_import_each_other_without_a_cycle():
+    # From the real imports, whatever the rules above say: the folder graph is a DAG.
+    edges = {}
+    for name, path in package_modules().items():
+        source = folder_of(name)
+        if source[1] is None:
+            continue
+        for imported in imports_of(path):
+            target = folder_of(imported) if imported.startswith('pm_muscle_') else None
+            if target and target[1] and target != source:
+                edges.setdefault(source, set()).add(target)
+    done, active = set(), []
+
+    def visit(node):
+        assert node not in active, f'import cycle: {active[active.index(node):] + [node]}'
+        if node in done:
+            return
+        active.append(node)
+        for target in edges.get(node, ()):
+            visit(target)
+        active.pop()
+        done.add(node)
+    for node in list(edges):
+        visit(node)
 
 
 def test_the_pure_folders_pull_in_no_ros_module():
     # Stricter than the direct imports: nothing they import may bring ROS in either.
     pure = [name for name in package_modules()
-            if layer_of(name) is not None and LAYERS[layer_of(name)] not in ROS_FOLDERS
-            and layer_of(name) < LAYERS.index('pm_muscle_ident.ros')]
+            if folder_of(name)[1] is not None and not is_ros_folder(name)
+            and rank(name) < rank('pm_muscle_ident.runs')]
     code = ('import importlib, sys\n'
             f'for name in {pure!r}:\n'
             '    importlib.import_module(name)\n'
@@ -92,6 +143,20 @@ def test_the_pure_folders_pull_in_no_ros_module():
     result = subprocess.run([sys.executable, '-c', code], cwd=REPO, capture_output=True,
                             text=True, timeout=120)
     assert result.returncode == 0, result.stderr
+
+
+def test_no_function_and_no_module_is_too_long():
+    problems = []
+    for name, path in package_modules().items():
+        text = path.read_text()
+        if len(text.splitlines()) > MAX_MODULE_LINES:
+            problems.append(f'{name}: {len(text.splitlines())} lines')
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = node.end_lineno - node.lineno + 1
+                if length > MAX_FUNCTION_LINES and f'{name}.{node.name}' not in LONG_FUNCTIONS:
+                    problems.append(f'{name}.{node.name}: {length} lines')
+    assert not problems, '\n'.join(problems)
 
 
 def test_no_module_is_named_by_a_string_path():

@@ -162,18 +162,19 @@ def test_a_loss_to_the_pid_is_replayed_at_a_gain_one_percent_either_side():
     from pm_muscle_control.core.laws import paper_hinf_controller
     from pm_muscle_ident.core import calibration
     from pm_muscle_ident.files.case_file import load_case
-    from pm_muscle_ident.reproduction import report
+    from pm_muscle_ident.reproduction import paper_sections
     case = load_case('case3')
     run = dataclasses.replace(case, runs=(case.runs[-1],))
     label = case.runs[-1].label
     law = paper_hinf_controller()
     moved = [units.m_to_mm(calibration.case_rms(run, law * gain)[label].settled)
-             for gain in report.GAIN_STEPS]
+             for gain in paper_sections.GAIN_STEPS]
     inside = 0.5 * (moved[0] + moved[1])
-    text = report._gain_sensitivity("the paper's H∞", law, [case], 'case3', label, 1.0, inside)
+    text = paper_sections.gain_sensitivity("the paper's H∞", law, [case], 'case3', label, 1.0,
+                                           inside)
     assert 'turns within ±1 %' in text and f"the PID's {inside:.3f} mm" in text
-    for value, gain in zip(moved, report.GAIN_STEPS):
+    for value, gain in zip(moved, paper_sections.GAIN_STEPS):
         assert f'{value:.3f} mm with its gain ×{gain:g}' in text
-    outside = report._gain_sensitivity("the paper's H∞", law, [case], 'case3', label, 1.0,
-                                       0.5 * min(moved))
+    outside = paper_sections.gain_sensitivity("the paper's H∞", law, [case], 'case3', label,
+                                              1.0, 0.5 * min(moved))
     assert 'holds over ±1 %' in outside

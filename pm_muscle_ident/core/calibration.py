@@ -308,30 +308,125 @@ class RigEvaluation:
         return {(case, label): value < self.settled[case, label, 'pid']
                 for (case, label, name), value in self.settled.items() if name == law}
 
+    def targets(self):
+        """Return the rig's targets as measured: a :class:`TargetResult` each, in report order.
+
+        Table 1, eq. (11), the settled RMS of the paper's H∞ law and PID, each H∞ law below
+        the PID, and the PID settling more slowly (:data:`TARGETS` names them).
+        """
+        return (self._table_1_target(), self._nominal_target(),
+                *(self._rms_target(law, title) for law, title in
+                  (('hinf', "paper's H∞"), ('pid', "paper's PID"))),
+                *(self._below_pid_target(law, title, short) for law, title, short in
+                  (('hinf', "the paper's H∞", "the paper's H∞"),
+                   (DESIGNED, 'the H∞ designed here', 'the designed H∞'))),
+                self._pid_slower_target())
+
     def misses(self):
-        """Return the targets missed, one line each (empty when every target is met)."""
-        found = []
-        for (load, bar), (eb, ea) in self.table_1_errors.items():
-            for name, error in (('b', eb), ('a', ea)):
-                if abs(error) > TABLE_1_TOLERANCE:
-                    found.append(f'Table 1 {paper.PLANT_NAMES[load, bar]} {name} {error:+.1%}')
-        for (case, label, law), ratio in self.rms_ratios.items():
-            if not 1.0 / RMS_FACTOR <= ratio <= RMS_FACTOR:
-                found.append(f"{case} {label} {law} settled RMS ×{ratio:.2f} the paper's")
-        for law, title in (('hinf', "the paper's H∞"), (DESIGNED, 'the designed H∞')):
-            for (case, label), better in self.better_than_pid(law).items():
-                if not better:
-                    found.append(f'{case} {label}: {title} not below the PID')
+        """Return every :class:`Miss` of the targets (empty when every target is met)."""
+        return [miss for target in self.targets() for miss in target.misses]
+
+    def _table_1_target(self):
+        errors = [(condition, paper.PLANT_NAMES[condition], eb, ea)
+                  for condition, (eb, ea) in self.table_1_errors.items()]
+        misses = tuple(Miss('table_1', (condition, name), f'Table 1 {plant} {name} {error:+.1%}')
+                       for condition, plant, eb, ea in errors
+                       for name, error in (('b', eb), ('a', ea))
+                       if abs(error) > TABLE_1_TOLERANCE)
+        # The value lists the b misses first, then the a misses.
+        off = [miss.text.removeprefix('Table 1 ') for parameter in ('b', 'a')
+               for miss in misses if miss.where[1] == parameter]
+        return TargetResult('table_1', f'Table 1: b and a within {TABLE_1_TOLERANCE * 100:g} % '
+                            'at all nine', 'missed: ' + ', '.join(off) if off else 'met', misses)
+
+    def _nominal_target(self):
         name, worst = self.nominal()
+        misses = []
         if name != paper.NOMINAL:
-            found.append(f'nominal plant {name}, not {paper.NOMINAL}')
+            misses.append(Miss('nominal', ('nominal',),
+                               f'nominal plant {name}, not {paper.NOMINAL}'))
         if abs(worst / paper.MAX_GAP_OF_NOMINAL - 1.0) > NOMINAL_GAP_TOLERANCE:
-            found.append(f'largest gap of the nominal {worst:.4f} (paper '
-                         f'{paper.MAX_GAP_OF_NOMINAL})')
-        for (case, label), slower in self.pid_slower().items():
-            if not slower:
-                found.append(f'{case} {label}: the PID does not settle more slowly than H∞')
-        return found
+            misses.append(Miss('nominal', ('largest gap',), 'largest gap of the nominal '
+                               f'{worst:.4f} (paper {paper.MAX_GAP_OF_NOMINAL})'))
+        return TargetResult(
+            'nominal', f'eq. (11): {paper.NOMINAL} nominal, largest gap within '
+            f'{NOMINAL_GAP_TOLERANCE * 100:g} % of {paper.MAX_GAP_OF_NOMINAL}',
+            ('missed: ' if misses else 'met: ') + f'{name}, {worst:.4f}', tuple(misses))
+
+    def _rms_target(self, law, title):
+        ratios = {key: ratio for key, ratio in self.rms_ratios.items() if key[2] == law}
+        misses = tuple(Miss(f'rms_{law}', key,
+                            f"{key[0]} {key[1]} {law} settled RMS ×{ratio:.2f} the paper's")
+                       for key, ratio in ratios.items()
+                       if not 1.0 / RMS_FACTOR <= ratio <= RMS_FACTOR)
+        out = [f'{miss.where[0]} {miss.where[1]} ×{ratios[miss.where]:.2f}' for miss in misses]
+        return TargetResult(
+            f'rms_{law}', f'Tables 3–5: settled RMS of the {title} within ×{RMS_FACTOR:g} of '
+            "the paper's", f'{len(ratios) - len(out)} of {len(ratios)}'
+            + (f'; missed: {", ".join(out)}' if out else ''), misses)
+
+    def _below_pid_target(self, law, title, short):
+        misses = tuple(Miss(f'below_pid_{law}', (case, label, law),
+                            f'{case} {label}: {short} not below the PID')
+                       for (case, label), better in self.better_than_pid(law).items()
+                       if not better)
+        worse = [f'{miss.where[0]} {miss.where[1]}' for miss in misses]
+        return TargetResult(f'below_pid_{law}',
+                            f"{title} below the paper's PID (settled) at every point",
+                            'missed: ' + ', '.join(worse) if worse else 'met', misses)
+
+    def _pid_slower_target(self):
+        compared = self.pid_slower()
+        misses = tuple(Miss('pid_slower', key,
+                            f'{key[0]} {key[1]}: the PID does not settle more slowly than H∞')
+                       for key, slower in compared.items() if not slower)
+        slower = [f'{case} {label} {_seconds(self.settling[case, label, "hinf"])} / '
+                  f'{_seconds(self.settling[case, label, "pid"])}'
+                  for (case, label), pid_slower in compared.items() if pid_slower]
+        band = units.m_to_mm(SETTLING_BAND_M)
+        return TargetResult(
+            'pid_slower', f'Figs. 7–8: the PID settles (into ±{band:g} mm) more slowly than '
+            'the H∞ law', f'{len(slower)} of {len(compared)} runs (H∞ / PID: '
+            f'{"; ".join(slower)})', misses)
+
+
+TARGETS = ('table_1', 'nominal', 'rms_hinf', 'rms_pid', 'below_pid_hinf',
+           f'below_pid_{DESIGNED}', 'pid_slower')
+"""The names of :meth:`RigEvaluation.targets`, in their order."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Miss:
+    """One way a target is missed: the target's name, where, and the line that says so.
+
+    ``target`` is one of :data:`TARGETS`; ``where`` is ((load, supply), 'b' or 'a') for
+    Table 1, ('nominal',) or ('largest gap',) for eq. (11), (case, run label, law) for an RMS
+    or an H∞ law not below the PID, and (case, run label) for the PID not settling more
+    slowly.
+    """
+
+    target: str
+    where: tuple
+    text: str
+
+
+@dataclasses.dataclass(frozen=True)
+class TargetResult:
+    """One target of the rig as measured: what it asks, the value found, and its misses."""
+
+    name: str
+    target: str
+    value: str
+    misses: tuple = ()
+
+    @property
+    def met(self):
+        """True when the target has no miss."""
+        return not self.misses
+
+
+def _seconds(time):
+    return 'never' if math.isnan(time) else f'{time:.1f} s'
 
 
 def _case_job(item):

@@ -1,6 +1,8 @@
-"""Text of polynomials and transfer functions, for the tool's output and the report."""
+"""Text of polynomials, transfer functions and Markdown tables, for the tool and the report."""
 
 import control
+
+from pm_muscle_sim.model import units
 
 
 def polynomial(coefficients, digits=4, variable='s'):
@@ -25,3 +27,24 @@ def transfer_function(system, digits=4):
     tf = control.tf(system)
     return (f'({polynomial(list(tf.num[0][0]), digits)})/'
             f'({polynomial(list(tf.den[0][0]), digits)})')
+
+
+def mm_range(values):
+    """Return the range of ``values`` [m] in mm as text: ``0.72–1.03``, or one figure."""
+    low, high = units.m_to_mm(min(values)), units.m_to_mm(max(values))
+    return f'{low:.2f}' if f'{low:.2f}' == f'{high:.2f}' else f'{low:.2f}–{high:.2f}'
+
+
+def _row(cells):
+    """Return one Markdown table row of ``cells`` (strings)."""
+    return '| ' + ' | '.join(cells) + ' |' if cells[0] else '| | ' + ' | '.join(cells[1:]) + ' |'
+
+
+def markdown_table(header, rows):
+    """Return the lines of a Markdown table: the header, its rule, one line per row."""
+    return [_row(header), '|' + '---|' * len(header)] + [_row(row) for row in rows]
+
+
+def heading(title):
+    """Return the lines that open a report section."""
+    return [f'## {title}', '']

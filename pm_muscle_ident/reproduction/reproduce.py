@@ -32,14 +32,12 @@ only what an interruption cut short is redone (an interrupted bag is discarded, 
 
 import dataclasses
 import datetime
-import math
 import multiprocessing
 import os
 import pathlib
 import time
 
 import control
-import numpy as np
 import yaml
 
 from pm_muscle_control.core.laws import paper_pid_transfer_function
@@ -318,64 +316,13 @@ class Reproduction:
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
                                   test, progress=progress, pool=self.pool())
         models, nominal_index, nominal_name = self._models_and_nominal()
-        nominal = models[nominal_index].system
         # The grid raises the loop gain little: the laws' own edge, at the nominal's condition.
         at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
         probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
-        controllers = self._loop_controllers()
-        margins = {law: sweep_core.controller_margin(nominal, controller, sign)
-                   for law, (controller, sign) in controllers.items()}
-        # The loop-shaping laws K = W1·K∞ also carry the guarantee of their shaped plant,
-        # where K∞ = K/W1 is proper (the reduced design's K is biproper, so its K∞ is not).
-        weight = control.tf(*paper.W1)
-        shaped_margins = {}
-        for law, (controller, sign) in controllers.items():
-            inner = control.minreal(controller / weight, verbose=False)
-            if law != 'pid' and _degree(inner.num) <= _degree(inner.den):
-                shaped_margins[law] = sweep_core.controller_margin(
-                    control.minreal(nominal * weight, verbose=False), inner, sign)
-        nugaps, shaped_nugaps, guaranteed = sweep_core.guarantee(
-            result.models, nominal, margins, paper.W1, shaped_margins)
-        # Where the loop is unstable inside the guaranteed ball, the same point on the ideal
-        # model tells whether the linear theory or the rig's effects failed.
-        broken = {law: [] for law in specs}
-        for law in specs:
-            for i, j in zip(*np.nonzero(guaranteed[law])):
-                if result.status[law][i, j] == sweep_core.UNSTABLE:
-                    load, bar = result.loads_kg[i], result.supplies_bar[j]
-                    ideal = sweep_core.run_point(specs[law], load, bar, test,
-                                                 effects_model.IDEAL)
-                    broken[law].append([float(load), float(bar), ideal.status,
-                                        float(f'{ideal.hunting:.6g}')])
-                    self.log(f'{prefix} {law} unstable inside the guaranteed ball at {load:g} '
-                             f'kg {bar:g} bar; on the ideal model: {ideal.status}')
-        document = {'model': 'realistic', 'effects': dataclasses.asdict(effects_model.REALISTIC),
-                    'loads_kg': list(result.loads_kg), 'supplies_bar': list(result.supplies_bar),
-                    'test': dataclasses.asdict(test), 'nominal': nominal_name,
-                    'local_models': [[None if m is None else [float(f'{v:.6g}') for v in m]
-                                      for m in row] for row in result.models],
-                    'nugap': _rounded(nugaps), 'shaped_nugap': _rounded(shaped_nugaps),
-                    'weight': [list(paper.W1[0]), list(paper.W1[1])],
-                    'gain_probe': {'load_kg': float(at[0]), 'supply_bar': float(at[1]),
-                                   'laws': {law: [[float(factor), point.status,
-                                                   float(f'{point.hunting:.6g}')]
-                                                  for factor, point in points]
-                                            for law, points in probe.items()}},
-                    'controllers': {law: {
-                        'status': result.status[law].tolist(),
-                        'stable': result.stable[law].tolist(),
-                        'margin': float(f'{margins[law]:.6g}'),
-                        'shaped_margin': (float(f'{shaped_margins[law]:.6g}')
-                                          if law in shaped_margins else None),
-                        'guaranteed': guaranteed[law].tolist(),
-                        'boundary': [[load, bar, status]
-                                     for load, bar, status in result.boundary[law]],
-                        'guarantee_broken': broken[law],
-                        'rms_settled_m': _rounded(result.rms_settled[law]),
-                        'rms_whole_m': _rounded(result.rms_whole[law]),
-                        'hunting_m': _rounded(result.hunting[law])} for law in specs}}
-        _replace(self.folder / 'sweep.yaml',
-                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+        robustness = sweep_core.robustness_map(
+            specs, result, (*at, probe), (nominal_name, models[nominal_index].system),
+            self._loop_controllers(), test, log=lambda text: self.log(f'{prefix} {text}'))
+        _replace(self.folder / 'sweep.yaml', robustness.save)
 
     def _loop_controllers(self):
         """Return {law: (controller in V/cm, feedback sign)} for the stability margins."""
@@ -444,18 +391,9 @@ class Reproduction:
         report.write_report(self, self.log, prefix)
 
 
-def _degree(polynomials):
-    """Return the degree of a SISO transfer function's numerator or denominator."""
-    return np.trim_zeros(np.ravel(polynomials[0][0]), 'f').size - 1
-
-
 def _core_case_job(item):
     case_name, name, case, law, effects = item
     return case_name, name, calibration.case_rms(case, law, effects)
-
-
-def _rounded(array):
-    return [[None if not math.isfinite(v) else float(f'{v:.6g}') for v in row] for row in array]
 
 
 def _replace(path, write):

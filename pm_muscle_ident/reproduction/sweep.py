@@ -26,9 +26,11 @@ and the other not, the midpoints are run too (one refinement), which places the 
 
 At every grid point the local first-order model is identified by the recorder's PRBS
 experiment on the core (:func:`~pm_muscle_ident.core.calibration.identify`), and
-:func:`guarantee` holds its ν-gap to the nominal plant against each law's stability margin
-b(G0, K): Vinnicombe's theorem promises a stable loop wherever δν(G0, G) < b(G0, K).  Points
-run in parallel over the cores.
+:func:`~pm_muscle_ident.reproduction.guarantee.guarantee` holds its ν-gap to the nominal plant
+against each law's stability margin b(G0, K): Vinnicombe's theorem promises a stable loop
+wherever δν(G0, G) < b(G0, K).  Points run in parallel over the cores;
+:func:`robustness_map` gathers it all into the :class:`RobustnessMap` that ``sweep.yaml``
+holds and the report reads.
 
 The grid's conditions raise the loop gain little (they lower it far more), so
 :func:`gain_probe` runs each law with its gain multiplied at one condition: how far the law's
@@ -42,16 +44,14 @@ import multiprocessing
 import os
 import typing
 
-import control
 import numpy as np
-import scipy.optimize
+import yaml
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.reference import ReferenceGenerator
-from pm_muscle_control.core.robust import gapmetric, ncfmargin
 from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_ident.core import calibration
-from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins
 from pm_muscle_sim.model import effects as effects_model, paper, units, valve
 from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.sensor import PotentiometerParameters
@@ -318,82 +318,195 @@ def _gain_job(item):
     return run_point(spec, load, bar, test, effects, gain=factor)
 
 
-def controller_margin(nominal, controller, sign):
-    """Return b(G0, K), the stability margin of ``controller`` on the ``nominal`` plant."""
-    margin, _ = ncfmargin(nominal, controller, sign)
-    return float(margin)
+class BrokenPoint(typing.NamedTuple):
+    """A grid point unstable inside the guaranteed ball, and the ideal model's outcome there."""
+
+    load_kg: float
+    supply_bar: float
+    ideal_status: str
+    ideal_hunting: float
 
 
-def shaped_first_order_nu_gap(first, second, gain):
-    """Return δν(W·G1, W·G2) for G = b/(s + a) and the integral weight W = gain/s.
+@dataclasses.dataclass(frozen=True)
+class LawMap:
+    """One law over the grid: its outcome at every point, its margins and its guarantee.
 
-    The chordal distance of the shaped plants is, in x = ω²,
-    κ² = gain²·x·((b1·a2 − b2·a1)² + x·(b1 − b2)²) / (D1(x)·D2(x)), Dᵢ = x·(x + aᵢ²) + gain²·bᵢ²,
-    whose peak is found on a logarithmic grid and refined; when b1·b2 > 0 and a1·a2 ≥ 0,
-    conj(W·G2)·W·G1 has a positive real part on the whole axis, so the winding-number
-    condition holds.  Other pairs take :func:`~pm_muscle_control.core.robust.gapmetric`.
+    The arrays are over (load, supply): ``status`` (:data:`STATUSES`), ``rms_settled``,
+    ``rms_whole`` and ``hunting`` [m] (NaN where not finite), ``guaranteed`` (where the
+    gap-metric theorem promises stability); ``boundary`` holds the refinement points
+    (load, supply, status), ``broken`` the :class:`BrokenPoint` of the guarantee.
     """
-    (b1, a1), (b2, a2) = first, second
-    if not (b1 * b2 > 0.0 and a1 * a2 >= 0.0):
-        weight = control.tf([gain], [1.0, 0.0])
-        return gapmetric(control.minreal(control.tf([b1], [1.0, a1]) * weight, verbose=False),
-                         control.minreal(control.tf([b2], [1.0, a2]) * weight,
-                                         verbose=False))[1]
-    k2 = gain * gain
 
-    def chordal_squared(x):
-        numerator = k2 * x * ((b1 * a2 - b2 * a1) ** 2 + x * (b1 - b2) ** 2)
-        return numerator / ((x * (x + a1 * a1) + k2 * b1 * b1)
-                            * (x * (x + a2 * a2) + k2 * b2 * b2))
-    log_x = np.linspace(-12.0, 12.0, 2401)
-    values = chordal_squared(10.0 ** log_x)
-    best = int(np.argmax(values))
-    low, high = log_x[max(best - 1, 0)], log_x[min(best + 1, log_x.size - 1)]
-    refined = scipy.optimize.minimize_scalar(lambda t: -chordal_squared(10.0 ** t),
-                                             bounds=(low, high), method='bounded',
-                                             options={'xatol': 1e-10})
-    return math.sqrt(max(float(values[best]), -float(refined.fun)))
+    status: np.ndarray
+    margin: float
+    shaped_margin: typing.Optional[float]
+    guaranteed: np.ndarray
+    boundary: tuple
+    broken: tuple
+    rms_settled: np.ndarray
+    rms_whole: np.ndarray
+    hunting: np.ndarray
+
+    @property
+    def stable(self):
+        """The (load, supply) array of stable points."""
+        return self.status == STABLE
+
+    def guarantee_classes(self):
+        """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices."""
+        classes = np.where(self.status == STABLE, np.where(self.guaranteed, 0, 1),
+                           np.where(self.status == OUT_OF_REACH, 2,
+                                    np.where(self.guaranteed, 4, 3)))
+        return classes.astype(int)
 
 
-def nu_gaps(models, nominal, weight=None):
-    """Return the (load, supply) array of ν-gaps δν(G0, G) of the local models to ``nominal``.
+GUARANTEE_CLASSES = ('guaranteed and stable', 'stable, not guaranteed', 'out of reach',
+                     'unstable', 'guaranteed but unstable')
+"""How a point's outcome stands against the guarantee (:meth:`LawMap.guarantee_classes`)."""
 
-    ``models`` is the (load, supply) array of local (b, a) [cm/V, 1/s] or None (then 1, the
-    largest ν-gap); with ``weight`` W1 = gain/s, given as ((gain,), (1, 0)) like
-    :data:`~pm_muscle_sim.model.paper.W1`, the gaps are between the shaped plants,
-    δν(W1·G0, W1·G) (the nominal a first-order plant then).
+
+@dataclasses.dataclass(frozen=True)
+class RobustnessMap:
+    """The sweep's result as the report reads it: the grid, the local models, each law's map.
+
+    ``local_models`` is the (load, supply) nested list of local (b, a) [cm/V, 1/s] or None;
+    ``nugap`` and ``shaped_nugap`` their ν-gaps to the nominal plant, unshaped and shaped
+    by ``weight`` (W1 as numerator and denominator); ``gain_probe`` is (load, supply,
+    {law: [(factor, status, hunting)]}) of :func:`gain_probe`; ``laws`` maps a law to its
+    :class:`LawMap`.  :meth:`save` and :meth:`load` write and read ``sweep.yaml``.
     """
-    gaps = np.ones((len(models), len(models[0])))
-    if weight is not None:
-        nominal_first_order = first_order_coefficients(control.tf(nominal))
-        (gain,), _ = weight
-    for i, row in enumerate(models):
-        for j, model in enumerate(row):
-            if model is None:
-                continue
-            if weight is None:
-                gaps[i, j] = gapmetric(control.tf([model[0]], [1.0, model[1]]), nominal)[1]
-            else:
-                gaps[i, j] = shaped_first_order_nu_gap(model, nominal_first_order, gain)
-    return gaps
+
+    effects: dict
+    loads_kg: tuple
+    supplies_bar: tuple
+    test: SweepTest
+    nominal: str
+    local_models: list
+    nugap: np.ndarray
+    shaped_nugap: np.ndarray
+    weight: tuple
+    gain_probe: tuple
+    laws: dict
+
+    def to_document(self):
+        """Return the map as the mapping ``sweep.yaml`` holds (six significant digits)."""
+        load, supply, probe = self.gain_probe
+        return {'model': 'realistic', 'effects': dict(self.effects),
+                'loads_kg': list(self.loads_kg), 'supplies_bar': list(self.supplies_bar),
+                'test': dataclasses.asdict(self.test), 'nominal': self.nominal,
+                'local_models': [[None if m is None else [_six(v) for v in m] for m in row]
+                                 for row in self.local_models],
+                'nugap': _rounded(self.nugap), 'shaped_nugap': _rounded(self.shaped_nugap),
+                'weight': [list(self.weight[0]), list(self.weight[1])],
+                'gain_probe': {'load_kg': float(load), 'supply_bar': float(supply),
+                               'laws': {law: [[float(factor), status, _six(hunting)]
+                                              for factor, status, hunting in points]
+                                        for law, points in probe.items()}},
+                'controllers': {law: _law_document(entry) for law, entry in self.laws.items()}}
+
+    def save(self, path):
+        """Write the map to ``path`` (YAML)."""
+        with open(path, 'w') as handle:
+            yaml.safe_dump(self.to_document(), handle, sort_keys=False)
+
+    @classmethod
+    def from_document(cls, document):
+        """Return the map of a mapping as :meth:`to_document` makes it."""
+        probe = document['gain_probe']
+        return cls(
+            effects=document['effects'], loads_kg=tuple(document['loads_kg']),
+            supplies_bar=tuple(document['supplies_bar']), test=SweepTest(**document['test']),
+            nominal=document['nominal'],
+            local_models=[[None if m is None else tuple(m) for m in row]
+                          for row in document['local_models']],
+            nugap=_array(document['nugap']), shaped_nugap=_array(document['shaped_nugap']),
+            weight=tuple(tuple(p) for p in document['weight']),
+            gain_probe=(probe['load_kg'], probe['supply_bar'],
+                        {law: [(factor, status, _nan(hunting))
+                               for factor, status, hunting in points]
+                         for law, points in probe['laws'].items()}),
+            laws={law: _law_map(entry) for law, entry in document['controllers'].items()})
+
+    @classmethod
+    def load(cls, path):
+        """Read the map that :meth:`save` wrote to ``path``."""
+        with open(path) as handle:
+            return cls.from_document(yaml.safe_load(handle))
 
 
-def guarantee(models, nominal, margins, weight=None, shaped_margins=None):
-    """Hold the local models against Vinnicombe's gap-metric guarantee.
+def _six(value):
+    """Return ``value`` to six significant digits, or None where it is not finite."""
+    return float(f'{value:.6g}') if math.isfinite(value) else None
 
-    ``models`` is the (load, supply) array of local (b, a) or None, ``nominal`` the nominal
-    plant G0 (cm/V) and ``margins`` maps a controller K to b(G0, K): the loop [G, K] is stable
-    wherever δν(G0, G) < b(G0, K).  For a loop-shaping controller K = W1·K∞, ``weight`` W1
-    (as :func:`nu_gaps` takes it) and ``shaped_margins`` ({controller: b(W1·G0, K∞)}) give
-    the same theorem on the shaped plants, a second sufficient condition.  Returns
-    (δν(G0, G), δν(W1·G0, W1·G) or None, {controller: the array of points where either
-    condition guarantees stability}).
+
+def _nan(value):
+    return math.nan if value is None else float(value)
+
+
+def _rounded(array):
+    return [[_six(v) for v in row] for row in np.asarray(array, dtype=float)]
+
+
+def _array(rows):
+    return np.array([[_nan(v) for v in row] for row in rows], dtype=float)
+
+
+def _law_document(entry):
+    return {'status': entry.status.tolist(), 'stable': entry.stable.tolist(),
+            'margin': _six(entry.margin),
+            'shaped_margin': None if entry.shaped_margin is None else _six(entry.shaped_margin),
+            'guaranteed': entry.guaranteed.tolist(),
+            'boundary': [[load, bar, status] for load, bar, status in entry.boundary],
+            'guarantee_broken': [[float(p.load_kg), float(p.supply_bar), p.ideal_status,
+                                  _six(p.ideal_hunting)] for p in entry.broken],
+            'rms_settled_m': _rounded(entry.rms_settled),
+            'rms_whole_m': _rounded(entry.rms_whole), 'hunting_m': _rounded(entry.hunting)}
+
+
+def _law_map(entry):
+    return LawMap(status=np.array(entry['status'], dtype=object), margin=entry['margin'],
+                  shaped_margin=entry['shaped_margin'],
+                  guaranteed=np.array(entry['guaranteed'], dtype=bool),
+                  boundary=tuple(tuple(point) for point in entry['boundary']),
+                  broken=tuple(BrokenPoint(load, bar, status, _nan(hunting))
+                               for load, bar, status, hunting in entry['guarantee_broken']),
+                  rms_settled=_array(entry['rms_settled_m']),
+                  rms_whole=_array(entry['rms_whole_m']), hunting=_array(entry['hunting_m']))
+
+
+def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
+                   weight=paper.W1, log=None):
+    """Return the :class:`RobustnessMap` of a sweep: margins, guarantee, its broken points.
+
+    ``specs`` are the laws swept (name → spec), ``result`` the :class:`SweepResult` of
+    :func:`sweep`, ``probe`` is (load, supply, what :func:`gain_probe` returned there);
+    ``nominal`` is (name, G0 [cm/V])
+    and ``controllers`` maps a law to (controller [V/cm], feedback sign).  Where a law is
+    unstable inside its guaranteed ball, the same point is run on the ideal model, which
+    tells whether the linear theory or the rig's effects failed; ``log`` is told of each.
     """
-    gaps = nu_gaps(models, nominal)
-    shaped = nu_gaps(models, nominal, weight) if weight is not None else None
-    inside = {}
-    for name, margin in margins.items():
-        inside[name] = gaps < margin
-        if shaped is not None and name in (shaped_margins or {}):
-            inside[name] |= shaped < shaped_margins[name]
-    return gaps, shaped, inside
+    name, system = nominal
+    margins, shaped_margins = law_margins(system, controllers, weight)
+    nugaps, shaped_nugaps, guaranteed = guarantee(result.models, system, margins, weight,
+                                                  shaped_margins)
+    laws = {}
+    for law, spec in specs.items():
+        broken = []
+        for i, j in zip(*np.nonzero(guaranteed[law] & (result.status[law] == UNSTABLE))):
+            load, bar = result.loads_kg[i], result.supplies_bar[j]
+            ideal = run_point(spec, load, bar, test, effects_model.IDEAL)
+            broken.append(BrokenPoint(float(load), float(bar), ideal.status, ideal.hunting))
+            if log is not None:
+                log(f'{law} unstable inside the guaranteed ball at {load:g} kg {bar:g} bar; on '
+                    f'the ideal model: {ideal.status}')
+        laws[law] = LawMap(result.status[law], margins[law], shaped_margins.get(law),
+                           guaranteed[law], tuple(result.boundary[law]), tuple(broken),
+                           result.rms_settled[law], result.rms_whole[law], result.hunting[law])
+    load, supply, points_of = probe
+    return RobustnessMap(
+        effects=dataclasses.asdict(effects_model.REALISTIC), loads_kg=result.loads_kg,
+        supplies_bar=result.supplies_bar, test=test, nominal=name,
+        local_models=result.models, nugap=nugaps, shaped_nugap=shaped_nugaps,
+        weight=weight, gain_probe=(load, supply, {
+            law: [(factor, point.status, point.hunting) for factor, point in points]
+            for law, points in points_of.items()}), laws=laws)

@@ -1,0 +1,182 @@
+"""The figures of the report of ``pm-muscle reproduce`` (PNG, matplotlib without a screen)."""
+
+import math
+
+import control
+import numpy as np
+
+from pm_muscle_ident.reproduction.sweep import GUARANTEE_CLASSES, OUT_OF_REACH, UNSTABLE
+from pm_muscle_sim.model import paper, units
+
+LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
+LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _figure_bode(models, path):
+    plt = _pyplot()
+    omega = np.logspace(-2, 2, 400)
+    fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for index, model in enumerate(models):
+        colour = f'C{index}'
+        response = control.frequency_response(model.system, omega)
+        ax_mag.semilogx(omega, 20 * np.log10(np.abs(response.complex).ravel()), colour,
+                        label=model.name)
+        ax_phase.semilogx(omega, np.degrees(np.unwrap(np.angle(response.complex).ravel())),
+                          colour)
+        reference = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
+        if reference:
+            paper_model = control.tf([reference[0]], [1.0, reference[1]])
+            response = control.frequency_response(paper_model, omega)
+            ax_mag.semilogx(omega, 20 * np.log10(np.abs(response.complex).ravel()),
+                            colour, linestyle=':', linewidth=1)
+    ax_mag.set_ylabel('magnitude [dB re 1 cm/V]')
+    ax_phase.set_ylabel('phase [deg]')
+    ax_phase.set_xlabel('frequency [rad/s]')
+    ax_mag.set_title('Identified models (solid) and Table 1 (dotted)')
+    ax_mag.legend(ncol=3, fontsize=8)
+    for ax in (ax_mag, ax_phase):
+        ax.grid(True, which='both', alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _figure_gaps(gaps, path):
+    plt = _pyplot()
+    matrix = np.array(gaps['gap'])
+    names = gaps['names']
+    fig, ax = plt.subplots(figsize=(6, 5))
+    image = ax.imshow(matrix, cmap='viridis')
+    ax.set_xticks(range(len(names)), names)
+    ax.set_yticks(range(len(names)), names)
+    for i in range(len(names)):
+        for j in range(len(names)):
+            ax.text(j, i, f'{matrix[i, j]:.3f}', ha='center', va='center', fontsize=7,
+                    color='white' if matrix[i, j] < 0.6 * matrix.max() else 'black')
+    ax.set_title(f'Gap between the identified plants (nominal {gaps["nominal"]})')
+    fig.colorbar(image, ax=ax, shrink=0.8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _figure_case(case, laws, data, path):
+    plt = _pyplot()
+    runs = case.runs
+    fig, axes = plt.subplots(2, len(runs), figsize=(4.5 * len(runs), 6), squeeze=False,
+                             sharex='col')
+    for column, run in enumerate(runs):
+        top, bottom = axes[0][column], axes[1][column]
+        first = data[(case.name, laws[0], run.label)]
+        top.plot(first.time, units.m_to_mm(first.reference), 'k--', linewidth=1,
+                 label='reference')
+        for law in laws:
+            record = data[(case.name, law, run.label)]
+            style = {'color': LAW_COLOURS[law], 'linestyle': LAW_STYLES[law],
+                     'linewidth': 1, 'label': law}
+            top.plot(record.time, units.m_to_mm(record.contraction), **style)
+            bottom.plot(record.time[:-1], record.voltage[:-1], **style)
+        top.set_title(run.label)
+        top.set_ylabel('contraction [mm]')
+        bottom.set_ylabel('valve voltage [V]')
+        bottom.set_xlabel('time [s]')
+        for ax in (top, bottom):
+            ax.grid(True, alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle(case.title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _grid_axes(ax, loads, supplies):
+    ax.set_xticks(range(len(supplies)), [f'{v:g}' for v in supplies], fontsize=7)
+    ax.set_yticks(range(len(loads)), [f'{v:g}' for v in loads], fontsize=7)
+    ax.set_xlabel('supply [bar]')
+    ax.set_ylabel('load [kg]')
+
+
+def _figure_sweep(sweep, path):
+    plt = _pyplot()
+    from matplotlib.colors import LogNorm
+    laws = list(sweep.laws)
+    loads, supplies = sweep.loads_kg, sweep.supplies_bar
+    fig, axes = plt.subplots(1, len(laws), figsize=(4.8 * len(laws), 4.4), squeeze=False)
+    values = [units.m_to_mm(sweep.laws[law].rms_settled) for law in laws]
+    finite = np.concatenate([v[np.isfinite(v)] for v in values]) if values else np.array([1.0])
+    finite = finite if finite.size else np.array([1.0])
+    low, high = max(finite.min(), 1e-3), finite.max()
+    norm = LogNorm(vmin=low, vmax=max(high, low * 1.01))
+    for ax, law, rms in zip(axes[0], laws, values):
+        entry = sweep.laws[law]
+        image = ax.imshow(rms, origin='lower', aspect='auto', cmap='magma_r', norm=norm)
+        for (i, j), value in np.ndenumerate(entry.status):
+            if value == UNSTABLE:
+                ax.plot(j, i - 0.12, 'x', color='cyan', markersize=6, markeredgewidth=1.5)
+            elif value == OUT_OF_REACH:
+                ax.plot(j, i - 0.12, 'o', color='grey', markersize=5, fillstyle='none')
+            if math.isfinite(entry.hunting[i, j]):
+                dark = np.isfinite(rms[i, j]) and norm(rms[i, j]) > 0.55
+                ax.text(j, i + 0.3, f'{units.m_to_mm(entry.hunting[i, j]):.1f}', ha='center',
+                        va='center', fontsize=5, color='white' if dark else 'black')
+        ax.set_title(f'{law}: settled RMS [mm] (colour), hunting p-p [mm] (figures)\n'
+                     'x unstable, o out of reach', fontsize=8)
+        _grid_axes(ax, loads, supplies)
+        fig.colorbar(image, ax=ax, shrink=0.85)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+GUARANTEE_COLOURS = ('#2ca02c', '#ffd54f', '#d0d0d0', '#d62728', '#000000')
+"""The colours of :data:`~pm_muscle_ident.reproduction.sweep.GUARANTEE_CLASSES`."""
+
+
+def _figure_guarantee(sweep, path):
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+    laws = list(sweep.laws)
+    cmap = ListedColormap(GUARANTEE_COLOURS)
+    fig, axes = plt.subplots(1, len(laws), figsize=(4.8 * len(laws), 4.9), squeeze=False)
+    for ax, law in zip(axes[0], laws):
+        entry = sweep.laws[law]
+        ax.imshow(entry.guarantee_classes(), origin='lower', aspect='auto', cmap=cmap,
+                  vmin=-0.5, vmax=len(GUARANTEE_CLASSES) - 0.5)
+        for (i, j), value in np.ndenumerate(sweep.nugap):
+            ax.text(j, i, f'{value:.2f}'[1:] if value < 1 else '1', ha='center',
+                    va='center', fontsize=5)
+        shaped = entry.shaped_margin
+        ax.set_title(f'{law}: δν(G0, G) in each cell, b(G0, K) = {entry.margin:.3f}'
+                     + (f'\nor shaped: δν(W1G0, W1G) < b(W1G0, K∞) = {shaped:.3f}'
+                        if shaped else ''), fontsize=9)
+        _grid_axes(ax, sweep.loads_kg, sweep.supplies_bar)
+    fig.legend(handles=[Patch(color=colour, label=label)
+                        for label, colour in zip(GUARANTEE_CLASSES, GUARANTEE_COLOURS)],
+               loc='lower center', ncol=len(GUARANTEE_CLASSES), fontsize=8)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_figures(folder, cases, laws, models, gaps, sweep, data):
+    """Write the report's figures into ``folder``: Bode, gaps, each case, the sweep's maps.
+
+    ``models`` are the fitted models, ``gaps`` the mapping of ``gaps.yaml``, ``sweep`` the
+    :class:`~pm_muscle_ident.reproduction.sweep.RobustnessMap`, ``data`` the closed-loop
+    records by (case, law, run label).
+    """
+    folder.mkdir(exist_ok=True)
+    _figure_bode(models, folder / 'bode.png')
+    _figure_gaps(gaps, folder / 'gaps.png')
+    for case in cases:
+        _figure_case(case, laws, data, folder / f'{case.name}.png')
+    _figure_sweep(sweep, folder / 'sweep.png')
+    _figure_guarantee(sweep, folder / 'guarantee.png')

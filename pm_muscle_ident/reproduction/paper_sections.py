@@ -1,0 +1,328 @@
+"""The report's sections on the paper: Table 1, Table 2, the design, Tables 3-5, the targets.
+
+Each returns the Markdown lines of one section, from what the stages wrote.
+"""
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+
+from pm_muscle_ident.core import calibration
+from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.reproduction.formatting import heading, markdown_table, polynomial
+from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.model.sensor import PotentiometerParameters
+
+FACTOR = 2.0
+"""A simulated RMS differing from the paper's by more than this factor is explained."""
+
+_SENSOR = PotentiometerParameters()
+
+REASONS = {
+    'whole': ('Whole run, above the paper', 'the paper does not say where its RMS window '
+              'starts, but its figures (0.16–0.46 mm) cannot include the transients of its steps: '
+              'one sample of a 10 mm error alone gives 0.29 mm over N = 1200. The whole-run '
+              'figures here include every transient, from the deflated start and after each '
+              'edge, so the settled part is the comparable column.'),
+    'slow': ('Settled part, above the paper', 'the loop has not converged when the settled part '
+             "starts: the paper's PID leaves a slow closed-loop mode on this plant, which the "
+             "rig's effects do not change (docs/calibration.md measures it)."),
+    'ideal': ('Settled part, below the paper', "the simulated rig's error settles closer than "
+              "the paper's rig's: the effects calibrated in docs/calibration.md (friction, dead "
+              'band, delay) make the loop hunt, but not as much as the paper reports at these '
+              "points; the floor is the potentiometer's noise "
+              f'({units.m_to_mm(_SENSOR.noise_stddev):.2g} mm) and ADC step '
+              f'({units.m_to_mm(_SENSOR.resolution):.2g} mm).'),
+}
+"""Why a simulated RMS differs from the paper's by more than :data:`FACTOR`, by kind."""
+
+
+def _differences(case, law, label, whole, settled, paper_value):
+    """Return [(reason, text)] for the figures of a run over FACTOR from the paper's."""
+    found = []
+    if paper_value is None:
+        return found
+    where = f'{case.name} {label} {law}'
+    if whole > FACTOR * paper_value:
+        found.append(('whole', f'{where} ×{whole / paper_value:.0f}'))
+    if settled > FACTOR * paper_value:
+        found.append(('slow', f'{where} ×{settled / paper_value:.1f}'))
+    elif settled < paper_value / FACTOR:
+        found.append(('ideal', f'{where} ×{settled / paper_value:.2f}'))
+    return found
+
+
+def identification_section(profile, models, ideal):
+    """Return Table 1 beside the paper's and the ideal model's."""
+    lines = heading('Identification (Table 1)')
+    add = lines.append
+    add(f'Nine PRBS experiments (0/10 V, clock 1 s, {profile.prbs_duration_s:g} s after '
+        f'{profile.prbs_settle_s:g} s at 0 V) recorded by `ident_recorder` from the simulator in '
+        'lockstep; first-order prediction-error fits, converted to continuous time (ZOH), '
+        'in cm/V; fit = NRMSE on the last 30 % of each record.')
+    add('')
+    rows = []
+    for model in models:
+        b, a = first_order_coefficients(model.system)
+        ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
+        b_ideal, a_ideal = ideal['table_1'].get(model.name, (math.nan, math.nan))
+        rows.append((model.name, f'{model.load_kg:g} kg', f'{model.supply_pressure_bar:g} bar',
+                     f'{b:.4f}/(s + {a:.4f})', f'{model.fit_percent:.1f}',
+                     f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
+                     f'{b / ref[0] - 1:+.1%}' if ref else '—',
+                     f'{a / ref[1] - 1:+.1%}' if ref else '—',
+                     f'{b_ideal:.4f}/(s + {a_ideal:.4f})',
+                     f'{b_ideal / ref[0] - 1:+.1%}, {a_ideal / ref[1] - 1:+.1%}' if ref else '—'))
+    lines += markdown_table(('plant', 'load', 'supply', 'simulator', 'fit %', 'paper',
+                             'b error', 'a error', 'ideal model', 'ideal b, a error'), rows)
+    add('')
+    add('![Bode plots of the nine models](figures/bode.png)')
+    add('')
+    return lines
+
+
+def gap_section(gaps):
+    """Return Table 2 and the nominal plant."""
+    names = gaps['names']
+    lines = heading('Gap metric and nominal plant (Table 2, eq. 11)') + markdown_table(
+        ('gap', *names), [(name, *(f'{v:.4f}' for v in row))
+                          for name, row in zip(names, gaps['gap'])])
+    add = lines.append
+    add('')
+    nugap = np.array(gaps['nugap'])
+    add(f"Nominal plant (min–max gap): **{gaps['nominal']}**, largest gap to the others "
+        f"**{gaps['nominal_worst_gap']:.4f}** (paper: {paper.NOMINAL}, "
+        f'{paper.MAX_GAP_OF_NOMINAL}). Largest ν-gap between any two plants: '
+        f'{nugap.max():.4f}.')
+    add('')
+    add('![Gap heat map](figures/gaps.png)')
+    add('')
+    return lines
+
+
+def design_section(design):
+    """Return the loop-shaping design beside the paper's."""
+    numerator, denominator = paper.HINF_CONTROLLER
+    rows = [
+        ('nominal plant', design['nominal'], paper.NOMINAL),
+        (f'b_max of W1·G0, W1 = {paper.W1[0][0]:g}/s', f'{design["b_max"]:.4f}',
+         f'{paper.B_MAX}'),
+        ('γ used', f'{design["gamma"]:.4f}', '—'),
+        ('controller order (full → reduced)',
+         f'{design["controller_order"]} → {len(design["reduced_denominator"]) - 1}', '3 → 2'),
+        ('K(s), positive feedback [V/cm]',
+         f'({polynomial(design["reduced_numerator"])}) / '
+         f'({polynomial(design["reduced_denominator"])})',
+         f'({polynomial(numerator)}) / ({polynomial(denominator)})'),
+    ]
+    lines = heading('Loop-shaping design (section 3)') + markdown_table(
+        ('', 'simulator', 'paper'), rows)
+    add = lines.append
+    add('')
+    add('Every identified plant inside the robustness ball (shaped gap to the nominal < 1/γ) '
+        'with the reduced controller stabilizing it: '
+        f"**{'yes' if design['robust'] else 'no'}**.")
+    add('')
+    lines += markdown_table(('plant', 'gap to G0', 'shaped gap', 'stability margin', 'inside'),
+                            [(c['name'], f'{c["gap"]:.4f}', f'{c["shaped_gap"]:.4f}',
+                              f'{c["margin"]:.4f}', 'yes' if c['inside'] else 'NO')
+                             for c in design['checks']])
+    add('')
+    return lines
+
+
+def rig_evaluation(models, cases, rms, data):
+    """Return the run as a :class:`~pm_muscle_ident.core.calibration.RigEvaluation`.
+
+    The fits of Table 1's conditions, the settled RMS of every law and the settling times of
+    the paper's laws in the step cases, from what the nodes recorded: the targets are checked
+    by the calibration's own tests.
+    """
+    identified = {(model.load_kg, model.supply_pressure_bar): first_order_coefficients(
+        model.system) for model in models
+        if (model.load_kg, model.supply_pressure_bar) in paper.TABLE_1}
+    settled, paper_rms, settling = {}, {}, {}
+    for case in cases:
+        for run in case.runs:
+            for law, runs in rms[case.name].items():
+                key = (case.name, run.label, law)
+                settled[key] = runs[run.label][1]
+                if law in calibration.PAPER_LAWS and run.paper_rms(law):
+                    paper_rms[key] = run.paper_rms(law)
+                if law in calibration.PAPER_LAWS and case.name in calibration.STEP_CASES:
+                    record = data[(case.name, law, run.label)]
+                    settling[key] = calibration.median_settling_time(
+                        record.reference, record.contraction,
+                        float(np.median(np.diff(record.time))))
+    return calibration.RigEvaluation(None, identified, settled, paper_rms, settling)
+
+
+def targets_section(models, cases, rms, data, law_systems):
+    """Return the realistic rig's calibration targets, met or not, as measured on this run.
+
+    ``law_systems`` maps an H∞ law's name to its controller (error-driven, SI), with which
+    each run it loses to the PID is replayed at a slightly lower and higher gain.
+    """
+    lines = heading("The realistic rig's targets, from this run")
+    add = lines.append
+    add('The calibration of the rig (`docs/calibration.md`, on the plant core) aimed at these; '
+        'here they are measured on what the nodes recorded. Why each miss: '
+        '`docs/calibration.md`.')
+    add('')
+    targets = rig_evaluation(models, cases, rms, data).targets()
+    lines += markdown_table(('target', 'this run'), [(t.target, t.value) for t in targets])
+    add('')
+    titles = {'hinf': "the paper's H∞", 'designed': 'the H∞ designed here'}
+    for target in targets:
+        for miss in target.misses if target.name.startswith('below_pid_') else ():
+            case, label, law = miss.where
+            if law in law_systems:
+                add(gain_sensitivity(titles[law], law_systems[law], cases, case, label,
+                                     rms[case][law][label][1], rms[case]['pid'][label][1]))
+                add('')
+    return lines
+
+
+GAIN_STEPS = (0.99, 1.01)
+"""The gain changes of a law whose settled RMS the report measures where it loses to the PID."""
+
+
+def gain_sensitivity(title, system, cases, case_name, label, settled_mm, pid_settled_mm):
+    """Say how the law's settled RMS at one run moves with its gain (plant core, realistic).
+
+    ``settled_mm`` and ``pid_settled_mm`` are the run's settled RMS of the law and the PID
+    [mm], as the rig's evaluation gives them.
+    """
+    case = next(c for c in cases if c.name == case_name)
+    case = dataclasses.replace(case, runs=tuple(r for r in case.runs if r.label == label))
+    moved = [units.m_to_mm(calibration.case_rms(case, system * gain)[label].settled)
+             for gain in GAIN_STEPS]
+    steps = ' and '.join(f'{value:.3f} mm with its gain ×{gain:g}'
+                         for gain, value in zip(GAIN_STEPS, moved))
+    turns = min(moved) < pid_settled_mm < max(moved)
+    return (f'At {case_name} {label}, {title} settles to {settled_mm:.3f} mm RMS '
+            f"against the PID's {pid_settled_mm:.3f} mm; replayed on the plant "
+            f'core, {steps}: '
+            + ("the rig's hunting makes the settled error steep in the law's gain there, and "
+               'the comparison turns within ±1 % of it.' if turns else
+               'the comparison holds over ±1 % of its gain.'))
+
+
+def weights_section(weights, cases, rms):
+    """Return the design story: how W1 was chosen, and a slower and a faster one."""
+    lines = heading("The weight W1: the paper's choice and two others")
+    add = lines.append
+    (gain,), _ = paper.W1
+    add(f'The paper shapes the nominal plant with W1 = {gain:g}/s (W2 = 1) and gives no other '
+        'reason for the number than its procedure (section 3.3): the integrator gives zero '
+        'steady error, and the gain sets the crossover of the shaped loop |W1·G0(jω)| = 1 — '
+        "about 2.7 rad/s on G2 — as high as the procedure's second step allows, which asks "
+        'for b_max not much below 1 (the usual rule: above 0.25–0.3); the paper gets 0.41. '
+        'Below: the same design with half and twice the gain, each run through Cases 1–3 '
+        'on the realistic model (plant core), settled RMS in mm.')
+    add('')
+    variants = weights['variants']
+    runs = [(case, run) for case in cases for run in case.runs]
+    rows = []
+    for name, variant in variants.items():
+        values = [weights['rms_mm'][case.name][name][run.label][1] for case, run in runs]
+        rows.append((f'{name}: W1 = {variant["w1_gain"]:g}/s', f'{variant["b_max"]:.4f}',
+                     f'{variant["gamma"]:.3f}', str(variant['order']),
+                     'yes' if variant['robust'] else 'no',
+                     *(f'{v:.3f}' for v in values)))
+    pid = [rms[case.name]['pid'][run.label][1] for case, run in runs]
+    rows.append(("paper's PID (nodes)", '—', '—', '—', '—', *(f'{v:.3f}' for v in pid)))
+    lines += markdown_table(('weight', 'b_max', 'γ', 'order', 'all plants inside',
+                             *(f'{case.name} {run.label}' for case, run in runs)), rows)
+    add('')
+    beats = {name: sum(weights['rms_mm'][case.name][name][run.label][1] < p
+                       for (case, run), p in zip(runs, pid)) for name in variants}
+    add("Settled RMS below the PID's: " + ', '.join(
+        f'{name} {count}/{len(runs)}' for name, count in beats.items()) + '.')
+    add('')
+    return lines
+
+
+def hinf_vs_pid_tally(rms, h_infinity_laws=('hinf', 'designed'), pid='pid'):
+    """Return (wins, comparisons): how often an H∞ law's RMS is below the PID's.
+
+    ``rms`` is {case: {law: {run label: (whole, settled)}}} (:func:`collect_rms`); each H∞
+    law is compared with the PID on the whole and the settled RMS of every run.
+    """
+    wins = comparisons = 0
+    for laws in rms.values():
+        for label, pid_values in laws[pid].items():
+            for law in h_infinity_laws:
+                for value, pid_value in zip(laws[law][label], pid_values):
+                    comparisons += 1
+                    wins += value < pid_value
+    return wins, comparisons
+
+
+def _case_section(case, laws, rms, ideal):
+    """Return one case's table and figure, and the notes on its differences from the paper."""
+    lines, notes = [], []
+    add = lines.append
+    reference = case.runs[0].reference
+    add(f'### {case.title}')
+    add('')
+    add(f'Case file `{os.path.basename(case.path)}`: N = {case.samples} at '
+        f'{case.sample_time_s:g} s; reference {reference["mode"]}, offset '
+        f'{units.m_to_mm(reference["offset_m"]):g} mm, amplitude '
+        f'{units.m_to_mm(reference["amplitude_m"]):g} mm'
+        + (f', period {reference["period_s"]:g} s' if reference['mode'] != 'step' else '')
+        + f'; settled part from {case.settle_s:g} s after each jump.')
+    add('')
+    rows = []
+    for run in case.runs:
+        cells = [run.label]
+        for law in laws:
+            whole, settled = rms[case.name][law][run.label]
+            cells += [f'{whole:.3f}', f'{settled:.3f}']
+            notes += _differences(case, law, run.label, whole, settled, run.paper_rms(law))
+        cells += [f'{ideal["rms_mm"][case.name][law][run.label][1]:.3f}' for law in laws]
+        rows.append(cells + [f"{run.paper_rms_mm.get('hinf', math.nan):.2f}",
+                             f"{run.paper_rms_mm.get('pid', math.nan):.2f}"])
+    header = ['run'] + [f'{law} {part}' for law in laws for part in ('whole', 'settled')]
+    header += [f'ideal {law} settled' for law in laws]
+    lines += markdown_table(header + ['paper H∞', 'paper PID'], rows)
+    add('')
+    add(f'![{case.title}](figures/{case.name}.png)')
+    add('')
+    return lines, notes
+
+
+def experiments_section(cases, laws, rms, ideal):
+    """Return Tables 3–5 beside the paper's, the H∞-against-PID tally and the notes."""
+    lines = []
+    add = lines.append
+    lines += heading('Closed-loop experiments (Tables 3–5)')
+    add('Each run: simulator (realistic model, lockstep) and controller (`trigger:=measurement`) '
+        "nodes, composed into the run's process, recorded to a bag; RMS = eq. (15), computed "
+        'from the bag, over the whole run and over its settled part (from `settle_s` after '
+        "each reference jump). Controllers: `hinf` the paper's eq. (14), `designed` the "
+        "controller of the design above, `pid` the paper's Ziegler–Nichols PID. The `ideal` "
+        'columns: the same runs on the ideal model (plant core).')
+    add('')
+    notes = []
+    for case in cases:
+        case_lines, case_notes = _case_section(case, laws, rms, ideal)
+        lines += case_lines
+        notes += case_notes
+    wins, comparisons = hinf_vs_pid_tally(rms)
+    add(f'**H∞ against PID:** an H∞ controller has the lower RMS in {wins} of {comparisons} '
+        'comparisons (two H∞ controllers × whole and settled × every operating point)'
+        + (', as in Tables 3–5.' if wins == comparisons else '.'))
+    add('')
+    if notes:
+        add(f'**Where the simulator differs from the paper by more than a factor of {FACTOR:g}** '
+            '(simulated / paper):')
+        add('')
+        for reason, (title, why) in REASONS.items():
+            items = [text for kind, text in notes if kind == reason]
+            if items:
+                add(f'- *{title}* ({len(items)}: {", ".join(items)}). Why: {why}')
+        add('')
+    return lines
