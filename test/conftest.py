@@ -38,6 +38,17 @@ def ros(ros_domain, tmp_path):
         harness.close()
 
 
+@pytest.fixture(scope='session')
+def lab_record():
+    """Return (u [V], y [m], first-order fit (b [m/V], a)) of the core's PRBS experiment."""
+    from pm_muscle_ident.core import calibration
+    from pm_muscle_ident.core.experiment import PrbsExperiment
+    from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
+    from pm_muscle_sim.model.plant import PlantParameters
+    u, y = calibration.simulate_experiment(PlantParameters(), PrbsExperiment())
+    return u, y, first_order_coefficients(fit_pem(u, y, 0.01).continuous)
+
+
 def pytest_report_header(config):
     """Show the isolation of the run."""
     return (f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} "

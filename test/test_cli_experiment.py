@@ -1,12 +1,11 @@
 """``pm-muscle experiment``: a case through the real nodes, recorded, with its RMS."""
 
-import subprocess
 
 import control
 import numpy as np
 import pytest
 
-from commands import PM_MUSCLE
+from helpers import pm_muscle
 from pm_muscle_control.core.closed_loop import simulate_loop
 from pm_muscle_control.core.laws import LtiLaw, paper_hinf, paper_hinf_controller
 from pm_muscle_control.files.controller_file import save_controller_file
@@ -18,9 +17,7 @@ from pm_muscle_sim.model.sensor import PotentiometerParameters
 
 
 def cli(ros_domain, *args):
-    return subprocess.run([*PM_MUSCLE, 'experiment',
-                           *map(str, args)], env=ros_domain.environment(),
-                          capture_output=True, text=True, timeout=300)
+    return pm_muscle('experiment', *args, env=ros_domain.environment())
 
 
 def test_the_loop_over_topics_is_the_loop_of_the_core(tmp_path, ros_domain):

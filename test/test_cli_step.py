@@ -1,21 +1,19 @@
 """``pm-muscle step`` (``make demo``): a valve step on the simulator node over topics."""
 
 import csv
-import subprocess
 
 import numpy as np
 
-from commands import PM_MUSCLE
+from helpers import pm_muscle
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 
 
 def test_the_step_run_is_the_plant_core_sample_by_sample(tmp_path, ros_domain):
     trajectory = tmp_path / 'step.csv'
-    result = subprocess.run(
-        [*PM_MUSCLE, 'step', '--voltage', '6', '--step-time', '1', '--duration', '4',
-         '--load-kg', '2', '--seed', '5', '--csv', trajectory],
-        env=ros_domain.environment(), capture_output=True, text=True, timeout=300)
+    result = pm_muscle('step', '--voltage', '6', '--step-time', '1', '--duration', '4',
+                       '--load-kg', '2', '--seed', '5', '--csv', trajectory,
+                       env=ros_domain.environment())
     assert result.returncode == 0, result.stdout + result.stderr
     with open(trajectory, newline='') as handle:
         rows = list(csv.reader(handle))
@@ -35,7 +33,6 @@ def test_the_step_run_is_the_plant_core_sample_by_sample(tmp_path, ros_domain):
 
 
 def test_a_step_after_the_end_of_the_run_is_refused(ros_domain):
-    result = subprocess.run([*PM_MUSCLE, 'step', '--step-time', '5', '--duration', '4'],
-                            env=ros_domain.environment(), capture_output=True, text=True,
-                            timeout=60)
+    result = pm_muscle('step', '--step-time', '5', '--duration', '4',
+                       env=ros_domain.environment(), timeout=60)
     assert result.returncode == 2 and '--step-time' in result.stderr

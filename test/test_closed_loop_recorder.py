@@ -6,6 +6,7 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
+from helpers import stamped
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 from pm_muscle_sim.ros import diagnostics, topics
 
@@ -20,12 +21,6 @@ class ListWriter:
 
     def write(self, topic, stamp, data):
         self.records.append((topic, stamp, data))
-
-
-def stamped(message_type, stamp_ns, **fields):
-    message = message_type(**fields)
-    message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp_ns, 10 ** 9)
-    return serialize_message(message)
 
 
 def feed_period(recorder, k, start_ns=5 * 10 ** 9, skip=()):

@@ -9,11 +9,7 @@ import pytest
 from pm_muscle_control.core.closed_loop import simulate_loop
 from pm_muscle_control.core.laws import (LtiLaw, paper_hinf, paper_hinf_controller, paper_pid,
                                          paper_pid_gains, Pid)
-from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.core.step_response import step_metrics
-from pm_muscle_control.core.watchdog import Watchdog
-from pm_muscle_control.files.controller_file import (ControllerFileError, load_controller_file,
-                                                     save_controller_file)
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.effects import IDEAL, REALISTIC
 from pm_muscle_sim.model.plant import PlantParameters
@@ -114,29 +110,6 @@ def test_pid_initialization_continues_with_its_integral_action():
     assert outputs == pytest.approx([6.5 + ki * TS * error * k for k in range(51)], abs=1e-9)
 
 
-def test_watchdog_trips_after_its_periods_and_clears_at_the_next_measurement():
-    watchdog = Watchdog(3)
-    watchdog.feed()
-    # The period that consumes the measurement, then three without one: tripped at the third.
-    assert [watchdog.tick() for _ in range(6)] == [False, False, False, True, True, True]
-    watchdog.feed()
-    assert not watchdog.tick() and watchdog.missed == 0
-    assert [watchdog.tick() for _ in range(3)] == [False, False, True]
-    with pytest.raises(ValueError, match='watchdog periods'):
-        Watchdog(0)
-
-
-def test_reference_waveforms():
-    step = ReferenceGenerator('step', 0.01, 0.002, 10.0, 1.0)
-    assert [step(t) for t in (0.0, 0.99, 1.0, 50.0)] == [0.002, 0.002, 0.012, 0.012]
-    square = ReferenceGenerator('square', 0.005, 0.02, 20.0, 2.0)
-    assert [square(t) for t in (0.0, 2.0, 11.9, 12.0, 21.9, 22.0)] == pytest.approx(
-        [0.02, 0.025, 0.025, 0.015, 0.015, 0.025])
-    sine = ReferenceGenerator('sine', 0.005, 0.02, 20.0, 0.0)
-    assert [sine(t) for t in (0.0, 5.0, 10.0, 15.0, 2.5)] == pytest.approx(
-        [0.02, 0.025, 0.02, 0.015, 0.02 + 0.005 * math.sin(math.pi / 4)], abs=1e-12)
-
-
 def test_pid_features():
     pid = Pid(2.0, 0.0, 0.0, TS, limits=(-100, 100))
     assert pid.update(1.0, 0.25) == pytest.approx(1.5)
@@ -182,36 +155,3 @@ def test_pid_anti_windup_strategies_beat_none(strategy):
 def test_laws_reject_bad_parameters(call):
     with pytest.raises(ValueError):
         call()
-
-
-def test_controller_file_round_trip(tmp_path):
-    path = tmp_path / 'k.yaml'
-    # Positive-feedback K in V/cm, as ncfsyn and the paper give it.
-    save_controller_file(path, -paper_hinf_controller() * 0.01, 'eq14', feedback='positive',
-                         input_unit='cm', margins={'b_max': 0.4112})
-    controller, document = load_controller_file(path)
-    assert document['margins'] == {'b_max': 0.4112}
-    w = np.logspace(-1, 2, 10)
-    assert np.allclose(control.frequency_response(controller, w).complex,
-                       control.frequency_response(paper_hinf_controller(), w).complex)
-
-
-@pytest.mark.parametrize('text, message', [
-    ('format: other/1', 'format'),
-    (': :', 'YAML'),
-    ('- 1', 'mapping'),
-    ('format: pm_muscle_controller/1\nfeedback: negative', 'missing'),
-    ('format: pm_muscle_controller/1\nfeedback: sideways\ninput_unit: m\noutput_unit: V\n'
-     'sample_time_s: 0\nnumerator: [1]\ndenominator: [1, 1]', 'feedback'),
-    ('format: pm_muscle_controller/1\nfeedback: negative\ninput_unit: m\noutput_unit: V\n'
-     'sample_time_s: 0\nnumerator: [1, 2, 3]\ndenominator: [1, 1]', 'not proper'),
-    ('format: pm_muscle_controller/1\nfeedback: negative\ninput_unit: m\noutput_unit: V\n'
-     'sample_time_s: 0\nnumerator: [.nan]\ndenominator: [1, 1]', 'finite'),
-])
-def test_bad_controller_files_name_the_problem(tmp_path, text, message):
-    path = tmp_path / 'bad.yaml'
-    path.write_text(text)
-    with pytest.raises(ControllerFileError, match=message):
-        load_controller_file(path)
-    with pytest.raises(ControllerFileError, match='cannot read'):
-        load_controller_file(tmp_path / 'missing.yaml')

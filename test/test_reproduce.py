@@ -1,13 +1,12 @@
 """``pm-muscle reproduce`` end to end (quick profile) through the real nodes, and its resume."""
 
 import signal
-import subprocess
 
 import numpy as np
 import pytest
 import yaml
 
-from commands import PM_MUSCLE
+from helpers import start_pm_muscle
 from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_name
 from pm_muscle_ident.files.models_file import load_models_file
@@ -24,10 +23,8 @@ def reproduce(folder, ros_domain, **popen):
     # and the closed-loop runs go side by side, one per core.
     env = ros_domain.environment()
     del env['ROS_DOMAIN_ID']
-    return subprocess.Popen(
-        [*PM_MUSCLE, 'reproduce', '--output', str(folder),
-         '--profile', 'quick'], env=env, stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT, text=True, **popen)
+    return start_pm_muscle('reproduce', '--output', folder, '--profile', 'quick', env=env,
+                           **popen)
 
 
 def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, ros_domain):

@@ -1,7 +1,7 @@
-"""Unit tests of the plant core: equations (1)-(4), the valve, the integrator, the sensor.
+"""The plant core on the ideal model: equilibria, damping, end stop, integrator, parameters.
 
 These test the paper's model and our valve, so they run on the ideal model (no rig effects);
-the effects are tested in test_rig_effects.py.
+the effects are tested in test_effects.py.
 """
 
 import dataclasses
@@ -10,11 +10,10 @@ import math
 import numpy as np
 import pytest
 
+from helpers import hold
 from pm_muscle_sim.model import muscle, plant as plant_model, units
 from pm_muscle_sim.model.effects import IDEAL
 from pm_muscle_sim.model.plant import equilibrium_pressure, PlantState, static_contraction
-from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
-from pm_muscle_sim.model.valve import orifice_mass_flow, ValveParameters
 
 
 def PlantParameters(**fields):  # noqa: N802 - the core's class, on the ideal model
@@ -27,33 +26,13 @@ def MusclePlant(params=None, **options):  # noqa: N802 - the core's class, on th
     return plant_model.MusclePlant(params or PlantParameters(), **options)
 
 
-def settle(plant, voltage, seconds=60.0):
-    """Hold ``voltage`` for ``seconds`` in 10 ms control periods and return the state."""
-    for _ in range(int(round(seconds / 0.01))):
-        plant.advance(voltage, 0.01)
-    return plant.state
-
-
-def test_paper_coefficients_in_si():
-    # Eq. (2)-(4) at 500 kPa in the paper's units, against the SI functions.
-    p = 500.0 * units.PA_PER_KPA
-    assert muscle.contractile_force(p) == pytest.approx(2.43 * 500 - 1.29e-3 * 500 ** 2)
-    assert muscle.stiffness(p) == pytest.approx((5.71 + 0.0307 * 500) * 1e3)
-    assert muscle.damping(p, True) == pytest.approx((1.01 + 0.00691 * 500) * 1e3)
-    assert muscle.damping(p, False) == pytest.approx((0.6 - 0.000803 * 500) * 1e3)
-
-
-def test_brief_static_contraction_at_5_bar_4_kg():
-    # The brief: (Fc − Mg)/K ≈ 40 mm at 5 bar and 4 kg, the paper's 0-45 mm stroke.
-    y = muscle.static_contraction(units.bar_to_pa(5.0), 4.0)
-    assert units.m_to_mm(y) == pytest.approx(40.52, abs=0.01)
-
-
 @pytest.mark.parametrize('load_kg', [1.0, 2.0, 4.0, 8.0])
 @pytest.mark.parametrize('supply_bar', [3.0, 4.5, 5.0, 5.5])
 def test_static_equilibrium_at_full_voltage(load_kg, supply_bar):
     params = PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar))
-    state = settle(MusclePlant(params), 10.0, 120.0)
+    plant = MusclePlant(params)
+    hold(plant, 10.0, 120.0)
+    state = plant.state
     supply = params.supply_pressure
     expected = ((muscle.contractile_force(supply) - load_kg * units.STANDARD_GRAVITY)
                 / muscle.stiffness(supply))
@@ -66,8 +45,11 @@ def test_static_equilibrium_at_full_voltage(load_kg, supply_bar):
 
 def test_vents_to_atmosphere_at_zero_voltage():
     plant = MusclePlant()
-    settle(plant, 10.0, 30.0)
-    pressures = [settle(plant, 0.0, 10.0).pressure for _ in range(6)]
+    hold(plant, 10.0, 30.0)
+    pressures = []
+    for _ in range(6):
+        hold(plant, 0.0, 10.0)
+        pressures.append(plant.state.pressure)
     assert all(b < a for a, b in zip(pressures, pressures[1:]))
     assert 0.0 < pressures[-1] < 0.02 * plant.params.supply_pressure
     assert plant.state.contraction == 0.0
@@ -77,7 +59,9 @@ def test_vents_to_atmosphere_at_zero_voltage():
 @pytest.mark.parametrize('voltage', [2.0, 5.0, 8.0])
 def test_intermediate_voltage_settles_at_the_regulator_setpoint(voltage):
     params = PlantParameters()
-    state = settle(MusclePlant(params), voltage)
+    plant = MusclePlant(params)
+    hold(plant, voltage, 60.0)
+    state = plant.state
     p_eq = equilibrium_pressure(voltage, params)
     assert 0.0 < p_eq < params.supply_pressure
     assert state.pressure == pytest.approx(p_eq, rel=1e-4)
@@ -114,9 +98,9 @@ def test_end_stop_holds_at_zero_under_any_load():
 
 def test_end_stop_is_left_when_the_force_exceeds_the_load():
     plant = MusclePlant(PlantParameters(load_kg=8.0))
-    settle(plant, 0.0, 1.0)
+    hold(plant, 0.0, 1.0)
     assert plant.state.contraction == 0.0
-    settle(plant, 10.0, 5.0)
+    hold(plant, 10.0, 5.0)
     assert plant.state.contraction > 0.02
 
 
@@ -184,57 +168,3 @@ def test_voltage_outside_the_range_saturates():
 def test_plant_parameters_reject_bad_values(field, value):
     with pytest.raises(ValueError):
         PlantParameters(**{field: value})
-
-
-@pytest.mark.parametrize('field, value', [
-    ('fill_conductance', 0.0), ('exhaust_conductance', -1e-9), ('dead_volume', math.nan),
-    ('critical_pressure_ratio', 1.0), ('polytropic_index', 2.0),
-    ('volume_per_contraction', -1.0)])
-def test_valve_parameters_reject_bad_values(field, value):
-    with pytest.raises(ValueError):
-        ValveParameters(**{field: value})
-
-
-def test_orifice_flow_chokes_reverses_and_vanishes():
-    c, b = 1e-9, 0.3
-    choked = orifice_mass_flow(c, 6e5, 1e5, b)
-    assert choked == pytest.approx(c * 1.185 * 6e5)
-    assert orifice_mass_flow(c, 6e5, 0.5e5, b) == choked     # below b the flow is choked
-    assert 0.0 < orifice_mass_flow(c, 6e5, 4e5, b) < choked
-    assert orifice_mass_flow(c, 4e5, 6e5, b) == -orifice_mass_flow(c, 6e5, 4e5, b)
-    assert orifice_mass_flow(c, 6e5, 6e5, b) == 0.0
-    # Continuous at the laminar transition.
-    edge = 6e5 * 0.999
-    assert orifice_mass_flow(c, 6e5, edge * (1 - 1e-9), b) == pytest.approx(
-        orifice_mass_flow(c, 6e5, edge * (1 + 1e-9), b), rel=1e-5)
-
-
-def test_potentiometer_noise_is_seeded_and_indexed():
-    a = Potentiometer(PotentiometerParameters(seed=7))
-    b = Potentiometer(PotentiometerParameters(seed=7))
-    c = Potentiometer(PotentiometerParameters(seed=8))
-    forward = [a.measure(0.02, k) for k in range(3000)]
-    backward = [b.measure(0.02, k) for k in reversed(range(3000))][::-1]
-    assert forward == backward
-    assert forward != [c.measure(0.02, k) for k in range(3000)]
-    errors = np.array(forward) - 0.02
-    assert np.std(errors) == pytest.approx(0.05e-3, rel=0.1)
-    assert abs(np.mean(errors)) < 0.01e-3
-
-
-def test_potentiometer_quantizes_and_clips():
-    sensor = Potentiometer(PotentiometerParameters(noise_stddev=0.0))
-    lsb = 0.1 / 4096
-    assert sensor.measure(0.0201, 0) / lsb == pytest.approx(round(0.0201 / lsb))
-    assert sensor.measure(-0.01, 0) == 0.0
-    assert sensor.measure(0.5, 0) == pytest.approx(4095 * lsb)
-    exact = Potentiometer(PotentiometerParameters(noise_stddev=0.0, adc_bits=0))
-    assert exact.measure(0.0201, 0) == 0.0201
-
-
-@pytest.mark.parametrize('field, value', [
-    ('noise_stddev', -1.0), ('noise_stddev', math.nan), ('adc_bits', 40), ('adc_bits', 1.5),
-    ('adc_range', 0.0), ('seed', -1)])
-def test_potentiometer_parameters_reject_bad_values(field, value):
-    with pytest.raises(ValueError):
-        PotentiometerParameters(**{field: value})

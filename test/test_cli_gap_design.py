@@ -1,13 +1,12 @@
 """``pm-muscle gap`` and ``pm-muscle design`` on the paper's Table 1, and the models file."""
 
 import pathlib
-import subprocess
 
 import control
 import numpy as np
 import pytest
 
-from commands import PM_MUSCLE
+from helpers import pm_muscle as run_pm_muscle
 from pm_muscle_control.core.laws import paper_hinf_controller
 from pm_muscle_control.core.robust import gap_matrices, ncfmargin, ncfsyn, nominal_of
 from pm_muscle_control.files.controller_file import load_controller_file
@@ -20,8 +19,7 @@ TABLE_1 = REPO / 'config' / 'paper_table1_models.yaml'
 
 
 def pm_muscle(*args):
-    return subprocess.run([*PM_MUSCLE, *map(str, args)],
-                          cwd=REPO, capture_output=True, text=True, timeout=300)
+    return run_pm_muscle(*args, cwd=REPO)
 
 
 def printed_matrices(stdout):

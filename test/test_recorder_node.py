@@ -1,19 +1,15 @@
-"""The recorder node against the simulator in lockstep: bags, signals, recovery, the fit."""
+"""The ``ident_recorder`` node against the simulator in lockstep: bags, signals, a kill."""
 
 import shutil
 import signal
 
-import control
-import numpy as np
 import pytest
 
-from commands import PM_MUSCLE
+from helpers import pm_muscle
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_name, PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
-from pm_muscle_ident.core.prbs import prbs
-from pm_muscle_ident.files.bags import (bag_topics, BagError, JournalBagWriter, partial_path,
-                                        read_bag, recover_bag, TOPICS)
+from pm_muscle_ident.files.bags import (partial_path, read_bag)
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_sim.interface.stamps import stamp_ns
@@ -118,49 +114,6 @@ def test_a_signal_mid_recording_leaves_a_complete_bag(ros, tmp_path, sig):
     assert not partial_path(bag).exists()
 
 
-def test_sigkill_loses_at_most_a_second_and_recover_restores_the_rest(tmp_path):
-    bag = tmp_path / 'killed'
-    writer = JournalBagWriter(bag, {'load_kg': 4.0}, namespace='/rig1')
-    from rclpy.serialization import serialize_message
-    from std_msgs.msg import Float64
-    for k in range(350):                       # 3.5 s of recorded time at 100 messages per second
-        writer.write('valve_voltage', k * 10_000_000, serialize_message(Float64(data=float(k))))
-    # SIGKILL now: the writer never closes.  What reached the journal is recovered.
-    with pytest.raises(BagError, match='recover'):
-        read_bag(bag)
-    recovered = recover_bag(bag)
-    condition, topics = read_bag(bag)
-    assert condition == {'load_kg': 4.0}
-    kept = [m.data for _, m in topics['valve_voltage']]
-    assert kept == list(range(recovered)) and recovered >= 301   # flushed at 3.0 s at least
-    # As rosbag2 stores them: the fully-qualified topic, and the distribution.
-    available, _ = bag_topics(bag)
-    assert set(available) == {f'/rig1/{name}' for name in TOPICS}
-    assert 'ros_distro: jazzy' in (bag / 'metadata.yaml').read_text()
-
-
-def test_a_kill_during_the_merge_leaves_what_recover_completes(tmp_path):
-    from rclpy.serialization import serialize_message
-    from std_msgs.msg import Float64
-    bag = tmp_path / 'merging'
-    writer = JournalBagWriter(bag, {'load_kg': 4.0})
-    for k in range(250):
-        writer.write('valve_voltage', k * 10_000_000, serialize_message(Float64(data=float(k))))
-    writer._journal.close()                    # the journal complete, then killed mid-merge
-    (bag / 'half.mcap').parent.mkdir()
-    (bag / 'half.mcap').write_bytes(b'\x89MCAP0\r\n')   # a half-written bag
-    (tmp_path / 'merging.merging').mkdir()     # and the aside copy
-    assert recover_bag(bag) == 250
-    assert [m.data for _, m in read_bag(bag)[1]['valve_voltage']] == list(range(250))
-    assert not (tmp_path / 'merging.merging').exists() and not partial_path(bag).exists()
-
-
-def pm_muscle(*args):
-    import subprocess
-    return subprocess.run([*PM_MUSCLE, *map(str, args)], capture_output=True, text=True,
-                          timeout=300)
-
-
 def test_fit_and_gap_from_a_recorded_campaign(ros, tmp_path):
     ros.start('simulator', SIM)
     recorder = ros.start('ident_recorder', recorder_parameters(
@@ -216,60 +169,3 @@ def test_sigkill_mid_recording_then_recover_restores_the_journal(ros, tmp_path):
     # In lockstep, far faster than real time: at most a second of the record is lost.
     last_recorded = max(stamp for stamp, _ in topics['muscle_state'])
     assert last_published - last_recorded <= 1_050_000_000
-
-
-def synthetic_bag(path, voltages, positions, with_state=True):
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import JointState
-    from std_msgs.msg import Float64
-    writer = JournalBagWriter(path, {'load_kg': 4.0, 'supply_pressure_bar': 5.0})
-    for k, (u, y) in enumerate(zip(voltages, positions)):
-        stamp = k * 10_000_000
-        if with_state:
-            state = JointState(name=['pm_muscle'], position=[float(y)], velocity=[0.0],
-                               effort=[0.0])
-            state.header.stamp.sec, state.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
-            writer.write('muscle_state', stamp, serialize_message(state))
-        writer.write('valve_voltage', stamp, serialize_message(Float64(data=float(u))))
-    writer.close()
-
-
-def test_fit_of_order_3_recovers_a_known_third_order_plant(tmp_path):
-    # A linear plant of order 3 (m/V) under a PRBS, with a little measurement noise, in a bag.
-    s = control.tf('s')
-    plant = 0.004 / ((2.0 * s + 1) * (0.3 * s + 1) * (0.08 * s + 1))
-    u = prbs(6000, clock_period=20, levels=(0.0, 10.0), seed=3)
-    y = control.forced_response(control.c2d(control.ss(plant), 0.01, 'zoh'), U=u).outputs
-    y = np.ravel(y) + np.random.default_rng(0).normal(0.0, 1e-6, u.size)
-    synthetic_bag(tmp_path / 'third', u, y)
-    models = tmp_path / 'third.yaml'
-    result = pm_muscle('fit', tmp_path / 'third', '--order', 3, '--output', models)
-    assert result.returncode == 0, result.stderr
-    model = load_models_file(models)[0][0]                   # in cm/V
-    assert len(model.system.den[0][0]) == 4
-    assert sorted(control.poles(model.system).real) == pytest.approx([-12.5, -10 / 3, -0.5],
-                                                                     rel=0.02)
-    assert control.dcgain(model.system) == pytest.approx(0.4, rel=0.01)
-    assert model.fit_percent > 99.0
-
-
-@pytest.mark.parametrize('voltages, positions, with_state, message', [
-    ([1.0] * 3000, [0.01] * 3000, False, 'no muscle_state'),
-    ([1.0] * 3000, [0.01] * 3000, True, 'constant'),
-    ([0.0, 10.0] * 1500, [0.01, float('nan')] * 1500, True, 'NaN'),
-    ([0.0, 10.0] * 50, [0.01, 0.02] * 50, True, 'too short'),
-])
-def test_fit_rejects_unusable_bags(tmp_path, voltages, positions, with_state, message):
-    bag = tmp_path / 'bad'
-    synthetic_bag(bag, voltages, positions, with_state)
-    result = pm_muscle('fit', bag, '--output', tmp_path / 'models.yaml')
-    assert result.returncode == 2
-    assert message in result.stderr and str(bag) in result.stderr
-    assert not (tmp_path / 'models.yaml').exists()
-
-
-def test_fit_names_a_missing_bag_and_recover_names_nothing_to_recover(tmp_path):
-    result = pm_muscle('fit', tmp_path / 'nope')
-    assert result.returncode == 2 and 'not a rosbag2 bag' in result.stderr
-    result = pm_muscle('recover', tmp_path / 'nope')
-    assert result.returncode == 2 and 'no interrupted recording' in result.stderr

@@ -1,16 +1,8 @@
-"""Case files, closed-loop bags and their RMS (no nodes: bags are written here)."""
+"""Case files: the built-in cases are the paper's, bad files are refused with the reason."""
 
-import numpy as np
 import pytest
-from rclpy.serialization import serialize_message
-from sensor_msgs.msg import FluidPressure, JointState
-from std_msgs.msg import Float64
 
-from pm_muscle_ident.files.bags import BagError, JournalBagWriter
 from pm_muscle_ident.files.case_file import CaseError, load_case
-from pm_muscle_ident.files.records import closed_loop_data
-
-NS = 10_000_000   # 10 ms
 
 
 def test_builtin_cases_are_the_papers():
@@ -76,56 +68,3 @@ def test_missing_and_invalid_case_files(tmp_path):
         load_case(str(tmp_path / 'none.yaml'))
     with pytest.raises(CaseError, match='not valid YAML'):
         load_case(str(write_case(tmp_path, 'a: [')))
-
-
-def state(stamp, position):
-    message = JointState(name=['pm_muscle'], position=[position], velocity=[0.0],
-                         effort=[0.0])
-    message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
-    return serialize_message(message)
-
-
-def pressure(stamp, value):
-    message = FluidPressure(fluid_pressure=value)
-    message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
-    return serialize_message(message)
-
-
-def write_loop_bag(path, samples=50, skip=None, drop_commands=False):
-    """Write a loop with y_{k+1} = r_k - 1 mm, whose eq. (15) is exactly 1 mm."""
-    writer = JournalBagWriter(path, {'case': 'test'})
-    start = 5 * NS
-    for k in range(samples):
-        stamp = start + k * NS
-        if k != skip:
-            writer.write('muscle_state', stamp, state(stamp, 0.0 if k == 0 else 0.009))
-        writer.write('muscle_pressure', stamp, pressure(stamp, 2e5))
-        if k < samples - 1:
-            writer.write('tracked_reference', stamp, state(stamp, 0.010))
-            if not drop_commands:
-                writer.write('valve_voltage', stamp, serialize_message(Float64(data=3.0)))
-    writer.close()
-
-
-def test_closed_loop_data_pairs_references_and_measurements(tmp_path):
-    write_loop_bag(tmp_path / 'loop')
-    data = closed_loop_data(tmp_path / 'loop', 50)
-    assert data.time[0] == 0.0 and data.time[-1] == pytest.approx(0.49)
-    assert data.rms() == pytest.approx(0.001)
-    assert np.isnan(data.reference[-1]) and np.all(data.voltage[:-1] == 3.0)
-    assert np.all(data.pressure == 2e5)
-    assert data.condition == {'case': 'test'}
-    with pytest.raises(BagError, match='50 measurements'):
-        closed_loop_data(tmp_path / 'loop', 60)
-
-
-def test_closed_loop_data_refuses_gaps_and_missing_commands(tmp_path):
-    write_loop_bag(tmp_path / 'gap', skip=20)
-    with pytest.raises(BagError, match='regular grid'):
-        closed_loop_data(tmp_path / 'gap')
-    write_loop_bag(tmp_path / 'nocommand', drop_commands=True)
-    with pytest.raises(BagError, match='no valve_voltage'):
-        closed_loop_data(tmp_path / 'nocommand')
-    write_loop_bag(tmp_path / 'late', skip=0)
-    with pytest.raises(BagError, match='starts the run is missing'):
-        closed_loop_data(tmp_path / 'late')

@@ -1,0 +1,131 @@
+"""Helpers the test files share: pm-muscle's command line, stamped messages, bags, the plant.
+
+Bags are written with rosbags' own writer, as another tool would write them: fully-qualified
+topic names (under ``namespace``), the condition in the custom data where one is given.
+"""
+
+import subprocess
+import sys
+
+import numpy as np
+from rclpy.serialization import serialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64
+import yaml
+
+from pm_muscle_ident.files.bags import CONDITION_KEY, qualified, TOPICS, TYPESTORE
+from pm_muscle_ident.reproduction import cli
+
+PM_MUSCLE = (sys.executable, '-m', cli.__name__)
+"""``pm-muscle`` from this checkout (``ros2 run pm_muscle pm-muscle`` in a ROS install)."""
+
+PERIOD_NS = 10_000_000
+"""The paper's sample time, 10 ms, in ns."""
+FLOAT64 = 'std_msgs/msg/Float64'
+JOINT_STATE = 'sensor_msgs/msg/JointState'
+
+
+def pm_muscle(*args, env=None, cwd=None, timeout=300):
+    """Run ``pm-muscle`` with ``args`` (any objects, as text); return the finished process."""
+    return subprocess.run([*PM_MUSCLE, *map(str, args)], env=env, cwd=cwd,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def start_pm_muscle(*args, env=None, **popen):
+    """Start ``pm-muscle`` with ``args``; its output (stdout and stderr) is a text pipe."""
+    return subprocess.Popen([*PM_MUSCLE, *map(str, args)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, **popen)
+
+
+def stamped(message_type, stamp_ns, **fields):
+    """Return a message with a header stamped ``stamp_ns``, serialized (CDR) as rclpy does."""
+    message = message_type(**fields)
+    message.header.stamp.sec, message.header.stamp.nanosec = divmod(int(stamp_ns), 10 ** 9)
+    return serialize_message(message)
+
+
+def joint_state(stamp_ns, position, joint='pm_muscle', frame_id=''):
+    """Return a serialized ``muscle_state``: one joint at ``position`` [m], stamped."""
+    message = JointState(name=[joint], position=[float(position)], velocity=[0.0], effort=[0.0])
+    message.header.frame_id = frame_id
+    message.header.stamp.sec, message.header.stamp.nanosec = divmod(int(stamp_ns), 10 ** 9)
+    return serialize_message(message)
+
+
+def fluid_pressure(stamp_ns, pascal):
+    """Return a serialized ``muscle_pressure`` of ``pascal``, stamped."""
+    return stamped(FluidPressure, stamp_ns, fluid_pressure=float(pascal))
+
+
+def float64(value):
+    """Return a serialized std_msgs/Float64 of ``value``."""
+    return serialize_message(Float64(data=float(value)))
+
+
+def write_bag(path, records, condition=None, namespace='', storage='mcap', types=None):
+    """Write ``records`` [(topic, stamp [ns], serialized message)] as a rosbag2 bag at ``path``.
+
+    A topic's type is the package's (:data:`~pm_muscle_ident.files.bags.TOPICS`) unless
+    ``types`` names it; relative names are stored fully qualified in ``namespace``.
+    Returns ``path``.
+    """
+    types = {**TOPICS, **(types or {})}
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin[storage.upper()])
+    if condition is not None:
+        writer.set_custom_data(CONDITION_KEY, yaml.safe_dump(dict(condition)))
+    writer.open()
+    connections = {}
+    for topic, stamp, data in records:
+        if topic not in connections:
+            name = topic if topic.startswith('/') else qualified(namespace, topic)
+            connections[topic] = writer.add_connection(name, types[topic], typestore=TYPESTORE)
+        writer.write(connections[topic], int(stamp), data)
+    writer.close()
+    return path
+
+
+def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), position='state',
+            extra=False, command='valve_voltage', seed=0):
+    """Write ``u`` [V] and ``y`` [m] as a lab's bag: a measurement every period, then the command.
+
+    Wall-clock stamps, as a real rig's; ``jitter_ns`` spreads them, ``drop`` leaves out those
+    measurements, ``position`` names a std_msgs/Float64 topic to carry the contraction instead
+    of ``muscle_state``, ``extra`` adds /tf and /rosout, ``command`` names the command topic.
+    """
+    rng = np.random.default_rng(seed)
+    start = 1_700_000_000 * 1_000_000_000        # wall-clock stamps, as a real rig's
+    measurement = 'muscle_state' if position == 'state' else position
+    types = {command: FLOAT64, measurement: JOINT_STATE if position == 'state' else FLOAT64,
+             '/tf': 'tf2_msgs/msg/TFMessage', '/rosout': 'rcl_interfaces/msg/Log'}
+    records = []
+    if extra:
+        records.append(('/tf', start, TYPESTORE.serialize_cdr(
+            TYPESTORE.types['tf2_msgs/msg/TFMessage'](transforms=[]), 'tf2_msgs/msg/TFMessage')))
+    dropped = set(drop)
+    for k, (voltage, contraction) in enumerate(zip(u, y)):
+        stamp = start + k * PERIOD_NS + (int(rng.normal(0.0, jitter_ns)) if jitter_ns else 0)
+        if k not in dropped:
+            records.append((measurement, stamp, joint_state(stamp, contraction, frame_id='daq')
+                            if position == 'state' else float64(contraction)))
+        # The command leaves the rig's PC about a millisecond after the measurement.
+        records.append((command, stamp + 1_000_000, float64(voltage)))
+    if extra:
+        records.append(('/rosout', start + 5 * PERIOD_NS, TYPESTORE.serialize_cdr(
+            TYPESTORE.types['rcl_interfaces/msg/Log'](
+                stamp=TYPESTORE.types['builtin_interfaces/msg/Time'](sec=0, nanosec=0),
+                level=20, name='daq', msg='started', file='', function='', line=0),
+            'rcl_interfaces/msg/Log')))
+    return write_bag(path, records, namespace=namespace, storage=storage, types=types)
+
+
+def hold(plant, voltage, seconds, period=0.01):
+    """Hold ``voltage`` on ``plant`` for ``seconds`` in control periods; return the contractions.
+
+    The plant's state at the end is ``plant.state``.
+    """
+    contractions = np.empty(int(round(seconds / period)))
+    for k in range(contractions.size):
+        plant.advance(voltage, period)
+        contractions[k] = plant.state.contraction
+    return contractions
