@@ -4,12 +4,15 @@
 #   make demo       a valve step on the simulator node over ROS topics, summarized
 #   make bench      the benchmarks whose results the README reports
 #   make calibrate  re-check the rig calibration against Table 1 and Tables 3-5 (docs/calibration.md)
-# Each creates the virtual environment .venv from requirements.txt when it is missing.
+# Each creates the virtual environment .venv from requirements.txt when it is missing, and
+# installs the package into it (editable): .venv/bin/pm-muscle and the node executables.
 
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# The package itself, installed editable into the venv: .venv/bin/pm-muscle and the nodes.
+EDITABLE := $(VENV)/.editable
 # The compiled plant steps, built in place so that this checkout runs as installed.
 PLANT_STEPS := pm_muscle_sim/model/_plant_steps$(shell $(PYTHON) -c \
 	'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
@@ -24,29 +27,33 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 REPORT ?= pm_muscle_report
 
-reproduce: $(STAMP) $(PLANT_STEPS)
-	$(PY) -m pm_muscle_ident.reproduction.cli reproduce --output $(REPORT)
+reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+	$(VENV)/bin/pm-muscle reproduce --output $(REPORT)
 
-demo: $(STAMP) $(PLANT_STEPS)
-	$(PY) -m pm_muscle_ident.reproduction.cli step
+demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+	$(VENV)/bin/pm-muscle step
 
-test: $(STAMP) $(PLANT_STEPS)
+test: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
-bench: $(STAMP) $(VENV)/.bench-installed $(PLANT_STEPS)
+bench: $(STAMP) $(EDITABLE) $(VENV)/.bench-installed $(PLANT_STEPS)
 	$(PY) benchmarks/run_all.py
 
 $(VENV)/.bench-installed: benchmarks/requirements.txt $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r benchmarks/requirements.txt
 	touch $@
 
-calibrate: $(STAMP) $(PLANT_STEPS)
+calibrate: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) scripts/calibrate.py
 
-venv: $(STAMP)
+venv: $(STAMP) $(EDITABLE)
 
 $(PLANT_STEPS): pm_muscle_sim/model/_plant_steps.c setup.py $(STAMP)
 	$(PY) setup.py --quiet build_ext --inplace
+
+$(EDITABLE): setup.py setup.cfg $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $@
 
 $(STAMP): requirements.txt
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11) and \
@@ -57,4 +64,5 @@ $(STAMP): requirements.txt
 	touch $@
 
 clean:
-	rm -rf $(VENV) build install log .pytest_cache pm_muscle_sim/model/_plant_steps*.so
+	rm -rf $(VENV) build install log .pytest_cache pm_muscle_sim/model/_plant_steps*.so \
+		pm_muscle.egg-info

@@ -268,8 +268,8 @@ def _chordal(G1, G2_left, omega):
 def _frequency_response(system, omega):
     """Return C(jωI − A)⁻¹B + D of a continuous state-space system, shape (p, m, len(ω)).
 
-    One batched LU solve over the whole grid (python-control's evaluates point by point,
-    through SLICOT, about 50x slower on the ν-gap's grids; the same values to rounding).
+    One batched LU solve over the whole grid, where python-control evaluates point by point
+    through SLICOT; the same values to rounding (benchmarks/RESULTS.md times both).
     """
     A, B, C, D = system.A, system.B, system.C, system.D
     if not system.nstates:

@@ -1,9 +1,9 @@
 """SISO transfer functions down to the discrete state space a law runs, with numpy alone (no ROS).
 
 The controller node builds its law from here rather than from python-control: importing
-python-control (with the scipy.signal and matplotlib it loads) takes about 2.5 s on the
-development machine, five times the rest of the node's start-up, and a node on a control PC
-needs none of it.  The offline tools keep python-control; :func:`from_lti` takes its systems.
+python-control (with the scipy.signal and matplotlib it loads) takes longer than the rest of
+the node's start-up (benchmarks/RESULTS.md), and a node on a control PC needs none of it.
+The offline tools keep python-control; :func:`from_lti` takes its systems.
 
 The path of a controller K(s) (or K(z)) to the law's matrices:
 

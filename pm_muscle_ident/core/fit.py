@@ -189,7 +189,7 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
     of orthogonal to every column of J.  MINPACK factors J itself (a QR of thousands of
     rows per iteration); on a fit's few parameters the normal equations are a p × p
     product, solved as D⁻¹(JᵀJ)D⁻¹ + λI, whose diagonal the scaling keeps at most one, to
-    the same minimum (tested against MINPACK; measured in benchmarks/bench_fit.py).
+    the same minimum (tested against MINPACK; benchmarks/bench_fit.py times both).
     Raises FitError if ``max_evaluations`` of ``residuals`` do not reach a stopping test.
     """
     x = np.array(start, dtype=float)

@@ -246,16 +246,13 @@ def _run_experiment(args):
         law_from_spec(law, case.sample_time_s)   # a bad law is an error before anything runs
     labels = [_law_label(law) for law in laws]
     if len(set(labels)) != len(labels):
-        print('pm-muscle experiment: two laws with the same name', file=sys.stderr)
-        return EXIT_USAGE
+        raise UsageError('two laws with the same name')
     folder = os.path.join(args.output, case.name)
     bags = {(law, run.label): os.path.join(folder, run_bag_name(_law_label(law), run))
             for law in laws for run in case.runs}
     taken = [bag for bag in bags.values() if os.path.exists(bag)]
     if taken:
-        print(f'pm-muscle experiment: {taken[0]} exists; bags are never overwritten',
-              file=sys.stderr)
-        return EXIT_USAGE
+        raise UsageError(f'{taken[0]} exists; bags are never overwritten')
     print(f'{case.title}: {len(case.runs)} run(s) x {len(laws)} law(s), N = {case.samples}',
           flush=True)
     rows = []
@@ -311,8 +308,7 @@ def _run_gap(args):
     from pm_muscle_control.core.robust import gap_matrices, nominal_of
     models, unit, document = _models(args.models)
     if len(models) < 2:
-        print('pm-muscle gap: the models file needs at least two models', file=sys.stderr)
-        return EXIT_USAGE
+        raise UsageError('the models file needs at least two models')
     names = [m.name for m in models]
     gaps, nugaps = gap_matrices([m.system for m in models], args.tol)
     print(f'{document.get("source", args.models)}: {len(models)} models, V -> {unit}')
@@ -337,9 +333,7 @@ def _run_design(args):
     nominal = None
     if args.nominal is not None:
         if args.nominal not in names:
-            print(f'pm-muscle design: no model named {args.nominal!r} (have '
-                  f'{", ".join(names)})', file=sys.stderr)
-            return EXIT_USAGE
+            raise UsageError(f'no model named {args.nominal!r} (have {", ".join(names)})')
         nominal = names.index(args.nominal)
     if not any(args.w1_num) or not args.w1_den[0] or len(args.w1_num) > len(args.w1_den):
         raise UsageError('W1 = --w1-num/--w1-den must be a proper, non-zero transfer function '
@@ -374,9 +368,7 @@ def _run_design(args):
 def _run_step(args):
     from pm_muscle_ident.runs.valve_step import run_valve_step  # imports rclpy: only here
     if args.step_time >= args.duration:
-        print('pm-muscle step: --step-time must come before the end of --duration',
-              file=sys.stderr)
-        return EXIT_USAGE
+        raise UsageError('--step-time must come before the end of --duration')
     params = plant.PlantParameters(load_kg=args.load_kg,
                                    supply_pressure=units.bar_to_pa(args.supply_bar))
     print(f'valve step 0 -> {args.voltage:g} V at t = {args.step_time:g} s, '
@@ -417,10 +409,6 @@ def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
     from pm_muscle_ident.runtime.isolation import use_discovery_profile
     use_discovery_profile()   # before anything imports rclpy
-    from pm_muscle_ident.files.bags import BagError
-    from pm_muscle_ident.files.case_file import CaseError
-    from pm_muscle_control.files.controller_file import ControllerFileError
-    from pm_muscle_ident.files.models_file import ModelsFileError
     args = build_parser().parse_args(argv)
     # SIGTERM unwinds like SIGINT: node processes stopped, an unfinished bag removed.
     signal.signal(signal.SIGTERM, signal.default_int_handler)
@@ -429,10 +417,7 @@ def main(argv=None):
     except KeyboardInterrupt:
         print(f'pm-muscle {args.command}: interrupted', file=sys.stderr)
         return 130
-    except (ModelsFileError, ControllerFileError, BagError, CaseError) as error:
-        print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
-        return EXIT_USAGE
-    except ValueError as error:
+    except ValueError as error:     # UsageError, and every file format's error
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return EXIT_USAGE
     except RuntimeError as error:

@@ -9,11 +9,11 @@ measurement until the controller and the recorder subscribe, and the run starts 
 controller's first answer.
 
 The two nodes are composed into this process by default (the executables' node classes and
-parameters, spun with the recorder by one ``EventsExecutor``: about 20x real time against 3-4x
-for separate processes, measured); ``processes=True`` starts them as ``ros2 run`` would, each
-in its own process.  Either way the loop is in lockstep, so the bag holds the same messages
-(a test).  A run in which the controller's watchdog vented the valve is refused: in lockstep
-that extra command would have stepped the simulator.
+parameters, spun with the recorder by one ``EventsExecutor``: no hop to another process per
+message); ``processes=True`` starts them as ``ros2 run`` would, each in its own process.
+Either way the loop is in lockstep, so the bag holds the same messages (a test).  A run in
+which the controller's watchdog vented the valve is refused: in lockstep that extra command
+would have stepped the simulator.
 """
 
 import os
@@ -52,7 +52,7 @@ def node_parameters(case, run, law):
     rate = 1.0 / case.sample_time_s
     # On sim time the watchdog counts simulated periods, as lockstep needs: on wall time the
     # controller would vent before the first measurement, and those commands would step the
-    # simulator.  (Its /clock costs the loop about half its speed: measured, kept.)
+    # simulator.  That costs the loop the simulator's /clock on every period.
     controller = {'law': str(law), 'use_sim_time': True, 'trigger': 'measurement',
                   'rate_hz': rate, **run.controller_parameters()}
     simulator = {'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,

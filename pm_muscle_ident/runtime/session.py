@@ -10,8 +10,7 @@ that no process died, and stop everything on the way out, whatever happened.
 A session can also compose the nodes into its own process (:meth:`RosSession.compose`): the
 same node classes with the same parameters, spun by the session's executor, as a component
 container would run them.  A lockstep loop then costs no process start-up, discovery or
-wake-up of another process per message (measured: a closed-loop run 3-4x faster, its bag
-holding the same messages: a test).
+wake-up of another process per message, and its bag holds the same messages (a test).
 """
 
 import contextlib

@@ -24,8 +24,7 @@ def run_node(node_class, name, args=None, events=False):
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
 
     ``events`` spins it with rclpy's ``EventsExecutor``, which takes each message as it comes
-    instead of rebuilding a wait set of every entity each turn (the simulator in lockstep:
-    37x against 19.6x real time, measured once on a quiet VM; no difference at a slow hour).
+    instead of rebuilding a wait set of every entity each turn (the simulator in lockstep).
     Only for nodes whose timers run on the steady clock: under it, a controller's timers on
     simulated time fired out of turn with its measurements (its watchdog tripped in
     lockstep).  ``events`` may be a function of the created node that decides (the
