@@ -13,6 +13,11 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 # The package itself, installed editable into the venv: .venv/bin/pm-muscle and the nodes.
 EDITABLE := $(VENV)/.editable
+# The ROS 2 command line and launch (ros2 run/launch/param/topic/...), for the tests that drive
+# the installed package as its users do: from a Jazzy install on PATH if there is one, else
+# installed into the venv from ROS2_CLI_SOURCE when that folder exists (else those tests skip).
+ROS2_CLI_SOURCE ?= ../shared/ros2-cli
+ROS2_CLI := $(VENV)/.ros2-cli
 # The compiled plant steps, built in place so that this checkout runs as installed.
 PLANT_STEPS := pm_muscle_sim/model/_plant_steps$(shell $(PYTHON) -c \
 	'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
@@ -33,7 +38,7 @@ reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(VENV)/bin/pm-muscle step
 
-test: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
 bench: $(STAMP) $(EDITABLE) $(VENV)/.bench-installed $(PLANT_STEPS)
@@ -50,6 +55,12 @@ venv: $(STAMP) $(EDITABLE)
 
 $(PLANT_STEPS): pm_muscle_sim/model/_plant_steps.c setup.py $(STAMP)
 	$(PY) setup.py --quiet build_ext --inplace
+
+$(ROS2_CLI): $(STAMP)
+	@if command -v ros2 >/dev/null 2>&1; then echo "using $$(command -v ros2)"; \
+	elif [ -x $(ROS2_CLI_SOURCE)/install ]; then $(ROS2_CLI_SOURCE)/install $(VENV); \
+	else echo "no ros2 and no $(ROS2_CLI_SOURCE): the ros2 command-line tests will skip"; fi
+	touch $@
 
 $(EDITABLE): setup.py setup.cfg $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .

@@ -1,6 +1,7 @@
 # Parameters of the pm_muscle simulator node (ros2 run pm_muscle simulator --ros-args
-# --params-file simulator.yaml).  SI units unless the name says otherwise; see the README.
-pm_muscle_sim:
+# --params-file simulator.yaml), under any namespace.  SI units unless the name says otherwise;
+# see docs/simulator.md.
+/**/pm_muscle_sim:
   ros__parameters:
     model: realistic                # realistic: with the effects below; ideal: without them
     load_kg: 4.0                    # mass on the muscle [kg], 0.1-50; settable at run time

@@ -39,6 +39,13 @@ def ros(ros_domain, tmp_path):
 
 
 @pytest.fixture(scope='session')
+def colcon_prefix(tmp_path_factory):
+    """Build the package with colcon once for the run; return the install prefix."""
+    from helpers import colcon_build
+    return colcon_build(tmp_path_factory.mktemp('ws'))
+
+
+@pytest.fixture(scope='session')
 def lab_record():
     """Return (u [V], y [m], first-order fit (b [m/V], a)) of the core's PRBS experiment."""
     from pm_muscle_ident.core import calibration

@@ -4,6 +4,9 @@ Bags are written with rosbags' own writer, as another tool would write them: ful
 topic names (under ``namespace``), the condition in the custom data where one is given.
 """
 
+import os
+import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -16,6 +19,11 @@ import yaml
 
 from pm_muscle_ident.files.bags import CONDITION_KEY, qualified, TOPICS, TYPESTORE
 from pm_muscle_ident.reproduction import cli
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'launch',
+           'pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident']
+"""What a colcon workspace's copy of the package holds."""
 
 PM_MUSCLE = (sys.executable, '-m', cli.__name__)
 """``pm-muscle`` from this checkout (``ros2 run pm_muscle pm-muscle`` in a ROS install)."""
@@ -129,3 +137,66 @@ def hold(plant, voltage, seconds, period=0.01):
         plant.advance(voltage, period)
         contractions[k] = plant.state.contraction
     return contractions
+
+
+def copy_sources(destination):
+    """Copy the package's sources (:data:`SOURCES`) into ``destination``, without built files."""
+    for name in SOURCES:
+        source = REPO / name
+        if source.is_dir():
+            shutil.copytree(source, destination / name,
+                            # the build must compile the plant steps itself
+                            ignore=shutil.ignore_patterns('__pycache__', '*.so'))
+        else:
+            shutil.copy2(source, destination / name)
+
+
+def colcon_build(workspace):
+    """Build a copy of the package with colcon into ``workspace/install``; return that prefix."""
+    package = workspace / 'src' / 'pm_muscle'
+    package.mkdir(parents=True)
+    copy_sources(package)
+    colcon = pathlib.Path(sys.executable).parent / 'colcon'
+    result = subprocess.run(
+        [str(colcon), 'build', '--merge-install', '--base-paths', 'src',
+         '--event-handlers', 'console_direct-'],
+        cwd=workspace, capture_output=True, text=True, timeout=600,
+        env=dict(os.environ, COLCON_HOME=str(workspace / '.colcon')))
+    assert result.returncode == 0, result.stdout + result.stderr
+    return workspace / 'install'
+
+
+def site_packages(prefix):
+    """Return the Python packages folder of an install ``prefix``."""
+    return prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
+        / 'site-packages'
+
+
+def ros2_run_path(prefix, executable):
+    """Resolve an executable as ``ros2 run pm_muscle <executable>`` does."""
+    from ament_index_python.packages import get_package_prefix
+    saved = os.environ.get('AMENT_PREFIX_PATH')
+    os.environ['AMENT_PREFIX_PATH'] = str(prefix)
+    try:
+        package_prefix = pathlib.Path(get_package_prefix('pm_muscle'))
+    finally:
+        if saved is None:
+            del os.environ['AMENT_PREFIX_PATH']
+        else:
+            os.environ['AMENT_PREFIX_PATH'] = saved
+    return package_prefix / 'lib' / 'pm_muscle' / executable
+
+
+def installed_environment(prefix, claim):
+    """Return the environment of a process of the install ``prefix`` on ``claim``'s domain.
+
+    The installed copy, not this checkout, is on ``PYTHONPATH``; a ROS install's own entries
+    (the ``ros2`` command's packages) stay after it, and the prefix leads ``AMENT_PREFIX_PATH``.
+    """
+    env = claim.environment()
+    inherited = [p for p in env.get('PYTHONPATH', '').split(os.pathsep)
+                 if p and pathlib.Path(p).resolve() != REPO]
+    env['PYTHONPATH'] = os.pathsep.join([str(site_packages(prefix))] + inherited)
+    env['AMENT_PREFIX_PATH'] = os.pathsep.join(
+        [str(prefix)] + [p for p in env.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p])
+    return env

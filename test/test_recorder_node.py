@@ -51,6 +51,7 @@ def test_campaign_writes_nine_complete_bags(ros, tmp_path):
     assert not list((tmp_path / 'campaign').glob('*.partial'))
     text = recorder.log_path.read_text()
     assert 'experiment 9/9' in text and '100 %' in text
+    assert 'FATAL' not in text and 'Exception' not in text     # a clean end, said cleanly
 
     # An interrupted campaign: two bags missing.  Without resume the recorder refuses to
     # touch the folder; with resume it records only the missing two.

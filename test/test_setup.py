@@ -1,13 +1,12 @@
-"""The package builds with colcon into a ROS-style prefix and runs from there, as ros2 run does.
+"""The package builds with colcon into a ROS-style prefix and runs from there.
 
-ros2cli is not installable here, so the test resolves each executable the way ``ros2 run``
-does: the ament index gives the package's prefix, and the executable is
-``<prefix>/lib/pm_muscle/<executable>``.
+These tests need no ``ros2`` command (``test_ros2_cli.py`` drives the install with it): each
+executable is resolved the way ``ros2 run`` resolves it, the ament index giving the package's
+prefix and the executable being ``<prefix>/lib/pm_muscle/<executable>``.
 """
 
 import os
 import pathlib
-import shutil
 import subprocess
 import sys
 
@@ -15,61 +14,10 @@ import pytest
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from helpers import copy_sources, installed_environment, ros2_run_path, site_packages
+
 REPO = pathlib.Path(__file__).resolve().parent.parent
 EXECUTABLES = ['simulator', 'controller', 'ident_recorder', 'pm-muscle']
-SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'launch',
-           'pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident']
-
-
-def copy_sources(destination):
-    for name in SOURCES:
-        source = REPO / name
-        if source.is_dir():
-            shutil.copytree(source, destination / name,
-                            # the build must compile the plant steps itself
-                            ignore=shutil.ignore_patterns('__pycache__', '*.so'))
-        else:
-            shutil.copy2(source, destination / name)
-
-
-@pytest.fixture(scope='module')
-def colcon_prefix(tmp_path_factory):
-    workspace = tmp_path_factory.mktemp('ws')
-    package = workspace / 'src' / 'pm_muscle'
-    package.mkdir(parents=True)
-    copy_sources(package)
-    colcon = pathlib.Path(sys.executable).parent / 'colcon'
-    result = subprocess.run(
-        [str(colcon), 'build', '--merge-install', '--base-paths', 'src',
-         '--event-handlers', 'console_direct-'],
-        cwd=workspace, capture_output=True, text=True, timeout=600,
-        env=dict(os.environ, COLCON_HOME=str(workspace / '.colcon')))
-    assert result.returncode == 0, result.stdout + result.stderr
-    return workspace / 'install'
-
-
-def ros2_run_path(prefix, executable):
-    """Resolve an executable as ``ros2 run pm_muscle <executable>`` does."""
-    from ament_index_python.packages import get_package_prefix
-    saved = os.environ.get('AMENT_PREFIX_PATH')
-    os.environ['AMENT_PREFIX_PATH'] = str(prefix)
-    try:
-        package_prefix = pathlib.Path(get_package_prefix('pm_muscle'))
-    finally:
-        if saved is None:
-            del os.environ['AMENT_PREFIX_PATH']
-        else:
-            os.environ['AMENT_PREFIX_PATH'] = saved
-    return package_prefix / 'lib' / 'pm_muscle' / executable
-
-
-def installed_environment(prefix, claim):
-    env = claim.environment()
-    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
-        / 'site-packages'
-    env['PYTHONPATH'] = str(site)     # the installed copy, not this checkout
-    env['AMENT_PREFIX_PATH'] = str(prefix)
-    return env
 
 
 def test_colcon_installs_the_ament_layout(colcon_prefix):
@@ -81,8 +29,7 @@ def test_colcon_installs_the_ament_layout(colcon_prefix):
     assert (share / 'config' / 'paper_table1_models.yaml').is_file()
     assert (share / 'config' / 'closed_loop.yaml').is_file()
     assert (share / 'launch' / 'closed_loop.launch.py').is_file()
-    site = colcon_prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
-        / 'site-packages'
+    site = site_packages(colcon_prefix)
     for case in ('case1_steps.yaml', 'case2_square.yaml', 'case3_sine.yaml'):
         assert (site / 'pm_muscle_ident' / 'files' / 'cases' / case).is_file(), case
     for executable in EXECUTABLES:
@@ -105,7 +52,7 @@ def test_the_simulators_parameters_file_states_its_defaults():
     import yaml
     from pm_muscle_sim.ros.simulator_node import PARAMETERS
     document = yaml.safe_load((REPO / 'config' / 'simulator.yaml').read_text())
-    listed = dict(_flattened(document['pm_muscle_sim']['ros__parameters']))
+    listed = dict(_flattened(document['/**/pm_muscle_sim']['ros__parameters']))
     defaults = {row.name: row.default for row in PARAMETERS}
     assert set(listed) == set(defaults)
     for name, value in listed.items():
@@ -114,8 +61,7 @@ def test_the_simulators_parameters_file_states_its_defaults():
 
 
 def test_colcon_compiles_the_plant_steps(colcon_prefix, ros_domain):
-    site = colcon_prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' \
-        / 'site-packages'
+    site = site_packages(colcon_prefix)
     assert list((site / 'pm_muscle_sim' / 'model').glob('_plant_steps*.so'))
     result = subprocess.run(
         [sys.executable, '-c', 'from pm_muscle_sim.model import plant; '
@@ -186,55 +132,6 @@ def test_pip_install_puts_the_executables_on_path(tmp_path):
                                    prefix / 'lib' / f'python{sys.version_info.major}.'
                                    f'{sys.version_info.minor}' / 'site-packages')))
     assert help_text.returncode == 0 and 'step' in help_text.stdout
-
-
-def test_launch_file_starts_both_nodes_with_the_installed_params_file(colcon_prefix):
-    # launch is not installable here: check what the launch file declares, statically.
-    import ast
-    source = (colcon_prefix / 'share' / 'pm_muscle' / 'launch' / 'closed_loop.launch.py')
-    tree = ast.parse(source.read_text())
-    nodes = [call for call in ast.walk(tree) if isinstance(call, ast.Call)
-             and getattr(call.func, 'id', None) == 'Node']
-    declared = {(kw.arg, kw.value.value) for call in nodes for kw in call.keywords
-                if isinstance(kw.value, ast.Constant)}
-    assert ('executable', 'simulator') in declared and ('executable', 'controller') in declared
-    assert ('name', 'pm_muscle_sim') in declared and ('name', 'pm_muscle_controller') in declared
-    assert 'closed_loop.yaml' in source.read_text()
-
-
-def test_installed_nodes_run_the_launch_files_closed_loop(colcon_prefix, ros, tmp_path):
-    """What closed_loop.launch.py starts: both installed nodes with its params file."""
-    from std_msgs.msg import Float64
-    commands, references = [], []
-    node = ros.node(Node, 'launch_probe')
-    node.create_subscription(Float64, 'valve_voltage', commands.append, 10)
-    node.create_subscription(JointState, 'tracked_reference', references.append, 10)
-    params_file = colcon_prefix / 'share' / 'pm_muscle' / 'config' / 'closed_loop.yaml'
-    env = installed_environment(colcon_prefix, ros.claim)
-    started = []
-    try:
-        for executable in ('simulator', 'controller'):
-            log = open(tmp_path / f'{executable}.log', 'wb')
-            started.append(subprocess.Popen(
-                [str(ros2_run_path(colcon_prefix, executable)), '--ros-args',
-                 '--params-file', str(params_file)], env=env, stdout=log,
-                stderr=subprocess.STDOUT, cwd=tmp_path, start_new_session=True))
-            log.close()
-        ros.spin_until(lambda: len(commands) > 50 and len(references) > 50
-                       or any(p.poll() is not None for p in started),
-                       message='the closed loop of the launch file')
-        assert all(p.poll() is None for p in started), \
-            (tmp_path / 'controller.log').read_text()
-        assert ros.get_parameters('pm_muscle_controller',
-                                  ['law', 'trigger', 'reference.mode']) == \
-            ['hinf', 'measurement', 'square']
-        assert ros.get_parameters('pm_muscle_sim', ['load_kg']) == [4.0]
-        assert references[-1].position[0] in (0.015, 0.025)
-        assert all(0.0 <= c.data <= 10.0 for c in commands)
-    finally:
-        from pm_muscle_ident.runtime.processes import stop_process
-        for process in started:
-            assert stop_process(process) == 0
 
 
 def test_setup_installs_the_executables_that_the_runtime_starts():

@@ -6,7 +6,7 @@ import pathlib
 import subprocess
 import sys
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -280,3 +280,33 @@ def test_lockstep_advances_on_timeout_and_counts_it(ros):
                    message='timeouts counted in the diagnostics')
     assert listener.diagnostics[-1].status[0].level == b'\x01'   # WARN
     assert stamp(listener.states[-1]) > driver.samples[-1][0]   # time went on without it
+
+
+def test_late_ticks_in_real_time_are_counted_and_reported(ros):
+    # The node in this process, its steady clock replaced: one tick on time, then one tick
+    # five periods after the last (a loaded machine), whose four owed periods go out late.
+    from pm_muscle_sim.ros.simulator_node import SimulatorNode
+    node = ros.node(SimulatorNode)
+    now = [0.0]
+    node._steady_seconds = lambda: now[0]
+    node._wall_start = node._last_publish_wall = 0.0
+    node._diag_wall, node._step = 0.0, 0
+    published = []
+    node._diagnostics_pub.publish = published.append
+    for now[0] in (0.0105, 0.0605):
+        node._real_time_tick()
+    assert node._step == 6
+    now[0] = 1.0
+    node._publish_diagnostics()
+    status = published[-1].status[0]
+    values = {item.key: item.value for item in status.values}
+    assert values['late_periods'] == '4' and float(values['longest_gap_s']) == 0.05
+    assert status.level == DiagnosticStatus.WARN
+    assert '4 periods published late' in status.message
+    assert '(longest gap 50 ms)' in status.message
+    now[0] = 0.0705                        # a tick on time: the next diagnostics are OK
+    node._real_time_tick()
+    now[0] = 2.0
+    node._publish_diagnostics()
+    status = published[-1].status[0]
+    assert status.level == DiagnosticStatus.OK and 'late' not in status.message

@@ -194,6 +194,9 @@ class ControllerNode(LifecycleNode):
         self._compute_times = []
         self._tick_periods = []
         self._last_tick_wall = None
+        # A loaded machine can trip the watchdog many times a second: one line a second each.
+        self._trip_lines = diagnostics.EventThrottle()
+        self._resume_lines = diagnostics.EventThrottle()
         self._realtime = 'off'
         if values['realtime']:
             status = realtime.enable_realtime(values['realtime_priority'])
@@ -427,8 +430,10 @@ class ControllerNode(LifecycleNode):
         if self._measurement is None or tripped:
             if not self._venting and self._measurement is not None:
                 self._counts[diagnostics.WATCHDOG_TRIPS] += 1
-                self.get_logger().error(f'no muscle_state for {self._watchdog.periods} '
+                line = self._trip_lines(f'no muscle_state for {self._watchdog.periods} '
                                         'periods: venting the valve')
+                if line:
+                    self.get_logger().error(line)
             self._venting = True
             self._publish(0.0)
         elif not self._measurement_triggered:
@@ -447,7 +452,9 @@ class ControllerNode(LifecycleNode):
             # Measurements are back: continue from the vented 0 V without a jump.
             self._law.initialize(self._output, reference, self._measurement)
             self._venting = False
-            self.get_logger().info('muscle_state back: control resumed')
+            line = self._resume_lines('muscle_state back: control resumed')
+            if line:
+                self.get_logger().info(line)
         self._reference = reference
         computing = time.perf_counter()
         output = self._law.update(reference, self._measurement)

@@ -29,6 +29,9 @@ from pm_muscle_sim.model import plant, units
 from pm_muscle_sim.model.checks import check_number
 
 EXIT_USAGE = 2
+DESCRIPTION = ('The offline tool of pm_muscle: fit models to recorded experiments, gap tables '
+               'and the nominal plant, the loop-shaping design, closed-loop experiments '
+               'through the real nodes, and the whole paper reproduced into a report.')
 
 
 class UsageError(ValueError):
@@ -157,7 +160,7 @@ def _add_reproduce(sub):
 
 def build_parser():
     """Return the argument parser of ``pm-muscle``."""
-    parser = argparse.ArgumentParser(prog='pm-muscle', description=__doc__.split('\n')[0])
+    parser = argparse.ArgumentParser(prog='pm-muscle', description=DESCRIPTION)
     sub = parser.add_subparsers(dest='command', required=True)
     _add_step(sub)
     _add_gap(sub)

@@ -32,7 +32,7 @@ from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExp
 from pm_muscle_ident.files.bags import JournalBagWriter, partial_path, STORAGES
 from pm_muscle_sim.interface.stamps import serialized_stamp_ns
 from pm_muscle_sim.ros import topics
-from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
+from pm_muscle_sim.ros.node_runner import ConfigurationError, EXIT_CONFIGURATION, run_node
 from pm_muscle_sim.ros.parameters import declare_parameters, ParameterSpec
 from pm_muscle_sim.ros.serialized import PatchedMessage
 
@@ -53,7 +53,8 @@ PARAMETERS = (
                   read_only=True),
     ParameterSpec('set_simulator', True, 'set the condition on the simulator through its '
                   'parameter service (false against real hardware)', read_only=True),
-    ParameterSpec('simulator', 'pm_muscle_sim', 'name of the simulator node', read_only=True),
+    ParameterSpec('simulator', 'pm_muscle_sim', 'name of the simulator node, relative to this '
+                  "node's namespace or absolute", read_only=True),
     ParameterSpec('settle_s', _DEFAULT.settle_s, 'time at the low level before recording', 0.0,
                   600.0, 's', read_only=True),
     ParameterSpec('prbs.low_v', _DEFAULT.low_v, 'PRBS low level', 0.0, 10.0, 'V', read_only=True),
@@ -106,9 +107,10 @@ class RecorderNode(Node):
                                  topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
         self.create_subscription(FluidPressure, topics.MUSCLE_PRESSURE, self._on_pressure,
                                  topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
-        simulator = values['simulator']
-        self._set_client = self.create_client(SetParameters, f'/{simulator}/set_parameters')
-        self._reset_client = self.create_client(Trigger, f'/{simulator}/reset')
+        # A relative name resolves in this node's namespace, as ROS names do (/rig1/...).
+        simulator = values['simulator'].rstrip('/')
+        self._set_client = self.create_client(SetParameters, f'{simulator}/set_parameters')
+        self._reset_client = self.create_client(Trigger, f'{simulator}/reset')
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._pending = None
         self.create_timer(1.0, self._retry_condition, clock=self._steady)
@@ -119,6 +121,7 @@ class RecorderNode(Node):
         self.create_timer(CLOSE_WAIT_S / 4, self._close_overdue, clock=self._steady)
         self._all_done = False
         self.failed = None
+        self._failure_status = 0
         # The first condition starts at the first measurement: the command that ends its
         # settling's first period then always answers one, whatever the order in which the
         # simulator and this node came up (else the record's noise could shift by a sample).
@@ -149,6 +152,17 @@ class RecorderNode(Node):
     def finished(self):
         """Whether the node is done: every bag written and closed, or a failure."""
         return self._all_done and self._closing is None
+
+    @property
+    def exit_status(self):
+        """None while recording; then 0 when every bag was written, else the failure's status.
+
+        1 for a failed experiment, 2 (:data:`EXIT_CONFIGURATION`) for a bag that appeared at
+        its path meanwhile: a bag is never overwritten.
+        """
+        if not self.finished:
+            return None
+        return self._failure_status if self.failed else 0
 
     def _next_condition(self):
         self._index += 1
@@ -216,8 +230,13 @@ class RecorderNode(Node):
         condition = self._experiment.condition(*self._conditions[self._index])
         bag = self._bags[self._index]
         bag.parent.mkdir(parents=True, exist_ok=True)
-        self._record = _Record(JournalBagWriter(bag, condition, storage=self._config['storage'],
-                                                namespace=self.get_namespace()))
+        try:
+            writer = JournalBagWriter(bag, condition, storage=self._config['storage'],
+                                      namespace=self.get_namespace())
+        except FileExistsError as error:     # another recorder took the path meanwhile
+            self._fail(str(error), EXIT_CONFIGURATION)
+            return
+        self._record = _Record(writer)
         self._state = 'recording'
         self._count = 0
 
@@ -248,8 +267,8 @@ class RecorderNode(Node):
                                        f'({record.writer.messages} messages)')
         self._closing = self._record = None
 
-    def _fail(self, reason):
-        self.failed = reason
+    def _fail(self, reason, status=1):
+        self.failed, self._failure_status = reason, status
         self._all_done = True
         self.get_logger().error(reason)
 
@@ -356,25 +375,10 @@ class _Record:
         self._pressure_last = max(stamp, self._pressure_last or stamp)
 
 
-class _Runner(RecorderNode):
-    """Stops spinning when the experiments are done."""
-
-    def __init__(self, **kwargs):
-        super().__init__(**kwargs)
-        # Wall time: in lockstep the simulated clock stops once nobody answers the simulator.
-        self.create_timer(0.2, self._check_done, clock=Clock(clock_type=ClockType.STEADY_TIME))
-
-    def _check_done(self):
-        if self.finished:
-            raise SystemExit(1 if self.failed else 0)
-
-
 def main(args=None):
     """Run the experiments; return the exit status (0 when every bag was written)."""
-    try:
-        return run_node(_Runner, NODE_NAME, args, events=True)
-    except SystemExit as done:
-        return done.code
+    return run_node(RecorderNode, NODE_NAME, args, events=True,
+                    exit_status=lambda node: node.exit_status)
 
 
 if __name__ == '__main__':

@@ -5,6 +5,8 @@ simulator, ``control`` for the controller) with string values under the keys bel
 (the closed-loop run, the benchmarks) finds a status by its role and reads the same keys.
 """
 
+import time
+
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 PERIOD_S = 1.0
@@ -43,3 +45,29 @@ def find_values(array, role):
         if status.name.endswith(f': {role}'):
             return {item.key: item.value for item in status.values}
     return None
+
+
+class EventThrottle:
+    """Decide the log lines of a recurring event: at most one per ``period_s``, with a count.
+
+    A burst of events is one line a period, not one line an event, and the line says how many
+    happened since the last one; the diagnostics keep the exact counts.  The caller logs the
+    line (rclpy ties a log call's severity to its call site, so the call stays the caller's).
+    """
+
+    def __init__(self, period_s=1.0, clock=time.monotonic):
+        """Allow one line per ``period_s`` of ``clock`` (seconds)."""
+        self._period, self._clock = period_s, clock
+        self._last = None
+        self._unreported = 0
+
+    def __call__(self, message):
+        """Count one event; return the line to log now (``message`` and its count), or None."""
+        self._unreported += 1
+        now = self._clock()
+        if self._last is not None and now - self._last < self._period:
+            return None
+        if self._unreported > 1:
+            message += f' ({self._unreported} times in the last {now - self._last:.1f} s)'
+        self._last, self._unreported = now, 0
+        return message

@@ -7,6 +7,7 @@ import rclpy
 import rclpy.exceptions
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.signals import SignalHandlerOptions
 
 EXIT_CONFIGURATION = 2
@@ -20,8 +21,11 @@ class ConfigurationError(RuntimeError):
     """A node's start-up parameters are inconsistent; the message says how."""
 
 
-def run_node(node_class, name, args=None, events=False):
+def run_node(node_class, name, args=None, events=False, exit_status=None):
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
+
+    ``exit_status``, a function of the node, ends the spin early when it returns a status
+    instead of None (a recorder whose experiments are done), checked between callbacks.
 
     ``events`` spins it with rclpy's ``EventsExecutor``, which takes each message as it comes
     instead of rebuilding a wait set of every entity each turn (the simulator in lockstep).
@@ -34,10 +38,14 @@ def run_node(node_class, name, args=None, events=False):
     destroyed (closing what it writes) before the context shuts down: rclpy's own handlers
     shut the context down under a running callback, which can surface as an error from inside
     rclpy instead of a clean stop.  Bad start-up parameters (a :class:`ConfigurationError`, or
-    a value rclpy rejects against its descriptor) print a message and give
-    :data:`EXIT_CONFIGURATION`.
+    a value rclpy rejects against its descriptor: out of range, or of another type) print one
+    line and give :data:`EXIT_CONFIGURATION`.
     """
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy.RCLError as error:     # a malformed --ros-args, say
+        print(f'{name}: invalid arguments: {str(error).split(", at ")[0]}', file=sys.stderr)
+        return EXIT_CONFIGURATION
     stop = []
     previous = {s: signal.signal(s, lambda signum, frame: stop.append(signum))
                 for s in _STOP_SIGNALS}
@@ -50,10 +58,14 @@ def run_node(node_class, name, args=None, events=False):
         executor.add_node(node)
         while not stop and rclpy.ok():
             executor.spin_once(timeout_sec=_POLL_S)
+            status = exit_status(node) if exit_status is not None else None
+            if status is not None:
+                return status
     except ConfigurationError as error:
         print(f'{name}: invalid configuration: {error}', file=sys.stderr)
         return EXIT_CONFIGURATION
-    except rclpy.exceptions.InvalidParameterValueException as error:
+    except (rclpy.exceptions.InvalidParameterValueException,
+            rclpy.exceptions.InvalidParameterTypeException) as error:
         print(f'{name}: invalid parameter: {error}', file=sys.stderr)
         return EXIT_CONFIGURATION
     finally:

@@ -4,12 +4,18 @@ A node lists its parameters once, as :class:`ParameterSpec` rows; :func:`declare
 declares them all (type fixed by the default, a range for numbers, read-only where the node
 cannot change it at run time) and returns their values, and the node's groups of names (the
 parameters that rebuild a law, those of the plant) come from the same rows.
+
+A double parameter takes an integer too, at start-up (``-p load_kg:=4``, a params file's
+``4``) and at run time (``ros2 param set ... load_kg 4``), and stores it as the double it
+means: YAML and the command line type ``4`` as an integer, and a user who types the paper's
+"4 kg" means 4.0.
 """
 
 import dataclasses
 import math
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.parameter import Parameter
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,10 +58,26 @@ def declare_parameters(node, table):
     """Declare every row of ``table`` on ``node``; return {name: value}.
 
     A value may come from an override (a params file or ``-p``); rclpy rejects an override
-    outside the range or of another type.
+    outside the range or of another type, but an integer for a double is taken as that double,
+    at start-up and in every later change (a pre-set callback).
     """
+    doubles = {row.name for row in table if isinstance(row.default, float)}
+    # rclpy checks an override's type when the parameter is declared, before any callback
+    # can see it: the integer is made a double in the overrides first.
+    overrides = node._parameter_overrides
+    for name in doubles & set(overrides):
+        overrides[name] = as_double(overrides[name])
+    node.add_pre_set_parameters_callback(
+        lambda params: [as_double(p) if p.name in doubles else p for p in params])
     return {row.name: node.declare_parameter(row.name, row.default, descriptor(row)).value
             for row in table}
+
+
+def as_double(param):
+    """Return ``param`` with an integer value as the double it means, else ``param`` itself."""
+    if param.type_ == Parameter.Type.INTEGER:
+        return Parameter(param.name, Parameter.Type.DOUBLE, float(param.value))
+    return param
 
 
 def group(table, name):

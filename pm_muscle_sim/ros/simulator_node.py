@@ -190,6 +190,9 @@ class SimulatorNode(Node):
         self._startup_timeouts = 0
         self._awaiting_subscribers = False
         self._behind_periods = 0
+        self._late_periods = 0          # real time: periods published after their due tick
+        self._late_reported = 0
+        self._longest_gap = 0.0         # real time: the longest wall time between two ticks
         self._connect()
         self._start_clock()
         mode = 'lockstep' if self._lockstep else 'real time'
@@ -332,8 +335,13 @@ class SimulatorNode(Node):
         return time.monotonic()
 
     def _real_time_tick(self):
-        due = int((self._steady_seconds() - self._wall_start) / self._period)
+        now = self._steady_seconds()
+        due = int((now - self._wall_start) / self._period)
         behind = due - self._step
+        if behind > 1:
+            # A late tick: those periods go out in a burst, each after its due time.
+            self._late_periods += behind - 1
+            self._longest_gap = max(self._longest_gap, now - self._last_publish_wall)
         if behind > MAX_CATCH_UP_PERIODS:
             # The machine cannot keep up: drop the backlog rather than burst through it.
             self._behind_periods += behind - 1
@@ -433,6 +441,10 @@ class SimulatorNode(Node):
             problems.append(f'{self._lockstep_timeouts} lockstep timeouts')
         if self._behind_periods:
             problems.append(f'{self._behind_periods} periods dropped behind real time')
+        if self._late_periods > self._late_reported:
+            problems.append(f'{self._late_periods - self._late_reported} periods published '
+                            f'late in the last {wall:.1f} s (longest gap '
+                            f'{self._longest_gap * 1e3:.0f} ms)')
         values = {
             'mode': 'lockstep' if self._lockstep else 'real time',
             'sim_time_s': f'{self._step * self._period:.3f}',
@@ -451,7 +463,10 @@ class SimulatorNode(Node):
             diagnostics.LOCKSTEP_TIMEOUTS: str(self._lockstep_timeouts),
             'startup_timeouts': str(self._startup_timeouts),
             'behind_periods': str(self._behind_periods),
+            'late_periods': str(self._late_periods),
+            'longest_gap_s': f'{self._longest_gap:.4f}',
         }
+        self._late_reported, self._longest_gap = self._late_periods, 0.0
         level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
         self._diagnostics_pub.publish(diagnostics.status_array(
             self, diagnostics.PLANT, level, '; '.join(problems) or 'simulating', values,
