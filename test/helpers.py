@@ -94,12 +94,13 @@ def write_bag(path, records, condition=None, namespace='', storage='mcap', types
 
 
 def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), position='state',
-            extra=False, command='valve_voltage', seed=0):
+            extra=False, command='valve_voltage', seed=0, header_shift_ns=None):
     """Write ``u`` [V] and ``y`` [m] as a lab's bag: a measurement every period, then the command.
 
     Wall-clock stamps, as a real rig's; ``jitter_ns`` spreads them, ``drop`` leaves out those
     measurements, ``position`` names a std_msgs/Float64 topic to carry the contraction instead
-    of ``muscle_state``, ``extra`` adds /tf and /rosout, ``command`` names the command topic.
+    of ``muscle_state``, ``extra`` adds /tf and /rosout, ``command`` names the command topic;
+    ``header_shift_ns`` (one per sample) moves the header stamps away from the receive times.
     """
     rng = np.random.default_rng(seed)
     start = 1_700_000_000 * 1_000_000_000        # wall-clock stamps, as a real rig's
@@ -114,7 +115,8 @@ def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), posi
     for k, (voltage, contraction) in enumerate(zip(u, y)):
         stamp = start + k * PERIOD_NS + (int(rng.normal(0.0, jitter_ns)) if jitter_ns else 0)
         if k not in dropped:
-            records.append((measurement, stamp, joint_state(stamp, contraction, frame_id='daq')
+            header = stamp + (int(header_shift_ns[k]) if header_shift_ns is not None else 0)
+            records.append((measurement, stamp, joint_state(header, contraction, frame_id='daq')
                             if position == 'state' else float64(contraction)))
         # The command leaves the rig's PC about a millisecond after the measurement.
         records.append((command, stamp + 1_000_000, float64(voltage)))

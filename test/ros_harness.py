@@ -64,6 +64,11 @@ class RosHarness(RosSession):
         """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
         return self._call(node_name, lambda c: c.set_parameters(parameters), timeout).results
 
+    def set_parameters_atomically(self, node_name, parameters, timeout=30.0):
+        """Set ``parameters`` on a remote node, all or none; return the one result."""
+        return self._call(node_name, lambda c: c.set_parameters_atomically(parameters),
+                          timeout).result
+
     def get_parameters(self, node_name, names, timeout=30.0):
         """Return the values of ``names`` on a remote node, as python values."""
         values = self._call(node_name, lambda c: c.get_parameters(names), timeout).values

@@ -1,10 +1,13 @@
 """The crash-safe bag writer and its recovery (no nodes: bags are written here)."""
 
+import errno
 
 import pytest
 
-from pm_muscle_ident.files.bags import (bag_topics, BagError, JournalBagWriter, partial_path,
-                                        read_bag, recover_bag, TOPICS)
+from helpers import float64, PERIOD_NS
+from pm_muscle_ident.files import bags
+from pm_muscle_ident.files.bags import (bag_topics, BagError, BagWriteError, JournalBagWriter,
+                                        partial_path, read_bag, recover_bag, TOPICS)
 
 
 def test_sigkill_loses_at_most_a_second_and_recover_restores_the_rest(tmp_path):
@@ -42,3 +45,82 @@ def test_a_kill_during_the_merge_leaves_what_recover_completes(tmp_path):
     assert recover_bag(bag) == 250
     assert [m.data for _, m in read_bag(bag)[1]['valve_voltage']] == list(range(250))
     assert not (tmp_path / 'merging.merging').exists() and not partial_path(bag).exists()
+
+
+class FullDisk:
+    """A journal file on a disk that fills after ``room`` more bytes: ENOSPC from then on."""
+
+    def __init__(self, journal, room):
+        self._journal, self._room = journal, room
+        self.closed = False
+
+    def write(self, data):
+        if len(data) > self._room:
+            raise OSError(errno.ENOSPC, 'No space left on device')
+        self._room -= len(data)
+        return self._journal.write(data)
+
+    def flush(self):
+        self._journal.flush()
+
+    def close(self):
+        self.closed = True
+        self._journal.close()
+
+
+def test_a_full_disk_while_recording_keeps_the_journal_and_says_how_to_recover(tmp_path):
+    bag = tmp_path / 'full'
+    writer = JournalBagWriter(bag, {'load_kg': 4.0})
+    record = bags._RECORD.size + len(float64(0.0))
+    writer._journal = FullDisk(writer._journal, room=500 * record + 7)
+    with pytest.raises(BagWriteError) as raised:
+        for k in range(1000):
+            writer.write('valve_voltage', k * PERIOD_NS, float64(k))
+    message = str(raised.value)
+    assert message.startswith(f'cannot write {bag}: No space left on device; the journal '
+                              f'{partial_path(bag)} keeps 500 messages: pm-muscle recover '
+                              f'{bag} --output DIR')
+    assert raised.value.kept == 500 and '\n' not in message
+    elsewhere = tmp_path / 'other_disk'
+    elsewhere.mkdir()
+    assert recover_bag(bag, elsewhere) == 500
+    assert [m.data for _, m in read_bag(elsewhere / 'full')[1]['valve_voltage']] == \
+        list(range(500))
+    assert not partial_path(bag).exists() and not bag.exists()
+
+
+def test_a_full_disk_while_merging_leaves_no_half_bag_and_the_whole_journal(
+        tmp_path, monkeypatch):
+    bag = tmp_path / 'merge'
+    writer = JournalBagWriter(bag, {'load_kg': 4.0})
+    for k in range(300):
+        writer.write('valve_voltage', k * PERIOD_NS, float64(k))
+
+    def no_space(path, index, records):
+        (path / 'half.mcap').parent.mkdir(parents=True, exist_ok=True)
+        (path / 'half.mcap').write_bytes(b'\x89MCAP0\r\n')
+        raise OSError(errno.ENOSPC, 'No space left on device')
+    monkeypatch.setattr(bags, '_write_bag', no_space)
+    with pytest.raises(BagWriteError, match='keeps 300 messages'):
+        writer.close()
+    assert not bag.exists() and not list(tmp_path.glob('*.merging'))
+    with pytest.raises(BagWriteError, match='keeps 300 messages'):
+        recover_bag(bag)                       # the same disk, still full
+    assert not bag.exists() and not list(tmp_path.glob('*.merging'))
+    monkeypatch.undo()
+    elsewhere = tmp_path / 'other_disk'
+    elsewhere.mkdir()
+    assert recover_bag(bag, elsewhere) == 300
+    with pytest.raises(BagError, match='nothing to recover'):
+        recover_bag(bag, elsewhere)
+
+
+def test_recover_elsewhere_never_overwrites(tmp_path):
+    bag = tmp_path / 'bag'
+    writer = JournalBagWriter(bag, {})
+    writer.write('valve_voltage', 0, float64(1.0))
+    elsewhere = tmp_path / 'other'
+    (elsewhere / 'bag').mkdir(parents=True)
+    with pytest.raises(BagError, match='never overwritten'):
+        recover_bag(bag, elsewhere)
+    assert partial_path(bag).is_dir()

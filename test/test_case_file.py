@@ -50,6 +50,13 @@ runs:
     (('amplitude_m: 0.01', 'amplitude_m: 5.0'), 'outside the controller range'),
     (('settle_s: 1.0\nruns:', 'settle_s: 1.0\nruns:\n  - ' + GOOD.split('  - ')[1].strip()
       + '\n'), 'run labels must be unique'),
+    # Names from the file's content end up in paths: none may leave the output folder.
+    (('name: mine', 'name: ../../escname'), "name: '../../escname' cannot name a file"),
+    (('name: mine', 'name: /elsewhere/x'), "name: '/elsewhere/x' cannot name a file"),
+    (('name: mine', 'name: ..'), 'cannot name a file'),
+    (('name: mine', 'name: .hidden'), 'cannot name a file'),
+    (('name: mine', 'name: ..'), 'cannot name a file'),
+    (('label: a', 'label: "///"'), 'one has no letter or digit'),
 ])
 def test_bad_case_files_are_refused_with_the_reason(tmp_path, change, message):
     assert load_case(str(write_case(tmp_path, GOOD))).runs[0].label == 'a'
@@ -68,3 +75,13 @@ def test_missing_and_invalid_case_files(tmp_path):
         load_case(str(tmp_path / 'none.yaml'))
     with pytest.raises(CaseError, match='not valid YAML'):
         load_case(str(write_case(tmp_path, 'a: [')))
+
+
+def test_run_labels_that_name_the_same_bag_are_refused(tmp_path):
+    # '4.5 bar' and '4p5 bar' are distinct labels but the same bag name, 4p5bar.
+    twice = GOOD.replace('settle_s: 1.0\nruns:', 'settle_s: 1.0\nruns:\n  - '
+                         + GOOD.split('  - ')[1].strip().replace('label: a', 'label: 4p5 bar')
+                         + '\n').replace('label: a', 'label: 4.5 bar')
+    with pytest.raises(CaseError, match="'4.5 bar' repeated|'4p5 bar' repeated"):
+        load_case(str(write_case(tmp_path, twice)))
+    assert load_case('case3').runs[1].label == '4.5 bar'       # a dot is fine on its own

@@ -1,5 +1,6 @@
 """``pm-muscle experiment``: a case through the real nodes, recorded, with its RMS."""
 
+import pathlib
 
 import control
 import numpy as np
@@ -71,6 +72,36 @@ def test_bad_input_exits_2_and_runs_nothing(tmp_path, ros_domain, args, message)
     assert result.returncode == 2
     assert message in result.stderr
     assert not (tmp_path / 'out').exists()
+
+
+@pytest.mark.parametrize('name', ['../../escname', '/elsewhere/x'])
+def test_a_case_file_cannot_write_outside_the_output_folder(tmp_path, ros_domain, name):
+    case = tmp_path / 'deep' / 'er' / 'case.yaml'
+    case.parent.mkdir(parents=True)
+    builtin = pathlib.Path(load_case('case1').path).read_text()
+    case.write_text(builtin.replace('name: case1', f'name: {name}'))
+    result = cli(ros_domain, case, '--law', 'pid', '--samples', 100,
+                 '--output', tmp_path / 'deep' / 'er' / 'out')
+    assert result.returncode == 2 and 'cannot name a file' in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.rglob('*')) == ['case.yaml', 'deep', 'er']
+
+
+def test_an_output_under_a_file_and_a_doubtful_controller_file(tmp_path, ros_domain):
+    (tmp_path / 'file').write_text('')
+    for command in ('experiment', 'reproduce'):
+        extra = ('case1',) if command == 'experiment' else ()
+        result = pm_muscle(command, *extra, '--output', tmp_path / 'file' / 'out',
+                           env=ros_domain.environment())
+        assert result.returncode == 2 and 'is not a folder' in result.stderr, command
+        assert len(result.stderr.strip().splitlines()) == 1
+    # An unstable controller runs, but the tool says so before it does.
+    unstable = tmp_path / 'unstable.yaml'
+    save_controller_file(unstable, control.tf([1.0], [1.0, -3.0]), 'unstable')
+    result = cli(ros_domain, 'case1', '--law', unstable, '--samples', 20,
+                 '--output', tmp_path / 'runs')
+    assert 'warning: ' in result.stderr and 'unstable: poles in the right half-plane at 3' \
+        in result.stderr
 
 
 def test_an_existing_bag_is_never_overwritten(tmp_path, ros_domain):

@@ -1,10 +1,15 @@
 """``pm-muscle fit`` and ``pm-muscle recover``: bags in, models files out, bad bags refused."""
 
+import math
+import os
+import shutil
+import subprocess
+
 import control
 import numpy as np
 import pytest
 
-from helpers import float64, joint_state, lab_bag, PERIOD_NS, pm_muscle, write_bag
+from helpers import float64, joint_state, lab_bag, PERIOD_NS, PM_MUSCLE, pm_muscle, write_bag
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.files.models_file import load_models_file
 
@@ -81,3 +86,60 @@ def test_fit_names_a_missing_bag_and_recover_names_nothing_to_recover(tmp_path):
     assert result.returncode == 2 and 'not a rosbag2 bag' in result.stderr
     result = pm_muscle('recover', tmp_path / 'nope')
     assert result.returncode == 2 and 'no interrupted recording' in result.stderr
+
+
+def test_two_bags_of_one_name_get_distinct_models_that_gap_accepts(tmp_path, lab_record):
+    u, y, _ = lab_record
+    bags = [lab_bag(tmp_path / rig / 'bag', u, y) for rig in ('rig1', 'rig2')]
+    models = tmp_path / 'models.yaml'
+    result = pm_muscle('fit', *bags, '--load-kg', 4, '--supply-bar', 5, '--output', models)
+    assert result.returncode == 0, result.stderr
+    assert [m.name for m in load_models_file(models)[0]] == ['rig1_bag', 'rig2_bag']
+    assert pm_muscle('gap', models).returncode == 0
+    twice = pm_muscle('fit', bags[0], bags[0], '--load-kg', 4, '--supply-bar', 5)
+    assert twice.returncode == 2 and 'the same bag twice' in twice.stderr
+
+
+@pytest.mark.parametrize('load, supply, message', [
+    (math.nan, 5.0, 'load_kg must be a number in'), (-4.0, 5.0, 'load_kg must be a number in'),
+    (4.0, 1e308, 'supply_pressure_bar must be a number in'),
+    ('heavy', 5.0, 'load_kg must be a number in')])
+def test_a_bags_recorded_condition_is_checked_as_the_options_are(tmp_path, load, supply,
+                                                                 message):
+    bag = tmp_path / 'bag'
+    write_bag(bag, [('muscle_state', k * PERIOD_NS, joint_state(k * PERIOD_NS, 0.01 * (k % 7)))
+                    for k in range(3000)]
+              + [('valve_voltage', k * PERIOD_NS, float64(10.0 * (k % 7 > 3)))
+                 for k in range(3000)], {'load_kg': load, 'supply_pressure_bar': supply})
+    result = pm_muscle('fit', bag, '--output', tmp_path / 'models.yaml')
+    assert result.returncode == 2 and message in result.stderr and "bag's condition" in \
+        result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / 'models.yaml').exists()
+
+
+def test_stamps_that_jump_back_and_an_unreadable_bag_are_one_line(tmp_path, lab_record):
+    u, y, _ = lab_record
+    stepped = lab_bag(tmp_path / 'stepped', u, y,
+                      header_shift_ns=np.where(np.arange(u.size) >= 3000, -500_000_000, 0))
+    result = pm_muscle('fit', stepped, '--load-kg', 4, '--supply-bar', 5)
+    assert result.returncode == 2 and 'stamps go back by 0.490 s' in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert pm_muscle('fit', stepped, '--load-kg', 4, '--supply-bar', 5, '--time',
+                     'receive').returncode == 0
+    # A bag this user may not read: as root, with the capabilities that bypass that dropped.
+    locked = lab_bag(tmp_path / 'locked', u, y)
+    locked.chmod(0)
+    as_user = ([] if os.geteuid() else
+               ['setpriv', '--bounding-set=-dac_override,-dac_read_search',
+                '--inh-caps=-dac_override,-dac_read_search'])
+    if as_user and not shutil.which('setpriv'):
+        pytest.skip('running as root, and no setpriv to drop the capability to read anything')
+    try:
+        denied = subprocess.run([*as_user, *PM_MUSCLE, 'fit', str(locked), '--load-kg', '4',
+                                 '--supply-bar', '5'], capture_output=True, text=True,
+                                timeout=120)
+    finally:
+        locked.chmod(0o755)
+    assert denied.returncode == 2 and 'cannot read the bag: Permission denied' in denied.stderr
+    assert len(denied.stderr.strip().splitlines()) == 1, denied.stderr

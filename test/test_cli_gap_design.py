@@ -91,14 +91,26 @@ def test_design_with_a_given_nominal_and_order(tmp_path):
     ('format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
      '  - {name: A, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, numerator: [0.0],'
      ' denominator: [1, 1]}', 'numerator is zero'),
+    # A coefficient the gap computations overflow on (was an OverflowError's traceback).
+    ('format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
+     '  - {name: A, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, numerator: [1e300],'
+     ' denominator: [1, 1]}', 'coefficient beyond'),
+    ('format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
+     '  - {name: A, load_kg: -4, supply_pressure_bar: 5, sample_time_s: 0, numerator: [1],'
+     ' denominator: [1, 1]}', 'load_kg must be a number in'),
+    ('format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
+     '  - {name: ../G1, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, numerator: [1],'
+     ' denominator: [1, 1]}', 'cannot name a file'),
 ])
 def test_bad_models_files_name_the_problem(tmp_path, text, message):
     path = tmp_path / 'bad.yaml'
     path.write_text(text)
     with pytest.raises(ModelsFileError, match=message):
         load_models_file(path)
-    result = pm_muscle('gap', path)
-    assert result.returncode == 2 and message in result.stderr
+    for command in (('gap', path), ('design', path, '--output', tmp_path / 'k.yaml')):
+        result = pm_muscle(*command)
+        assert result.returncode == 2 and message in result.stderr, command
+        assert len(result.stderr.strip().splitlines()) == 1, result.stderr
 
 
 def test_a_zero_weight_and_a_missing_output_folder_are_refused_before_any_work(tmp_path):

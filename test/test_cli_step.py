@@ -36,3 +36,11 @@ def test_a_step_after_the_end_of_the_run_is_refused(ros_domain):
     result = pm_muscle('step', '--step-time', '5', '--duration', '4',
                        env=ros_domain.environment(), timeout=60)
     assert result.returncode == 2 and '--step-time' in result.stderr
+
+
+def test_a_csv_into_a_missing_folder_is_refused_before_the_run(tmp_path, ros_domain):
+    result = pm_muscle('step', '--csv', tmp_path / 'missing' / 'step.csv',
+                       env=ros_domain.environment(), timeout=60)
+    assert result.returncode == 2 and 'does not exist' in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert 'lockstep' not in result.stdout                  # nothing ran

@@ -433,3 +433,97 @@ def test_signals_stop_the_controller_cleanly(ros, signal_name):
     ros.spin_until(lambda: len(observer.commands) > 5, message='vent commands')
     controller.send_signal(getattr(signal, signal_name))
     assert controller.wait(timeout=30) == 0
+
+
+def in_process_controller(ros, **parameters):
+    """Return a controller node in this process (not spun: the test feeds its callbacks)."""
+    from pm_muscle_control.ros.controller_node import ControllerNode
+    return ros.node(ControllerNode, parameter_overrides=[
+        Parameter(name, value=value) for name, value in parameters.items()])
+
+
+def integrated(node, updates):
+    """Return the output of the node's law built afresh after ``updates`` on a 10 mm error."""
+    from pm_muscle_control.ros.controller_node import _LAW_PARAMETERS, build_law
+    law = build_law(node._values(_LAW_PARAMETERS), node._period)
+    for _ in range(updates):
+        output = law.update(0.01, 0.0)
+    return output
+
+
+INTEGRATOR = {'use_sim_time': True, 'trigger': 'measurement', 'law': 'pid', 'pid.kp': 0.0,
+              'pid.kd': 0.0, 'pid.ki': 10.0, 'reference.mode': 'step',
+              'reference.amplitude_m': 0.01}
+"""A pure integrator on a 10 mm error: 10 V/(m·s) × 0.01 m = 0.1 V/s."""
+
+
+def test_a_burst_of_measurements_advances_the_law_once_a_period(ros):
+    # 10 kHz for 0.1 s: the law runs on the first measurement of each of its 11 periods, as
+    # many as 0.1 s of a 100 Hz sensor, so the integrator adds 0.1 V/s × 0.1 s; not 1000 runs.
+    from helpers import joint_state
+    node = in_process_controller(ros, **INTEGRATOR)
+    for k in range(1000):
+        node._on_state(joint_state(5_000_000_000 + k * 100_000, 0.0))
+    assert node._counts['ticks'] == 11
+    assert node._counts['dropped_measurements'] == 989
+    assert node._counts['skipped_periods'] == 0
+    assert node._output == pytest.approx(integrated(node, 11), rel=1e-12)
+    assert integrated(node, 11) < 0.0115 < 0.5 < integrated(node, 1000)
+
+
+def test_periods_without_a_measurement_hold_its_input_or_restart_the_law(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **INTEGRATOR)
+    for k in (0, 1, 3):              # period 2 skipped: the law runs it on the held input
+        node._on_state(joint_state(k * 10_000_000, 0.0))
+    assert node._counts['skipped_periods'] == 1 and node._counts['ticks'] == 3
+    assert node._output == pytest.approx(integrated(node, 4), rel=1e-12)
+    before = node._output
+    node._on_state(joint_state(8 * 10_000_000, 0.0))     # four skipped: the watchdog's three
+    assert node._counts['skipped_periods'] == 5 and node._counts['ticks'] == 4
+    # The stale law starts again from its output, bumplessly, and integrates on from there.
+    assert node._output == pytest.approx(before, rel=1e-12)
+    node._on_state(joint_state(9 * 10_000_000, 0.0))
+    step = integrated(node, 3) - integrated(node, 2)
+    assert node._output == pytest.approx(before + step, rel=1e-9)
+
+
+def test_time_back_at_zero_restarts_the_reference_with_a_warning(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **dict(INTEGRATOR, **{
+        'reference.mode': 'square', 'reference.offset_m': 0.02, 'reference.amplitude_m': 0.005,
+        'reference.period_s': 2.0}))
+    for k in range(150):             # 1.5 s: the square wave's low half
+        node._on_state(joint_state(10_000_000_000 + k * 10_000_000, 0.02))
+    assert node._reference == 0.015
+    node._on_state(joint_state(0, 0.02))                  # /clock restarted at 0
+    assert node._counts['time_jumps'] == 1 and node._reference == 0.025
+    # On the timer the node clock is the period's time: back at 0 there too.
+    timed = in_process_controller(ros, **{'use_sim_time': True, 'reference.mode': 'step'})
+    timed._start_ns = 5_000_000_000
+    timed._current_reference()
+    assert timed._counts['time_jumps'] == 1 and timed._start_ns == 0
+
+
+def test_an_unstable_or_ill_conditioned_controller_file_is_warned_about(ros, tmp_path):
+    import control
+    from pm_muscle_control.files.controller_file import save_controller_file
+    unstable, wide = tmp_path / 'unstable.yaml', tmp_path / 'wide.yaml'
+    save_controller_file(unstable, control.tf([1.0], [1.0, -3.0]), 'unstable')
+    save_controller_file(wide, control.tf([1e300, 1.0], [1.0, 1.0]), 'wide')
+    ros.node(Node, 'probe')
+    controller = ros.start('controller', {'law': str(unstable)})
+    ros.spin_until(lambda: 'unstable: poles' in controller.log_path.read_text(),
+                   message='the warning')
+    results = ros.set_parameters('pm_muscle_controller', [Parameter('law', value=str(wide))])
+    assert results[0].successful                       # it runs, said doubtful
+    ros.spin_until(lambda: 'ill-conditioned' in controller.log_path.read_text(),
+                   message='the second warning')
+    lines = [line for line in controller.log_path.read_text().splitlines()
+             if 'unstable: poles' in line or 'ill-conditioned' in line]
+    assert len(lines) == 2 and all(line.startswith('[WARN]') for line in lines)
+    assert 'in the right half-plane at 3' in lines[0] and 'from 1 to 1e+300' in lines[1]
+    from pm_muscle_control.files.controller_file import controller_warnings
+    from pm_muscle_control.core import siso
+    assert controller_warnings(siso.transfer_function(*paper.HINF_CONTROLLER, 0.0, 'eq. 14')) \
+        == []                                         # the paper's law is no cause for either

@@ -5,15 +5,18 @@ the effects are tested in test_effects.py.
 """
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
 import pytest
 
 from helpers import hold
-from pm_muscle_sim.model import muscle, plant as plant_model, units
+from pm_muscle_sim.model import effects as effects_module, muscle, plant as plant_model, units
+from pm_muscle_sim.model import valve as valve_module
 from pm_muscle_sim.model.effects import IDEAL
 from pm_muscle_sim.model.plant import equilibrium_pressure, PlantState, static_contraction
+from pm_muscle_sim.model.valve import ValveParameters
 
 
 def PlantParameters(**fields):  # noqa: N802 - the core's class, on the ideal model
@@ -168,3 +171,72 @@ def test_voltage_outside_the_range_saturates():
 def test_plant_parameters_reject_bad_values(field, value):
     with pytest.raises(ValueError):
         PlantParameters(**{field: value})
+
+
+def _run_to_extremes(params):
+    """Run 0.6 s of full fills and vents; return the states, or the plant's refusal."""
+    try:
+        plant = plant_model.MusclePlant(params)
+    except ValueError as refusal:
+        return str(refusal)
+    states = []
+    for k in range(60):
+        state = plant.advance(10.0 if (k // 15) % 2 == 0 else 0.0, 0.01)
+        states.append((state.contraction, state.velocity, state.pressure))
+    return states
+
+
+def _physical(states, params):
+    supply = units.gauge_to_absolute(params.supply_pressure)
+    return all(math.isfinite(y) and math.isfinite(v) and 0.0 <= y <= 0.1
+               and 0.0 < units.gauge_to_absolute(p) <= 1.05 * supply for y, v, p in states)
+
+
+@pytest.mark.parametrize('ranges, field', [(valve_module.RANGES, 'valve'),
+                                           (effects_module.RANGES, 'effects')])
+def test_every_corner_of_the_accepted_ranges_runs_physically_or_is_refused(ranges, field):
+    # Every combination of each parameter's lowest and highest accepted value, at the
+    # lightest load on the highest supply and the heaviest on the lowest: the plant either
+    # refuses it with its reason or runs it with finite, physical states (0 to 100 mm,
+    # pressures between vacuum and the supply, what compression adds aside).
+    names = list(ranges)
+    refused = 0
+    for corner in itertools.product(*(ranges[name] for name in names)):
+        values = {name: int(v) if name == 'friction_elements' else float(v)
+                  for name, v in zip(names, corner)}
+        part = (valve_module.ValveParameters(**values) if field == 'valve'
+                else effects_module.RigEffects(**values))
+        for load, bar in ((0.1, 7.0), (50.0, 1.0)):
+            params = plant_model.PlantParameters(load_kg=load, supply_pressure=units.bar_to_pa(
+                bar), **{field: part})
+            outcome = _run_to_extremes(params)
+            if isinstance(outcome, str):
+                assert 'too fast to integrate' in outcome
+                refused += 1
+            else:
+                assert _physical(outcome, params), (values, load, bar)
+    assert refused < 2 ** len(names)       # the ranges are not all refusal
+
+
+def test_a_fast_valve_is_integrated_in_finer_steps_to_the_same_trajectory():
+    # The largest exhaust conductance: its pressure's time constant is well under the 1 ms
+    # step, so the plant takes finer steps, and a finer rate still changes nothing.
+    fast = ValveParameters(exhaust_conductance=valve_module.RANGES['exhaust_conductance'][1])
+    params = PlantParameters(valve=fast)
+    plant = MusclePlant(params)
+    assert plant.integration_rate_hz == pytest.approx(
+        1.0 / (plant_model.PRESSURE_STEP_FRACTION * plant_model.pressure_time_constant(params)))
+    assert plant.integration_rate_hz > 10 * plant_model.MIN_INTERNAL_RATE_HZ
+    finer = MusclePlant(params, internal_rate_hz=plant_model.MAX_INTEGRATION_RATE_HZ)
+    for voltage in (10.0, 0.0, 6.0):
+        ours, reference = hold(plant, voltage, 3.0), hold(finer, voltage, 3.0)
+        assert np.max(np.abs(ours - reference)) < 2e-5
+        assert plant.state.pressure == pytest.approx(finer.state.pressure, abs=50.0)
+    assert plant_model.integration_rate_hz(PlantParameters()) == 1000.0   # the default's
+
+
+def test_a_valve_too_fast_to_integrate_is_refused_saying_why():
+    corner = ValveParameters(fill_conductance=1e-7, exhaust_conductance=1e-7, dead_volume=1e-6,
+                             proportional_band=1e3)
+    with pytest.raises(ValueError, match='too fast to integrate .* a larger dead_volume'):
+        MusclePlant(PlantParameters(valve=corner))

@@ -1,7 +1,9 @@
 """The ``ident_recorder`` node against the simulator in lockstep: bags, signals, a kill."""
 
+import re
 import shutil
 import signal
+import subprocess
 
 import pytest
 
@@ -9,7 +11,7 @@ from helpers import pm_muscle
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_name, PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
-from pm_muscle_ident.files.bags import (partial_path, read_bag)
+from pm_muscle_ident.files.bags import bag_topics, partial_path, read_bag
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_sim.interface.stamps import stamp_ns
@@ -100,6 +102,46 @@ def test_never_overwrites_a_bag(ros, tmp_path):
     assert 'never overwritten' in recorder.log_path.read_text()
 
 
+def test_two_recorders_on_one_bag_path_one_records_the_other_exits_2(ros, tmp_path):
+    # Both pass the start-up check (neither has begun); the one that reaches the path second
+    # finds the other's recording there and stops with that reason, not a traceback.
+    bag = tmp_path / 'contested'
+    first = ros.start('ident_recorder', recorder_parameters(bag), name='first')
+    second = ros.start('ident_recorder', recorder_parameters(bag), name='second')
+    ros.spin_for(2.0)                      # both up and waiting for the first measurement
+    ros.start('simulator', {'publish_clock': True})
+    statuses = sorted((first.wait(timeout=120), second.wait(timeout=120)))
+    logs = first.log_path.read_text() + second.log_path.read_text()
+    assert statuses == [0, 2], logs
+    assert 'a bag is never overwritten' in logs and 'Traceback' not in logs
+    assert len(read_bag(bag)[1]['muscle_state']) == 600
+
+
+def test_a_seed_the_records_register_cannot_take_is_one_line(ros, tmp_path):
+    recorder = ros.start('ident_recorder', recorder_parameters(
+        tmp_path / 'bag', **{'prbs.seed': 77, 'prbs.duration_s': 20.0,
+                             'prbs.clock_period_s': 1.0}))
+    assert recorder.wait(timeout=60) == 2
+    text = recorder.log_path.read_text()
+    assert 'seed must be an integer in [1, 31] for this experiment, got 77' in text
+    assert 'Traceback' not in text and len(text.strip().splitlines()) == 1
+
+
+def test_a_namespaced_recorder_finds_its_simulator_in_its_namespace(ros, tmp_path):
+    from rclpy.node import Node
+    ros.node(Node, 'probe')
+    namespace = ('-r', '__ns:=/rig1')
+    ros.start('simulator', SIM, ros_args=namespace)
+    bag = tmp_path / 'rig1'
+    recorder = ros.start('ident_recorder', recorder_parameters(bag, load_kg=2.0),
+                         ros_args=namespace)
+    assert recorder.wait(timeout=120) == 0, recorder.log_path.read_text()
+    available, condition = bag_topics(bag)
+    assert condition['load_kg'] == 2.0
+    assert '/rig1/muscle_state' in available
+    assert ros.get_parameters('/rig1/pm_muscle_sim', ['load_kg']) == [2.0]
+
+
 @pytest.mark.parametrize('sig', [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_mid_recording_leaves_a_complete_bag(ros, tmp_path, sig):
     ros.start('simulator', SIM)
@@ -170,3 +212,43 @@ def test_sigkill_mid_recording_then_recover_restores_the_journal(ros, tmp_path):
     # In lockstep, far faster than real time: at most a second of the record is lost.
     last_recorded = max(stamp for stamp, _ in topics['muscle_state'])
     assert last_published - last_recorded <= 1_050_000_000
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """Mount a 256 KiB file system (tmpfs) of the test's own; skip where none can be."""
+    mount = tmp_path / 'disk'
+    mount.mkdir()
+    made = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(mount)],
+                          capture_output=True, text=True)
+    if made.returncode != 0:
+        pytest.skip(f'cannot mount a small file system here: {made.stderr.strip()}')
+    try:
+        yield mount
+    finally:
+        subprocess.run(['umount', '-l', str(mount)], capture_output=True)
+
+
+def test_a_full_disk_stops_the_recorder_in_one_line_and_loses_nothing_recorded(
+        ros, tmp_path, small_disk):
+    ros.start('simulator', SIM)
+    bag = small_disk / 'bag'
+    recorder = ros.start('ident_recorder', recorder_parameters(
+        bag, **{'prbs.duration_s': 600.0, 'settle_s': 0.5}))
+    assert recorder.wait(timeout=120) == 1
+    log = recorder.log_path.read_text()
+    errors = [line for line in log.splitlines() if '[ERROR]' in line or 'FATAL' in line]
+    assert len(errors) == 1 and 'No space left on device' in errors[0], log
+    assert f'pm-muscle recover {bag} --output DIR' in errors[0]
+    assert 'Traceback' not in log
+    kept = int(re.search(r'keeps (\d+) messages', errors[0]).group(1))
+    assert kept > 1000
+    elsewhere = tmp_path / 'other_disk'
+    elsewhere.mkdir()
+    result = pm_muscle('recover', bag, '--output', elsewhere)
+    assert result.returncode == 0, result.stderr
+    _, topics = read_bag(elsewhere / 'bag')
+    assert sum(len(messages) for messages in topics.values()) == kept
+    states, commands = len(topics['muscle_state']), len(topics['valve_voltage'])
+    assert 0 <= states - commands <= 1
+    assert not partial_path(bag).exists()

@@ -11,7 +11,8 @@ import pytest
 
 from helpers import float64, fluid_pressure, joint_state, lab_bag, PERIOD_NS, write_bag
 from pm_muscle_ident.files.bags import BagError
-from pm_muscle_ident.files.records import closed_loop_data, identification_data
+from pm_muscle_ident.files.records import (check_stamps_in_order, closed_loop_data,
+                                           identification_data)
 from pm_muscle_ident.reproduction.pipeline import fit_bags
 
 
@@ -54,9 +55,37 @@ def test_a_position_as_float64_and_named_topics(tmp_path, lab_record):
 
 
 def test_receive_times_instead_of_header_stamps(tmp_path, lab_record):
+    # Header stamps from a clock at twice the rate: by them half the grid is missing, by the
+    # receive times the record is the clean one.
     u, y, clean = lab_record
-    bag = lab_bag(tmp_path / 'recv', u, y)
+    bag = lab_bag(tmp_path / 'recv', u, y, header_shift_ns=np.arange(u.size) * PERIOD_NS)
     assert fitted(bag, time='receive')[:2] == pytest.approx(clean, rel=1e-9)
+    with pytest.raises(BagError, match='too broken to fit: 11999 of 23999'):
+        fitted(bag, time='header')
+
+
+def test_stamps_that_go_back_are_refused_saying_where_and_by_how_much(tmp_path, lab_record):
+    u, y, clean = lab_record
+    stepped = np.where(np.arange(u.size) >= 3000, -500_000_000, 0)     # back 0.5 s at 30 s
+    bag = lab_bag(tmp_path / 'stepped', u, y, header_shift_ns=stepped)
+    # 29.99 s, then 29.50 s: back 0.49 s, and the 49 stamps after it earlier than 29.99 s.
+    with pytest.raises(BagError, match=r'stamps go back by 0\.490 s at 29\.99 s into the record '
+                                       r'\(measurement 3001 of 12000; 49 go back in all\).*'
+                                       '--time receive'):
+        identification_data(bag)
+    assert fitted(bag, time='receive')[:2] == pytest.approx(clean, rel=1e-9)
+    # Reversed throughout: the first step back is the second measurement.
+    reversed_stamps = -2 * np.arange(u.size) * PERIOD_NS
+    with pytest.raises(BagError, match=r'back by 0\.010 s .*measurement 2 of 12000; 11999 go'):
+        identification_data(lab_bag(tmp_path / 'reversed', u, y,
+                                    header_shift_ns=reversed_stamps))
+    # Stamps back by up to the jitter a fit accepts (0.35 periods): not a step back.
+    stamps = np.arange(100) * PERIOD_NS
+    stamps[1::2] -= int(1.35 * PERIOD_NS)            # each odd one 0.35 periods before
+    check_stamps_in_order('bag', stamps, 0.01)
+    stamps[51] -= 1_000
+    with pytest.raises(BagError, match='measurement 52 of 100; 1 go back'):
+        check_stamps_in_order('bag', stamps, 0.01)
 
 
 def test_a_record_too_broken_is_refused_with_the_reason(tmp_path, lab_record):

@@ -114,14 +114,21 @@ def test_installed_controller_validates_its_law(colcon_prefix, ros_domain):
     assert 'cannot read' in result.stderr
 
 
+def venv_has_the_package():
+    return subprocess.run([sys.executable, '-m', 'pip', 'show', '--quiet', 'pm-muscle'],
+                          capture_output=True, timeout=60).returncode == 0
+
+
 def test_pip_install_puts_the_executables_on_path(tmp_path):
+    installed_before = venv_has_the_package()     # make's editable install, where it ran
     source = tmp_path / 'src'
     source.mkdir()
     copy_sources(source)
     prefix = tmp_path / 'prefix'
     result = subprocess.run(
+        # --ignore-installed: else pip uninstalls the venv's own (editable) copy first.
         [sys.executable, '-m', 'pip', 'install', '--quiet', '--no-deps', '--no-index',
-         '--no-build-isolation', '--prefix', str(prefix), str(source)],
+         '--no-build-isolation', '--ignore-installed', '--prefix', str(prefix), str(source)],
         capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stdout + result.stderr
     for executable in EXECUTABLES:
@@ -132,6 +139,8 @@ def test_pip_install_puts_the_executables_on_path(tmp_path):
                                    prefix / 'lib' / f'python{sys.version_info.major}.'
                                    f'{sys.version_info.minor}' / 'site-packages')))
     assert help_text.returncode == 0 and 'step' in help_text.stdout
+    assert venv_has_the_package() == installed_before, \
+        "the venv's own copy of the package was uninstalled"
 
 
 def test_setup_installs_the_executables_that_the_runtime_starts():

@@ -17,7 +17,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from pm_muscle_ident.ros.valve_driver import ValveDriver
 from pm_muscle_ident.runtime import processes
 from pm_muscle_sim.interface.stamps import stamp_ns
-from pm_muscle_sim.model import effects, muscle, plant, units
+from pm_muscle_sim.model import effects, muscle, plant, units, valve
 
 LOCKSTEP = {'publish_clock': True, 'lockstep': True}
 IDEAL = {'model': 'ideal'}
@@ -151,7 +151,7 @@ def test_run_time_parameter_changes_move_the_equilibrium(ros):
 
 @pytest.mark.parametrize('name, value', [
     ('load_kg', -1.0), ('load_kg', math.nan), ('load_kg', math.inf), ('load_kg', 'heavy'),
-    ('load_kg', 100.0), ('supply_pressure_bar', 9.0), ('supply_pressure_bar', 2),
+    ('load_kg', 100.0), ('supply_pressure_bar', 9.0), ('supply_pressure_bar', True),
     ('noise_stddev_m', -0.001), ('adc_bits', 64), ('valve.fill_conductance', 0.0),
     ('publish_rate_hz', 50.0), ('lockstep', True), ('model', 'perfect'), ('model', 1),
     ('effects.friction_sliding_ratio', 0.0), ('effects.transport_delay', 0.5),
@@ -164,6 +164,30 @@ def test_bad_parameters_are_rejected_and_change_nothing(ros, name, value):
     assert not results[0].successful
     assert results[0].reason
     assert ros.get_parameters('pm_muscle_sim', [name]) == before
+
+
+def test_integers_for_doubles_and_a_valve_too_fast_for_the_plant(ros):
+    # An integer is the double it means; a combination of accepted values the plant cannot
+    # integrate is refused, saying why, and changes nothing; a fast one is integrated finer.
+    listener = ros.node(Listener)
+    ros.start('simulator')
+    results = ros.set_parameters('pm_muscle_sim', [Parameter('load_kg', value=8),
+                                                   Parameter('supply_pressure_bar', value=6)])
+    assert all(result.successful for result in results)
+    assert ros.get_parameters('pm_muscle_sim', ['load_kg', 'supply_pressure_bar']) == [8.0, 6.0]
+    corner = [Parameter('valve.fill_conductance', value=1e-7),
+              Parameter('valve.exhaust_conductance', value=1e-7),
+              Parameter('valve.dead_volume', value=1e-6),
+              Parameter('valve.proportional_band', value=1000)]
+    refused = ros.set_parameters_atomically('pm_muscle_sim', corner)
+    assert not refused.successful and 'too fast to integrate' in refused.reason
+    assert ros.get_parameters('pm_muscle_sim', ['valve.dead_volume']) == [
+        valve.ValveParameters().dead_volume]
+    fast = ros.set_parameters('pm_muscle_sim', [Parameter('valve.exhaust_conductance',
+                                                          value=1e-7)])
+    assert fast[0].successful
+    ros.spin_until(lambda: listener.diagnostics and float(
+        listener.diagnostic('integration_rate_hz')) > 10_000.0, message='the finer steps')
 
 
 def test_the_realistic_model_is_the_default_and_switches_to_ideal_at_run_time(ros):

@@ -16,6 +16,7 @@ node's) needs numpy alone; :func:`load_controller_file` gives a python-control s
 offline tools.
 """
 
+import numpy as np
 import yaml
 
 from pm_muscle_control.core import siso
@@ -71,6 +72,39 @@ def read_controller_file(path):
     return controller, document
 
 
+CONDITION_LIMIT = 1e12
+"""The widest span of coefficient magnitudes (largest over smallest non-zero) a law takes
+without a warning: beyond twelve decades its double arithmetic loses the smaller ones."""
+
+
+def controller_warnings(controller):
+    """Return what is suspicious about a controller (numerator, denominator, dt): lines of text.
+
+    An unstable controller (poles in the right half-plane, or outside the unit circle in
+    discrete time, beyond the integrators that a law is expected to have at s = 0 or z = 1)
+    and an ill-conditioned one (coefficient magnitudes over :data:`CONDITION_LIMIT` apart)
+    still run, but drive a valve bang-bang more often than not.
+    """
+    numerator, denominator, dt = controller
+    found = []
+    poles = np.roots(denominator) if len(denominator) > 1 else np.array([])
+    scale = max(1.0, *np.abs(poles)) if poles.size else 1.0
+    if dt:
+        outside = [p for p in poles if abs(p) > 1.0 + 1e-9 * scale]
+        where = 'outside the unit circle'
+    else:
+        outside = [p for p in poles if p.real > 1e-9 * scale]
+        where = 'in the right half-plane'
+    if outside:
+        found.append(f'unstable: poles {where} at {", ".join(f"{p:.4g}" for p in outside)} '
+                     f'(integrators at {"z = 1" if dt else "s = 0"} are expected, these are not)')
+    magnitudes = [abs(c) for c in (*numerator, *denominator) if c]
+    if magnitudes and max(magnitudes) > CONDITION_LIMIT * min(magnitudes):
+        found.append(f'ill-conditioned: coefficients from {min(magnitudes):.3g} to '
+                     f'{max(magnitudes):.3g}, more than {CONDITION_LIMIT:.0e} apart')
+    return found
+
+
 def load_controller_file(path):
     """Read a controller file; return (the controller as a python-control tf, the document).
 
@@ -105,11 +139,12 @@ def save_controller_file(path, controller, name, feedback='negative', input_unit
         yaml.safe_dump(document, handle, sort_keys=False)
 
 
-def law_from_spec(spec, sample_time, **options):
+def law_from_spec(spec, sample_time, warn=None, **options):
     """Return the law that ``spec`` names: ``hinf``, ``pid`` or the path of a controller file.
 
-    ``options`` go to :func:`pm_muscle_control.core.laws.make_law`.  Raises ValueError (a
-    :class:`ControllerFileError` for a bad file) with the reason.
+    ``options`` go to :func:`pm_muscle_control.core.laws.make_law`; ``warn``, if given, is
+    called with each of a controller file's :func:`controller_warnings`.  Raises ValueError
+    (a :class:`ControllerFileError` for a bad file) with the reason.
     """
     spec = str(spec)
     if spec in LAW_NAMES:
@@ -117,4 +152,6 @@ def law_from_spec(spec, sample_time, **options):
     if not spec.endswith(('.yaml', '.yml')):
         raise ValueError(f"law must be 'hinf', 'pid' or a controller file (.yaml), got {spec!r}")
     controller, _ = read_controller_file(spec)
+    for line in controller_warnings(controller) if warn is not None else ():
+        warn(f'{spec}: {line}')
     return make_law(controller, sample_time, **options)

@@ -19,16 +19,20 @@ _Loader.add_implicit_resolver(
     list('-+0123456789.'))
 
 
-def read_coefficients(entry, key, where, error):
+def read_coefficients(entry, key, where, error, largest=math.inf):
     """Return ``entry[key]`` as a list of floats, or raise ``error`` naming ``where`` and ``key``.
 
-    Used for the polynomial coefficients of the controller and models files.
+    Used for the polynomial coefficients of the controller and models files; each must be
+    finite and of magnitude at most ``largest``.
     """
     values = entry.get(key)
     if not isinstance(values, list) or not values or not all(
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
             for v in values):
         raise error(f'{where}: {key} must be a non-empty list of finite numbers')
+    if any(abs(v) > largest for v in values):
+        raise error(f'{where}: {key} has a coefficient beyond ±{largest:g}: not a model the '
+                    'computations can take (rescale its units)')
     return [float(v) for v in values]
 
 
@@ -47,3 +51,19 @@ def read_yaml_mapping(path, error):
     if not isinstance(document, dict):
         raise error(f'{path}: expected a mapping of fields')
     return document
+
+
+def file_name_part(value, where, error):
+    """Return ``value`` if it can name a file or folder of its own, else raise ``error``.
+
+    Names read from a file's content (a case's name, a model's, a run's label) end up in
+    paths: one that could leave the folder it is written in (``..``, ``/``), hide itself
+    (a leading ``.``), pass for an option (a leading ``-``) or is empty is refused before
+    any work, naming ``where`` it was read.
+    """
+    text = value if isinstance(value, str) else None
+    if (not text or text in ('.', '..') or text[0] in '.-' or len(text) > 100
+            or any(c in '/\\\0' or not c.isprintable() for c in text)):
+        raise error(f'{where}: {value!r} cannot name a file: use letters, digits, spaces, '
+                    '"_", "-" and "." (not first), at most 100 characters')
+    return text

@@ -37,6 +37,7 @@ from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
 
 from pm_muscle_control.core import laws
+from pm_muscle_control.core.periods import StampedPeriods
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.core.watchdog import Watchdog
 from pm_muscle_control.files.controller_file import law_from_spec
@@ -110,18 +111,19 @@ _LAW_PARAMETERS = group(PARAMETERS, LAW)
 _REFERENCE_PARAMETERS = group(PARAMETERS, REFERENCE)
 
 
-def build_law(values, sample_time):
+def build_law(values, sample_time, warn=None):
     """Return the control law that the parameter ``values`` (a name → value mapping) select.
 
     ``law`` is ``hinf`` (the paper's eq. 14), ``pid`` (the PID with ``pid.*``, by default the
-    paper's Ziegler–Nichols gains) or the path of a controller file.  Raises ValueError with the
-    reason if they do not make a valid law.
+    paper's Ziegler–Nichols gains) or the path of a controller file, whose suspicious traits
+    (unstable, ill-conditioned) go to ``warn``.  Raises ValueError with the reason if they do
+    not make a valid law.
     """
     pid = {'kp': values['pid.kp'], 'ki': values['pid.ki'], 'kd': values['pid.kd'],
            'derivative_filter_s': values['pid.derivative_filter_s'],
            'derivative_on_measurement': values['pid.derivative_on_measurement'],
            'feedforward': values['pid.feedforward_v'], 'anti_windup': values['pid.anti_windup']}
-    return law_from_spec(values['law'], sample_time,
+    return law_from_spec(values['law'], sample_time, warn=warn,
                          limits=(values['output_min_v'], values['output_max_v']),
                          lti_method=values['lti.method'],
                          lti_anti_windup=values['lti.anti_windup'], pid=pid)
@@ -189,7 +191,10 @@ class ControllerNode(LifecycleNode):
         self._start_ns = None
         self._output = 0.0
         self._reference = math.nan
+        # Triggered by measurements, the law still runs once per period of their stamps.
+        self._periods = StampedPeriods(self._period_ns)
         self._counts = {'ticks': 0, 'invalid_measurements': 0, 'invalid_references': 0,
+                        'dropped_measurements': 0, 'skipped_periods': 0, 'time_jumps': 0,
                         diagnostics.WATCHDOG_TRIPS: 0, 'saturated_ticks': 0, 'law_faults': 0}
         self._compute_times = []
         self._tick_periods = []
@@ -219,7 +224,8 @@ class ControllerNode(LifecycleNode):
     def on_configure(self, state):
         """Build the law and the reference from the parameters."""
         try:
-            self._law = build_law(self._values(_LAW_PARAMETERS), self._period)
+            self._law = build_law(self._values(_LAW_PARAMETERS), self._period,
+                                  warn=self.get_logger().warning)
             self._reference_generator, self._reference_range = build_reference(
                 self._values(_REFERENCE_PARAMETERS))
         except ValueError as error:
@@ -233,6 +239,7 @@ class ControllerNode(LifecycleNode):
         # Measurements already seen: the law ran before (or its state is stale), so it
         # continues from the vented valve's 0 V; else it starts from its zero state.
         self._venting, self._output, self._start_ns = self._measurement is not None, 0.0, None
+        self._periods.restart()
         self._active = True
         self.get_logger().info('active: commanding the valve')
         return super().on_activate(state)
@@ -327,7 +334,8 @@ class ControllerNode(LifecycleNode):
         if self._law is None:
             return                       # unconfigured: configuring reads them
         if names & set(_LAW_PARAMETERS):
-            law = build_law(self._values(_LAW_PARAMETERS), self._period)
+            law = build_law(self._values(_LAW_PARAMETERS), self._period,
+                            warn=self.get_logger().warning)
             if self._measurement is not None:
                 law.initialize(self._output, self._current_reference(), self._measurement)
             self._law = law
@@ -358,11 +366,38 @@ class ControllerNode(LifecycleNode):
             self.get_logger().warning(f'ignoring an invalid muscle_state ({problem})',
                                       throttle_duration_sec=1.0)
             return
+        held = self._measurement
         self._measurement = reading.position[0]
         self._measurement_stamp = (reading.sec, reading.nanosec)
         self._watchdog.feed()
         if self._measurement_triggered and self._active:
-            self._control()
+            self._admit(reading.sec * NS_PER_S + reading.nanosec, held)
+
+    def _admit(self, stamp_ns, held):
+        """Run the law on a measurement if it is the first of its period (by its stamp)."""
+        admission = self._periods.admit(stamp_ns)
+        if admission.jumped_back_ns:
+            self._time_jumped_back(admission.jumped_back_ns)
+        if not admission.run:
+            self._counts['dropped_measurements'] += 1
+            return
+        if admission.skipped:
+            self._counts['skipped_periods'] += admission.skipped
+            if admission.skipped >= self._watchdog.periods:
+                # As long a gap as the watchdog's: the law's state is stale, so it starts
+                # again from the present output, bumplessly, as after a vent.
+                self._venting = True
+            elif held is not None and not self._venting:
+                # The law's input held over the periods without a measurement.
+                for k in range(admission.skipped, 0, -1):
+                    self._law.update(self._reference_at(stamp_ns - k * self._period_ns), held)
+        self._control()
+
+    def _time_jumped_back(self, jump_ns):
+        self._counts['time_jumps'] += 1
+        self._start_ns = None
+        self.get_logger().warning(f'time jumped back by {jump_ns / NS_PER_S:.3f} s: the '
+                                  'reference restarts')
 
     def _on_clock(self, data):
         # The periods of the node's timer, ended as /clock passes them, in the order the
@@ -394,9 +429,15 @@ class ControllerNode(LifecycleNode):
         self._reference_from_topic = msg.data
 
     def _current_reference(self):
+        now = self._period_time_ns()
+        if self._start_ns is not None and now < self._start_ns - self._period_ns:
+            self._time_jumped_back(self._start_ns - now)      # /clock back at 0, say
+            self._start_ns = now
+        return self._reference_at(now)
+
+    def _reference_at(self, now):
         if self._reference_generator is None:
             return self._reference_from_topic
-        now = self._period_time_ns()
         elapsed = (now - self._start_ns) * 1e-9 if self._start_ns is not None else 0.0
         return self._reference_generator(elapsed)
 
@@ -428,16 +469,20 @@ class ControllerNode(LifecycleNode):
         if not self._active:
             return
         if self._measurement is None or tripped:
-            if not self._venting and self._measurement is not None:
-                self._counts[diagnostics.WATCHDOG_TRIPS] += 1
-                line = self._trip_lines(f'no muscle_state for {self._watchdog.periods} '
-                                        'periods: venting the valve')
-                if line:
-                    self.get_logger().error(line)
-            self._venting = True
-            self._publish(0.0)
+            self._trip()
         elif not self._measurement_triggered:
             self._control()
+
+    def _trip(self):
+        """Vent the valve for want of measurements (counted once per outage)."""
+        if not self._venting and self._measurement is not None:
+            self._counts[diagnostics.WATCHDOG_TRIPS] += 1
+            line = self._trip_lines(f'no muscle_state for {self._watchdog.periods} periods: '
+                                    'venting the valve')
+            if line:
+                self.get_logger().error(line)
+        self._venting = True
+        self._publish(0.0)
 
     def _control(self):
         wall = time.perf_counter()

@@ -7,8 +7,9 @@ paper's campaign runs it at the nine conditions of Table 1.
 """
 
 import dataclasses
+import math
 
-from pm_muscle_ident.core.prbs import prbs
+from pm_muscle_ident.core.prbs import prbs, register_order
 from pm_muscle_sim.model import paper
 from pm_muscle_sim.model.checks import check_number
 
@@ -55,7 +56,18 @@ class PrbsExperiment:
         check_number('clock_period_s', self.clock_period_s, low=self.sample_time_s)
         check_number('duration_s', self.duration_s, low=self.sample_time_s)
         check_number('settle_s', self.settle_s, low=0.0)
-        check_number('seed', self.seed, low=1, integer=True)
+        order = register_order(math.ceil(self.samples / self._clock_samples))
+        if not (isinstance(self.seed, int) and not isinstance(self.seed, bool)
+                and 1 <= self.seed < 2 ** order):
+            raise ValueError(f'seed must be an integer in [1, {2 ** order - 1}] for this '
+                             f'experiment, got {self.seed!r}: its '
+                             f'{math.ceil(self.samples / self._clock_samples)} PRBS bits use a '
+                             f'{order}-bit register (a longer record or a shorter clock period '
+                             'takes a larger seed)')
+
+    @property
+    def _clock_samples(self):
+        return max(1, int(round(self.clock_period_s / self.sample_time_s)))
 
     @property
     def samples(self):
@@ -69,9 +81,8 @@ class PrbsExperiment:
 
     def sequence(self):
         """Return the PRBS voltages, one per recorded sample [V]."""
-        clock = max(1, int(round(self.clock_period_s / self.sample_time_s)))
-        return prbs(self.samples, clock_period=clock, levels=(self.low_v, self.high_v),
-                    seed=self.seed)
+        return prbs(self.samples, clock_period=self._clock_samples,
+                    levels=(self.low_v, self.high_v), seed=self.seed)
 
     def condition(self, load_kg, supply_bar):
         """Return what a bag of this experiment at a condition records about it."""

@@ -45,6 +45,11 @@ def mls(order, seed=1):
     return out
 
 
+def register_order(bits):
+    """Return the order of the shortest register whose sequence covers ``bits`` (2 to 20)."""
+    return min(max(2, math.ceil(math.log2(bits + 1))), max(TAPS))
+
+
 def prbs(length, clock_period=1, levels=(0.0, 1.0), order=None, seed=1):
     """Return a PRBS of ``length`` samples, as MATLAB's ``idinput(length, 'prbs', band, levels)``.
 
@@ -60,7 +65,7 @@ def prbs(length, clock_period=1, levels=(0.0, 1.0), order=None, seed=1):
         raise ValueError(f'levels must be two different finite values, got {levels!r}')
     bits_needed = math.ceil(length / clock_period)
     if order is None:
-        order = min(max(2, math.ceil(math.log2(bits_needed + 1))), max(TAPS))
+        order = register_order(bits_needed)
     bits = mls(order, seed)
     bits = np.tile(bits, math.ceil(bits_needed / bits.size))[:bits_needed]
     return np.where(np.repeat(bits, clock_period)[:length] > 0, high, low)

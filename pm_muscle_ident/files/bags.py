@@ -55,6 +55,28 @@ class BagError(ValueError):
     """A bag that cannot be used, with the reason."""
 
 
+class BagWriteError(RuntimeError):
+    """A bag that could not be written (a full disk, say): what was kept, and how to recover it.
+
+    The journal is kept whole: what the writer had written to it stays, and no half bag is
+    left.  ``kept`` is the number of messages it holds.
+    """
+
+    def __init__(self, path, error, kept, recording=None):
+        """Say why ``path`` was not written (an OSError) and what the journal keeps.
+
+        ``recording`` is the bag path the journal belongs to (``path`` unless a recovery
+        wrote elsewhere).
+        """
+        recording = pathlib.Path(recording or path)
+        self.path, self.kept = pathlib.Path(path), kept
+        reason = error.strerror or str(error)
+        super().__init__(
+            f'cannot write {path}: {reason}; the journal {partial_path(recording)} keeps '
+            f'{kept} messages: pm-muscle recover {recording} --output DIR writes them as '
+            'the bag in DIR')
+
+
 def _qos(reliable, depth):
     infinite = QosTime(sec=0, nsec=0)
     return Qos(history=QosHistory.KEEP_LAST, depth=depth,
@@ -124,16 +146,23 @@ class JournalBagWriter:
         self.messages = 0
 
     def write(self, topic, timestamp_ns, data):
-        """Write a serialized (CDR) message of ``topic`` (a relative name) at ``timestamp_ns``."""
+        """Write a serialized (CDR) message of ``topic`` (a relative name) at ``timestamp_ns``.
+
+        Raises :class:`BagWriteError` if the journal cannot be written (the disk is full):
+        the writer is then closed, its journal holding what reached it.
+        """
         timestamp_ns = int(timestamp_ns)
-        self._journal.write(_RECORD.pack(self._numbers[topic], timestamp_ns, len(data)))
-        self._journal.write(data)
-        self.messages += 1
-        if self._flushed_at is None:
-            self._flushed_at = timestamp_ns
-        elif timestamp_ns - self._flushed_at >= self._flush_ns:
-            self._journal.flush()
-            self._flushed_at = timestamp_ns
+        try:
+            self._journal.write(_RECORD.pack(self._numbers[topic], timestamp_ns, len(data)))
+            self._journal.write(data)
+            self.messages += 1
+            if self._flushed_at is None:
+                self._flushed_at = timestamp_ns
+            elif timestamp_ns - self._flushed_at >= self._flush_ns:
+                self._journal.flush()
+                self._flushed_at = timestamp_ns
+        except OSError as error:
+            self._give_up(error)
 
     def abort(self):
         """Close the journal and discard it: the recording is not wanted."""
@@ -142,12 +171,31 @@ class JournalBagWriter:
         shutil.rmtree(self._folder, ignore_errors=True)
 
     def close(self):
-        """Close the journal and turn it into the final bag."""
+        """Close the journal and turn it into the final bag.
+
+        Raises :class:`BagWriteError` if the bag cannot be written: the journal stays.
+        """
         if self._journal.closed:
             return
-        self._journal.close()
-        journal_to_bag(self._folder, self.path)
+        try:
+            self._journal.close()
+        except OSError as error:
+            self._give_up(error)
+        try:
+            journal_to_bag(self._folder, self.path)
+        except OSError as error:
+            raise BagWriteError(self.path, error, len(_journal_records(self._folder))) \
+                from error
         shutil.rmtree(self._folder)
+
+    def _give_up(self, error):
+        # What the file object still buffers cannot be written either: drop it, keep the
+        # journal's complete records on disk, and say so.
+        try:
+            self._journal.close()
+        except OSError:
+            pass
+        raise BagWriteError(self.path, error, len(_journal_records(self._folder))) from error
 
 
 def _journal_records(folder):
@@ -168,7 +216,8 @@ def journal_to_bag(folder, path):
     """Write the journal in ``folder`` as the bag ``path``; return the number of messages.
 
     The bag is written beside ``path`` and renamed into place when complete, so that a kill
-    during the conversion leaves the journal and no half bag.
+    during the conversion leaves the journal and no half bag; a conversion that fails (an
+    OSError: a full disk) removes its half bag and raises.
     """
     folder, path = pathlib.Path(folder), pathlib.Path(path)
     try:
@@ -178,19 +227,29 @@ def journal_to_bag(folder, path):
         raise BagError(f'{folder}: not a recording journal ({error})') from error
     merging = path.with_name(path.name + _MERGING)
     shutil.rmtree(merging, ignore_errors=True)
-    writer = Writer(merging, version=9, storage_plugin=STORAGES[index['storage']])
+    try:
+        _write_bag(merging, index, records)
+        _name_the_distribution(merging)
+        os.replace(merging, path)
+    except BaseException:
+        shutil.rmtree(merging, ignore_errors=True)
+        raise
+    return len(records)
+
+
+def _write_bag(path, index, records):
+    writer = Writer(path, version=9, storage_plugin=STORAGES[index['storage']])
     writer.set_custom_data(CONDITION_KEY, index['condition'])
     writer.open()
-    connections = [
-        writer.add_connection(topic, msgtype, typestore=TYPESTORE,
-                              offered_qos_profiles=[OFFERED_QOS[name]])
-        for topic, (name, msgtype) in zip(index['topics'], TOPICS.items())]
-    for number, stamp, payload in sorted(records, key=lambda record: record[1]):
-        writer.write(connections[number], stamp, payload)
-    writer.close()
-    _name_the_distribution(merging)
-    os.replace(merging, path)
-    return len(records)
+    try:
+        connections = [
+            writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                  offered_qos_profiles=[OFFERED_QOS[name]])
+            for topic, (name, msgtype) in zip(index['topics'], TOPICS.items())]
+        for number, stamp, payload in sorted(records, key=lambda record: record[1]):
+            writer.write(connections[number], stamp, payload)
+    finally:
+        writer.close()
 
 
 def _name_the_distribution(bag):
@@ -202,21 +261,30 @@ def _name_the_distribution(bag):
     os.replace(temporary, metadata)
 
 
-def recover_bag(path):
+def recover_bag(path, output=None):
     """Make the bag of an interrupted recording at ``path`` readable; return its messages.
 
-    Turns the journal of ``<path>.partial`` into ``<path>`` and removes the folder; a bag that
-    a kill left half-written (no ``metadata.yaml``) is written again.
+    Turns the journal of ``<path>.partial`` into ``<path>``, or into a bag of the same name in
+    the folder ``output`` (another disk, when this one is full), and removes the journal; a
+    bag that a kill left half-written (no ``metadata.yaml``) is written again.  Raises
+    :class:`BagWriteError` if the bag cannot be written: the journal stays, no half bag.
     """
     path = pathlib.Path(path)
     folder = partial_path(path)
-    if (path / 'metadata.yaml').is_file():
-        raise BagError(f'{path} exists already: nothing to recover')
+    target = path if output is None else pathlib.Path(output) / path.name
+    if (target / 'metadata.yaml').is_file():
+        raise BagError(f'{target} exists already: nothing to recover')
     if not folder.is_dir():
         raise BagError(f'{folder} not found: no interrupted recording of {path}')
-    if path.exists():
-        shutil.rmtree(path)       # half-written: the journal holds all of it
-    count = journal_to_bag(folder, path)
+    if output is None:
+        if target.exists():
+            shutil.rmtree(target)       # half-written: the journal holds all of it
+    elif target.exists() or partial_path(target).exists():
+        raise BagError(f'{target} exists: a bag is never overwritten')
+    try:
+        count = journal_to_bag(folder, target)
+    except OSError as error:
+        raise BagWriteError(target, error, len(_journal_records(folder)), path) from error
     shutil.rmtree(folder)
     return count
 
@@ -291,7 +359,11 @@ class _reader:
 
     def __init__(self, path):
         self.path = pathlib.Path(path)
-        if not (self.path / 'metadata.yaml').is_file():
+        try:
+            is_bag = (self.path / 'metadata.yaml').is_file()
+        except OSError as error:          # a folder this user may not read, say
+            raise BagError(f'{self.path}: cannot read the bag: {error.strerror}') from error
+        if not is_bag:
             hint = (f' (an interrupted recording: run pm-muscle recover {self.path})'
                     if partial_path(self.path).is_dir() else '')
             raise BagError(f'{self.path}: not a rosbag2 bag{hint}')

@@ -12,7 +12,7 @@ import pathlib
 
 
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
-from pm_muscle_control.files.yaml_file import read_yaml_mapping
+from pm_muscle_control.files.yaml_file import file_name_part, read_yaml_mapping
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_case/1'
@@ -115,12 +115,16 @@ def load_case(name_or_path):
         raise CaseError(f'{path}: runs must be a non-empty list')
     runs = tuple(_load_run(path, index, item)
                  for index, item in enumerate(document['runs']))
-    labels = [run.label for run in runs]
-    repeated = sorted({label for label in labels if labels.count(label) > 1})
-    if repeated:
-        raise CaseError(f'{path}: run labels must be unique (they name the bags): '
-                        f'{", ".join(repeated)} repeated')
-    return Case(name=str(document['name']), title=str(document['title']),
+    # The labels name the bags, as slugs: they must stay distinct as slugs.
+    slugs = [slug(run.label) for run in runs]
+    repeated = sorted({run.label for run, name in zip(runs, slugs) if slugs.count(name) > 1})
+    if repeated or not all(slugs):
+        raise CaseError(f'{path}: run labels must be unique and name files (they name the '
+                        f'bags, as {", ".join(map(repr, slugs))}): '
+                        + (f'{", ".join(map(repr, repeated))} repeated' if repeated else
+                           'one has no letter or digit'))
+    name = file_name_part(document['name'], f'{path}: name', CaseError)
+    return Case(name=name, title=str(document['title']),
                 paper_table=document.get('paper_table'), samples=samples, sample_time_s=ts,
                 settle_s=settle, runs=runs, path=path)
 

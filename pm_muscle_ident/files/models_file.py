@@ -23,11 +23,18 @@ import math
 import control
 import yaml
 
-from pm_muscle_control.files.yaml_file import read_coefficients, read_yaml_mapping
+from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_models/1'
 OUTPUT_UNITS = ('m', 'cm', 'mm')
+LOAD_RANGE_KG = (0.0, 1000.0)
+SUPPLY_RANGE_BAR = (0.0, 100.0)
+"""The operating conditions a model may carry: the offline tool's ``--load-kg`` and
+``--supply-bar`` take these, and a bag's recorded condition is held to them."""
+MAX_COEFFICIENT = 1e12
+"""The largest magnitude of a model's coefficient: beyond it the gap computations overflow,
+and no plant in V to m, cm or mm over seconds needs it."""
 
 
 class ModelsFileError(ValueError):
@@ -71,11 +78,14 @@ def load_models_file(path):
         where = f'{path}: models[{index}]'
         if not isinstance(entry, dict) or not isinstance(entry.get('name'), str):
             raise ModelsFileError(f'{where}: each model needs a name')
+        file_name_part(entry['name'], f'{where}.name', ModelsFileError)
         if entry['name'] in names:
             raise ModelsFileError(f'{where}: duplicate name {entry["name"]!r}')
         names.add(entry['name'])
-        numerator = read_coefficients(entry, 'numerator', where, ModelsFileError)
-        denominator = read_coefficients(entry, 'denominator', where, ModelsFileError)
+        numerator = read_coefficients(entry, 'numerator', where, ModelsFileError,
+                                      MAX_COEFFICIENT)
+        denominator = read_coefficients(entry, 'denominator', where, ModelsFileError,
+                                        MAX_COEFFICIENT)
         if denominator[0] == 0.0 or len(numerator) > len(denominator):
             raise ModelsFileError(f'{where}: the model must be proper with a non-zero '
                                   'leading denominator coefficient')
@@ -83,8 +93,10 @@ def load_models_file(path):
             raise ModelsFileError(f'{where}: the numerator is zero: the model has no gain')
         dt = _number(entry, 'sample_time_s', where, low=0.0)
         models.append(Model(
-            name=entry['name'], load_kg=_number(entry, 'load_kg', where),
-            supply_pressure_bar=_number(entry, 'supply_pressure_bar', where),
+            name=entry['name'], load_kg=_number(entry, 'load_kg', where, low=LOAD_RANGE_KG[0],
+                                                high=LOAD_RANGE_KG[1]),
+            supply_pressure_bar=_number(entry, 'supply_pressure_bar', where,
+                                        low=SUPPLY_RANGE_BAR[0], high=SUPPLY_RANGE_BAR[1]),
             system=control.tf(numerator, denominator, dt or 0),
             fit_percent=_number(entry, 'fit_percent', where, required=False)))
     return models, document['output_unit'], document

@@ -138,6 +138,30 @@ def align_on_grid(path, times_ns, values, sample_time):
     return start + grid * sample_time, filled, Timing(jitter_p99, missing, duplicates, longest)
 
 
+def check_stamps_in_order(path, times_ns, sample_time, time='header'):
+    """Refuse measurement stamps that go back by more than the jitter a fit accepts.
+
+    ``times_ns`` are in the order the bag recorded them.  A stamp earlier than one before it
+    by more than :data:`MAX_JITTER_PERIODS` of a period is a clock that jumped (a stepped or
+    reversed stamp source), which aligning on a grid would turn into a wrong record: raises
+    :class:`BagError` saying where and by how much.
+    """
+    if times_ns.size < 2:
+        return
+    latest = np.maximum.accumulate(times_ns)
+    back = latest[:-1] - times_ns[1:]
+    worst = np.flatnonzero(back > round(MAX_JITTER_PERIODS * sample_time * NS_PER_S))
+    if worst.size:
+        k = int(worst[0]) + 1
+        hint = ('; its receive times are in order: --time receive times the measurements by '
+                'them' if time == 'header' else '')
+        raise BagError(f'{path}: the measurement stamps go back by {back[k - 1] / NS_PER_S:.3f} s '
+                       f'at {(latest[k - 1] - times_ns[0]) / NS_PER_S:.2f} s into the record '
+                       f'(measurement {k + 1} of {times_ns.size}; {worst.size} go back in all), '
+                       f'more than the {MAX_JITTER_PERIODS:g} of a period of jitter a fit '
+                       f'accepts{hint}')
+
+
 def identification_data(path, sample_time=0.01, command_topic=None, measurement_topic=None,
                         joint=None, time='header'):
     """Return the :class:`IdentificationData` of a bag: u and y on a grid of ``sample_time``.
@@ -175,6 +199,7 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
     u_values = np.array([m.data for _, m in messages[command]], dtype=float)
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(u_values))):
         raise BagError(f'{path}: NaN or infinite samples')
+    check_stamps_in_order(path, times, sample_time, time)
     grid, y, timing = align_on_grid(path, times, y, sample_time)
     order = np.argsort(command_times, kind='stable')
     held = np.searchsorted(command_times[order] / NS_PER_S, grid + 0.5 * sample_time,

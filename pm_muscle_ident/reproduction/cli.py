@@ -24,6 +24,7 @@ import sys
 
 from pm_muscle_control.core.laws import LAW_NAMES
 from pm_muscle_control.core.step_response import step_metrics
+from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_sim.model import plant, units
 from pm_muscle_sim.model.checks import check_number
@@ -115,9 +116,9 @@ def _add_fit(sub):
     fit.add_argument('--time', choices=('header', 'receive'), default='header',
                      help='time the measurements by their header stamps (default) or by '
                           'when the bag received them')
-    fit.add_argument('--load-kg', type=_finite(float, 0.0, 1000.0),
+    fit.add_argument('--load-kg', type=_finite(float, *LOAD_RANGE_KG),
                      help='load of the experiments [kg], for bags that record none')
-    fit.add_argument('--supply-bar', type=_finite(float, 0.0, 100.0),
+    fit.add_argument('--supply-bar', type=_finite(float, *SUPPLY_RANGE_BAR),
                      help='supply pressure of the experiments [bar], for bags that record '
                           'none')
     fit.add_argument('--output', metavar='MODELS', help='write a models file (in cm/V); '
@@ -128,6 +129,9 @@ def _add_fit(sub):
 def _add_recover(sub):
     recover = sub.add_parser('recover', help='make the bag of a killed recording readable')
     recover.add_argument('bag', help='the bag path the recorder was writing')
+    recover.add_argument('--output', metavar='DIR',
+                         help='write the bag into this existing folder instead, with the same '
+                              'name (another disk, when the recording filled this one)')
     recover.set_defaults(run=_run_recover)
 
 
@@ -222,10 +226,34 @@ def _check_output(path):
         raise UsageError(f'{path}: the folder {folder} does not exist')
 
 
+def _check_output_folder(path, must_exist=False):
+    """Refuse, before any work, an output folder that cannot be made or written.
+
+    Its nearest existing part must be a writable folder (not a file); with ``must_exist`` the
+    folder itself must exist.
+    """
+    import os
+    import pathlib
+    folder = pathlib.Path(os.path.abspath(path))
+    existing = next(part for part in (folder, *folder.parents) if part.exists())
+    if not existing.is_dir():
+        raise UsageError(f'{path}: {existing} is not a folder')
+    if must_exist and existing != folder:
+        raise UsageError(f'{path}: no such folder')
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f'{path}: {existing} is not writable')
+
+
 def _run_recover(args):
+    import os
+
     from pm_muscle_ident.files.bags import describe, recover_bag
-    count = recover_bag(args.bag)
-    print(f'recovered {count} messages: {describe(args.bag)}')
+    if args.output is not None:
+        _check_output_folder(args.output, must_exist=True)
+    count = recover_bag(args.bag, args.output)
+    written = args.bag if args.output is None else os.path.join(args.output,
+                                                                os.path.basename(args.bag))
+    print(f'recovered {count} messages: {describe(written)}')
     return 0
 
 
@@ -241,12 +269,14 @@ def _run_experiment(args):
     from pm_muscle_control.files.controller_file import law_from_spec
     from pm_muscle_ident.files.records import closed_loop_data
     from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
+    _check_output_folder(args.output)
     case = load_case(args.case)
     if args.samples:
         case = case.shortened(args.samples)
     laws = args.law or list(LAW_NAMES)
-    for law in laws:
-        law_from_spec(law, case.sample_time_s)   # a bad law is an error before anything runs
+    for law in laws:       # a bad law is an error before anything runs; a doubtful one, said
+        law_from_spec(law, case.sample_time_s, warn=lambda line: print(
+            f'pm-muscle experiment: warning: {line}', file=sys.stderr))
     labels = [_law_label(law) for law in laws]
     if len(set(labels)) != len(labels):
         raise UsageError('two laws with the same name')
@@ -287,6 +317,7 @@ def _run_reproduce(args):
 
     from pm_muscle_ident.reproduction.reproduce import Reproduction
     started = time.monotonic()
+    _check_output_folder(args.output)
     reproduction = Reproduction(args.output, args.profile,
                                 log=lambda text: print(text, flush=True))
     report = reproduction.run()
@@ -372,6 +403,13 @@ def _run_step(args):
     from pm_muscle_ident.runs.valve_step import run_valve_step  # imports rclpy: only here
     if args.step_time >= args.duration:
         raise UsageError('--step-time must come before the end of --duration')
+    if args.csv is not None:
+        import os
+        folder = os.path.dirname(os.path.abspath(args.csv))
+        if os.path.isdir(args.csv):
+            raise UsageError(f'{args.csv} is a folder')
+        if not os.path.isdir(folder):
+            raise UsageError(f'{args.csv}: the folder {folder} does not exist')
     params = plant.PlantParameters(load_kg=args.load_kg,
                                    supply_pressure=units.bar_to_pa(args.supply_bar))
     print(f'valve step 0 -> {args.voltage:g} V at t = {args.step_time:g} s, '
@@ -420,10 +458,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         print(f'pm-muscle {args.command}: interrupted', file=sys.stderr)
         return 130
-    except ValueError as error:     # UsageError, and every file format's error
+    except (ValueError, ArithmeticError) as error:     # bad input: UsageError, files, numbers
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return EXIT_USAGE
-    except RuntimeError as error:
+    except (RuntimeError, OSError) as error:     # a run that failed; a disk, a permission
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return 1
 

@@ -6,15 +6,17 @@ chains them; no ROS import.
 
 import dataclasses
 import os
+import pathlib
 
 import control
 
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
-from pm_muscle_ident.files.models_file import Model
+from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, Model, SUPPLY_RANGE_BAR
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.model.checks import check_number
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,14 +39,42 @@ class FittedBag:
 def bag_condition(path, condition, load_kg=None, supply_bar=None):
     """Return (load kg, supply bar) of a bag: given, else its recorded condition.
 
-    Raises ValueError naming the bag if neither says, so a models file never holds NaN.
+    Raises ValueError naming the bag if neither says, or if the recorded one is not a number
+    in the range ``--load-kg`` and ``--supply-bar`` take, so that a models file never holds
+    a condition that ``gap`` and ``design`` refuse.
     """
     load = condition.get('load_kg') if load_kg is None else load_kg
     supply = condition.get('supply_pressure_bar') if supply_bar is None else supply_bar
     if load is None or supply is None:
         raise ValueError(f'{path}: the bag records no operating condition; give it with '
                          '--load-kg and --supply-bar')
-    return float(load), float(supply)
+    checked = []
+    for what, value, (low, high) in (('load_kg', load, LOAD_RANGE_KG),
+                                     ('supply_pressure_bar', supply, SUPPLY_RANGE_BAR)):
+        checked.append(check_number(f"{path}: the bag's condition {what}", value, low, high,
+                                    error=ValueError))
+    return tuple(checked)
+
+
+def model_names(paths):
+    """Return a distinct model name for each bag path: its folder's name, or more of its path.
+
+    Two bags of the same name in different folders (``rig1/bag``, ``rig2/bag``) are named by
+    as many trailing parts of their paths as tell them apart (``rig1_bag``, ``rig2_bag``).
+    Raises ValueError for the same bag given twice.
+    """
+    parts = [pathlib.Path(os.path.abspath(str(path))).parts for path in paths]
+    if len(set(parts)) != len(parts):
+        twice = next(p for p in paths if parts.count(pathlib.Path(os.path.abspath(
+            str(p))).parts) > 1)
+        raise ValueError(f'{twice}: the same bag twice')
+    names = []
+    for own in parts:
+        depth = 1
+        while any(other != own and other[-depth:] == own[-depth:] for other in parts):
+            depth += 1
+        names.append('_'.join(own[-depth:]).lstrip('/_.-') or 'bag')
+    return names
 
 
 def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, pool=None,
@@ -57,12 +87,13 @@ def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, po
     ``multiprocessing`` pool) reads and fits the bags in parallel.  Raises
     :class:`~pm_muscle_ident.files.bags.BagError` or a ValueError naming the bag.
     """
-    jobs = [(path, order, sample_time, load_kg, supply_bar, selection) for path in paths]
+    jobs = [(path, name, order, sample_time, load_kg, supply_bar, selection)
+            for path, name in zip(paths, model_names(paths))]
     return list(pool.map(_fit_bag, jobs) if pool is not None else map(_fit_bag, jobs))
 
 
 def _fit_bag(job):
-    path, order, sample_time, load_kg, supply_bar, selection = job
+    path, name, order, sample_time, load_kg, supply_bar, selection = job
     data = identification_data(path, sample_time, **selection)
     load, supply = bag_condition(path, data.condition, load_kg, supply_bar)
     try:
@@ -70,7 +101,6 @@ def _fit_bag(job):
     except ValueError as error:
         raise ValueError(f'{path}: {error}') from error
     tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
-    name = os.path.basename(os.path.normpath(str(path)))
     first_order = None
     if order == 1:
         b, a = first_order_coefficients(result.continuous)

@@ -29,7 +29,7 @@ from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
-from pm_muscle_ident.files.bags import JournalBagWriter, partial_path, STORAGES
+from pm_muscle_ident.files.bags import BagWriteError, JournalBagWriter, partial_path, STORAGES
 from pm_muscle_sim.interface.stamps import serialized_stamp_ns
 from pm_muscle_sim.ros import topics
 from pm_muscle_sim.ros.node_runner import ConfigurationError, EXIT_CONFIGURATION, run_node
@@ -93,11 +93,11 @@ class RecorderNode(Node):
             raise ConfigurationError(f'storage must be one of {sorted(STORAGES)}')
         try:
             self._experiment = experiment_of(values)
+            self._sequence = self._experiment.sequence()
         except ValueError as error:
             raise ConfigurationError(str(error)) from error
         self._config = values
         self._conditions, self._bags = self._plan(values)
-        self._sequence = self._experiment.sequence()
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                   topics.COMMAND_QOS)
         # The bag takes serialized messages: recorded as they come, as ros2 bag record does,
@@ -261,10 +261,15 @@ class RecorderNode(Node):
     def _close_bag(self):
         """Close the bag waiting for its last pressure, and the one being recorded, if any."""
         for record in (self._closing, self._record):
-            if record is not None:
+            if record is None:
+                continue
+            try:
                 record.writer.close()
-                self.get_logger().info(f'wrote {record.writer.path} '
-                                       f'({record.writer.messages} messages)')
+            except BagWriteError as error:      # a full disk: the journal keeps the record
+                self._fail(str(error))
+                continue
+            self.get_logger().info(f'wrote {record.writer.path} '
+                                   f'({record.writer.messages} messages)')
         self._closing = self._record = None
 
     def _fail(self, reason, status=1):
@@ -298,7 +303,9 @@ class RecorderNode(Node):
                 self._start_recording()
             return
         command = self._command.pack(float(self._sequence[self._count]))
-        self._record.measurement(stamp, data, command)
+        self._write(self._record.measurement, stamp, data, command)
+        if self._record is None:            # it could not be written: stopped
+            return
         self._command_pub.publish(command)
         self._count += 1
         if self._count % max(1, self._experiment.samples // 10) == 0:
@@ -312,11 +319,25 @@ class RecorderNode(Node):
         stamp = self._stamp(topics.MUSCLE_PRESSURE, data)
         if stamp is None:
             return
-        if self._closing is not None and self._closing.pressure(stamp, data):
+        if self._closing is not None and self._write(self._closing.pressure, stamp, data):
             if self._closing.complete:
                 self._close_bag()
         elif self._record is not None:
-            self._record.pressure(stamp, data)
+            self._write(self._record.pressure, stamp, data)
+
+    def _write(self, write, *args):
+        """Return ``write(*args)``; on a write error stop, keeping the journal, and say so."""
+        try:
+            return write(*args)
+        except BagWriteError as error:
+            # The failed writer's journal is closed and kept; any other bag is closed.
+            if self._record is not None and self._record.writer.path == error.path:
+                self._record = None
+            if self._closing is not None and self._closing.writer.path == error.path:
+                self._closing = None
+            self._fail(str(error))
+            self._close_bag()
+            return None
 
     def destroy_node(self):
         """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy."""

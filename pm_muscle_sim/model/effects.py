@@ -77,9 +77,10 @@ class RigEffects:
     transport_delay: float = 0.0
 
     def __post_init__(self):
-        """Reject values that are not finite or not physical."""
-        for name, bounds in _VALID_RANGES.items():
-            check_number(f'rig effect {name}', getattr(self, name), **bounds)
+        """Reject values that are not finite or outside their physical range."""
+        for name, (low, high) in RANGES.items():
+            check_number(f'rig effect {name}', getattr(self, name), low, high,
+                         integer=name == 'friction_elements')
 
     @property
     def has_friction(self):
@@ -97,17 +98,18 @@ class RigEffects:
                     or self.supply_droop or self.transport_delay)
 
 
-_VALID_RANGES = {
-    'friction_force': {'low': 0.0, 'high': 1000.0},
-    'friction_per_pressure': {'low': 0.0, 'high': 1e-3},
-    'friction_presliding': {'above': 0.0, 'high': 0.01},
-    'friction_elements': {'low': 1, 'high': 32, 'integer': True},
-    'friction_sliding_ratio': {'above': 0.0, 'high': 1.0},
-    'valve_dead_band': {'low': 0.0, 'high': 1e5},
-    'valve_hysteresis': {'low': 0.0, 'high': 2.0},
-    'supply_droop': {'low': 0.0, 'high': 2e5},
-    'transport_delay': {'low': 0.0, 'high': MAX_TRANSPORT_DELAY_S},
+RANGES = {
+    'friction_force': (0.0, 1000.0),
+    'friction_per_pressure': (0.0, 1e-3),
+    'friction_presliding': (1e-7, 0.01),
+    'friction_elements': (1, 32),
+    'friction_sliding_ratio': (1e-3, 1.0),
+    'valve_dead_band': (0.0, 1e5),
+    'valve_hysteresis': (0.0, 2.0),
+    'supply_droop': (0.0, 2e5),
+    'transport_delay': (0.0, MAX_TRANSPORT_DELAY_S),
 }
+"""Each effect's accepted range (low, high), inclusive: the core's and the node's."""
 
 IDEAL = RigEffects()
 """No effect: the paper's muscle with our valve, as calibrated against Table 1 alone."""

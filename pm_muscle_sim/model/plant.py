@@ -36,6 +36,10 @@ DEFAULT_CORE = 'compiled' if _compiled_run_steps is not None else 'python'
 _INFINITY = math.inf
 MIN_INTERNAL_RATE_HZ = 1000.0
 """The slowest internal integration rate allowed [Hz]."""
+MAX_INTEGRATION_RATE_HZ = 1.0e5
+"""The fastest the plant integrates [Hz]; parameters whose pressure needs more are refused."""
+PRESSURE_STEP_FRACTION = 0.5
+"""The integration step is at most this fraction of the pressure's fastest time constant."""
 
 MIN_LOAD_KG = 0.1
 MAX_LOAD_KG = 50.0
@@ -121,6 +125,47 @@ class PlantState:
     supply_drop: float = 0.0
 
 
+def pressure_time_constant(params):
+    """Return a lower bound of the pressure's time constants [s] under ``params``.
+
+    The pressure takes an explicit Euler step, stable and without overshoot while the step is
+    a fraction of 1/|∂ṗ/∂p|.  The bound is the flow's steepest slope over the valve's
+    whole range, where its regulator opens an orifice (a proportional band) and where the ISO
+    6358 flow function is steepest (its laminar end), through the smallest air volume.
+    """
+    v = params.valve
+    critical = v.critical_pressure_ratio
+    laminar = valve_model.LAMINAR_PRESSURE_RATIO
+    x_laminar = (laminar - critical) / (1.0 - critical)
+    root = math.sqrt(1.0 - x_laminar * x_laminar)
+    steepest = max(x_laminar / (root * (1.0 - critical)), root / (1.0 - laminar))
+    supply = units.gauge_to_absolute(params.supply_pressure)
+    regulator = supply / v.proportional_band
+    density = valve_model.ISO_REFERENCE_DENSITY
+    slope = density * max(v.fill_conductance * (regulator + steepest),
+                          v.exhaust_conductance * (regulator + 1.0 + steepest))
+    flow_gain = v.polytropic_index * valve_model.GAS_CONSTANT_AIR * v.air_temperature
+    return v.dead_volume / (flow_gain * slope)
+
+
+def integration_rate_hz(params, internal_rate_hz=MIN_INTERNAL_RATE_HZ):
+    """Return the rate [Hz] the plant integrates ``params`` at: ``internal_rate_hz`` or faster.
+
+    Faster where the pressure's time constant (:func:`pressure_time_constant`) needs steps
+    shorter than 1/``internal_rate_hz``; raises ValueError, saying why, where it needs more
+    than :data:`MAX_INTEGRATION_RATE_HZ` (a valve that fills its volume in microseconds).
+    """
+    tau = pressure_time_constant(params)
+    needed = 1.0 / (PRESSURE_STEP_FRACTION * tau)
+    if needed > MAX_INTEGRATION_RATE_HZ:
+        raise ValueError(
+            f'the valve changes the pressure with a time constant of {tau * 1e6:.3g} µs: too '
+            f'fast to integrate (it needs {needed:.3g} Hz, at most '
+            f'{MAX_INTEGRATION_RATE_HZ:g} Hz); a larger dead_volume, smaller conductances or '
+            'a wider proportional_band make it a valve the model can run')
+    return max(float(internal_rate_hz), needed)
+
+
 def equilibrium_pressure(voltage, params):
     """Return the gauge pressure [Pa] at which the plant settles under a constant ``voltage``.
 
@@ -164,15 +209,19 @@ class MusclePlant:
                              '_plant_steps.c: build the package, or `make`)')
         self.core = core
         self._run_steps = _compiled_run_steps if core == 'compiled' else _python_run_steps
-        self.params = params if params is not None else PlantParameters()
         self._internal_rate_hz = float(internal_rate_hz)
-        self._duration = self._steps = self._h = None     # the last duration's split
+        self.params = params if params is not None else PlantParameters()
         self.state = state if state is not None else PlantState()
 
     @property
     def internal_rate_hz(self):
-        """The integration rate [Hz] (fixed at creation)."""
+        """The integration rate asked for [Hz] (fixed at creation)."""
         return self._internal_rate_hz
+
+    @property
+    def integration_rate_hz(self):
+        """The rate it integrates at [Hz]: faster than asked where the valve needs it."""
+        return self._integration_rate_hz
 
     @property
     def params(self):
@@ -183,8 +232,10 @@ class MusclePlant:
     def params(self, params):
         if not isinstance(params, PlantParameters):
             raise TypeError('params must be a PlantParameters')
-        self._params = params
+        rate = integration_rate_hz(params, self._internal_rate_hz)
+        self._params, self._integration_rate_hz = params, rate
         self._constants = _integration_constants(params)
+        self._duration = self._steps = self._h = None     # the last duration's split
 
     def reset(self, state=None):
         """Return to ``state`` (deflated and at rest by default)."""
@@ -192,12 +243,12 @@ class MusclePlant:
 
     def steps_for(self, duration):
         """Return the number of internal steps that :meth:`advance` takes over ``duration``."""
-        return max(1, math.ceil(duration * self.internal_rate_hz - 1e-9))
+        return max(1, math.ceil(duration * self._integration_rate_hz - 1e-9))
 
     def advance(self, voltage, duration):
         """Hold the valve at ``voltage`` [V] for ``duration`` [s] and return the new state.
 
-        The duration is split into equal steps no longer than 1/``internal_rate_hz``.  The
+        The duration is split into equal steps no longer than 1/:attr:`integration_rate_hz`.  The
         voltage saturates at the valve's 0-10 V; a non-finite one is an error.  With a
         transport delay the previous command acts until the delay has passed.
         """
@@ -224,13 +275,15 @@ class MusclePlant:
         arrived = 0.5 * h
         command = s.valve_command
         while True:
+            # A command acts from the step nearest to its arrival (a tie goes to the later
+            # one): until then the valve holds, a whole number of steps, at least one.
             while transit and transit[0][0] < arrived:
                 command = transit.pop(0)[1]
             if not remaining:
                 break
             chunk = remaining
             if transit:
-                chunk = min(remaining, int(round(transit[0][0] / h)))
+                chunk = min(remaining, math.floor(transit[0][0] / h + 0.5))
             segments.append((command, chunk))
             elapsed = chunk * h
             for pending in transit:

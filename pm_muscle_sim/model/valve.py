@@ -76,23 +76,28 @@ class ValveParameters:
     air_temperature: float = 293.15
 
     def __post_init__(self):
-        """Reject values that are not finite or not physical."""
-        for name, bounds in _VALID_RANGES.items():
-            check_number(f'valve parameter {name}', getattr(self, name), **bounds)
+        """Reject values that are not finite or outside their physical range."""
+        for name, (low, high) in RANGES.items():
+            check_number(f'valve parameter {name}', getattr(self, name), low, high)
 
 
-_VALID_RANGES = {
-    'characteristic_exponent': {'low': 1.0, 'high': 4.0},
-    'proportional_band': {'above': 0.0},
-    'fill_conductance': {'above': 0.0},
-    'exhaust_conductance': {'above': 0.0},
+RANGES = {
+    'characteristic_exponent': (1.0, 4.0),
+    'proportional_band': (1e3, 1e6),
+    # ISO 6358 C of pneumatic valves: about 1e-10 for a small proportional valve, 1e-8 for
+    # a large one; beyond 1e-7 is a pipe, not a valve.
+    'fill_conductance': (1e-13, 1e-7),
+    'exhaust_conductance': (1e-13, 1e-7),
     # below the laminar region's start, where the flow function is linearized
-    'critical_pressure_ratio': {'low': 0.0, 'high': LAMINAR_PRESSURE_RATIO - 1e-6},
-    'dead_volume': {'above': 0.0},
-    'volume_per_contraction': {'low': 0.0},
-    'polytropic_index': {'low': 1.0, 'high': 1.4},
-    'air_temperature': {'above': 0.0},
+    'critical_pressure_ratio': (0.0, 0.99),
+    # from a millilitre (a small muscle with short tubing) to ten litres
+    'dead_volume': (1e-6, 1e-2),
+    # up to 50 ml per millimetre of contraction, thirty times the calibrated muscle's
+    'volume_per_contraction': (0.0, 0.05),
+    'polytropic_index': (1.0, 1.4),
+    'air_temperature': (200.0, 400.0),
 }
+"""Each parameter's accepted range (low, high), inclusive: the core's and the node's."""
 
 
 def pressure_setpoint(voltage, supply_pressure, params):

@@ -66,13 +66,16 @@ _SENSOR_FIELDS = {
 }
 
 
-def _valve(name, description, unit, low, high):
+def _valve(name, description, unit):
+    # The core's ranges: a value the node accepts is one the plant takes.
+    low, high = valve.RANGES[name]
     return ParameterSpec(f'valve.{name}', float(getattr(_DEFAULT_VALVE, name)), description, low,
                          high, unit, group=CORE)
 
 
-def _effect(name, description, unit, low, high):
+def _effect(name, description, unit):
     default = getattr(effects.REALISTIC, name)
+    low, high = effects.RANGES[name]
     return ParameterSpec(f'effects.{name}', default if isinstance(default, int) else
                          float(default), description, low, high, unit, group=CORE)
 
@@ -87,37 +90,32 @@ PARAMETERS = (
                   units.pa_to_bar(plant.MIN_SUPPLY_PRESSURE),
                   units.pa_to_bar(plant.MAX_SUPPLY_PRESSURE), 'bar', group=CORE),
     _valve('characteristic_exponent', 'exponent k of the setpoint p_set = p_supply*(u/10)^k',
-           '1', 1.0, 4.0),
-    _valve('proportional_band', 'pressure error that opens an orifice fully', 'Pa', 1e3, 1e6),
+           '1'),
+    _valve('proportional_band', 'pressure error that opens an orifice fully', 'Pa'),
     _valve('fill_conductance', 'ISO 6358 sonic conductance of the fill orifice, fully open',
-           'm^3/(s*Pa)', 1e-13, 1e-6),
+           'm^3/(s*Pa)'),
     _valve('exhaust_conductance', 'ISO 6358 sonic conductance of the exhaust orifice, fully '
-           'open', 'm^3/(s*Pa)', 1e-13, 1e-6),
-    _valve('critical_pressure_ratio', 'ISO 6358 critical pressure ratio b', '1', 0.0, 0.99),
-    _valve('dead_volume', 'air volume of muscle and tubing at zero contraction', 'm^3', 1e-7,
-           1e-2),
+           'open', 'm^3/(s*Pa)'),
+    _valve('critical_pressure_ratio', 'ISO 6358 critical pressure ratio b', '1'),
+    _valve('dead_volume', 'air volume of muscle and tubing at zero contraction', 'm^3'),
     _valve('volume_per_contraction', 'growth of the air volume per metre of contraction',
-           'm^3/m', 0.0, 1.0),
+           'm^3/m'),
     _valve('polytropic_index', 'polytropic exponent of the air (1 isothermal, 1.4 adiabatic)',
-           '1', 1.0, 1.4),
-    _valve('air_temperature', 'supply air temperature', 'K', 200.0, 400.0),
-    _effect('friction_force', 'braid friction: breakaway force at atmospheric pressure', 'N',
-            0.0, 1000.0),
+           '1'),
+    _valve('air_temperature', 'supply air temperature', 'K'),
+    _effect('friction_force', 'braid friction: breakaway force at atmospheric pressure', 'N'),
     _effect('friction_per_pressure', 'braid friction: growth of the breakaway force with the '
-            'gauge pressure', 'N/Pa', 0.0, 1e-3),
+            'gauge pressure', 'N/Pa'),
     _effect('friction_presliding', 'braid friction: deflection at which the stiffest element '
-            'slips', 'm', 1e-7, 0.01),
-    _effect('friction_elements', 'braid friction: number of Maxwell-slip elements', None, 1, 32),
+            'slips', 'm'),
+    _effect('friction_elements', 'braid friction: number of Maxwell-slip elements', None),
     _effect('friction_sliding_ratio', 'braid friction: sliding over breakaway force (1: no '
-            'Stribeck drop)', None, 1e-3, 1.0),
-    _effect('valve_dead_band', 'pressure error within which both orifices stay shut', 'Pa',
-            0.0, 1e5),
-    _effect('valve_hysteresis', 'width of the play between command and setpoint', 'V', 0.0,
-            2.0),
-    _effect('supply_droop', "drop of the valve's inlet pressure at its full fill flow", 'Pa',
-            0.0, 2e5),
+            'Stribeck drop)', None),
+    _effect('valve_dead_band', 'pressure error within which both orifices stay shut', 'Pa'),
+    _effect('valve_hysteresis', 'width of the play between command and setpoint', 'V'),
+    _effect('supply_droop', "drop of the valve's inlet pressure at its full fill flow", 'Pa'),
     _effect('transport_delay', 'time from the start of a period to the command reaching the '
-            'valve', 's', 0.0, effects.MAX_TRANSPORT_DELAY_S),
+            'valve', 's'),
     ParameterSpec('noise_stddev_m', _DEFAULT_SENSOR.noise_stddev,
                   'standard deviation of the potentiometer noise', 0.0, 0.01, 'm', group=CORE),
     ParameterSpec('adc_bits', _DEFAULT_SENSOR.adc_bits, 'potentiometer ADC resolution, 0 for none',
@@ -175,11 +173,11 @@ class SimulatorNode(Node):
         values = declare_parameters(self, PARAMETERS)
         try:
             plant_params, sensor_params = core_parameters(values)
+            self._plant = plant.MusclePlant(plant_params,
+                                            internal_rate_hz=values['internal_rate_hz'])
         except ValueError as error:
             raise ConfigurationError(str(error)) from error
         self._read_time_mode(values)
-        self._plant = plant.MusclePlant(plant_params,
-                                        internal_rate_hz=values['internal_rate_hz'])
         self._sensor = Potentiometer(sensor_params)
         self._voltage = 0.0
         self._step = 0                 # control periods simulated so far
@@ -277,7 +275,9 @@ class SimulatorNode(Node):
             values = {name: proposed.get(name, self.get_parameter(name).value)
                       for name in _CORE_PARAMETERS}
             try:
-                core_parameters(values)
+                plant_params, _ = core_parameters(values)
+                # The plant's own check: parameters it cannot integrate are refused here.
+                plant.integration_rate_hz(plant_params, self._plant.internal_rate_hz)
             except (ValueError, TypeError) as error:
                 return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
@@ -451,6 +451,7 @@ class SimulatorNode(Node):
             'real_time_factor': f'{factor:.2f}',
             'model': self.get_parameter('model').value,
             'core': self._plant.core,
+            'integration_rate_hz': f'{self._plant.integration_rate_hz:g}',
             'load_kg': f'{params.load_kg:g}',
             'supply_pressure_bar': f'{units.pa_to_bar(params.supply_pressure):g}',
             'valve_voltage_v': f'{self._voltage:.4f}',
