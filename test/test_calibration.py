@@ -17,6 +17,14 @@ from pm_muscle_sim.model.valve import ValveParameters
 SHORT = PrbsExperiment(duration_s=40.0, settle_s=2.0)
 
 
+def test_the_seed_must_fit_the_register_the_experiment_uses():
+    # 120 s at a 1 s clock: 120 bits, a 7-bit register, seeds 1 to 127.
+    assert PrbsExperiment(seed=127).seed == 127
+    for seed in (0, 128):
+        with pytest.raises(ValueError, match=r'seed must be an integer in \[1, 127\]'):
+            PrbsExperiment(seed=seed)
+
+
 def test_experiment_is_the_recorders_prbs_and_is_deterministic():
     experiment = PrbsExperiment()
     u, y = calibration.simulate_experiment(PlantParameters(), experiment)
@@ -122,18 +130,34 @@ def test_every_target_is_met_on_the_tolerances_and_missed_just_beyond():
         identified[4.0, 5.0] = (paper.TABLE_1[4.0, 5.0][0] * (1 + error),
                                 paper.TABLE_1[4.0, 5.0][1])
         return calibration.RigEvaluation(None, identified, {}, {}, {}).targets()[0]
-    assert table_1_with(calibration.TABLE_1_TOLERANCE * 0.999).met
-    assert not table_1_with(-calibration.TABLE_1_TOLERANCE * 1.001).met
+    # The targets as the report states them: 10 %, ×1.5 and 20 %.
+    assert table_1_with(0.10 * 0.999).met and table_1_with(-0.10 * 0.999).met
+    assert not table_1_with(-0.10 * 1.001).met and not table_1_with(0.10 * 1.001).met
 
     def rms_with(ratio):
         key = ('case2', '4 kg', 'hinf')
         settled = {key: 0.2 * ratio, ('case2', '4 kg', 'pid'): 1.0}
         rig = calibration.RigEvaluation(None, dict(paper.TABLE_1), settled, {key: 0.2}, {})
         return {t.name: t for t in rig.targets()}['rms_hinf']
-    for ratio in (calibration.RMS_FACTOR * 0.999, 1 / calibration.RMS_FACTOR * 1.001):
+    for ratio in (1.5 * 0.999, 1 / 1.5 * 1.001):
         assert rms_with(ratio).met
-    for ratio in (calibration.RMS_FACTOR * 1.001, 1 / calibration.RMS_FACTOR * 0.999):
+    for ratio in (1.5 * 1.001, 1 / 1.5 * 0.999):
         assert [m.where for m in rms_with(ratio).misses] == [('case2', '4 kg', 'hinf')]
+
+    class WithNominal(calibration.RigEvaluation):
+        worst = None
+
+        def nominal(self):
+            return paper.NOMINAL, self.worst
+
+    def nominal_with(ratio, name=paper.NOMINAL):
+        rig = WithNominal(None, dict(paper.TABLE_1), {}, {}, {})
+        rig.worst = paper.MAX_GAP_OF_NOMINAL * ratio
+        return {t.name: t for t in rig.targets()}['nominal']
+    for ratio in (1.2 * 0.999, 0.8 * 1.001):
+        assert nominal_with(ratio).met
+    for ratio in (1.2 * 1.001, 0.8 * 0.999):
+        assert [m.where for m in nominal_with(ratio).misses] == [('largest gap',)]
 
 
 def test_the_rig_evaluation_runs_the_design_made_from_its_own_fits():

@@ -1,15 +1,18 @@
 """The controller node over real topics, in its own process, with the simulator or a test node."""
 
+import itertools
 import math
 import subprocess
+import time
 
 from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import numpy as np
 import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import ReliabilityPolicy
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -17,18 +20,24 @@ from std_msgs.msg import Float64
 from pm_muscle_control.core.step_response import step_metrics
 from pm_muscle_ident.runtime import processes
 from pm_muscle_sim.model import paper, units
+from pm_muscle_sim.ros import diagnostics, topics
 
 LOCKSTEP_SIM = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.2}
 
 
 class LoopObserver(Node):
-    """Records the plant's measurements, the valve commands and the diagnostics."""
+    """Records the plant's measurements, the valve commands and the diagnostics.
+
+    Every one of them, as a recorder does (reliable, keeping all): a lockstep loop runs many
+    times faster than real time while the test is busy elsewhere, and a reader that kept the
+    last 100 lost commands then, which made a switch look like a jump of the valve.
+    """
 
     def __init__(self, **kwargs):
         super().__init__('loop_observer', **kwargs)
         self.states, self.commands, self.diagnostics = [], [], {}
-        self.create_subscription(JointState, 'muscle_state', self._on_state, 100)
-        self.create_subscription(Float64, 'valve_voltage', self._on_command, 100)
+        self.create_subscription(JointState, 'muscle_state', self._on_state, topics.RECORDER_QOS)
+        self.create_subscription(Float64, 'valve_voltage', self._on_command, topics.RECORDER_QOS)
         self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
 
     def _on_state(self, msg):
@@ -44,6 +53,13 @@ class LoopObserver(Node):
 
     def value(self, name, key):
         return {kv.key: kv.value for kv in self.diagnostics[name].values}[key]
+
+
+def sensor_state(position, period):
+    """Return the JointState a 100 Hz sensor publishes in its ``period``-th period."""
+    state = JointState(name=['pm_muscle'], position=[position])
+    state.header.stamp.sec, state.header.stamp.nanosec = divmod(period * 10_000_000, 10 ** 9)
+    return state
 
 
 def controller_parameters(**extra):
@@ -184,8 +200,14 @@ def test_watchdog_vents_and_resumes_bumplessly(ros, trigger):
     assert resumed, 'control did not resume'
     # Bumpless: the first commands rise from the vented 0 V instead of jumping to 10 V.
     assert resumed[0] < 2.0
-    # At least this trip (a loaded machine may delay the real-time sensor enough for more).
-    assert int(observer.value('pm_muscle_controller: control', 'watchdog_trips')) >= 1
+    trips = int(observer.value('pm_muscle_controller: control', 'watchdog_trips'))
+    if trigger == 'measurement':
+        # Its periods are the sensor's /clock: only the outage made is one.
+        assert trips == 1
+    else:
+        # On the wall clock a loaded machine may delay the sensor past three periods more
+        # than once; the exact count per outage is the in-process test's.
+        assert trips >= 1
 
 
 def test_non_finite_measurements_and_references_are_ignored(ros):
@@ -199,20 +221,27 @@ def test_non_finite_measurements_and_references_are_ignored(ros):
     # The law answers each valid measurement; the watchdog stays out of the way.
     ros.start('controller', {'law': 'pid', 'trigger': 'measurement', 'watchdog_periods': 1000})
 
+    periods = itertools.count(1)
+
     def answer(position):
         answered = len(observer.commands)
-        state_pub.publish(JointState(name=['pm_muscle'], position=[position]))
+        state_pub.publish(sensor_state(position, next(periods)))
         ros.spin_until(lambda: len(observer.commands) > answered, message='an answer')
 
     # Until the controller uses our reference, its readers may not know our writers yet.
     ros.spin_until(lambda: node.count_subscribers('muscle_state') > 0
+                   and node.count_subscribers('reference') > 0
+                   and node.count_publishers('tracked_reference') > 0
                    and observer.count_publishers('valve_voltage') > 0, message='discovery')
+    # Bounded: a controller that never takes the reference must fail here, not loop forever.
+    deadline = time.monotonic() + 30.0
     while not tracked or tracked[-1] != 0.012:
+        assert time.monotonic() < deadline, f'the reference was never tracked: {tracked[-5:]}'
         reference_pub.publish(Float64(data=0.012))
         answer(0.01)
     for k in range(100):
         reference_pub.publish(Float64(data=math.inf if k % 3 == 0 else 0.01))
-        state_pub.publish(JointState(name=['pm_muscle'], position=[math.nan]))
+        state_pub.publish(sensor_state(math.nan, next(periods)))
         answer(0.01)
     assert all(math.isfinite(u) for u in observer.commands)
     assert all(math.isfinite(r) for r in tracked) and tracked[-1] == 0.01
@@ -347,21 +376,24 @@ def test_a_non_finite_law_vents_reports_and_starts_again(ros, tmp_path):
     ros.spin_until(lambda: node.count_subscribers('muscle_state') > 0
                    and observer.count_publishers('valve_voltage') > 0, message='discovery')
     status = 'pm_muscle_controller: control'
-    for _ in range(1500):
+    for period in range(1, 1501):
         answered = len(observer.commands)
-        state_pub.publish(JointState(name=['pm_muscle'], position=[0.002]))
+        state_pub.publish(sensor_state(0.002, period))
         ros.spin_until(lambda: len(observer.commands) > answered, message='an answer')
     assert all(math.isfinite(u) for u in observer.commands)
     assert 0.0 in observer.commands[100:] and max(observer.commands) == 10.0
     ros.spin_until(lambda: status in observer.diagnostics
                    and int(observer.value(status, 'law_faults')) >= 1,
                    message='the fault counted')
+    # It starts again after each fault: commands after the first vent move off 0 V.
+    first_vent = observer.commands.index(0.0, 100)
+    assert any(u > 0.0 for u in observer.commands[first_vent:])
     # An absurd measurement is refused at the door, as a non-finite one is.  (Until its first
     # measurement the controller vents on its timer, so an answer of the loop above may still
     # be on its way: let it arrive before counting.)
     ros.spin_for(1.0)
     before = len(observer.commands)
-    state_pub.publish(JointState(name=['pm_muscle'], position=[1e300]))
+    state_pub.publish(sensor_state(1e300, 1501))
     ros.spin_until(lambda: status in observer.diagnostics
                    and observer.value(status, 'invalid_measurements') == '1',
                    message='the absurd measurement counted')
@@ -444,8 +476,8 @@ def in_process_controller(ros, **parameters):
 
 def integrated(node, updates):
     """Return the output of the node's law built afresh after ``updates`` on a 10 mm error."""
-    from pm_muscle_control.ros.controller_node import _LAW_PARAMETERS, build_law
-    law = build_law(node._values(_LAW_PARAMETERS), node._period)
+    from pm_muscle_control.ros.controller_parameters import build_law, LAW_PARAMETERS
+    law = build_law(node._values(LAW_PARAMETERS), node._period)
     for _ in range(updates):
         output = law.update(0.01, 0.0)
     return output
@@ -486,6 +518,11 @@ def test_periods_without_a_measurement_hold_its_input_or_restart_the_law(ros):
     node._on_state(joint_state(9 * 10_000_000, 0.0))
     step = integrated(node, 3) - integrated(node, 2)
     assert node._output == pytest.approx(before + step, rel=1e-9)
+    # Exactly the watchdog's three skipped is already as long a gap: a restart, not a hold.
+    before = node._output
+    node._on_state(joint_state(13 * 10_000_000, 0.0))
+    assert node._counts['skipped_periods'] == 8
+    assert node._output == pytest.approx(before, rel=1e-12)
 
 
 def test_time_back_at_zero_restarts_the_reference_with_a_warning(ros):
@@ -527,3 +564,104 @@ def test_an_unstable_or_ill_conditioned_controller_file_is_warned_about(ros, tmp
     from pm_muscle_control.core import siso
     assert controller_warnings(siso.transfer_function(*paper.HINF_CONTROLLER, 0.0, 'eq. 14')) \
         == []                                         # the paper's law is no cause for either
+
+
+def test_the_measurement_limit_is_a_metre_either_way_and_counted_exactly(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **INTEGRATOR)
+    for period, position in enumerate((1.0, -1.0, 1.0 + 1e-9, -1.0 - 1e-9, math.inf, 0.5)):
+        node._on_state(joint_state(period * 10_000_000, position))
+    assert node._counts['invalid_measurements'] == 3
+    assert node._counts['ticks'] == 3 and node._measurement == 0.5
+    # Not one position (two joints, or none): which one is the muscle's is unknown.
+    for period, positions in enumerate(([0.01, 0.02], []), start=6):
+        message = JointState(name=['a', 'b'][:len(positions)], position=positions)
+        message.header.stamp.sec, message.header.stamp.nanosec = 0, period * 10_000_000
+        node._on_state(serialize_message(message))
+    assert node._counts['invalid_measurements'] == 5 and node._measurement == 0.5
+
+
+class StubLaw:
+    """A law whose next outputs are given; it records what was asked of it."""
+
+    def __init__(self, outputs):
+        self.outputs, self.calls = list(outputs), []
+        self.finite, self.saturated = True, False
+
+    def update(self, reference, measurement):
+        self.calls.append('update')
+        output = self.outputs.pop(0)
+        self.finite = math.isfinite(output)
+        return output
+
+    def reset(self):
+        self.calls.append('reset')
+        self.finite = True
+
+    def initialize(self, output, reference, measurement):
+        self.calls.append(('initialize', output))
+
+
+def test_a_law_that_goes_non_finite_vents_is_reset_once_and_starts_again(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **INTEGRATOR)
+    published = []
+    node._command_pub.publish = lambda data: published.append(node._output)
+    node._law = StubLaw([1.0, math.nan, 2.0, 3.0])
+    for period in range(4):
+        node._on_state(joint_state(period * 10_000_000, 0.0))
+    assert published == [1.0, 0.0, 2.0, 3.0]           # the NaN vented, then it went on
+    assert node._law.calls == ['update', 'update', 'reset', 'update', 'update']
+    assert node._counts['law_faults'] == 1 and node._faults_in_period == 1
+    assert node._status()[0] == DiagnosticStatus.ERROR
+    node._faults_in_period = 0                           # the next diagnostics period: fine
+    assert node._status()[0] == DiagnosticStatus.OK
+
+
+def test_a_watchdog_trip_is_counted_once_per_outage(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **{'reference.mode': 'step', 'watchdog_periods': 3})
+    published = []
+    node._command_pub.publish = lambda data: published.append(node._output)
+    for outage in range(2):
+        node._on_state(joint_state(0, 0.0))
+        node._tick()                                     # controls
+        for _ in range(10):                              # ten periods without a measurement
+            node._tick()
+        assert node._counts[diagnostics.WATCHDOG_TRIPS] == outage + 1
+        assert published[-8:] == [0.0] * 8               # vented from the third on
+    assert node._counts[diagnostics.WATCHDOG_TRIPS] == 2
+
+
+def test_reactivation_continues_from_the_vented_valve_without_a_jump(ros):
+    from helpers import joint_state
+    node = in_process_controller(ros, **dict(INTEGRATOR, **{'pid.kp': 200.0}))
+    for period in range(50):
+        node._on_state(joint_state(period * 10_000_000, 0.0))
+    assert node._output > 2.0                            # 200 V/m x 10 mm and the integral
+    node.trigger_deactivate()
+    assert node._output == 0.0                           # vented
+    node.trigger_activate()
+    node._on_state(joint_state(50 * 10_000_000, 0.0))
+    assert node._output == pytest.approx(0.0, abs=1e-12)     # bumpless: from the vented 0 V
+    node._on_state(joint_state(51 * 10_000_000, 0.0))
+    assert 0.0 < node._output < 0.01                     # and on from there by one period
+
+
+def test_unstamped_measurements_are_timed_by_their_arrival(ros):
+    # A DAQ that leaves the header empty: the node clock at arrival times the periods.
+    from helpers import joint_state
+
+    class Clock:
+        ns = 0
+
+        def now(self):
+            return type('Now', (), {'nanoseconds': Clock.ns})()
+    node = in_process_controller(ros, **INTEGRATOR)
+    node.get_clock = Clock
+    for arrival in (0, 4, 10, 11, 20, 40):          # ms: 4 and 11 fall in periods that ran
+        Clock.ns = arrival * 1_000_000
+        node._on_state(joint_state(0, 0.0))
+    assert node._counts['unstamped_measurements'] == 6
+    assert node._counts['ticks'] == 4 and node._counts['dropped_measurements'] == 2
+    assert node._counts['skipped_periods'] == 1      # nothing arrived at 30 ms

@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -200,6 +201,38 @@ def test_a_fractional_delay_holds_the_previous_command_for_its_steps():
     reference.advance(0.0, 0.004)
     reference.advance(10.0, 0.006)
     assert plant.state.pressure == pytest.approx(reference.state.pressure, rel=1e-12)
+
+
+@pytest.mark.parametrize('delay_s, held_s', [(0.0045, 0.005), (0.0005, 0.001), (0.0024, 0.002),
+                                             (0.0026, 0.003), (0.0095, 0.01)])
+def test_a_delay_of_a_fraction_of_a_step_acts_from_the_nearest_step_and_ends(delay_s, held_s):
+    # At 1 kHz: a tie (x.5 steps) goes to the later step; a delay of 4.5 steps once never
+    # ended (the loop took chunks of zero steps).  Run with a deadline: a hang is a failure.
+    outcome = []
+
+    def run():
+        plant = plant_with(transport_delay=delay_s)
+        plant.advance(10.0, TS)
+        outcome.append(plant.state)
+    worker = threading.Thread(target=run, daemon=True)
+    worker.start()
+    worker.join(timeout=10.0)
+    assert outcome, f'a delay of {delay_s} s never ended'
+    reference = plant_with()
+    reference.advance(0.0, held_s)
+    if held_s < TS:
+        reference.advance(10.0, TS - held_s)
+    assert outcome[0].pressure == pytest.approx(reference.state.pressure, rel=1e-12)
+    if held_s < TS:
+        assert outcome[0].valve_command == 10.0 and not outcome[0].in_transit
+
+
+def test_the_supply_droop_at_full_fill_flow_is_its_size():
+    # From deflated at 10 V the fill orifice is fully open and choked: the flow is the
+    # orifice's largest at this supply, and the inlet drops by exactly the droop.
+    plant = plant_with(supply_droop=1.0e5)
+    plant.advance(10.0, 0.001)                   # one integration step
+    assert plant.state.supply_drop == pytest.approx(1.0e5, rel=1e-12)
 
 
 def test_realistic_model_converges_when_the_step_is_halved():

@@ -77,8 +77,11 @@ def test_nrmse_and_simulate():
     truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
     u, y = synthetic(truth, noise=0.0)
     result = fit_pem(u, y, TS)
-    assert nrmse_fit(y, simulated_output(result, u, y0=y[0])) > 99.9
+    # Noise-free: the fitted model simulates the record itself.
+    assert nrmse_fit(y, simulated_output(result, u, y0=y[0])) == pytest.approx(100.0, abs=1e-9)
     assert nrmse_fit(y, np.full_like(y, y.mean())) == pytest.approx(0.0)
+    # An offset of a tenth of the output's spread: 100·(1 − ‖0.1σ‖/‖y − ȳ‖) = 90 %.
+    assert nrmse_fit(y, y + 0.1 * np.std(y)) == pytest.approx(90.0, abs=1e-9)
 
 
 @pytest.mark.parametrize('u, y, message', [

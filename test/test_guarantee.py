@@ -1,5 +1,6 @@
 """The gap-metric guarantee of the sweep: shaped ν-gaps, margins, the guaranteed ball."""
 
+import math
 
 import control
 import pytest
@@ -64,3 +65,23 @@ def test_friction_breaks_the_linear_guarantee_at_heavy_load_and_high_pressure():
     ideal = sweep.run_point('hinf', 15.0, 6.5, test, effects.IDEAL)
     assert rig.status == sweep.UNSTABLE and rig.hunting >= sweep.OSCILLATION_LIMIT_M
     assert ideal.status == sweep.STABLE and ideal.hunting < 0.5 * rig.hunting
+
+
+def test_the_guarantee_is_strict_at_its_edge_and_an_unfitted_point_is_never_inside():
+    nominal = control.tf([paper.TABLE_1[4.0, 4.5][0]], [1.0, paper.TABLE_1[4.0, 4.5][1]])
+    models = [[paper.TABLE_1[2.0, 5.5], None]]
+    gaps = guarantee.nu_gaps(models, nominal)
+    assert gaps[0, 1] == 1.0                     # nothing fitted there: the largest ν-gap
+    edge = float(gaps[0, 0])
+    _, _, at = guarantee.guarantee(models, nominal, {'law': edge})
+    _, _, beyond = guarantee.guarantee(models, nominal, {'law': math.nextafter(edge, 2.0)})
+    assert not at['law'][0, 0] and beyond['law'][0, 0]      # δν < b, strictly
+    _, _, everything = guarantee.guarantee(models, nominal, {'law': 0.999999})
+    assert not everything['law'][0, 1]
+    # The same on the shaped plants, the second condition: strict at its own edge.
+    shaped = guarantee.nu_gaps(models, nominal, paper.W1)
+    shaped_edge = float(shaped[0, 0])
+    for margin, inside in ((shaped_edge, False), (math.nextafter(shaped_edge, 2.0), True)):
+        _, _, by_shape = guarantee.guarantee(models, nominal, {'law': 0.0}, paper.W1,
+                                             {'law': margin})
+        assert by_shape['law'][0, 0] == inside and not by_shape['law'][0, 1]

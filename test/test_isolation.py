@@ -64,12 +64,13 @@ def test_a_session_restores_the_environment_it_isolated(monkeypatch):
 
 def test_the_users_domain_is_respected(monkeypatch):
     from pm_muscle_ident.runtime.session import domain_for_run
-    monkeypatch.setenv('ROS_DOMAIN_ID', '7')
-    claim = domain_for_run()
-    assert claim.domain_id == 7
-    monkeypatch.setenv('ROS_DOMAIN_ID', 'seven')
-    with pytest.raises(ValueError, match='ROS_DOMAIN_ID must be an integer'):
-        domain_for_run()
+    for text, domain in (('7', 7), ('0', 0), ('232', 232), (' 12 ', 12)):
+        monkeypatch.setenv('ROS_DOMAIN_ID', text)
+        assert domain_for_run().domain_id == domain
+    for text in ('seven', '233', '-1', '1.5'):
+        monkeypatch.setenv('ROS_DOMAIN_ID', text)
+        with pytest.raises(ValueError, match='ROS_DOMAIN_ID must be an integer in 0-232'):
+            domain_for_run()
 
 
 def test_a_domain_with_another_system_on_it_is_skipped(tmp_path, monkeypatch):
@@ -78,6 +79,8 @@ def test_a_domain_with_another_system_on_it_is_skipped(tmp_path, monkeypatch):
     monkeypatch.setattr(isolation, 'LOCK_DIRECTORY', str(tmp_path))
     monkeypatch.setattr(isolation, 'DOMAIN_IDS', range(201, 203))
     monkeypatch.delenv('ROS_DOMAIN_ID')
+    # The candidates in their order, 201 first, every time: the busy one is always met.
+    monkeypatch.setattr(isolation.random.Random, 'shuffle', lambda self, items: None)
     # Someone else's ROS system on 201 (loopback discovery, as every process here).
     context = rclpy.Context()
     rclpy.init(args=[], context=context, domain_id=201)

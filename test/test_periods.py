@@ -48,6 +48,13 @@ def test_a_stamp_more_than_a_period_back_restarts_the_numbering():
         [False, True, True]
 
 
+def test_a_stamp_back_by_just_over_a_period_is_a_jump():
+    periods = StampedPeriods(PERIOD)
+    admitted(periods, [0, PERIOD, 2 * PERIOD, 3 * PERIOD])
+    back = periods.admit(2 * PERIOD - 1)         # a period and a nanosecond back
+    assert back.run and back.jumped_back_ns == PERIOD + 1
+
+
 def test_a_stamp_back_by_less_than_a_period_is_dropped_not_a_jump():
     periods = StampedPeriods(PERIOD)
     admitted(periods, [0, PERIOD, 2 * PERIOD])

@@ -1,6 +1,7 @@
 """The compiled plant steps (_plant_steps.c) against their Python reference."""
 
 import dataclasses
+import inspect
 
 import numpy as np
 import pytest
@@ -71,3 +72,41 @@ def test_the_compiled_steps_refuse_what_does_not_fit():
         run_steps(constants, ((5.0,),), 1e-3, *state, [0.0] * 4, [False] * 4)
     with pytest.raises(TypeError, match='must be a sequence'):
         run_steps(constants, 5, 1e-3, *state, [0.0] * 4, [False] * 4)
+
+
+def _counting_reference():
+    """Return (the Python steps with a count of reverse flows, the count's one-item list)."""
+    source = inspect.getsource(plant_module._python_run_steps)
+    branch = '                if upstream < downstream:\n'
+    assert branch in source
+    namespace = dict(vars(plant_module), REVERSED=[0])
+    exec(source.replace(branch, branch + '                    REVERSED[0] += 1\n'), namespace)
+    return namespace['_python_run_steps'], namespace['REVERSED']
+
+
+def _filling_then_a_lower_supply(core, run_steps=None):
+    """Fill at 7 bar with a large droop, then drop the supply to 1.5 bar while still filling.
+
+    The inlet then sits below the muscle for a while (the droop of the fill before): the
+    fill orifice's flow reverses.  Returns every period's state.
+    """
+    rig = dataclasses.replace(effects.IDEAL, supply_droop=2e5)
+    states = []
+    plant = MusclePlant(PlantParameters(supply_pressure=units.bar_to_pa(7.0), effects=rig),
+                        core=core)
+    for bar, periods in ((7.0, 30), (1.5, 50), (7.0, 20)):
+        plant.params = PlantParameters(supply_pressure=units.bar_to_pa(bar), effects=rig)
+        if run_steps is not None:
+            plant._run_steps = run_steps
+        for voltage in [10.0] * periods + [0.0] * 5:
+            s = plant.advance(voltage, 0.01)
+            states.append((s.contraction, s.velocity, s.pressure, s.supply_drop))
+    return states
+
+
+def test_the_compiled_steps_reverse_the_flow_as_the_reference_does():
+    counting, reversed_flows = _counting_reference()
+    reference = _filling_then_a_lower_supply('python', counting)
+    assert reversed_flows[0] > 0                     # the scenario reaches reverse flow
+    assert _filling_then_a_lower_supply('compiled') == reference
+    assert _filling_then_a_lower_supply('python') == reference

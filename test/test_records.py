@@ -11,8 +11,8 @@ import pytest
 
 from helpers import float64, fluid_pressure, joint_state, lab_bag, PERIOD_NS, write_bag
 from pm_muscle_ident.files.bags import BagError
-from pm_muscle_ident.files.records import (check_stamps_in_order, closed_loop_data,
-                                           identification_data)
+from pm_muscle_ident.files.records import (align_on_grid, check_stamps_in_order,
+                                           closed_loop_data, identification_data)
 from pm_muscle_ident.reproduction.pipeline import fit_bags
 
 
@@ -93,8 +93,78 @@ def test_a_record_too_broken_is_refused_with_the_reason(tmp_path, lab_record):
     many = np.arange(100, 100 + 800, 1)              # 8 s without measurements
     with pytest.raises(BagError, match='too broken to fit.*longest gap 8010 ms'):
         identification_data(lab_bag(tmp_path / 'gap', u, y, drop=many))
-    with pytest.raises(BagError, match='jitter'):
-        identification_data(lab_bag(tmp_path / 'jitter', u, y, jitter_ns=4_000_000))
+    with pytest.raises(BagError, match=r'the stamps jitter by \d+\.\d+ ms \(p99\), more than '
+                                       r'0\.35 of the 0\.01 s period'):
+        identification_data(lab_bag(tmp_path / 'spread', u, y, jitter_ns=4_000_000))
+
+
+GRID = 10_000_000
+RECORD = 2000
+
+
+def grid_stamps():
+    return 1_700_000_000_000_000_000 + np.arange(RECORD, dtype=np.int64) * GRID
+
+
+def test_the_longest_gap_is_bridged_up_to_a_tenth_of_a_second_and_no_more():
+    values = np.arange(RECORD, dtype=float)
+    for missing, accepted in ((9, True), (10, False)):      # a gap of 100 ms, then of 110 ms
+        keep = np.ones(RECORD, dtype=bool)
+        keep[500:500 + missing] = False
+        if accepted:
+            _, filled, timing = align_on_grid('bag', grid_stamps()[keep], values[keep], 0.01)
+            assert timing.longest_gap_s == pytest.approx(0.1)
+            assert timing.bridged == missing and np.allclose(filled, values)   # linear
+        else:
+            with pytest.raises(BagError, match=r'1 samples? of|longest gap 110 ms') as refused:
+                align_on_grid('bag', grid_stamps()[keep], values[keep], 0.01)
+            assert 'longest gap 110 ms (at most 5% and 100 ms are bridged)' in str(refused.value)
+
+
+def test_up_to_five_percent_missing_is_bridged_and_no_more():
+    for missing, accepted in ((100, True), (101, False)):   # of 2000 grid instants
+        keep = np.ones(RECORD, dtype=bool)
+        keep[np.arange(10, 10 + 3 * missing, 3)] = False    # isolated: no gap over 30 ms
+        stamps, values = grid_stamps()[keep], np.zeros(keep.sum())
+        if accepted:
+            assert align_on_grid('bag', stamps, values, 0.01)[2].bridged == 100
+        else:
+            with pytest.raises(BagError, match='101 of 2000 measurements missing'):
+                align_on_grid('bag', stamps, values, 0.01)
+
+
+@pytest.mark.parametrize('sample_time', [0.01, 0.02])
+def test_a_jitter_of_up_to_035_periods_is_accepted_and_no_more(sample_time):
+    # 5 % of the stamps off their grid instant: their offset is the p99, in periods.
+    period = int(sample_time * 1e9)
+    stamps = 1_000_000_000 + np.arange(RECORD, dtype=np.int64) * period
+    off = np.arange(0, RECORD, 20)
+    for fraction, accepted in ((0.35, True), (0.351, False)):
+        jittered = stamps.copy()
+        jittered[off] += int(round(fraction * period))
+        if accepted:
+            timing = align_on_grid('bag', jittered, np.zeros(RECORD), sample_time)[2]
+            assert timing.jitter_p99_s == pytest.approx(0.35 * sample_time)
+        else:
+            with pytest.raises(BagError, match='more than 0.35 of the'):
+                align_on_grid('bag', jittered, np.zeros(RECORD), sample_time)
+
+
+def test_the_grid_is_phased_by_the_median_offset_not_the_first_stamp():
+    stamps = grid_stamps() + 3_000_000                     # every stamp 3 ms after the grid
+    stamps[0] += 2_000_000                                 # the first 5 ms: its own jitter
+    grid, _, timing = align_on_grid('bag', stamps, np.zeros(RECORD), 0.01)
+    assert grid[0] == pytest.approx((grid_stamps()[0] + 3_000_000) / 1e9, abs=1e-6)
+    assert np.allclose(np.diff(grid), 0.01, atol=1e-6) and timing.jitter_p99_s < 1e-6
+
+
+def test_a_second_sample_at_one_grid_instant_is_dropped_and_counted():
+    stamps = np.concatenate([grid_stamps(), grid_stamps()[[7, 8, 400]] + 1_000_000])
+    values = np.concatenate([np.arange(RECORD, dtype=float), [-1.0, -2.0, -3.0]])
+    order = np.argsort(stamps, kind='stable')
+    _, filled, timing = align_on_grid('bag', stamps[order], values[order], 0.01)
+    assert timing.duplicates == 3 and timing.bridged == 0
+    assert np.array_equal(filled, np.arange(RECORD, dtype=float))    # the first one kept
 
 
 def write_loop_bag(path, samples=50, skip=None, drop_commands=False):

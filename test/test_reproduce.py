@@ -120,6 +120,7 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     assert b_max['faster'] < b_max['paper'] < b_max['slower']   # a faster loop, less margin
     for name in weights['variants']:
         load_controller_file(str(folder / f'controller_w1_{name}.yaml'))
+    check_the_tally_and_the_targets(reproduction, report)
     for heading in ('## Identification (Table 1)', '## Gap metric', '## Loop-shaping design',
                     '## Closed-loop experiments', '## Robustness beyond the paper',
                     '## Stages', '## The simulated rig', '## The weight W1'):
@@ -137,6 +138,27 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     output = third.communicate(timeout=300)[0]
     assert third.returncode == 0, output
     assert output.count('done earlier') == len(STAGES) - 1
+
+
+def check_the_tally_and_the_targets(reproduction, report):
+    """Check the report's H∞-against-PID tally and its targets table against their data."""
+    from pm_muscle_ident.reproduction import paper_sections, report as report_module
+    rms, data = report_module.collect_rms(reproduction)
+    wins = comparisons = 0
+    for laws in rms.values():
+        for label, pid in laws['pid'].items():
+            for law in ('hinf', 'designed'):
+                for value, pid_value in zip(laws[law][label], pid):     # whole, settled
+                    comparisons += 1
+                    wins += value < pid_value
+    assert f'has the lower RMS in {wins} of {comparisons} comparisons' in report
+    assert (', as in Tables 3–5.' in report) == (wins == comparisons)
+    models = load_models_file(reproduction.models_path)[0]
+    targets = paper_sections.rig_evaluation(models, reproduction.cases(), rms, data).targets()
+    table = report.split("## The realistic rig's targets, from this run", 1)[1]
+    rows = [line for line in table.split('\n## ', 1)[0].splitlines()
+            if line.startswith('| ') and not line.startswith('| target')]
+    assert rows == [f'| {t.target} | {t.value} |' for t in targets]
 
 
 def test_reproduce_refuses_a_foreign_folder_and_a_profile_change(tmp_path, ros_domain):

@@ -89,3 +89,81 @@ def test_the_gain_probe_runs_every_law_at_every_factor():
     assert probe['hinf'][0][1] == sweep.run_point('hinf', 4.0, 4.5, test)
     # A higher gain makes the H∞ law hunt harder, by more than the noise's spread.
     assert probe['hinf'][1][1].hunting > 1.3 * probe['hinf'][0][1].hunting
+
+
+def _record(y, test):
+    t = np.arange(test.samples) * TS
+    return LoopRecord(t, np.full(test.samples, 0.02), y, np.full(test.samples, 5.0))
+
+
+def test_the_criterions_amplitude_is_judged_at_its_value_detrended_and_stays_unstable():
+    test = sweep.SweepTest(samples=4000, period_s=20.0)
+    t = np.arange(test.samples) * TS
+    # Peak to peak 1 in every steady window (the last 3 s of each 10 s half-period), and
+    # symmetric in it, so that its linear trend is nothing and the detrended swing is exact.
+    phase = np.arange(test.samples) % 1000
+    alternate = np.where((phase >= 775) & (phase < 925), 0.5, -0.5)
+
+    def with_hunting(peak_to_peak):
+        return _record(0.02 + peak_to_peak * alternate, test)
+    limit = 1.5e-3                       # the module docstring's criterion
+    assert sweep.assess(with_hunting(0.999 * limit), test)[0] == sweep.STABLE
+    assert sweep.assess(with_hunting(1.001 * limit), test)[0] == sweep.UNSTABLE
+    assert sweep.hunting(with_hunting(0.999 * limit), test) == pytest.approx(0.999 * limit,
+                                                                             rel=1e-9)
+    # A loop creeping 3 mm over every window hunts by nothing once the trend is taken out.
+    creeping = _record(0.02 + 1e-3 * (np.mod(t, 10.0) - 8.5), test)
+    status, amplitude = sweep.assess(creeping, test)
+    assert status == sweep.STABLE and amplitude < 1e-9
+    # One window over the limit makes the point unstable, whatever the windows after it do.
+    once = 0.02 + np.where((t >= 17.0) & (t < 20.0), 2 * limit, 0.0) * alternate
+    assert sweep.assess(_record(once, test), test)[0] == sweep.UNSTABLE
+    # The hunting reported is the largest window's, not the last one's.
+    assert sweep.hunting(_record(once, test), test) == pytest.approx(2 * limit, rel=1e-9)
+    offset = 0.02 + np.where((t >= 17.0) & (t < 20.0), 2 * sweep.OFFSET_LIMIT_M, 0.0)
+    assert sweep.assess(_record(offset, test), test)[0] == sweep.UNSTABLE
+
+
+def _offset_window(test, offset, saturated_fraction, hunting_first=False):
+    # A steady record ``offset`` off in a steady window, its valve at the limit for
+    # ``saturated_fraction`` of it: the first window (17–20 s), or the second (27–30 s)
+    # after a first that hunts 3 mm.
+    t = np.arange(test.samples) * TS
+    window = (t >= 27.0) & (t < 30.0) if hunting_first else (t >= 17.0) & (t < 20.0)
+    y = 0.02 + np.where(window, offset, 0.0)
+    voltage = np.full(test.samples, 5.0)
+    voltage[np.flatnonzero(window)[:int(round(saturated_fraction * window.sum()))]] = 10.0
+    if hunting_first:
+        phase = np.arange(test.samples) % 1000
+        hunting = np.where((phase >= 775) & (phase < 925), 0.5, -0.5)
+        y = y + np.where((t >= 17.0) & (t < 20.0), 3e-3 * hunting, 0.0)
+    return LoopRecord(t, np.full(test.samples, 0.02), y, voltage)
+
+
+def test_the_offset_limit_is_3_mm_and_a_saturated_valve_makes_it_out_of_reach():
+    test = sweep.SweepTest(samples=4000, period_s=20.0)
+    assert sweep.classify(_offset_window(test, 0.999 * 3e-3, 0.0), test) == sweep.STABLE
+    assert sweep.classify(_offset_window(test, 1.001 * 3e-3, 0.0), test) == sweep.UNSTABLE
+    # Out of reach only when the valve sat at a limit for 90 % of the window or more.
+    assert sweep.classify(_offset_window(test, 5e-3, 0.91), test) == sweep.OUT_OF_REACH
+    assert sweep.classify(_offset_window(test, 5e-3, 0.89), test) == sweep.UNSTABLE
+
+
+def test_an_unstable_window_is_not_undone_by_an_out_of_reach_one_after_it():
+    test = sweep.SweepTest(samples=4000, period_s=20.0)
+    record = _offset_window(test, 5e-3, 1.0, hunting_first=True)
+    assert sweep.classify(record, test) == sweep.UNSTABLE
+
+
+@pytest.mark.parametrize('identified, expected', [
+    ((0.14, 0.31), (0.14, 0.31)), ((-0.01, 0.31), None), ((0.0, 0.31), None),
+    ((0.14, math.nan), None), (ValueError('the muscle does not move'), None)])
+def test_a_point_whose_fit_is_not_a_plant_has_no_local_model(monkeypatch, identified, expected):
+    # A gain that is not positive (a load the muscle cannot lift), a NaN or a failed fit: no
+    # model, so the point gets the largest ν-gap, never a made-up one.
+    def identify(params):
+        if isinstance(identified, Exception):
+            raise identified
+        return identified
+    monkeypatch.setattr(sweep.calibration, 'identify', identify)
+    assert sweep.local_model(4.0, 5.0) == expected

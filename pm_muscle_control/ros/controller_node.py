@@ -36,121 +36,21 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
 
-from pm_muscle_control.core import laws
 from pm_muscle_control.core.periods import StampedPeriods
-from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.core.watchdog import Watchdog
-from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_control.ros import realtime
+from pm_muscle_control.ros.controller_parameters import (build_law, build_reference,
+                                                         LAW_PARAMETERS, PARAMETERS,
+                                                         REFERENCE_PARAMETERS)
 from pm_muscle_sim.interface.stamps import NS_PER_S, serialized_stamp_ns
 from pm_muscle_sim.ros import diagnostics, topics
 from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
-from pm_muscle_sim.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_sim.ros.parameters import check_finite, declare_parameters
 from pm_muscle_sim.ros.serialized import PatchedMessage, read_joint_state
 
 NODE_NAME = 'pm_muscle_controller'
-_KP, _KI, _KD = laws.paper_pid_gains()
-LAW = 'law'
-REFERENCE = 'reference'
 MAX_MEASUREMENT_M = 1.0
 """A contraction beyond a metre either way is a sensor fault, not a measurement."""
-
-PARAMETERS = (
-    ParameterSpec('law', 'hinf', "control law: 'hinf' (paper eq. 14), 'pid' or a controller file",
-                  group=LAW),
-    ParameterSpec('rate_hz', 100.0, 'control rate on the node clock', 1.0, 1000.0, 'Hz',
-                  read_only=True),
-    ParameterSpec('trigger', 'timer', "run the law on the 'timer' (rate_hz, node clock) or on "
-                  "each 'measurement' (the timer then only watches for missing ones)",
-                  read_only=True),
-    ParameterSpec('watchdog_periods', 3, 'periods without muscle_state before venting', 1, 1000,
-                  read_only=True),
-    ParameterSpec('output_min_v', 0.0, 'lowest valve command', 0.0, 10.0, 'V', group=LAW),
-    ParameterSpec('output_max_v', 10.0, 'highest valve command', 0.0, 10.0, 'V', group=LAW),
-    ParameterSpec('lti.method', 'tustin', "discretization of an LTI law: 'tustin' or 'zoh'",
-                  group=LAW),
-    ParameterSpec('lti.anti_windup', 'observer', "anti-windup of an LTI law: 'observer' or 'none'",
-                  group=LAW),
-    ParameterSpec('pid.kp', _KP, 'PID proportional gain', 0.0, 1e6, 'V/m', group=LAW),
-    ParameterSpec('pid.ki', _KI, 'PID integral gain', 0.0, 1e6, 'V/(m*s)', group=LAW),
-    ParameterSpec('pid.kd', _KD, 'PID derivative gain', 0.0, 1e6, 'V*s/m', group=LAW),
-    ParameterSpec('pid.derivative_filter_s', 0.01, 'PID derivative filter time constant (0: none)',
-                  0.0, 10.0, 's', group=LAW),
-    ParameterSpec('pid.derivative_on_measurement', False,
-                  'PID derivative of -measurement instead of the error', group=LAW),
-    ParameterSpec('pid.feedforward_v', 0.0, 'PID constant feedforward', 0.0, 10.0, 'V', group=LAW),
-    ParameterSpec('pid.anti_windup', 'back_calculation',
-                  "PID anti-windup: 'none', 'back_calculation' or 'conditional_integration'",
-                  group=LAW),
-    ParameterSpec('reference.mode', 'topic', "reference: 'topic', 'step', 'square' or 'sine'",
-                  group=REFERENCE),
-    ParameterSpec('reference.amplitude_m', 0.01, 'step size, or half the peak-to-peak of a wave',
-                  -0.1, 0.1, 'm', group=REFERENCE),
-    ParameterSpec('reference.offset_m', 0.0, 'reference before the start, or centre of a wave',
-                  0.0, 0.1, 'm', group=REFERENCE),
-    ParameterSpec('reference.period_s', 10.0, 'period of a wave', 0.01, 3600.0, 's',
-                  group=REFERENCE),
-    ParameterSpec('reference.start_s', 0.0, 'start of the step or wave, after the first control '
-                  'period', 0.0, 1e6, 's', group=REFERENCE),
-    ParameterSpec('reference.min_m', REFERENCE_RANGE_M[0], 'lowest reference accepted (topic '
-                  'or wave)', -1.0, 1.0, 'm', group=REFERENCE),
-    ParameterSpec('reference.max_m', REFERENCE_RANGE_M[1], 'highest reference accepted (topic '
-                  'or wave)', -1.0, 1.0, 'm', group=REFERENCE),
-    ParameterSpec('realtime', False, 'run the control loop with a SCHED_FIFO priority and locked '
-                  'memory where the OS permits (a warning where it does not)', read_only=True),
-    ParameterSpec('realtime_priority', 80, 'SCHED_FIFO priority of the control loop (the '
-                  "process's other threads, the middleware's, one below)", 2, 98,
-                  read_only=True),
-    ParameterSpec('autostart', True, 'configure and activate at start-up (false: start '
-                  'unconfigured, disarmed, for a lifecycle manager or ros2 lifecycle set)',
-                  read_only=True),
-)
-"""The controller's parameters, declared from this table."""
-
-_LAW_PARAMETERS = group(PARAMETERS, LAW)
-_REFERENCE_PARAMETERS = group(PARAMETERS, REFERENCE)
-
-
-def build_law(values, sample_time, warn=None):
-    """Return the control law that the parameter ``values`` (a name → value mapping) select.
-
-    ``law`` is ``hinf`` (the paper's eq. 14), ``pid`` (the PID with ``pid.*``, by default the
-    paper's Ziegler–Nichols gains) or the path of a controller file, whose suspicious traits
-    (unstable, ill-conditioned) go to ``warn``.  Raises ValueError with the reason if they do
-    not make a valid law.
-    """
-    pid = {'kp': values['pid.kp'], 'ki': values['pid.ki'], 'kd': values['pid.kd'],
-           'derivative_filter_s': values['pid.derivative_filter_s'],
-           'derivative_on_measurement': values['pid.derivative_on_measurement'],
-           'feedforward': values['pid.feedforward_v'], 'anti_windup': values['pid.anti_windup']}
-    return law_from_spec(values['law'], sample_time, warn=warn,
-                         limits=(values['output_min_v'], values['output_max_v']),
-                         lti_method=values['lti.method'],
-                         lti_anti_windup=values['lti.anti_windup'], pid=pid)
-
-
-def build_reference(values):
-    """Return (the reference generator of ``values`` or None for the topic, the range).
-
-    The range (``reference.min_m``, ``reference.max_m``) bounds every reference: a generated
-    wave must lie inside it (else ValueError), a reference from the topic outside it is held.
-    """
-    mode = values['reference.mode']
-    if mode not in MODES:
-        raise ValueError(f'reference.mode must be one of {MODES}, got {mode!r}')
-    low, high = values['reference.min_m'], values['reference.max_m']
-    if not low < high:
-        raise ValueError(f'reference.min_m must be below reference.max_m, got {low} and {high}')
-    if mode == 'topic':
-        return None, (low, high)
-    generator = ReferenceGenerator(mode, values['reference.amplitude_m'],
-                                   values['reference.offset_m'], values['reference.period_s'],
-                                   values['reference.start_s'])
-    lowest, highest = generator.extremes
-    if not low <= lowest <= highest <= high:
-        raise ValueError(f'the {mode} reference spans {lowest:g} to {highest:g} m, outside '
-                         f'reference.min_m..max_m ({low:g} to {high:g} m)')
-    return generator, (low, high)
 
 
 class ControllerNode(LifecycleNode):
@@ -195,6 +95,7 @@ class ControllerNode(LifecycleNode):
         self._periods = StampedPeriods(self._period_ns)
         self._counts = {'ticks': 0, 'invalid_measurements': 0, 'invalid_references': 0,
                         'dropped_measurements': 0, 'skipped_periods': 0, 'time_jumps': 0,
+                        'unstamped_measurements': 0,
                         diagnostics.WATCHDOG_TRIPS: 0, 'saturated_ticks': 0, 'law_faults': 0}
         self._compute_times = []
         self._tick_periods = []
@@ -224,10 +125,10 @@ class ControllerNode(LifecycleNode):
     def on_configure(self, state):
         """Build the law and the reference from the parameters."""
         try:
-            self._law = build_law(self._values(_LAW_PARAMETERS), self._period,
+            self._law = build_law(self._values(LAW_PARAMETERS), self._period,
                                   warn=self.get_logger().warning)
             self._reference_generator, self._reference_range = build_reference(
-                self._values(_REFERENCE_PARAMETERS))
+                self._values(REFERENCE_PARAMETERS))
         except ValueError as error:
             self._configure_error = str(error)
             self.get_logger().error(f'cannot configure: {error}')
@@ -318,13 +219,13 @@ class ControllerNode(LifecycleNode):
             return SetParametersResult(successful=False, reason=reason)
         proposed = {p.name: p.value for p in params}
         try:
-            if proposed.keys() & set(_LAW_PARAMETERS):
-                values = self._values(_LAW_PARAMETERS, proposed)
+            if proposed.keys() & set(LAW_PARAMETERS):
+                values = self._values(LAW_PARAMETERS, proposed)
                 build_law(values, self._period)
                 # The PID's settings must be valid even while another law runs.
                 build_law(dict(values, law='pid'), self._period)
-            if proposed.keys() & set(_REFERENCE_PARAMETERS):
-                build_reference(self._values(_REFERENCE_PARAMETERS, proposed))
+            if proposed.keys() & set(REFERENCE_PARAMETERS):
+                build_reference(self._values(REFERENCE_PARAMETERS, proposed))
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
@@ -333,17 +234,17 @@ class ControllerNode(LifecycleNode):
         names = {p.name for p in params}
         if self._law is None:
             return                       # unconfigured: configuring reads them
-        if names & set(_LAW_PARAMETERS):
-            law = build_law(self._values(_LAW_PARAMETERS), self._period,
+        if names & set(LAW_PARAMETERS):
+            law = build_law(self._values(LAW_PARAMETERS), self._period,
                             warn=self.get_logger().warning)
             if self._measurement is not None:
                 law.initialize(self._output, self._current_reference(), self._measurement)
             self._law = law
             self.get_logger().info('law now ' + ', '.join(f'{p.name}={p.value}'
                                                           for p in params))
-        if names & set(_REFERENCE_PARAMETERS):
+        if names & set(REFERENCE_PARAMETERS):
             self._reference_generator, self._reference_range = build_reference(
-                self._values(_REFERENCE_PARAMETERS))
+                self._values(REFERENCE_PARAMETERS))
 
     @property
     def watchdog_trips(self):
@@ -368,19 +269,34 @@ class ControllerNode(LifecycleNode):
             return
         held = self._measurement
         self._measurement = reading.position[0]
-        self._measurement_stamp = (reading.sec, reading.nanosec)
-        self._watchdog.feed()
-        if self._measurement_triggered and self._active:
-            self._admit(reading.sec * NS_PER_S + reading.nanosec, held)
+        stamp_ns = reading.sec * NS_PER_S + reading.nanosec
+        if not stamp_ns and self._measurement_triggered:
+            # An unstamped measurement (a DAQ that leaves the header empty) cannot time a
+            # period: it is timed on arrival.  (A timer's periods are the node clock's.)
+            stamp_ns = self.get_clock().now().nanoseconds
+            if not self._counts['unstamped_measurements']:
+                self.get_logger().warning('muscle_state has no header stamp: its periods are '
+                                          'timed by when it arrives')
+            self._counts['unstamped_measurements'] += 1
+        self._measurement_stamp = divmod(stamp_ns, NS_PER_S)
+        if not (self._measurement_triggered and self._active):
+            self._watchdog.feed()
+        else:
+            self._admit(stamp_ns, held)
 
     def _admit(self, stamp_ns, held):
-        """Run the law on a measurement if it is the first of its period (by its stamp)."""
+        """Run the law on a measurement if it is the first of its period (by its stamp).
+
+        Only such a measurement feeds the watchdog: a source whose stamps stop advancing
+        (a frozen clock) vents the valve as a silent one does.
+        """
         admission = self._periods.admit(stamp_ns)
         if admission.jumped_back_ns:
             self._time_jumped_back(admission.jumped_back_ns)
         if not admission.run:
             self._counts['dropped_measurements'] += 1
             return
+        self._watchdog.feed()
         if admission.skipped:
             self._counts['skipped_periods'] += admission.skipped
             if admission.skipped >= self._watchdog.periods:

@@ -48,6 +48,7 @@ TOPICS = {
 CONDITION_KEY = 'pm_muscle/condition'
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 FLUSH_SECONDS = 1.0
+JOURNAL_BUFFER_BYTES = 1 << 20
 _PARTIAL = '.partial'
 
 
@@ -141,7 +142,9 @@ class JournalBagWriter:
         index = {'storage': storage, 'condition': yaml.safe_dump(dict(condition), sort_keys=True),
                  'topics': [self.topics[name] for name in TOPICS]}
         (self._folder / _JOURNAL_INDEX).write_text(yaml.safe_dump(index, sort_keys=False))
-        self._journal = open(self._folder / _JOURNAL, 'wb')
+        # A buffer far larger than a second of record: what reaches the disk, and so what a
+        # kill leaves, is what the flushes below hand over, every recorded second.
+        self._journal = open(self._folder / _JOURNAL, 'wb', buffering=JOURNAL_BUFFER_BYTES)
         self._flushed_at = None
         self.messages = 0
 

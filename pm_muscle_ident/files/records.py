@@ -122,7 +122,7 @@ def align_on_grid(path, times_ns, values, sample_time):
     index, seconds, values = index[first], seconds[first], values[first]
     jitter = np.abs(seconds - index * sample_time)
     jitter_p99 = float(np.percentile(jitter, 99)) if jitter.size else 0.0
-    if jitter_p99 > MAX_JITTER_PERIODS * sample_time:
+    if jitter_p99 > MAX_JITTER_PERIODS * sample_time + 1e-9:      # a ns of rounding spared
         raise BagError(f'{path}: the stamps jitter by {jitter_p99 * 1e3:.2f} ms (p99), more than '
                        f'{MAX_JITTER_PERIODS:g} of the {sample_time:g} s period')
     grid = np.arange(index[-1] + 1)
