@@ -282,7 +282,11 @@ def switch_law(ros, observer, law):
 
 
 def test_switching_the_law_at_run_time_is_bumpless_both_ways(ros):
-    observer = run_loop(ros, 6.0, controller_parameters(law='hinf'))
+    # On the paper's model: on the realistic rig the friction's limit cycle moves the
+    # settled command by more than the 0.5 V below over the thousands of lockstep periods
+    # that a loaded machine lets pass during a parameter call (it failed so, once in a
+    # while); the bumps this test is about are the law's, not the friction's.
+    observer = run_loop(ros, 6.0, controller_parameters(law='hinf'), {'model': 'ideal'})
     # The observer may discover the controller's publisher later than the simulator does.
     ros.spin_until(lambda: len(observer.commands) > 100, message='commands observed')
     to_pid = switch_law(ros, observer, 'pid')
