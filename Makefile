@@ -41,12 +41,8 @@ demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
-bench: $(STAMP) $(EDITABLE) $(VENV)/.bench-installed $(PLANT_STEPS)
+bench: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) benchmarks/run_all.py
-
-$(VENV)/.bench-installed: benchmarks/requirements.txt $(STAMP)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r benchmarks/requirements.txt
-	touch $@
 
 calibrate: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) scripts/calibrate.py

@@ -10,7 +10,7 @@ same fit is timed beside its peers, each identifying b/(s + a) from the identica
   the same tolerances and analytic Jacobian), which its own minimizer replaced before that;
 * the implementation before that (finite-difference Jacobian, the simulated output by
   ``control.forced_response``), rebuilt here from the same residual;
-* SIPPY (``sippy-unipi``, benchmarks/requirements.txt): N4SID of order 1 and its output-error
+* SIPPY (``sippy-unipi``, in requirements.txt): N4SID of order 1 and its output-error
   model OE(1, 1), both on mean-centred data as ours.
 
 Ours and its previous implementations are timed round-robin, seven rounds, so that their
@@ -31,6 +31,7 @@ import scipy.optimize
 
 from pm_muscle_ident.core import fit
 from pm_muscle_ident.core.prbs import prbs
+from pm_muscle_ident.core.predictors import ArmaxErrors
 
 TS = 0.01
 TRUTH = (0.001464, 0.3376)
@@ -64,10 +65,10 @@ def ours(u, y):
 
 def with_minpack(u, y):
     """Fit as fit_pem did before its own minimizer: scipy's MINPACK driver, same tolerances."""
-    def minpack(residuals, jacobian, start, max_evaluations):
+    def minpack(residuals, jacobian, start, max_evaluations, ftol=1e-12):
         solution = scipy.optimize.least_squares(residuals, start, jac=jacobian, method='lm',
                                                 max_nfev=max_evaluations, xtol=1e-12,
-                                                ftol=1e-12)
+                                                ftol=ftol)
         return fit.Minimum(solution.x, solution.fun, solution.nfev)
     with unittest.mock.patch.object(fit, 'levenberg_marquardt', minpack):
         return ours(u, y)
@@ -126,8 +127,8 @@ def previous(u, y):
     """Fit as it was done before: finite differences for the Jacobian, output by dlsim."""
     split = int(round(u.size * 0.7))
     ue, ye = u[:split] - u[:split].mean(), y[:split] - y[:split].mean()
-    arx = fit._arx(ue, ye, 1)
-    errors = fit._PredictionErrors(ue, ye, 1)
+    arx = fit.arx_least_squares(ue, ye, 1)
+    errors = ArmaxErrors(ue, ye, 1, 1, 1)
     solution = scipy.optimize.least_squares(errors.residuals, np.r_[arx[:2], 0.0, arx[2]],
                                             method='lm', xtol=1e-12, ftol=1e-12)
     a1, b1 = solution.x[:2]
@@ -176,12 +177,7 @@ def run():
     base = statistics.median(times['fit_pem (this)'])
     results = [(name, statistics.median(times[name]), found[name], 7) for name, _ in mine]
     for name, identify in (('SIPPY N4SID(1)', sippy('N4SID')), ('SIPPY OE(1, 1)', sippy('OE'))):
-        try:
-            median, estimate = timed(lambda: identify(u, y), 3)
-        except ImportError:
-            rows.append((name, '12,000', 'not installed (pip install -r '
-                         'benchmarks/requirements.txt)', '', '', '', ''))
-            continue
+        median, estimate = timed(lambda: identify(u, y), 3)
         results.append((name, median, estimate, 3))
     for name, median, (b, a), repeats in results:
         if name == 'fit_pem (this)':

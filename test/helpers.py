@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 from rclpy.serialization import serialize_message
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 import yaml
@@ -71,15 +71,19 @@ def float64(value):
     return serialize_message(Float64(data=float(value)))
 
 
-def write_bag(path, records, condition=None, namespace='', storage='mcap', types=None):
+def write_bag(path, records, condition=None, namespace='', storage='mcap', types=None,
+              compressed=False):
     """Write ``records`` [(topic, stamp [ns], serialized message)] as a rosbag2 bag at ``path``.
 
     A topic's type is the package's (:data:`~pm_muscle_ident.files.bags.TOPICS`) unless
     ``types`` names it; relative names are stored fully qualified in ``namespace``.
-    Returns ``path``.
+    ``compressed`` compresses an MCAP bag's chunks with zstd, as ``ros2 bag record -s mcap``
+    does by default.  Returns ``path``.
     """
     types = {**TOPICS, **(types or {})}
     writer = Writer(path, version=9, storage_plugin=StoragePlugin[storage.upper()])
+    if compressed:
+        writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
     if condition is not None:
         writer.set_custom_data(CONDITION_KEY, yaml.safe_dump(dict(condition)))
     writer.open()
@@ -94,13 +98,15 @@ def write_bag(path, records, condition=None, namespace='', storage='mcap', types
 
 
 def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), position='state',
-            extra=False, command='valve_voltage', seed=0, header_shift_ns=None):
+            extra=False, command='valve_voltage', seed=0, header_shift_ns=None,
+            compressed=False):
     """Write ``u`` [V] and ``y`` [m] as a lab's bag: a measurement every period, then the command.
 
     Wall-clock stamps, as a real rig's; ``jitter_ns`` spreads them, ``drop`` leaves out those
     measurements, ``position`` names a std_msgs/Float64 topic to carry the contraction instead
     of ``muscle_state``, ``extra`` adds /tf and /rosout, ``command`` names the command topic;
-    ``header_shift_ns`` (one per sample) moves the header stamps away from the receive times.
+    ``header_shift_ns`` (one per sample) moves the header stamps away from the receive times;
+    ``compressed`` is :func:`write_bag`'s.
     """
     rng = np.random.default_rng(seed)
     start = 1_700_000_000 * 1_000_000_000        # wall-clock stamps, as a real rig's
@@ -126,7 +132,8 @@ def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), posi
                 stamp=TYPESTORE.types['builtin_interfaces/msg/Time'](sec=0, nanosec=0),
                 level=20, name='daq', msg='started', file='', function='', line=0),
             'rcl_interfaces/msg/Log')))
-    return write_bag(path, records, namespace=namespace, storage=storage, types=types)
+    return write_bag(path, records, namespace=namespace, storage=storage, types=types,
+                     compressed=compressed)
 
 
 def hold(plant, voltage, seconds, period=0.01):

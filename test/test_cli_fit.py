@@ -8,6 +8,7 @@ import subprocess
 import control
 import numpy as np
 import pytest
+import scipy.signal
 
 from helpers import float64, joint_state, lab_bag, PERIOD_NS, PM_MUSCLE, pm_muscle, write_bag
 from pm_muscle_ident.core.prbs import prbs
@@ -143,3 +144,97 @@ def test_stamps_that_jump_back_and_an_unreadable_bag_are_one_line(tmp_path, lab_
         locked.chmod(0o755)
     assert denied.returncode == 2 and 'cannot read the bag: Permission denied' in denied.stderr
     assert len(denied.stderr.strip().splitlines()) == 1, denied.stderr
+
+
+def delayed_plant(samples=12000, delay=4, seed=0):
+    """Return (u [V], y [m]) of a first-order plant with ``delay`` samples and ARMAX noise."""
+    u = prbs(samples, clock_period=50, levels=(0.0, 10.0), seed=3)
+    x = scipy.signal.lfilter([0.0] * delay + [1.5e-5], [1.0, -0.9966], u)
+    e = np.random.default_rng(seed).normal(0.0, 2e-5, samples)
+    return u, x + scipy.signal.lfilter([1.0, -0.5], [1.0, -0.9966], e)
+
+
+def test_fit_chooses_delay_and_order_and_reports_its_uncertainty(tmp_path):
+    u, y = delayed_plant()
+    bag = lab_bag(tmp_path / 'delayed', u, y, namespace='/rig1')
+    models, figures = tmp_path / 'm.yaml', tmp_path / 'figures'
+    result = pm_muscle('fit', bag, '--order', 'auto', '--delay', 'auto', '--plot', figures,
+                       '--load-kg', 4, '--supply-bar', 5, '--output', models)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert 'delay search (ARMAX(1), nk = 1–20): nk = 4 (0.03 s); the data cannot rule out ' \
+        'nk = 4 ' in out
+    assert 'order search (AIC chooses order 1):' in out
+    rows = [line.split() for line in out.splitlines() if line.startswith('      ')]
+    assert [row[:2] for row in rows[:3]] == [['1', '4'], ['2', '4'], ['3', '4']] or \
+        [row[0] for row in rows[:3]] == ['1', '2', '3']
+    assert 'ARMAX(1), input delay nk = 4 samples (transport delay 0.03 s)' in out
+    assert 'residuals (3600 held-out samples, lags 1–25, 1 % tests): white' in out
+    (model,), unit, _ = load_models_file(models)
+    assert (model.delay_samples, model.delay_s, model.structure) == (4, 0.03, 'armax')
+    # The continuous b and a in cm, each beside its σ, and the truth within 2.58 σ.
+    b, a = model.system.num[0][0][-1], model.system.den[0][0][-1]
+    b_std, a_std = model.numerator_std[-1], model.denominator_std[-1]
+    pole = -math.log(0.9966) / 0.01
+    assert abs(a - pole) < 2.58 * a_std and abs(b - 100 * 1.5e-5 * pole / 0.0034) < 2.58 * b_std
+    assert f'b = {b:.4g} (±{b_std:.2g}) cm/(V·s), a = {a:.4g} (±{a_std:.2g}) 1/s' in out
+    assert model.residuals['whiteness_passed'] and model.residuals['cross_correlation_passed']
+    assert 0.01 < model.residuals['whiteness_p'] <= 1.0
+    figure = figures / 'delayed_fit.png'
+    assert f'wrote {figure}' in out and figure.read_bytes()[:4] == b'\x89PNG'
+
+
+@pytest.mark.parametrize('structure, name', [('oe', 'OE'), ('bj', 'BJ'), ('arx', 'ARX')])
+def test_fit_takes_each_structure_and_says_what_its_residuals_miss(tmp_path, structure, name):
+    u, y = delayed_plant(6000, delay=2)
+    bag = lab_bag(tmp_path / 'rig', u, y)
+    result = pm_muscle('fit', bag, '--structure', structure, '--delay', 2, '--load-kg', 4,
+                       '--supply-bar', 5)
+    assert result.returncode == 0, result.stderr
+    assert f'{name}(1), input delay nk = 2 samples (transport delay 0.01 s)' in result.stdout
+    white = 'white (p' in result.stdout and 'NOT white' not in result.stdout
+    # ARMAX noise C/A: only a noise model that can take it whitens the residuals.
+    assert white == (structure == 'bj'), result.stdout
+    assert ('the residuals are not white' in result.stdout) == (not white)
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (('--order', '4'), "--order: must be 1 to 3 or 'auto'"),
+    (('--delay', '0'), "--delay: must be 1 to 20 or 'auto'"),
+    (('--delay', '2.5'), "--delay: must be 1 to 20 or 'auto'"),
+    (('--structure', 'ssest'), "--structure: invalid choice: 'ssest'"),
+    (('--criterion', 'fpe'), "--criterion: invalid choice: 'fpe'"),
+])
+def test_bad_fit_options_are_one_line_errors(tmp_path, arguments, message):
+    result = pm_muscle('fit', tmp_path / 'unread', *arguments)
+    assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert len([line for line in result.stderr.splitlines() if 'error' in line]) == 1
+
+
+@pytest.mark.parametrize('samples, arguments, message', [
+    (240, ('--delay', '20'), 'too short: 240 samples, at least 243 needed for order 1 and '
+                             'a delay of 20 samples'),
+    (400, ('--order', '3'), 'too short: 400 samples, at least 645 needed for order 3'),
+    (200, ('--order', 'auto', '--delay', 'auto'), 'too short: 200 samples, at least 216 '
+                                                  'needed for order 1'),
+])
+def test_a_record_too_short_for_the_fit_asked_for_is_one_line(tmp_path, samples,
+                                                              arguments, message):
+    u, y = delayed_plant(samples)
+    bag = lab_bag(tmp_path / 'short', u, y)
+    result = pm_muscle('fit', bag, *arguments, '--load-kg', 4, '--supply-bar', 5,
+                       '--output', tmp_path / 'm.yaml')
+    assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / 'm.yaml').exists()
+
+
+def test_a_reader_that_goes_away_ends_the_output_quietly(tmp_path, lab_record):
+    # pm-muscle fit BAG | head -1: no traceback and no "Broken pipe" error line.
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'lab', u, y)
+    process = subprocess.Popen([*PM_MUSCLE, 'fit', str(bag), '--load-kg', '4', '--supply-bar',
+                                '5'], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process.stdout.close()                  # the reader is gone before the first line
+    errors = process.stderr.read()
+    assert process.wait(timeout=120) == 1 and errors == b''

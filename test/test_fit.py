@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 import scipy.optimize
 
-from pm_muscle_ident.core.fit import (_arx, _PredictionErrors, first_order_coefficients,
-                                      fit_pem, FitError, levenberg_marquardt, nrmse_fit,
+from pm_muscle_ident.core.fit import (arx_least_squares, first_order_coefficients, fit_pem,
+                                      FitError, levenberg_marquardt, nrmse_fit,
                                       simulated_output)
 from pm_muscle_ident.core.prbs import prbs
+from pm_muscle_ident.core.predictors import ArmaxErrors
 
 TS = 0.01
 
@@ -39,10 +40,10 @@ def test_a_noise_model_at_the_unit_circle_still_converges(seed):
 
 def test_an_unstable_predictor_is_an_infinite_error():
     u, y = synthetic(control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh'), 2000)
-    errors = _PredictionErrors(u - u.mean(), y - y.mean(), 1)
+    errors = ArmaxErrors(u - u.mean(), y - y.mean(), 1, 1, 1)
     assert np.all(np.isfinite(errors.residuals(np.array([-0.99, 1e-5, -0.999, 0.0]))))
     assert np.all(np.isinf(errors.residuals(np.array([-0.99, 1e-5, -1.001, 0.0]))))
-    second = _PredictionErrors(u - u.mean(), y - y.mean(), 2)
+    second = ArmaxErrors(u - u.mean(), y - y.mean(), 2, 2, 2)
     # C = (1 − 0.5 q⁻¹)(1 − 1.2 q⁻¹): one root outside.
     assert np.all(np.isinf(second.residuals(np.array([0.0, 0.0, 0.0, 0.0, -1.7, 0.6, 0.0]))))
 
@@ -106,7 +107,7 @@ def test_bad_order_and_sample_time():
 def test_the_prediction_error_jacobian_is_the_finite_difference_one():
     # The analytic Jacobian the minimizer uses, against central differences of the residual.
     u, y = synthetic(control.c2d(control.tf(0.01, [1.0, 3.0, 0.5]), TS, 'zoh'), samples=3000)
-    errors = _PredictionErrors(u - u.mean(), y - y.mean(), 2)
+    errors = ArmaxErrors(u - u.mean(), y - y.mean(), 2, 2, 2)
     theta = np.array([-1.9, 0.91, 2e-5, 1e-5, 0.3, -0.2, 1e-6])
     steps = 1e-6 * np.maximum(np.abs(theta), 1e-3)
     numeric = np.column_stack([
@@ -138,9 +139,9 @@ def test_the_minimizer_finds_minpacks_minimum(order, plant):
     # with the same tolerances from the same ARX start: the same minimum.
     u, y = synthetic(control.c2d(plant, TS, 'zoh'), samples=6000, noise=2e-5)
     u, y = u - u.mean(), y - y.mean()
-    arx = _arx(u, y, order)
+    arx = arx_least_squares(u, y, order)
     start = np.r_[arx[:2 * order], np.zeros(order), arx[2 * order]]
-    errors = _PredictionErrors(u, y, order)
+    errors = ArmaxErrors(u, y, order, order, order)
     ours = levenberg_marquardt(errors.residuals, errors.jacobian, start, 2000)
     minpack = scipy.optimize.least_squares(errors.residuals, start, jac=errors.jacobian,
                                            method='lm', xtol=1e-12, ftol=1e-12)
@@ -169,3 +170,16 @@ def test_the_minimizer_rejects_steps_into_non_finite_errors_and_gives_up_in_time
     assert np.all(np.isfinite(found.fun)) and rejected
     with pytest.raises(FitError, match='did not converge in 3 evaluations'):
         levenberg_marquardt(residuals, jacobian, [-1.2, 1.0], 3)
+
+
+def test_a_fit_crosses_a_process_boundary_whole():
+    # A pool of processes (pm-muscle reproduce) hands fits back pickled.
+    import pickle
+    u, y = synthetic(control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh'), 3000)
+    result = fit_pem(u, y, TS, structure='bj', delay=2)
+    copy = pickle.loads(pickle.dumps(result))
+    assert copy.plant_parameters.tolist() == result.plant_parameters.tolist()
+    assert np.array_equal(copy.covariance, result.covariance)
+    assert np.array_equal(copy.discrete.A, result.discrete.A) and copy.discrete.dt == TS
+    assert copy.residuals.summary() == result.residuals.summary()
+    assert copy.delay_s == result.delay_s == 0.01

@@ -8,9 +8,13 @@ whatever timing the rig had.  Their record is the plant core's identification ex
 
 import numpy as np
 import pytest
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
 
 from helpers import float64, fluid_pressure, joint_state, lab_bag, PERIOD_NS, write_bag
-from pm_muscle_ident.files.bags import BagError
+from pm_muscle_ident.core.prbs import prbs
+from pm_muscle_ident.files import mcap_scan
+from pm_muscle_ident.files.bags import BagError, read_serialized
 from pm_muscle_ident.files.records import (align_on_grid, check_stamps_in_order,
                                            closed_loop_data, identification_data)
 from pm_muscle_ident.reproduction.pipeline import fit_bags
@@ -204,3 +208,69 @@ def test_closed_loop_data_refuses_gaps_and_missing_commands(tmp_path):
     write_loop_bag(tmp_path / 'late', skip=0)
     with pytest.raises(BagError, match='starts the run is missing'):
         closed_loop_data(tmp_path / 'late')
+
+
+def read_by_rosbags(path, topics, monkeypatch):
+    """Return :func:`read_serialized` of ``path`` as rosbags' reader gives it."""
+    with monkeypatch.context() as patch:
+        patch.setattr(mcap_scan, 'scan', lambda *args: None)
+        return read_serialized(path, topics)
+
+
+@pytest.mark.parametrize('storage, compressed', [
+    ('mcap', False), ('mcap', True), ('sqlite3', False)])
+def test_the_bag_scan_reads_what_rosbags_reads(tmp_path, monkeypatch, storage, compressed):
+    # Jittered, so that receive times cross between the two topics, and out of order.
+    u = prbs(3000, clock_period=20, levels=(0.0, 10.0), seed=3)
+    y = 0.01 + 1e-4 * np.cumsum(u - 5.0) / 100
+    records = []
+    for k in range(3000):
+        stamp = k * PERIOD_NS + (7_000_000 if k % 97 == 0 else 0)
+        records.append(('/rig1/muscle_state', stamp, joint_state(stamp, y[k])))
+        records.append(('/rig1/valve_voltage', stamp + 1_000_000, float64(u[k])))
+        records.append(('/rig1/other', stamp, float64(-1.0)))
+    records[300:306] = records[303:306] + records[300:303]
+    bag = write_bag(tmp_path / 'bag', records, storage=storage, compressed=compressed,
+                    types={'/rig1/other': 'std_msgs/msg/Float64',
+                           '/rig1/valve_voltage': 'std_msgs/msg/Float64',
+                           '/rig1/muscle_state': 'sensor_msgs/msg/JointState'})
+    topics = ('/rig1/muscle_state', '/rig1/valve_voltage')
+    scanned = read_serialized(bag, topics)
+    expected = read_by_rosbags(bag, topics, monkeypatch)
+    assert scanned.keys() == expected.keys()
+    for topic in topics:
+        assert np.array_equal(scanned[topic][0], expected[topic][0])
+        assert scanned[topic][1] == expected[topic][1]
+        assert np.all(np.diff(scanned[topic][0]) >= 0) and len(scanned[topic][1]) == 3000
+    data = identification_data(bag)
+    with monkeypatch.context() as patch:
+        patch.setattr(mcap_scan, 'scan', lambda *args: None)
+        assert np.array_equal(identification_data(bag).y, data.y)
+
+
+def test_a_cut_short_mcap_file_is_a_bag_error(tmp_path, lab_record):
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'bag', u[:2000], y[:2000], compressed=True)
+    (file,) = mcap_scan.mcap_files(bag)
+    data = file.read_bytes()
+    file.write_bytes(data[:len(data) // 2] + data[-8:])    # the end magic kept
+    with pytest.raises(BagError, match=f'{bag}: cannot read the bag'):
+        identification_data(bag)
+
+
+def test_joint_states_of_several_joints_in_any_order_give_the_muscles(tmp_path):
+    # A DAQ that publishes every joint of the rig, the muscle's place moving between them.
+    u = prbs(3000, clock_period=20, levels=(0.0, 10.0), seed=3)
+    y = 0.01 + 1e-3 * np.sin(np.arange(3000) / 50.0)
+    records = []
+    for k in range(3000):
+        stamp = k * PERIOD_NS
+        names = ['elbow', 'pm_muscle'] if k % 3 else ['pm_muscle', 'elbow', 'wrist']
+        positions = [0.5, y[k]] if k % 3 else [y[k], 0.5, 0.25]
+        message = JointState(name=names, position=positions)
+        message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp, 10 ** 9)
+        records.append(('muscle_state', stamp, serialize_message(message)))
+        records.append(('valve_voltage', stamp + 1_000_000, float64(u[k])))
+    bag = write_bag(tmp_path / 'bag', records)
+    data = identification_data(bag)
+    assert np.array_equal(data.y, y) and np.array_equal(data.u, u)

@@ -121,6 +121,7 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     for name in weights['variants']:
         load_controller_file(str(folder / f'controller_w1_{name}.yaml'))
     check_the_tally_and_the_targets(reproduction, report)
+    check_the_uncertainty_table(reproduction, report)
     for heading in ('## Identification (Table 1)', '## Gap metric', '## Loop-shaping design',
                     '## Closed-loop experiments', '## Robustness beyond the paper',
                     '## Stages', '## The simulated rig', '## The weight W1'):
@@ -159,6 +160,29 @@ def check_the_tally_and_the_targets(reproduction, report):
     rows = [line for line in table.split('\n## ', 1)[0].splitlines()
             if line.startswith('| ') and not line.startswith('| target')]
     assert rows == [f'| {t.target} | {t.value} |' for t in targets]
+
+
+def check_the_uncertainty_table(reproduction, report):
+    """Check Table 1's σ and residual verdicts against the models file they come from."""
+    models = load_models_file(reproduction.models_path)[0]
+    table = report.split('the residual tests of their held-out data', 1)[1]
+    rows = [line for line in table.split('![Bode plots', 1)[0].splitlines()
+            if line.startswith('| G')]
+    assert len(rows) == len(models) == 9
+    for model, row in zip(models, rows):
+        cells = [cell.strip() for cell in row.strip('|').split('|')]
+        assert (model.structure, model.delay_samples, model.delay_s) == ('armax', 1, 0.0)
+        b, b_std = (float(v) for v in cells[1].split(' ± '))
+        a, a_std = (float(v) for v in cells[2].split(' ± '))
+        assert b == pytest.approx(model.system.num[0][0][-1], abs=1e-4)
+        assert a == pytest.approx(model.system.den[0][0][-1], abs=1e-4)
+        assert (b_std, a_std) == pytest.approx(
+            (model.numerator_std[-1], model.denominator_std[-1]), abs=1e-4)
+        assert 0.0 < a_std < 0.2 * a and 0.0 < b_std < 0.2 * b     # quick: 30 s records
+        white = model.residuals['whiteness_passed']
+        assert cells[3].startswith('white' if white else 'NOT white')
+        independent = model.residuals['cross_correlation_passed']
+        assert cells[4].startswith('independent' if independent else 'NOT independent')
 
 
 def test_reproduce_refuses_a_foreign_folder_and_a_profile_change(tmp_path, ros_domain):

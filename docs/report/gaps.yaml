@@ -173,4 +173,4 @@ nugap:
   - 0.030262
   - 0.0
 nominal: G2
-nominal_worst_gap: 0.0472283704008739
+nominal_worst_gap: 0.047228370400877955

@@ -2,22 +2,22 @@ model: realistic
 variants:
   slower:
     w1_gain: 24.93
-    b_max: 0.42269126183712546
-    gamma: 2.368158725707731
+    b_max: 0.4226912618371244
+    gamma: 2.368158725707737
     order: 2
     robust: true
     controller_file: controller_w1_slower.yaml
   paper:
     w1_gain: 49.86
-    b_max: 0.4111436154279512
-    gamma: 2.4346723685787484
+    b_max: 0.41114361542795014
+    gamma: 2.4346723685787546
     order: 2
     robust: true
     controller_file: controller_w1_paper.yaml
   faster:
     w1_gain: 99.72
-    b_max: 0.40287977496085703
-    gamma: 2.4846121900689977
+    b_max: 0.4028797749608559
+    gamma: 2.4846121900690044
     order: 2
     robust: true
     controller_file: controller_w1_faster.yaml

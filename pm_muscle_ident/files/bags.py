@@ -20,23 +20,38 @@ The experiment condition (load, supply pressure, PRBS settings, seed) is stored 
 ``custom_data`` under ``pm_muscle/condition`` (YAML), so a fit needs nothing else.
 """
 
+import functools
 import math
 import os
 import pathlib
 import shutil
 import struct
 
+import numpy as np
 from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
                                 QosTime)
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
+from pm_muscle_ident.files import mcap_scan
 from pm_muscle_sim.interface.names import (  # noqa: F401  (the bags' topics, here too)
     JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
 from pm_muscle_sim.interface.stamps import NS_PER_S
 
-TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+
+@functools.cache
+def typestore():
+    """Build rosbags' Jazzy type store on first use (it takes a fifth of a second)."""
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def __getattr__(name):
+    """``TYPESTORE``, the Jazzy type store, built when it is first asked for."""
+    if name == 'TYPESTORE':
+        return typestore()
+    raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+
 
 TOPICS = {
     VALVE_VOLTAGE: 'std_msgs/msg/Float64',
@@ -246,7 +261,7 @@ def _write_bag(path, index, records):
     writer.open()
     try:
         connections = [
-            writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+            writer.add_connection(topic, msgtype, typestore=typestore(),
                                   offered_qos_profiles=[OFFERED_QOS[name]])
             for topic, (name, msgtype) in zip(index['topics'], TOPICS.items())]
         for number, stamp, payload in sorted(records, key=lambda record: record[1]):
@@ -339,8 +354,34 @@ def read_topics(path, topics):
         connections = [c for c in reader.connections if c.topic in wanted]
         for connection, timestamp, data in reader.messages(connections=connections):
             wanted[connection.topic].append(
-                (timestamp, TYPESTORE.deserialize_cdr(data, connection.msgtype)))
+                (timestamp, typestore().deserialize_cdr(data, connection.msgtype)))
     return wanted
+
+
+def read_serialized(path, topics):
+    """Return {bag topic: (receive stamps [ns], [serialized message])} for ``topics``.
+
+    The messages are left as the bag stores them (CDR bytes): reading a few numbers of each
+    (:mod:`pm_muscle_sim.interface.cdr`) costs far less than deserializing it.  MCAP bags
+    are scanned directly (:mod:`~pm_muscle_ident.files.mcap_scan`), others through rosbags.
+    """
+    wanted = {topic: ([], []) for topic in topics if topic is not None}
+    with _reader(path):        # the checks and messages of a bag that rosbags cannot open
+        pass
+    try:
+        scanned = mcap_scan.scan(path, wanted)
+    except mcap_scan.McapError as error:
+        raise BagError(f'{path}: cannot read the bag: {error}') from None
+    if scanned is not None:
+        return scanned
+    with _reader(path) as reader:
+        connections = [c for c in reader.connections if c.topic in wanted]
+        for connection, timestamp, data in reader.messages(connections=connections):
+            stamps, messages = wanted[connection.topic]
+            stamps.append(timestamp)
+            messages.append(data)
+    return {topic: (np.array(stamps, dtype=np.int64), messages)
+            for topic, (stamps, messages) in wanted.items()}
 
 
 def read_bag(path):

@@ -11,10 +11,19 @@
         sample_time_s: 0.0           # 0 for continuous time
         numerator: [0.1464]          # descending powers of s (or z)
         denominator: [1.0, 0.3376]
-        fit_percent: 87.5            # optional
+        fit_percent: 87.5            # optional, as every key below
+        structure: armax             # how it was fitted: armax, arx, oe or bj
+        numerator_std: [0.0012]      # standard deviations, shaped as the coefficients
+        denominator_std: [0.0, 0.0031]
+        delay_samples: 1             # the input delay nk of the discrete fit
+        delay_s: 0.0                 # transport delay (nk − 1)·Ts [s], MATLAB's IODelay
+        residuals: {whiteness_passed: true, cross_correlation_passed: true,
+                    whiteness_p: 0.41, cross_correlation_p: 0.12,
+                    worst_autocorrelation: 0.03, worst_cross_correlation: 0.04}
 
-``pm-muscle fit`` writes it; ``pm-muscle gap`` and ``pm-muscle design`` read it.  The models
-keep the file's output unit: loop-shaping weights are chosen in it (the paper's in cm).
+``pm-muscle fit`` writes it; ``pm-muscle gap`` and ``pm-muscle design`` read it (a delay as
+its Padé approximation, :data:`PADE_ORDER`).  The models keep the file's output unit:
+loop-shaping weights are chosen in it (the paper's in cm).
 """
 
 import dataclasses
@@ -24,6 +33,7 @@ import control
 import yaml
 
 from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
+from pm_muscle_ident.core.fit import STRUCTURES
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_models/1'
@@ -35,6 +45,13 @@ SUPPLY_RANGE_BAR = (0.0, 100.0)
 MAX_COEFFICIENT = 1e12
 """The largest magnitude of a model's coefficient: beyond it the gap computations overflow,
 and no plant in V to m, cm or mm over seconds needs it."""
+MAX_DELAY_S = 10.0
+"""The longest transport delay a model may have [s]."""
+PADE_ORDER = 2
+"""The order of the Padé approximation that stands for a model's delay in gap and design."""
+RESIDUAL_FLAGS = ('whiteness_passed', 'cross_correlation_passed')
+RESIDUAL_NUMBERS = ('whiteness_p', 'cross_correlation_p', 'worst_autocorrelation',
+                    'worst_cross_correlation')
 
 
 class ModelsFileError(ValueError):
@@ -50,6 +67,19 @@ class Model:
     supply_pressure_bar: float
     system: control.TransferFunction
     fit_percent: float = math.nan
+    structure: str = ''
+    numerator_std: tuple = ()
+    denominator_std: tuple = ()
+    delay_samples: int = 0
+    delay_s: float = 0.0
+    residuals: dict = None
+
+    @property
+    def rational(self):
+        """The plant with its delay as a Padé approximation of :data:`PADE_ORDER`."""
+        if self.delay_s == 0.0:
+            return self.system
+        return self.system * control.tf(*control.pade(self.delay_s, PADE_ORDER))
 
 
 def _number(entry, key, where, required=True, **bounds):
@@ -98,8 +128,51 @@ def load_models_file(path):
             supply_pressure_bar=_number(entry, 'supply_pressure_bar', where,
                                         low=SUPPLY_RANGE_BAR[0], high=SUPPLY_RANGE_BAR[1]),
             system=control.tf(numerator, denominator, dt or 0),
-            fit_percent=_number(entry, 'fit_percent', where, required=False)))
+            fit_percent=_number(entry, 'fit_percent', where, required=False),
+            **_identification(entry, where, len(numerator), len(denominator), dt)))
     return models, document['output_unit'], document
+
+
+def _identification(entry, where, numerator_size, denominator_size, sample_time):
+    """Return the optional keys of how a model was identified, checked."""
+    found = {}
+    structure = entry.get('structure', '')
+    if structure != '' and structure not in STRUCTURES:
+        raise ModelsFileError(f'{where}: structure must be one of {", ".join(STRUCTURES)}, '
+                              f'got {structure!r}')
+    found['structure'] = structure
+    for key, size in (('numerator_std', numerator_size), ('denominator_std', denominator_size)):
+        if key in entry:
+            values = read_coefficients(entry, key, where, ModelsFileError, MAX_COEFFICIENT)
+            if len(values) != size or min(values) < 0.0:
+                raise ModelsFileError(f'{where}: {key} must be {size} standard deviations '
+                                      f'(≥ 0), one per coefficient of {key[:-4]}')
+            found[key] = tuple(values)
+    if 'delay_samples' in entry:
+        found['delay_samples'] = int(check_number(f'{where}: delay_samples',
+                                                  entry['delay_samples'], 1, 10 ** 6,
+                                                  integer=True, error=ModelsFileError))
+    if 'delay_s' in entry:
+        found['delay_s'] = _number(entry, 'delay_s', where, low=0.0, high=MAX_DELAY_S)
+        if sample_time and found['delay_s']:
+            raise ModelsFileError(f'{where}: delay_s is the transport delay of a continuous '
+                                  'model (sample_time_s: 0); a discrete one holds its delay '
+                                  'in its polynomials')
+    if 'residuals' in entry:
+        found['residuals'] = _residuals(entry['residuals'], where)
+    return found
+
+
+def _residuals(value, where):
+    keys = RESIDUAL_FLAGS + RESIDUAL_NUMBERS
+    if not isinstance(value, dict) or set(value) != set(keys):
+        raise ModelsFileError(f'{where}: residuals must be a mapping of {", ".join(keys)}')
+    for key in RESIDUAL_FLAGS:
+        if not isinstance(value[key], bool):
+            raise ModelsFileError(f'{where}: residuals.{key} must be true or false')
+    numbers = {key: check_number(f'{where}: residuals.{key}', value[key], 0.0, 1.0,
+                                 error=ModelsFileError) for key in RESIDUAL_NUMBERS}
+    return {**{key: value[key] for key in RESIDUAL_FLAGS}, **numbers}
 
 
 def save_models_file(path, models, output_unit, source):
@@ -118,6 +191,18 @@ def save_models_file(path, models, output_unit, source):
         }
         if math.isfinite(model.fit_percent):
             entry['fit_percent'] = float(model.fit_percent)
+        if model.structure:
+            entry['structure'] = model.structure
+        for key in ('numerator_std', 'denominator_std'):
+            if getattr(model, key):
+                entry[key] = [float(value) for value in getattr(model, key)]
+        if model.delay_samples:
+            entry['delay_samples'] = int(model.delay_samples)
+            entry['delay_s'] = float(model.delay_s)
+        elif model.delay_s:
+            entry['delay_s'] = float(model.delay_s)
+        if model.residuals is not None:
+            entry['residuals'] = dict(model.residuals)
         entries.append(entry)
     document = {'format': FORMAT, 'source': str(source), 'input_unit': 'V',
                 'output_unit': output_unit, 'models': entries}

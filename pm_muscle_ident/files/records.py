@@ -11,8 +11,10 @@ import numpy as np
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask
 from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
-                                        read_bag, read_topics, resolve_topic, VALVE_VOLTAGE)
-from pm_muscle_sim.interface.stamps import NS_PER_S, stamp_ns
+                                        read_bag, read_serialized, resolve_topic, typestore,
+                                        VALVE_VOLTAGE)
+from pm_muscle_sim.interface import cdr
+from pm_muscle_sim.interface.stamps import cdr_byte_order, NS_PER_S, stamp_ns
 
 
 MAX_MISSING_FRACTION = 0.05
@@ -72,23 +74,92 @@ class IdentificationData:
     timing: Timing
 
 
-def _measurements(path, topic, msgtype, messages, joint, time):
-    times, values = [], []
-    for received, message in messages:
-        if msgtype == 'std_msgs/msg/Float64':
-            value = message.data
-            stamp = received          # no header: the time it was recorded
-        else:
-            names = list(message.name)
-            name = joint or default_joint(names)
-            if name not in names or len(message.position) != len(names):
-                raise BagError(f'{path}: {topic} has no position of joint {name!r} (joints '
-                               f'{names}); choose one with --joint')
-            value = message.position[names.index(name)]
-            stamp = stamp_ns(message) if time == 'header' else received
-        times.append(stamp)
-        values.append(value)
-    return np.array(times, dtype=np.int64), np.array(values, dtype=float)
+def _measurements(path, topic, msgtype, serialized, joint, time):
+    """Return (stamps [ns], values) of the measurement ``topic``, read from its CDR bytes."""
+    received, messages = serialized
+    if msgtype == 'std_msgs/msg/Float64':
+        # No header: a Float64 is timed by when it was recorded.
+        return received, _float64_values(path, topic, messages)
+    try:
+        layout = cdr.joint_state_layout(messages[0])
+    except ValueError as error:
+        raise BagError(f'{path}: {topic}: message 0: {error}') from None
+    columns = layout and _uniform_rows(messages, layout[1])
+    if columns is None:
+        stamps, values = _joint_states_one_by_one(path, topic, msgtype, messages, joint)
+    else:
+        order, start, count, names = layout
+        index = _joint_index(path, topic, joint, names, count)
+        stamps = (columns[:, 4:8].copy().view(order + 'i4').ravel().astype(np.int64) * NS_PER_S
+                  + columns[:, 8:12].copy().view(order + 'u4').ravel())
+        offset = start + 8 * index
+        values = columns[:, offset:offset + 8].copy().view(order + 'f8').ravel().astype(float)
+    return (stamps if time == 'header' else received), values
+
+
+def _uniform_rows(messages, prefix):
+    """Return the messages as the rows of a byte matrix if they share one layout, else None.
+
+    One layout: the same length, and the same bytes but for the stamp up to ``prefix`` (the
+    encapsulation, frame id, joint names and the count of positions).
+    """
+    size = len(messages[0])
+    if any(len(data) != size for data in messages):
+        return None
+    rows = np.frombuffer(b''.join(messages), dtype=np.uint8).reshape(len(messages), size)
+    fixed = rows[:, np.r_[0:4, 12:prefix]]
+    return rows if np.all(fixed == fixed[0]) else None
+
+
+def _joint_index(path, topic, joint, names, count):
+    name = joint or default_joint(names)
+    if name not in names or count != len(names):
+        raise BagError(f'{path}: {topic} has no position of joint {name!r} (joints '
+                       f'{list(names)}); choose one with --joint')
+    return names.index(name)
+
+
+def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
+    stamps = np.empty(len(messages), dtype=np.int64)
+    values = np.empty(len(messages))
+    known = {}       # the joint's index by the joint names
+    for k, data in enumerate(messages):
+        try:
+            reading = cdr.joint_state(data, names=True)
+        except ValueError as error:
+            raise BagError(f'{path}: {topic}: message {k}: {error}') from None
+        if reading is None:
+            message = typestore().deserialize_cdr(bytes(data), msgtype)
+            reading = (message.header.stamp.sec, message.header.stamp.nanosec,
+                       tuple(message.position), tuple(message.name))
+        sec, nanosec, position, names = reading
+        index = known.get(names)
+        if index is None:
+            index = known[names] = _joint_index(path, topic, joint, names, len(position))
+        if len(position) != len(names):
+            raise BagError(f'{path}: {topic}: message {k} has {len(position)} positions for '
+                           f'{len(names)} joints')
+        stamps[k] = sec * NS_PER_S + nanosec
+        values[k] = position[index]
+    return stamps, values
+
+
+def _float64_values(path, topic, messages):
+    """Return the values of serialized std_msgs/Float64 messages as an array."""
+    if all(len(data) == 12 for data in messages):
+        rows = np.frombuffer(b''.join(messages), dtype=np.uint8).reshape(len(messages), 12)
+        order = cdr_byte_order(messages[0])
+        if order is not None and np.all(rows[:, :4] == rows[0, :4]):
+            return rows[:, 4:].copy().view(order + 'f8').ravel().astype(float)
+    values = np.empty(len(messages))
+    for k, data in enumerate(messages):
+        try:
+            value = cdr.float64(data)
+        except ValueError as error:
+            raise BagError(f'{path}: {topic}: message {k}: {error}') from None
+        values[k] = (typestore().deserialize_cdr(bytes(data), 'std_msgs/msg/Float64').data
+                     if value is None else value)
+    return values
 
 
 def default_joint(names):
@@ -189,14 +260,14 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
         raise BagError(f'{path}: no {missing} messages: no topic of that name and type '
                        f'(name one with --{"command" if command is None else "measurement"}'
                        f'-topic); the bag has {listing or "no topics"}')
-    messages = read_topics(path, (command, measurement))
+    messages = read_serialized(path, (command, measurement))
     for topic in (command, measurement):
-        if not messages[topic]:
+        if not messages[topic][1]:
             raise BagError(f'{path}: no {topic.lstrip("/")} messages')
     times, y = _measurements(path, measurement, available[measurement], messages[measurement],
                              joint, time)
-    command_times = np.array([t for t, _ in messages[command]], dtype=np.int64)
-    u_values = np.array([m.data for _, m in messages[command]], dtype=float)
+    command_times = messages[command][0]
+    u_values = _float64_values(path, command, messages[command][1])
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(u_values))):
         raise BagError(f'{path}: NaN or infinite samples')
     check_stamps_in_order(path, times, sample_time, time)

@@ -24,6 +24,8 @@ import sys
 
 from pm_muscle_control.core.laws import LAW_NAMES
 from pm_muscle_control.core.step_response import step_metrics
+from pm_muscle_ident.core.fit import MAX_DELAY, MAX_ORDER, STRUCTURES
+from pm_muscle_ident.core.selection import CRITERIA
 from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_sim.model import plant, units
@@ -99,10 +101,38 @@ def _add_design(sub):
     design.set_defaults(run=_run_design)
 
 
+def _number_or_auto(low, high):
+    integer = _finite(int, low, high)
+
+    def parse(text):
+        if text == 'auto':
+            return text
+        try:
+            return integer(text)
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"must be {low} to {high} or 'auto', got {text!r}") from None
+    return parse
+
+
 def _add_fit(sub):
     fit = sub.add_parser('fit', help='fit models to recorded PRBS experiments')
     fit.add_argument('bags', nargs='+', help='rosbag2 bags (ident_recorder, ros2 bag record)')
-    fit.add_argument('--order', type=_finite(int, 1, 3), default=1, help='model order 1-3')
+    fit.add_argument('--structure', choices=STRUCTURES, default='armax',
+                     help="armax (default: the paper's), arx, oe (the deterministic part "
+                          'alone, by its simulation error) or bj (with an independent noise '
+                          'model)')
+    fit.add_argument('--order', type=_number_or_auto(1, MAX_ORDER), default=1,
+                     help=f'model order 1-{MAX_ORDER}, or auto: the smallest --criterion '
+                          '(default 1)')
+    fit.add_argument('--delay', type=_number_or_auto(1, MAX_DELAY), default=1,
+                     help=f'input delay nk in samples, 1-{MAX_DELAY} (1: the zero-order '
+                          "hold's alone, the default), or auto: the fit of smallest loss")
+    fit.add_argument('--criterion', choices=CRITERIA, default='aic',
+                     help='what --order auto minimizes (default aic)')
+    fit.add_argument('--plot', metavar='DIR',
+                     help="write each fit's figure, DIR/<model>_fit.png: Bode with its 99 %% "
+                          'band, residual correlations')
     fit.add_argument('--sample-time', type=_finite(float, 1e-4, 1.0), default=0.01,
                      help='sample time of the experiments [s] (default 0.01)')
     fit.add_argument('--command-topic', metavar='TOPIC',
@@ -180,9 +210,13 @@ def _run_fit(args):
     import os
 
     from pm_muscle_ident.files.models_file import save_models_file
-    from pm_muscle_ident.reproduction.pipeline import fit_bags
+    from pm_muscle_ident.reproduction import fit_report
+    from pm_muscle_ident.reproduction.pipeline import fit_bags, FitOptions
     _check_output(args.output)
-    fitted = fit_bags(args.bags, args.order, args.sample_time, args.load_kg, args.supply_bar,
+    if args.plot is not None:
+        _check_output_folder(args.plot)
+    options = FitOptions(args.structure, args.order, args.delay, args.criterion)
+    fitted = fit_bags(args.bags, options, args.sample_time, args.load_kg, args.supply_bar,
                       command_topic=args.command_topic,
                       measurement_topic=args.measurement_topic, joint=args.joint,
                       time=args.time)
@@ -190,7 +224,15 @@ def _run_fit(args):
     for item in fitted:
         print(_fit_row(item))
     for item in fitted:
-        print(f'  {item.model.name}: {item.timing.summary()}')
+        print(f'\n{item.model.name}: {item.timing.summary()}')
+        if item.delay is not None:
+            print('\n'.join(fit_report.delay_lines(item.delay, args.sample_time)))
+        if item.orders:
+            print('\n'.join(fit_report.order_table(item.orders, item.result,
+                                                   args.criterion)))
+        print('\n'.join(fit_report.parameter_lines(item)))
+    if args.plot is not None:
+        _write_fit_figures(fitted, args.plot)
     if args.output:
         folder = os.path.dirname(os.path.abspath(args.output))
         sources = ', '.join(os.path.relpath(os.path.abspath(bag), folder) for bag in args.bags)
@@ -198,6 +240,21 @@ def _run_fit(args):
                          f'pm-muscle fit of {sources}')
         print(f'wrote {args.output}')
     return 0
+
+
+def _write_fit_figures(fitted, folder):
+    import os
+
+    from pm_muscle_ident.reproduction.fit_figures import fit_figure, FIGURE_SUFFIX
+    os.makedirs(folder, exist_ok=True)
+    for item in fitted:
+        path = os.path.join(folder, item.model.name + FIGURE_SUFFIX)
+        try:
+            fit_figure(item, path)
+        except ValueError as error:     # a fit too uncertain to draw plants from
+            print(f'no figure for {item.model.name}: {error}')
+            continue
+        print(f'wrote {path}')
 
 
 def _fit_row(item):
@@ -331,6 +388,13 @@ def _models(path):
     return models, unit, document
 
 
+def _print_delay_note(models):
+    from pm_muscle_ident.reproduction.fit_report import delay_note
+    note = delay_note(models)
+    if note:
+        print(note)
+
+
 def _print_matrix(names, matrix, digits=4):
     width = max(6, max(len(n) for n in names) + 1)
     print(' ' * width + ''.join(f'{n:>{digits + 4}}' for n in names))
@@ -344,8 +408,9 @@ def _run_gap(args):
     if len(models) < 2:
         raise UsageError('the models file needs at least two models')
     names = [m.name for m in models]
-    gaps, nugaps = gap_matrices([m.system for m in models], args.tol)
+    gaps, nugaps = gap_matrices([m.rational for m in models], args.tol)
     print(f'{document.get("source", args.models)}: {len(models)} models, V -> {unit}')
+    _print_delay_note(models)
     print('\ngap')
     _print_matrix(names, gaps)
     print('\nnu-gap')
@@ -374,6 +439,7 @@ def _run_design(args):
                          'with a non-zero leading denominator coefficient')
     weight = control.tf(args.w1_num, args.w1_den)
     design = loop_shaping_design(models, weight, nominal, args.order, args.tol)
+    _print_delay_note(models)
     chosen = models[design.nominal]
     if args.nominal is None and len(models) > 1:
         print(f'nominal plant (eq. 11): {chosen.name}, largest gap '
@@ -461,6 +527,11 @@ def main(argv=None):
     except (ValueError, ArithmeticError) as error:     # bad input: UsageError, files, numbers
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:
+        # The reader of the output went away (``| head``): stop quietly, as Unix tools do.
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except (RuntimeError, OSError) as error:     # a run that failed; a disk, a permission
         print(f'pm-muscle {args.command}: {error}', file=sys.stderr)
         return 1

@@ -12,7 +12,8 @@ LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
 LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
 
 
-def _pyplot():
+def pyplot():
+    """Return matplotlib's pyplot on the Agg backend (no screen)."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -20,7 +21,7 @@ def _pyplot():
 
 
 def _figure_bode(models, path):
-    plt = _pyplot()
+    plt = pyplot()
     omega = np.logspace(-2, 2, 400)
     fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for index, model in enumerate(models):
@@ -49,7 +50,7 @@ def _figure_bode(models, path):
 
 
 def _figure_gaps(gaps, path):
-    plt = _pyplot()
+    plt = pyplot()
     matrix = np.array(gaps['gap'])
     names = gaps['names']
     fig, ax = plt.subplots(figsize=(6, 5))
@@ -68,7 +69,7 @@ def _figure_gaps(gaps, path):
 
 
 def _figure_case(case, laws, data, path):
-    plt = _pyplot()
+    plt = pyplot()
     runs = case.runs
     fig, axes = plt.subplots(2, len(runs), figsize=(4.5 * len(runs), 6), squeeze=False,
                              sharex='col')
@@ -104,7 +105,7 @@ def _grid_axes(ax, loads, supplies):
 
 
 def _figure_sweep(sweep, path):
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import LogNorm
     laws = list(sweep.laws)
     loads, supplies = sweep.loads_kg, sweep.supplies_bar
@@ -140,7 +141,7 @@ GUARANTEE_COLOURS = ('#2ca02c', '#ffd54f', '#d0d0d0', '#d62728', '#000000')
 
 
 def _figure_guarantee(sweep, path):
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
     laws = list(sweep.laws)

@@ -78,9 +78,53 @@ def identification_section(profile, models, ideal):
     lines += markdown_table(('plant', 'load', 'supply', 'simulator', 'fit %', 'paper',
                              'b error', 'a error', 'ideal model', 'ideal b, a error'), rows)
     add('')
+    lines += uncertainty_lines(models)
     add('![Bode plots of the nine models](figures/bode.png)')
     add('')
     return lines
+
+
+def uncertainty_lines(models):
+    """Return the table of the fits' b and a with their σ and their residual verdicts."""
+    rows = []
+    for model in models:
+        if not model.numerator_std or model.residuals is None:
+            continue
+        b, a = first_order_coefficients(model.system)
+        scale = float(model.system.den[0][0][0])
+        verdicts = model.residuals
+        white = '' if verdicts['whiteness_passed'] else 'NOT '
+        independent = '' if verdicts['cross_correlation_passed'] else 'NOT '
+        rows.append((model.name, f'{b:.4f} ± {model.numerator_std[-1] / scale:.4f}',
+                     f'{a:.4f} ± {model.denominator_std[-1] / scale:.4f}',
+                     f"{white}white (p {verdicts['whiteness_p']:.2g})",
+                     f"{independent}independent of u (p {verdicts['cross_correlation_p']:.2g})"))
+    if not rows:
+        return []
+    white = sum(model.residuals['whiteness_passed'] for model in models if model.residuals)
+    independent = sum(model.residuals['cross_correlation_passed']
+                      for model in models if model.residuals)
+    failing = sum(not (model.residuals['whiteness_passed']
+                       and model.residuals['cross_correlation_passed'])
+                  for model in models if model.residuals)
+    return ['The same fits with ±1σ (the asymptotic covariance of the prediction-error '
+            "estimate, as MATLAB's `present` gives it) and the residual tests of their "
+            f'held-out data at the 1 % level (Ljung–Box over lags 1–25; the χ² statistic of '
+            f'the cross-correlations with u over lags −25…25): {white} of {len(rows)} white, '
+            f'{independent} of {len(rows)} independent of u.', ''] + markdown_table(
+        ('plant', 'b [cm/(V·s)] ± σ', 'a [1/s] ± σ', 'residuals', 'against the input'),
+        rows) + [''] + _residual_reading(failing, len(rows))
+
+
+def _residual_reading(failing, count):
+    """Return what the residual verdicts of the fits say about their σ, as a paragraph."""
+    if not failing:
+        return ['Every fit passes both tests: its σ is the uncertainty of its model.', '']
+    return [f'{failing} of {count} fits fail a test: a first-order '
+            "model does not hold all of the rig's dynamics (the valve, the friction, the "
+            'pressure-dependent stiffness), so for those the σ, which assume white residuals '
+            'independent of the input, understate the uncertainty; the robust design rests on '
+            'the spread between the nine models (the gap metric below), not on σ.', '']
 
 
 def gap_section(gaps):

@@ -12,7 +12,9 @@ import control
 
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
-from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
+from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.core.selection import fit_auto
+from pm_muscle_ident.core.uncertainty import continuous_std
 from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, Model, SUPPLY_RANGE_BAR
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_sim.model import paper, units
@@ -23,9 +25,13 @@ from pm_muscle_sim.model.checks import check_number
 class FittedBag:
     """The fit of one bag.
 
-    The model (in cm/V) and its fit; for order 1 its (b, a), and the paper's (b, a) at the
-    same condition if Table 1 has it; how the record was aligned on its grid
-    (:class:`~pm_muscle_ident.files.records.Timing`).
+    The model (in cm/V) and its fit; for order 1 its (b, a) and their standard deviations,
+    and the paper's (b, a) at the same condition if Table 1 has it; how the record was
+    aligned on its grid (:class:`~pm_muscle_ident.files.records.Timing`); the fit itself
+    (:class:`~pm_muscle_ident.core.fit.FitResult`, in SI), the delay search
+    (:class:`~pm_muscle_ident.core.selection.DelayEstimate`, None for a given delay) and
+    the order search (:class:`~pm_muscle_ident.core.selection.OrderCandidate`, empty for a
+    given order).
     """
 
     path: str
@@ -34,6 +40,10 @@ class FittedBag:
     first_order: tuple
     paper: tuple
     timing: object = None
+    first_order_std: tuple = None
+    result: object = None
+    delay: object = None
+    orders: tuple = ()
 
 
 def bag_condition(path, condition, load_kg=None, supply_bar=None):
@@ -77,9 +87,23 @@ def model_names(paths):
     return names
 
 
-def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, pool=None,
-             **selection):
-    """Fit a model of ``order`` to each bag; return a :class:`FittedBag` per bag.
+@dataclasses.dataclass(frozen=True)
+class FitOptions:
+    """How ``fit`` fits (:func:`~pm_muscle_ident.core.selection.fit_auto`).
+
+    The structure, the order and the delay (each a number or 'auto') and the criterion of
+    an order search.
+    """
+
+    structure: str = 'armax'
+    order: object = 1
+    delay: object = 1
+    criterion: str = 'aic'
+
+
+def fit_bags(paths, options=FitOptions(), sample_time=0.01, load_kg=None, supply_bar=None,
+             pool=None, **selection):
+    """Fit a model to each bag as ``options`` say; return a :class:`FittedBag` per bag.
 
     ``load_kg`` and ``supply_bar`` give the condition of bags that record none (or override
     it); ``selection`` (``command_topic``, ``measurement_topic``, ``joint``, ``time``) goes to
@@ -87,26 +111,38 @@ def fit_bags(paths, order=1, sample_time=0.01, load_kg=None, supply_bar=None, po
     ``multiprocessing`` pool) reads and fits the bags in parallel.  Raises
     :class:`~pm_muscle_ident.files.bags.BagError` or a ValueError naming the bag.
     """
-    jobs = [(path, name, order, sample_time, load_kg, supply_bar, selection)
+    jobs = [(path, name, options, sample_time, load_kg, supply_bar, selection)
             for path, name in zip(paths, model_names(paths))]
     return list(pool.map(_fit_bag, jobs) if pool is not None else map(_fit_bag, jobs))
 
 
 def _fit_bag(job):
-    path, name, order, sample_time, load_kg, supply_bar, selection = job
+    path, name, options, sample_time, load_kg, supply_bar, selection = job
     data = identification_data(path, sample_time, **selection)
     load, supply = bag_condition(path, data.condition, load_kg, supply_bar)
     try:
-        result = fit_pem(data.u, data.y, sample_time, order=order)
+        result, delay, orders = fit_auto(data.u, data.y, sample_time, options.structure,
+                                         options.order, options.delay,
+                                         criterion=options.criterion)
     except ValueError as error:
         raise ValueError(f'{path}: {error}') from error
-    tf = control.tf(units.plant_gain_si_to_paper(1.0) * result.continuous)
-    first_order = None
-    if order == 1:
+    to_paper = units.plant_gain_si_to_paper(1.0)
+    numerator_std, denominator_std = continuous_std(result)
+    model = Model(name, load, supply, control.tf(to_paper * result.continuous),
+                  result.fit_percent, structure=result.structure,
+                  numerator_std=tuple(float(v) for v in to_paper * numerator_std),
+                  denominator_std=tuple(float(v) for v in denominator_std),
+                  delay_samples=result.delay, delay_s=result.delay_s,
+                  residuals=result.residuals.summary())
+    first_order = first_order_std = None
+    if result.order == 1:
         b, a = first_order_coefficients(result.continuous)
         first_order = (units.plant_gain_si_to_paper(b), a)
-    return FittedBag(str(path), Model(name, load, supply, tf, result.fit_percent), order,
-                     first_order, paper.TABLE_1.get((load, supply)), data.timing)
+        # b/(s + a) with the denominator monic: σ of b is the numerator's, σ of a the last
+        first_order_std = (model.numerator_std[-1], model.denominator_std[-1])
+    return FittedBag(str(path), model, result.order, first_order,
+                     paper.TABLE_1.get((load, supply)), data.timing, first_order_std,
+                     result, delay, orders)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -147,7 +183,7 @@ def loop_shaping_design(models, weight, nominal=None, order=None, tol=1e-3):
     ``order`` the reduced controller's (default: the unstable part and the stable states with
     Hankel singular values of at least 1 % of the largest).
     """
-    systems = [m.system for m in models]
+    systems = [m.rational for m in models]
     worst = float('nan')
     if nominal is None:
         if len(systems) < 2:
@@ -167,9 +203,9 @@ def loop_shaping_design(models, weight, nominal=None, order=None, tol=1e-3):
     radius = 1.0 / gamma
     checks = []
     for model in models:
-        plain, _ = gapmetric(model.system, plant)
-        shaped, _ = gapmetric(control.minreal(model.system * weight, verbose=False), info.Gs)
-        margin, _ = ncfmargin(model.system, reduced, +1)
+        plain, _ = gapmetric(model.rational, plant)
+        shaped, _ = gapmetric(control.minreal(model.rational * weight, verbose=False), info.Gs)
+        margin, _ = ncfmargin(model.rational, reduced, +1)
         checks.append(PlantCheck(model.name, float(plain), float(shaped), float(margin),
                                  bool(shaped < radius and margin > 0.0)))
     margins = {'b_max': float(info.emax), 'gamma': float(gamma),

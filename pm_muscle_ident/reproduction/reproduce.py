@@ -253,7 +253,7 @@ class Reproduction:
 
     def _stage_gaps(self, prefix):
         models = self._models()
-        gaps, nugaps = gap_matrices([m.system for m in models])
+        gaps, nugaps = gap_matrices([m.rational for m in models])
         nominal, worst = nominal_of(gaps)
         self.log(f'{prefix} nominal plant {models[nominal].name}, largest gap '
                  f'{worst:.4f} (paper: {paper.NOMINAL}, {paper.MAX_GAP_OF_NOMINAL})')

@@ -12,9 +12,9 @@ for byte but for the alignment padding, which rclpy leaves uninitialized too (te
 The other way, taking a message into Python costs rclpy more than the rest of a control
 period's work (a JointState about 30 us here): a node that needs a few numbers of each
 measurement subscribes with ``raw=True`` and reads them from the bytes
-(:func:`read_joint_state`, :func:`read_float64`).  Bytes in an encapsulation other than
-XCDR1's plain CDR are handed to rclpy's deserialization, so nothing an rmw sends is refused
-that rclpy would take.
+(:func:`read_joint_state`, :func:`read_float64`, on :mod:`pm_muscle_sim.interface.cdr`).
+Bytes in an encapsulation other than XCDR1's plain CDR are handed to rclpy's
+deserialization, so nothing an rmw sends is refused that rclpy would take.
 """
 
 import collections
@@ -25,6 +25,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from pm_muscle_sim.interface import cdr
 from pm_muscle_sim.interface.stamps import cdr_byte_order
 
 _FORMATS = {'int8': 'b', 'uint8': 'B', 'int16': 'h', 'uint16': 'H', 'int32': 'i',
@@ -133,10 +134,6 @@ def _set(parent, name, index, value):
         getattr(parent, name)[index] = value
 
 
-_LENGTH = {order: struct.Struct(order + 'I') for order in '<>'}
-_STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
-_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
-
 JointStateReading = collections.namedtuple('JointStateReading', 'sec nanosec position')
 """What a controller needs of a sensor_msgs/JointState: its header stamp and positions."""
 
@@ -147,41 +144,18 @@ def read_joint_state(data):
     Raises ValueError if ``data`` is not a JointState whose strings and sequences up to its
     positions fit in it (the velocities and efforts after them are not read).
     """
-    order = cdr_byte_order(data)
-    if order is None:
+    reading = cdr.joint_state(data)
+    if reading is None:
         message = _deserialize(data, JointState)
         stamp = message.header.stamp
         return JointStateReading(stamp.sec, stamp.nanosec, tuple(message.position))
-    try:
-        sec, nanosec = _STAMP[order].unpack_from(data, 4)
-        length = _LENGTH[order]
-        # Every length and count is a 4-byte integer: aligned to 4 after each string.
-        offset = _aligned(_skip_string(data, 12, length), 4)          # past header.frame_id
-        names, = length.unpack_from(data, offset)
-        if names > len(data) // 4:
-            raise ValueError(f'{names} names cannot fit in {len(data)} bytes')
-        offset += 4
-        for _ in range(names):
-            offset = _aligned(_skip_string(data, offset, length), 4)
-        count, = length.unpack_from(data, offset)
-        start = _aligned(offset + 4, 8)
-        if start + 8 * count > len(data):
-            raise ValueError(f'{count} positions do not fit in {len(data)} bytes')
-        position = struct.unpack_from(f'{order}{count}d', data, start)
-    except struct.error as error:
-        raise ValueError(f'not a serialized JointState: {error}') from None
-    return JointStateReading(sec, nanosec, position)
+    return JointStateReading(*reading)
 
 
 def read_float64(data):
     """Return the value of a serialized std_msgs/Float64 (ValueError if it is not one)."""
-    order = cdr_byte_order(data)
-    if order is None:
-        return _deserialize(data, Float64).data
-    try:
-        return _DOUBLE[order].unpack_from(data, 4)[0]
-    except struct.error as error:
-        raise ValueError(f'not a serialized Float64: {error}') from None
+    value = cdr.float64(data)
+    return _deserialize(data, Float64).data if value is None else value
 
 
 def _deserialize(data, message_type):
@@ -189,17 +163,3 @@ def _deserialize(data, message_type):
         return deserialize_message(bytes(data), message_type)
     except Exception as error:      # rclpy raises its own error types for bad bytes
         raise ValueError(f'not a serialized {message_type.__name__}: {error}') from None
-
-
-def _aligned(offset, size):
-    # CDR aligns every primitive to its size, counted from the end of the 4-byte
-    # encapsulation header.
-    return offset + (-(offset - 4) % size)
-
-
-def _skip_string(data, offset, length):
-    size, = length.unpack_from(data, offset)
-    end = offset + 4 + size
-    if end > len(data):
-        raise ValueError(f'a string of {size} bytes does not fit in {len(data)} bytes')
-    return end

@@ -1,0 +1,196 @@
+"""The one-step predictors of the polynomial model structures, and their Jacobians (no ROS).
+
+The structures are MATLAB's, with the input delayed by nk samples (nk = 1: the zero-order
+hold's step alone):
+
+* ARX:    A(q) y = B(q) u + e
+* ARMAX:  A(q) y = B(q) u + C(q) e
+* OE:     y = B(q)/F(q) u + e
+* BJ:     y = B(q)/F(q) u + C(q)/D(q) e
+
+with A = 1 + a1 q⁻¹ + … (and so C, D, F) and B = b1 q⁻ⁿᵏ + … + b_nb q⁻ⁿᵏ⁻ⁿᵇ⁺¹.  Each
+predictor gives the prediction errors ε(θ) of a de-meaned record and ∂ε/∂θ, for the
+minimizer of :mod:`pm_muscle_ident.core.fit` and for the covariance of its estimate.  A
+constant parameter absorbs what the means left of the operating point.
+"""
+
+import numpy as np
+import scipy.signal
+
+_ONE = np.ones(1)
+
+
+def _stable(coefficients):
+    """Return whether 1 + c1 q⁻¹ + … has every root inside the unit circle (or is just 1)."""
+    if not coefficients.size:
+        return True
+    if not np.all(np.isfinite(coefficients)):
+        return False
+    if coefficients.size == 1:
+        return abs(coefficients[0]) < 1.0
+    return bool(np.all(np.abs(np.roots(np.r_[1.0, coefficients])) < 1.0))
+
+
+def start_index(na, nb, nk):
+    """Return the first sample an equation-error predictor can predict: its lags are known."""
+    return max(na, nb + nk - 1)
+
+
+class ArmaxErrors:
+    """ε(θ) = (A·y − B·u − d)/C of ARMAX (ARX with nc = 0), θ = (a, b, c, d).
+
+    ∂ε/∂a_i = q⁻ⁱy/C, ∂ε/∂b_i = −q⁻ⁿᵏ⁻ⁱ⁺¹u/C, ∂ε/∂d = −1/C and ∂ε/∂c_i = −q⁻ⁱε/C (ε taken
+    as 0 before its first sample): one filter of the regressors.  The minimizer asks for the
+    Jacobian where it has just evaluated ε, which is kept.
+    """
+
+    def __init__(self, u, y, na, nb, nc, nk=1):
+        """Predict ``y`` from ``u`` (de-meaned) with the orders na, nb, nc and delay nk."""
+        self.orders = (na, nb, nc, nk)
+        self._nc = nc
+        start = start_index(na, nb, nk)
+        count = y.size - start
+        # The first errors lack their past samples: leave them out rather than let them
+        # bias d.
+        self._output = y[start:]
+        # Rows a, b, c, d as θ orders them: the c rows (the delayed errors) are filled in for
+        # each Jacobian, the others are the regressors of the equation error.
+        self._columns = np.vstack(
+            [[y[start - i:start - i + count] for i in range(1, na + 1)],
+             [-u[start - nk - i + 1:start - nk - i + 1 + count] for i in range(1, nb + 1)],
+             np.zeros((nc, count)), -np.ones((1, count))])
+        self._c = slice(na + nb, na + nb + nc)
+        # the rows the equation error is linear in
+        self._linear = np.r_[0:na + nb, na + nb + nc]
+        self._regressors = self._columns[self._linear]
+        self._denominator = np.ones(nc + 1)
+        self._theta = self._errors = None
+
+    @property
+    def size(self):
+        """The number of parameters."""
+        return self._columns.shape[0]
+
+    def _filter(self, theta, signals):
+        """Return ``signals`` filtered by 1/C(q) of ``theta`` (along the last axis)."""
+        if not self._nc:
+            return signals
+        self._denominator[1:] = theta[self._c]
+        return scipy.signal.lfilter(_ONE, self._denominator, signals)
+
+    def residuals(self, theta):
+        """Return ε(θ) (infinite where 1/C is not a stable filter: a failed step)."""
+        if self._theta is not None and np.array_equal(theta, self._theta):
+            return self._errors
+        theta = np.array(theta, dtype=float)
+        if _stable(theta[self._c]):
+            equation_error = self._output + theta[self._linear] @ self._regressors
+            self._errors = self._filter(theta, equation_error)
+        else:
+            self._errors = np.full(self._output.size, np.inf)
+        self._theta = theta
+        return self._errors
+
+    def jacobian(self, theta):
+        """Return ∂ε/∂θ, columns in the order of θ (a, b, c, d)."""
+        errors = self.residuals(theta)
+        first = self._c.start
+        for i in range(1, self._nc + 1):
+            row = self._columns[first + i - 1]
+            row[:i] = 0.0
+            np.negative(errors[:errors.size - i], out=row[i:])
+        return self._filter(self._theta, self._columns).T
+
+
+def arx_regressors(u, y, na, nb, nk=1):
+    """Return the regressor matrix Φ and the target of y(k) = −Σa y + Σb u + d (ARX)."""
+    start = start_index(na, nb, nk)
+    count = y.size - start
+    regressors = np.column_stack(
+        [-y[start - i:start - i + count] for i in range(1, na + 1)]
+        + [u[start - nk - i + 1:start - nk - i + 1 + count] for i in range(1, nb + 1)]
+        + [np.ones(count)])
+    return regressors, y[start:]
+
+
+class BoxJenkinsErrors:
+    """ε(θ) = D/C·(y − B/F·u − s − d) of BJ (OE with nc = nd = 0).
+
+    θ = (b, f, c, d, d₀, x₀): the plant's B and F, the noise model's C and D, a constant d₀
+    and the nf initial states x₀ of B/F, whose free response s is estimated with the rest
+    (the record starts where the muscle settled, not at rest, and F's slow pole would
+    otherwise make the start a transient the fit bends to).  With w = B/F·u + s and
+    v = y − w − d₀: ∂ε/∂b_i = −(D/CF)·q⁻ⁿᵏ⁻ⁱ⁺¹u, ∂ε/∂f_i = (D/CF)·q⁻ⁱw, ∂ε/∂c_i =
+    −q⁻ⁱε/C, ∂ε/∂d_i = q⁻ⁱv/C, ∂ε/∂d₀ = −D/C and ∂ε/∂x₀ = −(D/C)·(the free responses).
+    """
+
+    def __init__(self, u, y, nb, nf, nc=0, nd=0, nk=1):
+        """Predict ``y`` from ``u`` (de-meaned) with the orders nb, nf, nc, nd and delay nk."""
+        self.orders = (nb, nf, nc, nd, nk)
+        self._u = np.r_[np.zeros(nk), u[:u.size - nk]]          # u(t − nk)
+        self._y = y
+        offsets = np.cumsum([0, nb, nf, nc, nd, 1, nf])
+        self._b, self._f, self._c, self._d = (slice(offsets[k], offsets[k + 1])
+                                              for k in range(4))
+        self._offset = offsets[4]
+        self._states = slice(offsets[5], offsets[6])
+        self.size = int(offsets[6])
+        self._theta = self._errors = None
+        self._parts = None
+
+    def _responses(self, theta):
+        b, f = theta[self._b], theta[self._f]
+        denominator = np.r_[1.0, f]
+        # B/F driven by u(t − nk): B's first coefficient acts on u(t − nk), as b1 q⁻ⁿᵏ.
+        forced = scipy.signal.lfilter(b, denominator, self._u)
+        free = np.array([scipy.signal.lfilter(_ONE, denominator, np.zeros(self._y.size),
+                                              zi=np.eye(f.size)[i])[0]
+                         for i in range(f.size)]).reshape(f.size, self._y.size)
+        return forced, free, denominator
+
+    def residuals(self, theta):
+        """Return ε(θ) (infinite where F or C is not stable: a failed step)."""
+        if self._theta is not None and np.array_equal(theta, self._theta):
+            return self._errors
+        theta = np.array(theta, dtype=float)
+        self._theta = theta
+        if not (_stable(theta[self._f]) and _stable(theta[self._c])):
+            self._errors = np.full(self._y.size, np.inf)
+            self._parts = None
+            return self._errors
+        forced, free, denominator = self._responses(theta)
+        w = forced + theta[self._states] @ free
+        v = self._y - w - theta[self._offset]
+        noise = (np.r_[1.0, theta[self._d]], np.r_[1.0, theta[self._c]])
+        self._errors = scipy.signal.lfilter(*noise, v)
+        self._parts = (w, v, free, denominator, noise)
+        return self._errors
+
+    def jacobian(self, theta):
+        """Return ∂ε/∂θ, columns in the order of θ."""
+        errors = self.residuals(theta)
+        w, v, free, denominator, (d_poly, c_poly) = self._parts
+        nb, nf = self.orders[0], self.orders[1]
+        rows = np.empty((self.size, errors.size))
+        shifted = np.zeros((max(nb, nf, 1), errors.size))
+
+        def delayed(signal, lags):
+            out = shifted[:lags]
+            out[:] = 0.0
+            for i in range(1, lags + 1):
+                out[i - 1, i:] = signal[:signal.size - i]
+            return out
+        # The plant's rows: through D/(C·F).
+        plant_filter = (d_poly, np.convolve(c_poly, denominator))
+        rows[self._b] = -scipy.signal.lfilter(*plant_filter, np.vstack(
+            [self._u] + [np.r_[np.zeros(i), self._u[:self._u.size - i]]
+                         for i in range(1, nb)]))
+        rows[self._f] = scipy.signal.lfilter(*plant_filter, delayed(w, nf))
+        if self.orders[2]:
+            rows[self._c] = -scipy.signal.lfilter(_ONE, c_poly, delayed(errors, self.orders[2]))
+        if self.orders[3]:
+            rows[self._d] = scipy.signal.lfilter(_ONE, c_poly, delayed(v, self.orders[3]))
+        noise_filter = (d_poly, c_poly)
+        rows[self._offset] = -scipy.signal.lfilter(*noise_filter, np.ones(errors.size))
+        rows[self._states] = -scipy.signal.lfilter(*noise_filter, free)
+        return rows.T

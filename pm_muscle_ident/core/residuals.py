@@ -1,0 +1,119 @@
+"""Residual analysis of a fit, as MATLAB's ``resid`` does it, with tests at the 1 % level (no ROS).
+
+The prediction errors ε of a model that captured the data are white and independent of the
+input.  :func:`analyse` computes their normalized autocorrelation at lags 1…M and their
+cross-correlation with the input at lags −M…M (M = 25, as ``resid``), the 99 % band
+±2.58/√N they are drawn against, and one verdict each from a test over all the lags:
+
+* **whiteness**: the Ljung–Box statistic Q = N(N + 2)·Σ r(k)²/(N − k), χ²(M) for white ε;
+* **independence of the input**: with ε white, the vector c of cross-covariances at the
+  lags is normal with covariance λ·R_u/N (R_u the input's autocovariances at the lags'
+  differences), so ζ = N·cᵀ(λR_u)⁺c is χ² with as many degrees of freedom as R_u has rank
+  (a PRBS held for many samples spans few directions: its pseudo-inverse keeps those).
+
+A lag-by-lag reading of the band is not a 1 % test: 25 lags each inside a 99 % band would
+fail a correct model about one time in five.  Each statistic here is one test, so a correct
+model passes it about 99 % of the time.
+"""
+
+import dataclasses
+
+import numpy as np
+import scipy.linalg
+import scipy.stats
+
+LAGS = 25
+"""M: the autocorrelation's lags 1…M and the cross-correlation's −M…M."""
+LEVEL = 0.01
+"""The tests' level: a correct model fails each about 1 % of the time."""
+BAND_SIGMAS = 2.576
+"""The 99 % band of a single lag, in standard deviations (±2.58/√N)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class ResidualAnalysis:
+    """The residual analysis of a fit (see the module's docstring).
+
+    ``autocorrelation`` is r(1…M), ``cross_correlation`` r_εu(−M…M), both normalized;
+    ``band`` the 99 % band of one lag; the p-values are the tests', passed at ``LEVEL``.
+    """
+
+    samples: int
+    autocorrelation: np.ndarray
+    cross_correlation: np.ndarray
+    band: float
+    whiteness_p: float
+    cross_correlation_p: float
+    cross_correlation_dof: int
+
+    @property
+    def whiteness_passed(self):
+        """Whether the residuals pass the Ljung–Box test of whiteness at 1 %."""
+        return self.whiteness_p >= LEVEL
+
+    @property
+    def cross_correlation_passed(self):
+        """Whether the residuals pass the test of independence from the input at 1 %."""
+        return self.cross_correlation_p >= LEVEL
+
+    @property
+    def worst_autocorrelation(self):
+        """The largest |r(k)| over the lags."""
+        return float(np.max(np.abs(self.autocorrelation)))
+
+    @property
+    def worst_cross_correlation(self):
+        """The largest |r_εu(k)| over the lags."""
+        return float(np.max(np.abs(self.cross_correlation)))
+
+    def summary(self):
+        """Return the mapping a models file records (``residuals``)."""
+        return {'whiteness_passed': bool(self.whiteness_passed),
+                'cross_correlation_passed': bool(self.cross_correlation_passed),
+                'whiteness_p': float(self.whiteness_p),
+                'cross_correlation_p': float(self.cross_correlation_p),
+                'worst_autocorrelation': self.worst_autocorrelation,
+                'worst_cross_correlation': self.worst_cross_correlation}
+
+    def verdicts(self):
+        """Return the two verdicts as text: ``white (p 0.41), independent (p 0.12)``."""
+        return (f'{"white" if self.whiteness_passed else "NOT white"} '
+                f'(p {self.whiteness_p:.2g}), '
+                f'{"independent" if self.cross_correlation_passed else "NOT independent"} '
+                f'of u (p {self.cross_correlation_p:.2g})')
+
+
+def _covariances(x, z, lags):
+    """Return (1/N)·Σ x(t)·z(t − k) for k in ``lags`` (zero-mean signals, one FFT)."""
+    n = x.size
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    spectrum = np.fft.rfft(x, size) * np.conj(np.fft.rfft(z, size))
+    full = np.fft.irfft(spectrum, size) / n
+    return np.array([full[k] if k >= 0 else full[size + k] for k in lags])
+
+
+def analyse(errors, u, lags=LAGS):
+    """Return the :class:`ResidualAnalysis` of prediction ``errors`` against the input ``u``.
+
+    ``errors`` and ``u`` are aligned sample by sample (u(t) beside ε(t)).
+    """
+    e = np.asarray(errors, dtype=float)
+    u = np.asarray(u, dtype=float)
+    e, u = e - e.mean(), u - u.mean()
+    n = e.size
+    variance = float(e @ e) / n
+    auto = _covariances(e, e, range(1, lags + 1)) / variance
+    q = n * (n + 2) * float(np.sum(auto ** 2 / (n - np.arange(1, lags + 1))))
+    whiteness_p = float(scipy.stats.chi2.sf(q, lags))
+    shifts = np.arange(-lags, lags + 1)
+    cross = _covariances(e, u, shifts)
+    u_auto = _covariances(u, u, range(0, 2 * lags + 1))
+    normalized = cross / np.sqrt(variance * u_auto[0])
+    # ζ = N cᵀ (λ R_u)⁺ c, R_u the Toeplitz matrix of the input's autocovariances.
+    values, vectors = scipy.linalg.eigh(scipy.linalg.toeplitz(u_auto))
+    keep = values > 1e-10 * values.max()
+    projected = vectors[:, keep].T @ cross
+    zeta = n * float(np.sum(projected ** 2 / values[keep])) / variance
+    dof = int(keep.sum())
+    return ResidualAnalysis(n, auto, normalized, BAND_SIGMAS / np.sqrt(n), whiteness_p,
+                            float(scipy.stats.chi2.sf(zeta, dof)), dof)

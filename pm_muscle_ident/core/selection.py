@@ -1,0 +1,164 @@
+"""The delay and the order of a fit, chosen from the data as MATLAB's ``delayest`` and ``aic``.
+
+* **Delay.**  For each nk in 1…20 the structure and order asked for are fitted, and the
+  delay whose fit has the smallest loss V(nk) (on the same samples) is chosen: the
+  maximum-likelihood delay.  The delays the data cannot rule out are those within the 1 %
+  likelihood-ratio bound of one parameter, N·(V(nk) − V_min)/V_min ≤ χ²₀.₉₉(1) (exact for
+  white residuals).  MATLAB's ``delayest`` compares ARX fits instead, which is cheaper but
+  biased whenever the noise is not ARX's 1/A (measured: with white output noise on a
+  second-order plant, ARX picks delays near 15 for a true 2).
+* **Order.**  Each order 1…3 is fitted with the structure and delay asked for (each with its
+  own delay when the delay is chosen too), and the one with the smallest AIC is chosen, as
+  MATLAB's ``aic`` (FPE and BIC beside it), or the smallest BIC.  An order that cannot be
+  fitted (singular information matrix, an unstable model or one with no continuous
+  equivalent) is reported and left out.  AIC's penalty of 2 per parameter is too small for
+  output-error structures: an order too high fits a cancelling pole–zero pair to the noise
+  and lowers N·ln V by up to about 17 (measured: OE and BJ fits of a first-order plant pick
+  order 2 or 3 in about half of the records), where BIC's ln N per parameter does not;
+  ``benchmarks/RESULTS.md`` has the counts.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import scipy.stats
+
+from pm_muscle_ident.core.fit import (check_fit_data, fit_pem, FitError, linear_parameters,
+                                      MAX_DELAY, MAX_ORDER, minimize_prediction_errors,
+                                      predictor)
+from pm_muscle_ident.core.predictors import arx_regressors, start_index
+
+CRITERIA = ('aic', 'bic')
+"""The criteria an order is chosen by (MATLAB ``selstruc``'s 'aic' and 'mdl')."""
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayEstimate:
+    """The delay chosen, and the loss V(nk) of the fit for nk = 1, 2, … (inf: it failed)."""
+
+    delay: int
+    order: int
+    structure: str
+    losses: tuple
+    samples: int
+
+    @property
+    def bound(self):
+        """The largest loss of a delay the data cannot rule out: V_min·(1 + χ²₀.₉₉(1)/N)."""
+        return min(self.losses) * (1.0 + scipy.stats.chi2.ppf(0.99, 1) / self.samples)
+
+    @property
+    def consistent(self):
+        """The delays the data cannot rule out (loss within :attr:`bound`)."""
+        return tuple(nk for nk, loss in enumerate(self.losses, start=1) if loss <= self.bound)
+
+
+def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3,
+                   max_delay=MAX_DELAY):
+    """Return the :class:`DelayEstimate` of input ``u`` to output ``y`` (see the module).
+
+    The delays searched are 1…``max_delay``, fewer if the record is too short for them.
+    Raises :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, or if no delay
+    can be fitted.
+    """
+    u, y = check_fit_data(u, y, ts, order, validation_fraction, structure, 1)
+    split = int(round(u.size * (1.0 - validation_fraction)))
+    ue, ye = u[:split] - u[:split].mean(), y[:split] - y[:split].mean()
+    longest = max(1, min(max_delay, split // 4))
+    # Equation-error predictors start where their lags are known: compare on common samples.
+    common = start_index(order, order, longest) if structure in ('arx', 'armax') else 0
+    fitted, theta = 1, minimize_prediction_errors(structure, ue, ye, order, 1)[0]
+    for _ in range(_PROFILE_PASSES):
+        losses = [_profile_loss(structure, ue, ye, order, nk, theta, common)
+                  for nk in range(1, longest + 1)]
+        best = int(np.argmin(losses)) + 1
+        if best == fitted:
+            break
+        theta = minimize_prediction_errors(structure, ue, ye, order, best,
+                                           warm_start=theta)[0]
+        fitted = best
+    return DelayEstimate(best, order, structure, tuple(losses), ye.size - common)
+
+
+_PROFILE_PASSES = 4
+
+
+def _profile_loss(structure, ue, ye, order, nk, theta, common):
+    """Return the loss at delay ``nk`` with θ's denominator and noise model held.
+
+    The prediction errors are affine in B and the offsets (:func:`linear_parameters`), which
+    are fitted by least squares: the loss profile over the delays, exact at the delay θ was
+    fitted at and an upper bound of the others' fits.
+    """
+    linear = linear_parameters(structure, order)
+    if structure == 'arx':
+        regressors, target = arx_regressors(ue, ye, order, order, nk)
+        errors = target - regressors @ np.linalg.lstsq(regressors, target, rcond=None)[0]
+    else:
+        errors_of = predictor(structure, ue, ye, order, nk)
+        trial = np.array(theta, dtype=float)
+        trial[linear] = 0.0
+        base = errors_of.residuals(trial)
+        if not np.all(np.isfinite(base)):
+            return math.inf
+        columns = errors_of.jacobian(trial)[:, linear]
+        errors = base + columns @ np.linalg.lstsq(columns, -base, rcond=None)[0]
+    if common:
+        errors = errors[common - start_index(order, order, nk):]
+    return float(errors @ errors) / errors.size
+
+
+@dataclasses.dataclass(frozen=True)
+class OrderCandidate:
+    """One order of an order search: its fit, or why it failed.
+
+    ``delay`` is the order's :class:`DelayEstimate` when the delay was chosen too.
+    """
+
+    order: int
+    result: object = None
+    error: str = ''
+    delay: object = None
+
+
+def _candidate(u, y, ts, structure, order, delay, validation_fraction):
+    estimate = None
+    try:
+        if delay == 'auto':
+            estimate = estimate_delay(u, y, ts, structure, order, validation_fraction)
+            delay = estimate.delay
+        result = fit_pem(u, y, ts, order=order, validation_fraction=validation_fraction,
+                         structure=structure, delay=delay)
+    except FitError as error:
+        return OrderCandidate(order, error=str(error), delay=estimate)
+    return OrderCandidate(order, result, delay=estimate)
+
+
+def fit_auto(u, y, ts, structure='armax', order=1, delay=1, validation_fraction=0.3,
+             criterion='aic'):
+    """Fit with ``order`` and ``delay`` each given or ``'auto'``; return (fit, delay, orders).
+
+    ``delay`` is the chosen fit's :class:`DelayEstimate` (None when the delay was given),
+    ``orders`` the order search's :class:`OrderCandidate` (empty when the order was given);
+    ``criterion`` one of :data:`CRITERIA`.  Raises
+    :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, or if no order can be
+    fitted, with each order's reason.
+    """
+    if criterion not in CRITERIA:
+        raise FitError(f'criterion must be one of {", ".join(CRITERIA)}, got {criterion!r}')
+    if order != 'auto':
+        candidate = _candidate(u, y, ts, structure, order, delay, validation_fraction)
+        if candidate.result is None:
+            raise FitError(candidate.error)
+        return candidate.result, candidate.delay, ()
+    check_fit_data(u, y, ts, 1, validation_fraction, structure, 1 if delay == 'auto' else delay)
+    candidates = tuple(_candidate(u, y, ts, structure, n, delay, validation_fraction)
+                       for n in range(1, MAX_ORDER + 1))
+    fitted = [candidate for candidate in candidates if candidate.result is not None]
+    if not fitted:
+        raise FitError('no order could be fitted: ' + '; '.join(
+            f'order {candidate.order}: {candidate.error}' for candidate in candidates))
+    index = 1 + CRITERIA.index(criterion)      # (FPE, AIC, BIC)
+    best = min(fitted, key=lambda candidate: candidate.result.information_criteria[index])
+    return best.result, best.delay, candidates

@@ -1,0 +1,155 @@
+"""The uncertainty of a fit in continuous time: standard deviations and sampled models (no ROS).
+
+A fit's covariance (:attr:`~pm_muscle_ident.core.fit.FitResult.covariance`) is of the
+discrete plant's coefficients; the models file and the robust design use the continuous
+model.  :func:`continuous_std` propagates the covariance through the inverse zero-order hold
+to first order (the delta method); :func:`sampled_models` draws plants from the estimate's
+normal distribution, for bands that do not rest on linearization.
+"""
+
+import math
+
+import control
+import numpy as np
+
+from pm_muscle_control.core.robust import d2c
+from pm_muscle_ident.core.fit import canonical_form
+
+BAND_LEVEL = 0.99
+"""The probability inside a fit's band of frequency responses."""
+
+
+def _continuous_coefficients(denominator, numerator, ts):
+    """Return the continuous (numerator, denominator) of b/a with one sample of delay.
+
+    Monic; the numerator without its s^n coefficient (zero: the plant is strictly proper).
+    The inverse zero-order hold logm([[Ad, Bd], [0, 1]])/Ts is taken through the
+    eigenvectors where the poles are distinct (a thousandth of d2c's Schur–Padé time: the
+    sampled bands draw hundreds of plants), by :func:`d2c` otherwise.  Raises ValueError for
+    a plant with no continuous equivalent.
+    """
+    discrete = canonical_form(denominator, numerator, (), ts)[0]
+    n = discrete.A.shape[0]
+    augmented = np.block([[discrete.A, discrete.B], [np.zeros((1, n)), np.ones((1, 1))]])
+    poles = np.linalg.eigvals(discrete.A)
+    spacing = np.min(np.abs(np.subtract.outer(np.r_[poles, 1.0], np.r_[poles, 1.0]))
+                     + np.eye(n + 1))
+    if spacing > 1e-6 and np.all(np.abs(poles) > 1e-6):
+        if np.any((np.abs(poles.imag) < 1e-9 * np.abs(poles)) & (poles.real < 0)):
+            raise ValueError('a negative real pole has no continuous ZOH equivalent')
+        values, vectors = np.linalg.eig(augmented)
+        logarithm = (vectors * np.log(values)) @ np.linalg.inv(vectors) / ts
+        a_c, b_c = logarithm.real[:n, :n], logarithm.real[:n, n:]
+        den = np.poly(a_c)
+        num = (np.poly(a_c - b_c @ discrete.C) - den)[1:]
+        return num, den
+    system = control.tf(d2c(discrete, 'zoh'))
+    num = np.ravel(system.num[0][0])
+    den = np.ravel(system.den[0][0])
+    num = np.r_[np.zeros(n - num.size), num]
+    return num / den[0], den / den[0]
+
+
+def _continuous_std(denominator, numerator, covariance, ts, shapes):
+    """Return the standard deviations of the continuous model's coefficients.
+
+    The covariance of the discrete (a, b) is propagated through the inverse zero-order hold
+    by its Jacobian (first order: K/(s + p) with p = −ln(−a)/Ts, K = b·p/(1 + a); higher
+    orders: central differences).
+    """
+    n = len(denominator)
+    if n == 1:
+        a, b = float(denominator[0]), float(numerator[0])
+        pole = -math.log(-a) / ts
+        dpole_da = -1.0 / (a * ts)
+        # d/dθ of (K, p) with θ = (a, b)
+        jacobian = np.array([[b * (dpole_da * (1.0 + a) - pole) / (1.0 + a) ** 2,
+                              pole / (1.0 + a)],
+                             [dpole_da, 0.0]])
+        spread = np.sqrt(np.diag(jacobian @ covariance @ jacobian.T))
+        return np.r_[np.zeros(shapes[0] - 1), spread[0]], np.r_[0.0, spread[1]]
+    theta = np.r_[denominator, numerator]
+    columns = []
+    for i in range(theta.size):
+        step = 1e-6 * max(abs(theta[i]), 1e-3)
+        sides = []
+        for sign in (1.0, -1.0):
+            trial = theta.copy()
+            trial[i] += sign * step
+            num, den = _continuous_coefficients(trial[:n], trial[n:], ts)
+            sides.append(np.r_[num[-shapes[0]:], den])
+        columns.append((sides[0] - sides[1]) / (2.0 * step))
+    jacobian = np.column_stack(columns)
+    spread = np.sqrt(np.maximum(np.diag(jacobian @ covariance @ jacobian.T), 0.0))
+    return spread[:shapes[0]], spread[shapes[0]:]
+
+
+def continuous_std(result):
+    """Return the standard deviations of ``result.continuous``'s numerator and denominator.
+
+    Arrays shaped as the transfer function's coefficients (descending powers of s).
+    """
+    num = np.ravel(result.continuous.num[0][0])
+    den = np.ravel(result.continuous.den[0][0])
+    scale = den[0]
+    num_std, den_std = _continuous_std(result.plant_denominator, result.b, result.covariance,
+                                       result.sample_time, (num.size, den.size))
+    return num_std * abs(scale), den_std * abs(scale)
+
+
+def _sampled_coefficients(result, count, seed):
+    """Return ``count`` continuous (numerator, denominator) drawn as :func:`sampled_models`."""
+    rng = np.random.default_rng(seed)
+    n = result.order
+    drawn = []
+    for draw in rng.multivariate_normal(result.plant_parameters, result.covariance,
+                                        size=10 * count):
+        if len(drawn) == count:
+            break
+        if np.all(np.abs(np.roots(np.r_[1.0, draw[:n]])) < 1.0):
+            try:
+                drawn.append(_continuous_coefficients(draw[:n], draw[n:], result.sample_time))
+            except ValueError:
+                continue
+    if len(drawn) < count:
+        raise ValueError(f'only {len(drawn)} of {10 * count} plants drawn from the fit are '
+                         'stable: its uncertainty is too large to draw a band')
+    return drawn
+
+
+def sampled_models(result, count, seed=0):
+    """Return ``count`` continuous plants (TransferFunctions) drawn from the fit's distribution.
+
+    The plant's discrete coefficients are drawn from N(θ̂, P) (:attr:`covariance`); draws
+    whose poles leave the unit circle or that have no continuous equivalent are drawn again
+    (up to ten times ``count`` draws in all); ValueError if too few are left.
+    """
+    return [control.tf(num, den) for num, den in _sampled_coefficients(result, count, seed)]
+
+
+def frequency_band(result, omega, count=400, seed=0):
+    """Return the fit's frequency response and its band at ``omega`` [rad/s].
+
+    A mapping of arrays: ``magnitude`` and ``phase_deg`` of the estimate, and
+    ``magnitude_low``/``magnitude_high``, ``phase_low``/``phase_high`` holding
+    :data:`BAND_LEVEL` of ``count`` sampled plants between them.  The delay beyond the hold's
+    sample adds its phase lag, −ω·delay.
+    """
+    omega = np.asarray(omega, dtype=float)
+    s = 1j * omega
+    lag = np.degrees(omega * result.delay_s)
+
+    def response(num, den):
+        values = np.polyval(num, s) / np.polyval(den, s)
+        return np.abs(values), np.degrees(np.unwrap(np.angle(values))) - lag
+    magnitude, phase = response(np.ravel(result.continuous.num[0][0]),
+                                np.ravel(result.continuous.den[0][0]))
+    samples = [response(num, den) for num, den in _sampled_coefficients(result, count, seed)]
+    magnitudes = np.array([m for m, _ in samples])
+    phases = np.array([p for _, p in samples])
+    tail = 50.0 * (1.0 - BAND_LEVEL)
+    return {'magnitude': magnitude, 'phase_deg': phase,
+            'magnitude_low': np.percentile(magnitudes, tail, axis=0),
+            'magnitude_high': np.percentile(magnitudes, 100.0 - tail, axis=0),
+            'phase_low': np.percentile(phases, tail, axis=0),
+            'phase_high': np.percentile(phases, 100.0 - tail, axis=0)}

@@ -1,0 +1,215 @@
+"""The serialized messages of some topics of a rosbag2 MCAP bag, in one pass (no ROS).
+
+``rosbags`` hands out a bag's messages one at a time through generators, sorted across
+chunks: about 10 µs a message, most of the time ``pm-muscle fit`` spends on a long record
+(a 30-minute bag at 100 Hz holds 360,000 messages).  A fit needs only the bytes and the
+receive time of the messages of two topics, so this module scans the MCAP files of the bag
+itself: channel records name the topics, chunk records (uncompressed, lz4 or zstd) hold the
+message records, and the message index records after each chunk give the offsets of its
+messages by channel, so that a chunk's messages of a topic are cut out at once (numpy)
+instead of walked one record at a time.  A file without a summary, or a chunk without its
+indexes, is walked record by record.  Bags it does not read (other storage, rosbag2's own
+file or message compression) are left to ``rosbags``; :func:`scan` returns None for them.
+"""
+
+import pathlib
+import struct
+
+import numpy as np
+from rosbags.rosbag2.storage_mcap import decompress
+import yaml
+
+MAGIC = b'\x89MCAP0\r\n'
+_OPCODE_SIZE = struct.Struct('<BQ')
+_CHANNEL = struct.Struct('<HHI')               # id, schema id, topic length
+_MESSAGE = struct.Struct('<HIQQ')              # channel, sequence, log time, publish time
+_CHUNK = struct.Struct('<QQQI')                # start, end, uncompressed size, crc
+_LENGTH = struct.Struct('<I')
+_SIZE = struct.Struct('<Q')
+_CHANNEL_RECORD, _MESSAGE_RECORD, _CHUNK_RECORD, _DATA_END = 0x04, 0x05, 0x06, 0x0F
+_FOOTER, _MESSAGE_INDEX = 0x02, 0x07
+_FOOTER_SIZE = 9 + 20                          # opcode, length; summary start and offset, crc
+_MESSAGE_HEADER = 22                           # channel, sequence, log time, publish time
+
+
+class McapError(ValueError):
+    """An MCAP file that cannot be read, with the reason."""
+
+
+def mcap_files(path):
+    """Return the MCAP files of the bag folder ``path``, or None if it is not such a bag.
+
+    None for another storage plugin or for rosbag2's own compression of files or messages.
+    """
+    try:
+        document = yaml.safe_load((pathlib.Path(path) / 'metadata.yaml').read_text())
+        information = document['rosbag2_bagfile_information']
+        storage = information['storage_identifier']
+        mode = str(information.get('compression_mode', '') or '').lower()
+        names = information['relative_file_paths']
+    except (OSError, yaml.YAMLError, KeyError, TypeError):
+        return None
+    if storage != 'mcap' or mode not in ('', 'none') or not isinstance(names, list):
+        return None
+    return [pathlib.Path(path) / pathlib.PurePath(str(name)).name for name in names]
+
+
+def scan(path, topics):
+    """Return {topic: (log times [ns], [message bytes])} of ``topics`` in the bag ``path``.
+
+    Each topic's messages in the order of their log times (ties in file order), as rosbag2
+    plays them.  Returns None for a bag this module does not read (see the module's
+    docstring); raises :class:`McapError` for a damaged file.
+    """
+    files = mcap_files(path)
+    if files is None:
+        return None
+    found = {topic: ([], []) for topic in topics}
+    for file in files:
+        _scan_file(file, found)
+    result = {}
+    for topic, (times, messages) in found.items():
+        times = np.array(times, dtype=np.int64)
+        order = np.argsort(times, kind='stable')
+        result[topic] = (times[order], [messages[i] for i in order])
+    return result
+
+
+def _scan_file(file, found):
+    try:
+        data = file.read_bytes()
+    except OSError as error:
+        raise McapError(f'{file}: {error.strerror}') from error
+    if data[:8] != MAGIC or data[-8:] != MAGIC or len(data) < 16 + _FOOTER_SIZE:
+        raise McapError(f'{file}: not an MCAP file (its magic bytes are missing)')
+    view = memoryview(data)
+    channels = {}
+    footer = len(data) - 8 - _FOOTER_SIZE
+    summary = _summary_start(view, footer)
+    if summary:
+        _scan_records(view, summary, footer, found, channels, file, nested=True)
+    _scan_data(view, 8, summary or footer, found, channels, file, indexed=bool(summary))
+
+
+def _summary_start(view, footer):
+    """Return where the summary section starts (its channels), or 0 if the file has none."""
+    opcode, size = _OPCODE_SIZE.unpack_from(view, footer)
+    if opcode != _FOOTER or size != _FOOTER_SIZE - 9:
+        return 0
+    start, = _SIZE.unpack_from(view, footer + 9)
+    return start if 8 < start < footer else 0
+
+
+def _records(data, position, end, file):
+    """Yield (opcode, body start, record end) for each record in data[position:end]."""
+    while position < end:
+        opcode, size = _OPCODE_SIZE.unpack_from(data, position)
+        body = position + 9
+        position = body + size
+        if position > end:
+            raise McapError(f'{file}: a record runs past the end of its data')
+        yield opcode, body, position
+
+
+def _scan_data(view, position, end, found, channels, file, indexed):
+    """Collect the messages of ``found``'s topics in the data section, chunk by chunk.
+
+    With ``indexed`` (the channels are known from the summary), a chunk followed by its
+    message index records is cut by them; otherwise its records are walked.
+    """
+    chunk, offsets = None, {}
+
+    def finish():
+        if chunk is None:
+            return
+        if indexed and offsets is not None:
+            _cut_chunk(chunk, offsets, found, channels, file)
+        else:
+            _scan_records(memoryview(chunk), 0, len(chunk), found, channels, file, nested=True)
+    try:
+        for opcode, body, position in _records(view, position, end, file):
+            if opcode == _MESSAGE_INDEX and chunk is not None:
+                channel, = struct.unpack_from('<H', view, body)
+                if offsets is None:
+                    offsets = {}
+                if channel in channels:
+                    length, = _LENGTH.unpack_from(view, body + 2)
+                    pairs = np.frombuffer(view[body + 6:body + 6 + length], dtype='<u8')
+                    offsets[channel] = pairs[1::2]
+                continue
+            finish()
+            chunk, offsets = None, None
+            if opcode == _CHUNK_RECORD:
+                chunk = _decompressed_chunk(view, body, position, file)
+            elif opcode in (_MESSAGE_RECORD, _CHANNEL_RECORD):
+                _scan_records(view, body - 9, position, found, channels, file, nested=True)
+            elif opcode == _DATA_END:
+                break
+        finish()
+    except struct.error as error:
+        raise McapError(f'{file}: a record is cut short: {error}') from None
+
+
+def _cut_chunk(chunk, offsets, found, channels, file):
+    """Cut the messages at ``offsets`` ({channel: record offsets}) out of a chunk's records."""
+    records = np.frombuffer(chunk, dtype=np.uint8)
+    for channel, where in offsets.items():
+        where = np.sort(where.astype(np.int64))       # file order within the chunk
+        if where.size == 0:
+            continue
+        if where[-1] + 9 + _MESSAGE_HEADER > records.size:
+            raise McapError(f'{file}: a message index points past its chunk')
+        header = records[where[:, None] + np.arange(9 + _MESSAGE_HEADER)]
+        sizes = header[:, 1:9].copy().view('<u8').ravel().astype(np.int64)
+        listed = header[:, 9:11].copy().view('<u2').ravel()
+        if np.any(header[:, 0] != _MESSAGE_RECORD) or np.any(listed != channel) or \
+                np.any(where + 9 + sizes > records.size):
+            raise McapError(f'{file}: a message index does not match its chunk')
+        times, messages = channels[channel]
+        times.extend(header[:, 15:23].copy().view('<u8').ravel().tolist())
+        starts = (where + 9 + _MESSAGE_HEADER).tolist()
+        ends = (where + 9 + sizes).tolist()
+        messages.extend(chunk[start:stop] for start, stop in zip(starts, ends))
+
+
+def _scan_records(data, position, end, found, channels, file, nested):
+    """Collect the messages of ``found``'s topics in the records of data[position:end]."""
+    try:
+        for opcode, body, position in _records(data, position, end, file):
+            if opcode == _MESSAGE_RECORD:
+                channel, _, log_time, _ = _MESSAGE.unpack_from(data, body)
+                wanted = channels.get(channel)
+                if wanted is not None:
+                    wanted[0].append(log_time)
+                    wanted[1].append(bytes(data[body + _MESSAGE_HEADER:position]))
+            elif opcode == _CHANNEL_RECORD:
+                channel, _, length = _CHANNEL.unpack_from(data, body)
+                topic = bytes(data[body + 8:body + 8 + length]).decode('utf-8', 'replace')
+                if topic in found:
+                    channels[channel] = found[topic]
+            elif opcode == _CHUNK_RECORD and not nested:
+                chunk = _decompressed_chunk(data, body, position, file)
+                _scan_records(memoryview(chunk), 0, len(chunk), found, channels, file,
+                              nested=True)
+            elif opcode == _DATA_END:
+                return
+    except struct.error as error:
+        raise McapError(f'{file}: a record is cut short: {error}') from None
+
+
+def _decompressed_chunk(data, body, end, file):
+    """Return the records of the chunk record at data[body:end], decompressed (bytes)."""
+    _, _, uncompressed_size, crc = _CHUNK.unpack_from(data, body)
+    offset = body + _CHUNK.size
+    length, = _LENGTH.unpack_from(data, offset)
+    compression = bytes(data[offset + 4:offset + 4 + length]).decode('ascii', 'replace')
+    offset += 4 + length
+    compressed_size, = _SIZE.unpack_from(data, offset)
+    offset += 8
+    if offset + compressed_size > end:
+        raise McapError(f'{file}: a chunk runs past its record')
+    try:
+        return bytes(decompress(bytes(data[offset:offset + compressed_size]), compression,
+                                uncompressed_size, crc))
+    except Exception as error:      # rosbags raises its own type; lz4 and zstd theirs
+        raise McapError(f'{file}: a chunk cannot be read: {error}') from None

@@ -1,0 +1,71 @@
+"""The figure of one fit (``pm-muscle fit --plot DIR``): Bode with its band, and residuals.
+
+The top row is the continuous model's Bode plot with the band that holds 99 % of the plants
+drawn from the fit's covariance (:func:`~pm_muscle_ident.core.uncertainty.frequency_band`);
+the bottom row is ``resid``'s: the residuals' autocorrelation and their cross-correlation
+with the input, against the 99 % band of one lag.
+"""
+
+import numpy as np
+
+from pm_muscle_ident.core.uncertainty import BAND_LEVEL, frequency_band
+from pm_muscle_ident.reproduction.figures import pyplot
+from pm_muscle_sim.model import units
+
+FIGURE_SUFFIX = '_fit.png'
+
+
+def _bode(axes, item, omega):
+    magnitude_axis, phase_axis = axes
+    band = frequency_band(item.result, omega)
+    gain = units.plant_gain_si_to_paper(1.0)
+    to_db = lambda values: 20.0 * np.log10(gain * values)  # noqa: E731
+    magnitude_axis.fill_between(omega, to_db(band['magnitude_low']),
+                                to_db(band['magnitude_high']), color='C0', alpha=0.25,
+                                label=f'{100 * BAND_LEVEL:g} % of the plants the fit allows')
+    magnitude_axis.semilogx(omega, to_db(band['magnitude']), 'C0', label='the fit')
+    phase_axis.fill_between(omega, band['phase_low'], band['phase_high'], color='C0',
+                            alpha=0.25)
+    phase_axis.semilogx(omega, band['phase_deg'], 'C0')
+    magnitude_axis.set_ylabel('magnitude [dB re 1 cm/V]')
+    phase_axis.set_ylabel('phase [deg]')
+    for axis in axes:
+        axis.set_xscale('log')
+        axis.set_xlabel('frequency [rad/s]')
+        axis.grid(True, which='both', alpha=0.3)
+    magnitude_axis.legend(fontsize=8)
+
+
+def _correlations(axes, analysis):
+    auto_axis, cross_axis = axes
+    lags = np.arange(1, analysis.autocorrelation.size + 1)
+    auto_axis.stem(lags, analysis.autocorrelation, basefmt=' ')
+    half = (analysis.cross_correlation.size - 1) // 2
+    cross_axis.stem(np.arange(-half, half + 1), analysis.cross_correlation, basefmt=' ')
+    auto_axis.set_title(f'autocorrelation of the residuals: '
+                        f'{"white" if analysis.whiteness_passed else "NOT white"} '
+                        f'(p {analysis.whiteness_p:.2g})', fontsize=9)
+    cross_axis.set_title(f'cross-correlation with u: '
+                         f'{"independent" if analysis.cross_correlation_passed else "NOT"} '
+                         f'(p {analysis.cross_correlation_p:.2g})', fontsize=9)
+    for axis in axes:
+        axis.axhspan(-analysis.band, analysis.band, color='C1', alpha=0.2,
+                     label='99 % band of one lag')
+        axis.set_xlabel('lag [samples]')
+        axis.grid(True, alpha=0.3)
+    auto_axis.legend(fontsize=8)
+
+
+def fit_figure(item, path):
+    """Write the figure of a :class:`~pm_muscle_ident.reproduction.pipeline.FittedBag`."""
+    plt = pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7))
+    nyquist = np.pi / item.result.sample_time
+    omega = np.logspace(-2, np.log10(nyquist), 300)
+    _bode(axes[0], item, omega)
+    _correlations(axes[1], item.result.residuals)
+    fig.suptitle(f'{item.model.name}: {item.result.structure.upper()}({item.result.order}), '
+                 f'nk = {item.result.delay}, fit {item.model.fit_percent:.1f} %')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -1,0 +1,131 @@
+"""What ``pm-muscle fit`` prints of a fit beyond its Table 1 row (no ROS).
+
+As MATLAB's ``present``: the discrete polynomials with ±1σ on every coefficient, the
+continuous model with its standard deviations, the residual verdicts, and the tables of an
+order or delay search.
+"""
+
+import math
+
+import numpy as np
+
+from pm_muscle_ident.core.residuals import LAGS
+from pm_muscle_ident.files.models_file import PADE_ORDER
+
+STRUCTURE_NAMES = {'armax': 'ARMAX', 'arx': 'ARX', 'oe': 'OE', 'bj': 'BJ'}
+
+
+def _with_std(value, std, digits=4):
+    return f'{value:.{digits}g} (±{std:.2g})'
+
+
+def _polynomial_with_std(name, coefficients, spreads, leading_one, power_offset=1):
+    """Return ``A(z) = 1 − 0.9969 (±0.0003) z^-1``: q⁻¹ polynomials with their σ."""
+    text = '1' if leading_one else ''
+    for index, (value, spread) in enumerate(zip(coefficients, spreads)):
+        term = f'{_with_std(abs(value), spread)} z^-{index + power_offset}'
+        sign = '−' if value < 0 else '+'
+        text = (f'{text} {sign} {term}' if text else
+                (f'−{term}' if value < 0 else term))
+    return f'{name}(z) = {text}'
+
+
+def parameter_lines(item, unit='cm'):
+    """Return the lines that present the fit of a :class:`FittedBag` with its uncertainty."""
+    result, model = item.result, item.model
+    spreads = np.sqrt(np.diag(result.covariance))
+    n = result.order
+    denominator_name = 'F' if result.structure in ('oe', 'bj') else 'A'
+    lines = [f'{STRUCTURE_NAMES[result.structure]}({n}), input delay nk = {result.delay} '
+             f'sample{"s" if result.delay > 1 else ""} (transport delay '
+             f'{result.delay_s:g} s), {result.samples} samples, loss {result.loss:.4g}',
+             '  ' + _polynomial_with_std(denominator_name, result.plant_denominator,
+                                         spreads[:n], True),
+             '  ' + _polynomial_with_std('B', result.b, spreads[n:], False, result.delay)]
+    if item.first_order is not None:
+        (b, a), (b_std, a_std) = item.first_order, item.first_order_std
+        lines.append(f'  continuous: b = {_with_std(b, b_std)} {unit}/(V·s), '
+                     f'a = {_with_std(a, a_std)} 1/s')
+    else:
+        numerator = model.system.num[0][0]
+        denominator = model.system.den[0][0]
+        lines.append('  continuous numerator [' + unit + '/V]: ' + ', '.join(
+            _with_std(v, s) for v, s in zip(numerator, model.numerator_std)))
+        lines.append('  continuous denominator: ' + ', '.join(
+            _with_std(v, s) for v, s in zip(denominator, model.denominator_std)))
+    lines.append('  ' + residual_line(result.residuals))
+    lines.extend('  ' + warning for warning in warnings(result))
+    return lines
+
+
+def residual_line(analysis):
+    """Return the residual verdicts of a fit's held-out data as one line."""
+    return (f'residuals ({analysis.samples} held-out samples, lags 1–{LAGS}, 1 % tests): '
+            f'{analysis.verdicts()}')
+
+
+def warnings(result):
+    """Return what the residual tests say a user should not trust, one line each."""
+    found = []
+    if not result.residuals.whiteness_passed:
+        found.append('the residuals are not white: the ±σ above assume they are and '
+                     'understate the uncertainty' + (
+                         '; a noise model (--structure bj) may whiten them'
+                         if result.structure != 'bj' else ''))
+    if not result.residuals.cross_correlation_passed:
+        found.append('the residuals depend on the input: the model misses part of the '
+                     'dynamics (try another --order or --delay)')
+    return found
+
+
+def order_table(candidates, chosen, criterion):
+    """Return the lines of an order search: loss, FPE, AIC, BIC, fit % and verdicts."""
+    lines = [f'order search ({criterion.upper()} chooses order {chosen.order}):',
+             f'  {"order":>5}{"delay":>6}{"loss":>12}{"FPE":>12}{"AIC":>12}{"BIC":>12}'
+             f'{"fit %":>7}   residuals']
+    for candidate in candidates:
+        result = candidate.result
+        if result is None:
+            lines.append(f'  {candidate.order:>5}      failed: {candidate.error}')
+            continue
+        fpe, aic, bic = result.information_criteria
+        mark = ' *' if result is chosen else ''
+        lines.append(f'  {result.order:>5}{result.delay:>6}{result.loss:>12.4e}{fpe:>12.4e}'
+                     f'{aic:>12.1f}{bic:>12.1f}{result.fit_percent:>7.1f}   '
+                     f'{result.residuals.verdicts()}{mark}')
+    fitted = [candidate.result for candidate in candidates if candidate.result is not None]
+    by_aic = min(fitted, key=lambda result: result.information_criteria[1])
+    by_bic = min(fitted, key=lambda result: result.information_criteria[2])
+    if by_aic.order != by_bic.order:
+        lines.append(f'  AIC and BIC disagree (AIC: order {by_aic.order}, BIC: order '
+                     f'{by_bic.order}): AIC may choose an order that fits a cancelling '
+                     'pole-zero pair to the noise (docs/identification.md)')
+    return lines
+
+
+def delay_lines(estimate, sample_time):
+    """Return the lines of a delay search: the chosen delay and the loss of each."""
+    consistent = estimate.consistent
+    span = (f'{consistent[0]}' if len(consistent) == 1
+            else f'{consistent[0]}–{consistent[-1]}' if list(consistent) == list(
+                range(consistent[0], consistent[-1] + 1)) else ', '.join(map(str, consistent)))
+    lines = [f'delay search ({STRUCTURE_NAMES[estimate.structure]}({estimate.order}), '
+             f'nk = 1–{len(estimate.losses)}): nk = {estimate.delay} '
+             f'({(estimate.delay - 1) * sample_time:g} s); the data cannot rule out nk = '
+             f'{span} (1 % likelihood-ratio bound)']
+    best = min(estimate.losses)
+    excess = ['failed' if math.isinf(loss) else f'{estimate.samples * (loss / best - 1):.1f}'
+              for loss in estimate.losses]
+    lines.append('  N·(V − V_min)/V_min by nk: ' + ', '.join(
+        f'{nk}: {value}' for nk, value in enumerate(excess, start=1)))
+    return lines
+
+
+def delay_note(models):
+    """Return the line that says how the models' delays enter gap and design, or None."""
+    delayed = [model for model in models if model.delay_s > 0.0]
+    if not delayed:
+        return None
+    return (f'delays as Padé approximations of order {PADE_ORDER} (exp(−sT) ≈ '
+            f'(1 − sT/2 + (sT)²/12)/(1 + sT/2 + (sT)²/12)): ' + ', '.join(
+                f'{model.name} {model.delay_s:g} s' for model in delayed))

@@ -1,0 +1,114 @@
+"""The models file: how a model was identified, written and read back, and bad entries refused."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from helpers import pm_muscle
+from pm_muscle_control.core.robust import gapmetric
+from pm_muscle_ident.files.models_file import (load_models_file, Model, ModelsFileError,
+                                               PADE_ORDER, save_models_file)
+
+HEADER = 'format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
+ENTRY = ('  - {name: A, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, '
+         'numerator: [0.15], denominator: [1, 0.34]')
+RESIDUALS = {'whiteness_passed': True, 'cross_correlation_passed': False, 'whiteness_p': 0.41,
+             'cross_correlation_p': 0.002, 'worst_autocorrelation': 0.03,
+             'worst_cross_correlation': 0.09}
+
+
+def identified(delay_s=0.03):
+    return Model('G2', 4.0, 5.0, control.tf([0.1464], [1.0, 0.3376]), 87.5, structure='bj',
+                 numerator_std=(0.0012,), denominator_std=(0.0, 0.0031), delay_samples=4,
+                 delay_s=delay_s, residuals=dict(RESIDUALS))
+
+
+def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
+    path = tmp_path / 'm.yaml'
+    save_models_file(path, [identified()], 'cm', 'a test')
+    (model,), unit, _ = load_models_file(path)
+    expected = identified()
+    for key in ('name', 'load_kg', 'supply_pressure_bar', 'fit_percent', 'structure',
+                'numerator_std', 'denominator_std', 'delay_samples', 'delay_s', 'residuals'):
+        assert getattr(model, key) == getattr(expected, key), key
+    assert unit == 'cm'
+
+
+def test_a_file_without_them_is_read_as_before(tmp_path):
+    path = tmp_path / 'plain.yaml'
+    path.write_text(HEADER + ENTRY + '}\n')
+    (model,), _, _ = load_models_file(path)
+    assert (model.structure, model.numerator_std, model.delay_s, model.residuals) == \
+        ('', (), 0.0, None)
+    assert model.rational is model.system
+
+
+def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
+    model = identified(delay_s=0.5)
+    rational = model.rational
+    assert PADE_ORDER == 2
+    # exp(−sT) ≈ (1 − sT/2 + (sT)²/12)/(1 + sT/2 + (sT)²/12), T = 0.5 s: s² − 12 s + 48 over
+    # s² + 12 s + 48, monic.
+    numerator = np.ravel(rational.num[0][0])
+    assert np.allclose(numerator / numerator[0], [1.0, -12.0, 48.0])
+    assert np.allclose(np.sort_complex(np.roots(np.ravel(rational.den[0][0]))),
+                       np.sort_complex(np.r_[np.roots([1.0, 12.0, 48.0]), -0.3376]))
+    for omega in (0.1, 1.0, 4.0):
+        exact = 0.1464 / (1j * omega + 0.3376) * np.exp(-0.5j * omega)
+        approximated = complex(rational(1j * omega))
+        assert abs(approximated - exact) < 2e-3 * abs(exact) * (1 + omega ** 4)
+        assert abs(approximated) == pytest.approx(abs(exact), rel=1e-12)   # all-pass
+
+
+@pytest.mark.parametrize('extra, message', [
+    (', structure: ssest', "structure must be one of armax, arx, oe, bj, got 'ssest'"),
+    (', numerator_std: [0.1, 0.2]', 'numerator_std must be 1 standard deviations'),
+    (', denominator_std: [0.0, -0.1]', 'denominator_std must be 2 standard deviations'),
+    (', delay_s: -0.01', 'delay_s must be a number in'),
+    (', delay_s: 11', 'delay_s must be a number in'),
+    (', delay_samples: 0', 'delay_samples'),
+    (', delay_s: 0.03, sample_time_s: 0.01', 'delay_s is the transport delay of a continuous'),
+    (', delay_samples: 2.5', 'delay_samples'),
+    (', residuals: {whiteness_passed: true}', 'residuals must be a mapping of'),
+    (', residuals: {whiteness_passed: yes-ish, cross_correlation_passed: true, whiteness_p: 0.4,'
+     ' cross_correlation_p: 0.1, worst_autocorrelation: 0.1, worst_cross_correlation: 0.1}',
+     'residuals.whiteness_passed must be true or false'),
+    (', residuals: {whiteness_passed: true, cross_correlation_passed: true, whiteness_p: 1.4,'
+     ' cross_correlation_p: 0.1, worst_autocorrelation: 0.1, worst_cross_correlation: 0.1}',
+     'residuals.whiteness_p'),
+])
+def test_a_bad_identification_entry_is_refused_naming_it(tmp_path, extra, message):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(HEADER + ENTRY + extra + '}\n')
+    with pytest.raises(ModelsFileError, match=message.replace('(', r'\(').replace('[', r'\[')):
+        load_models_file(path)
+
+
+def test_gap_and_design_say_how_they_take_a_delay(tmp_path):
+    # One plant beside itself delayed by 0.2 s: the gap is the delay's alone.
+    path = tmp_path / 'm.yaml'
+    delayed = identified(delay_s=0.2)
+    undelayed = Model('G5', 4.0, 4.0, delayed.system, math.nan)
+    save_models_file(path, [delayed, undelayed], 'cm', 'a test')
+    note = 'delays as Padé approximations of order 2'
+    gap = pm_muscle('gap', path)
+    assert gap.returncode == 0, gap.stderr
+    assert note in gap.stdout and 'G2 0.2 s' in gap.stdout
+    expected = gapmetric(delayed.rational, undelayed.system)[0]
+    assert expected > 0.02
+    assert gap_value(gap.stdout) == pytest.approx(expected, abs=1e-4)
+    design = pm_muscle('design', path, '--nominal', 'G5', '--output', tmp_path / 'k.yaml')
+    assert design.returncode == 0, design.stderr
+    assert note in design.stdout
+    plain = tmp_path / 'plain.yaml'
+    save_models_file(plain, [identified(delay_s=0.0), undelayed], 'cm', 'a test')
+    without = pm_muscle('gap', plain)
+    assert note not in without.stdout and gap_value(without.stdout) == 0.0
+
+
+def gap_value(output):
+    """Return the first gap between G2 and G5 that ``pm-muscle gap`` printed."""
+    rows = [line.split() for line in output.splitlines() if line.startswith('G2')]
+    return float(rows[0][2])
