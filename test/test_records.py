@@ -6,6 +6,8 @@ whatever timing the rig had.  Their record is the plant core's identification ex
 (4 kg, 5 bar), so the fit of a clean record is known; each bag below spoils it one way.
 """
 
+import struct
+
 import numpy as np
 import pytest
 from rclpy.serialization import serialize_message
@@ -274,3 +276,20 @@ def test_joint_states_of_several_joints_in_any_order_give_the_muscles(tmp_path):
     bag = write_bag(tmp_path / 'bag', records)
     data = identification_data(bag)
     assert np.array_equal(data.y, y) and np.array_equal(data.u, u)
+
+
+def test_an_mcap_file_without_its_summary_is_walked_record_by_record(tmp_path, lab_record):
+    # A writer that wrote no summary (summary start 0 in the footer): the channels are found
+    # in the chunks, and each chunk is walked instead of cut by its message indexes.
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'bag', u[:3000], y[:3000], namespace='/rig1', compressed=True)
+    topics = ('/rig1/muscle_state', '/rig1/valve_voltage')
+    indexed = read_serialized(bag, topics)
+    (file,) = mcap_scan.mcap_files(bag)
+    data = bytearray(file.read_bytes())
+    struct.pack_into('<QQ', data, len(data) - 8 - 20, 0, 0)
+    file.write_bytes(bytes(data))
+    walked = mcap_scan.scan(bag, topics)
+    for topic in topics:
+        assert np.array_equal(walked[topic][0], indexed[topic][0])
+        assert walked[topic][1] == indexed[topic][1] and len(walked[topic][1]) == 3000

@@ -87,7 +87,7 @@ def _scan_file(file, found):
     footer = len(data) - 8 - _FOOTER_SIZE
     summary = _summary_start(view, footer)
     if summary:
-        _scan_records(view, summary, footer, found, channels, file, nested=True)
+        _scan_records(view, summary, footer, found, channels, file)
     _scan_data(view, 8, summary or footer, found, channels, file, indexed=bool(summary))
 
 
@@ -125,7 +125,7 @@ def _scan_data(view, position, end, found, channels, file, indexed):
         if indexed and offsets is not None:
             _cut_chunk(chunk, offsets, found, channels, file)
         else:
-            _scan_records(memoryview(chunk), 0, len(chunk), found, channels, file, nested=True)
+            _scan_records(memoryview(chunk), 0, len(chunk), found, channels, file)
     try:
         for opcode, body, position in _records(view, position, end, file):
             if opcode == _MESSAGE_INDEX and chunk is not None:
@@ -142,7 +142,7 @@ def _scan_data(view, position, end, found, channels, file, indexed):
             if opcode == _CHUNK_RECORD:
                 chunk = _decompressed_chunk(view, body, position, file)
             elif opcode in (_MESSAGE_RECORD, _CHANNEL_RECORD):
-                _scan_records(view, body - 9, position, found, channels, file, nested=True)
+                _scan_records(view, body - 9, position, found, channels, file)
             elif opcode == _DATA_END:
                 break
         finish()
@@ -172,7 +172,7 @@ def _cut_chunk(chunk, offsets, found, channels, file):
         messages.extend(chunk[start:stop] for start, stop in zip(starts, ends))
 
 
-def _scan_records(data, position, end, found, channels, file, nested):
+def _scan_records(data, position, end, found, channels, file):
     """Collect the messages of ``found``'s topics in the records of data[position:end]."""
     try:
         for opcode, body, position in _records(data, position, end, file):
@@ -187,10 +187,6 @@ def _scan_records(data, position, end, found, channels, file, nested):
                 topic = bytes(data[body + 8:body + 8 + length]).decode('utf-8', 'replace')
                 if topic in found:
                     channels[channel] = found[topic]
-            elif opcode == _CHUNK_RECORD and not nested:
-                chunk = _decompressed_chunk(data, body, position, file)
-                _scan_records(memoryview(chunk), 0, len(chunk), found, channels, file,
-                              nested=True)
             elif opcode == _DATA_END:
                 return
     except struct.error as error:
