@@ -76,11 +76,19 @@ class ResidualAnalysis:
                 'worst_cross_correlation': self.worst_cross_correlation}
 
     def verdicts(self):
-        """Return the two verdicts as text: ``white (p 0.41), independent (p 0.12)``."""
-        return (f'{"white" if self.whiteness_passed else "NOT white"} '
-                f'(p {self.whiteness_p:.2g}), '
-                f'{"independent" if self.cross_correlation_passed else "NOT independent"} '
-                f'of u (p {self.cross_correlation_p:.2g})')
+        """Return the two verdicts as text: ``white (p 0.41), independent of u (p 0.12)``."""
+        return (f'{whiteness_text(self.whiteness_passed, self.whiteness_p)}, '
+                f'{independence_text(self.cross_correlation_passed, self.cross_correlation_p)}')
+
+
+def whiteness_text(passed, p):
+    """Return the whiteness verdict as text: ``white (p 0.41)`` or ``NOT white (p 3e-05)``."""
+    return f'{"" if passed else "NOT "}white (p {p:.2g})'
+
+
+def independence_text(passed, p):
+    """Return the independence verdict as text: ``independent of u (p 0.12)`` or ``NOT …``."""
+    return f'{"" if passed else "NOT "}independent of u (p {p:.2g})'
 
 
 def _covariances(x, z, lags):

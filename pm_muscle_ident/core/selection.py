@@ -31,6 +31,8 @@ from pm_muscle_ident.core.predictors import arx_regressors, start_index
 
 CRITERIA = ('aic', 'bic')
 """The criteria an order is chosen by (MATLAB ``selstruc``'s 'aic' and 'mdl')."""
+_PROFILE_PASSES = 4
+"""The most refits of a delay search: the profile's best delay is refitted until it stays."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,9 +81,6 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
                                            warm_start=theta)[0]
         fitted = best
     return DelayEstimate(best, order, structure, tuple(losses), ye.size - common)
-
-
-_PROFILE_PASSES = 4
 
 
 def _profile_loss(structure, ue, ye, order, nk, theta, common):

@@ -8,6 +8,7 @@ with the input, against the 99 % band of one lag.
 
 import numpy as np
 
+from pm_muscle_ident.core.residuals import independence_text, whiteness_text
 from pm_muscle_ident.core.uncertainty import BAND_LEVEL, frequency_band
 from pm_muscle_ident.reproduction.figures import pyplot
 from pm_muscle_sim.model import units
@@ -42,12 +43,10 @@ def _correlations(axes, analysis):
     auto_axis.stem(lags, analysis.autocorrelation, basefmt=' ')
     half = (analysis.cross_correlation.size - 1) // 2
     cross_axis.stem(np.arange(-half, half + 1), analysis.cross_correlation, basefmt=' ')
-    auto_axis.set_title(f'autocorrelation of the residuals: '
-                        f'{"white" if analysis.whiteness_passed else "NOT white"} '
-                        f'(p {analysis.whiteness_p:.2g})', fontsize=9)
-    cross_axis.set_title(f'cross-correlation with u: '
-                         f'{"independent" if analysis.cross_correlation_passed else "NOT"} '
-                         f'(p {analysis.cross_correlation_p:.2g})', fontsize=9)
+    auto_axis.set_title('autocorrelation of the residuals: ' + whiteness_text(
+        analysis.whiteness_passed, analysis.whiteness_p), fontsize=9)
+    cross_axis.set_title('cross-correlation with u: ' + independence_text(
+        analysis.cross_correlation_passed, analysis.cross_correlation_p), fontsize=9)
     for axis in axes:
         axis.axhspan(-analysis.band, analysis.band, color='C1', alpha=0.2,
                      label='99 % band of one lag')

@@ -11,6 +11,7 @@ import numpy as np
 
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.core.residuals import independence_text, whiteness_text
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table, polynomial
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.sensor import PotentiometerParameters
@@ -93,12 +94,11 @@ def uncertainty_lines(models):
         b, a = first_order_coefficients(model.system)
         scale = float(model.system.den[0][0][0])
         verdicts = model.residuals
-        white = '' if verdicts['whiteness_passed'] else 'NOT '
-        independent = '' if verdicts['cross_correlation_passed'] else 'NOT '
         rows.append((model.name, f'{b:.4f} ± {model.numerator_std[-1] / scale:.4f}',
                      f'{a:.4f} ± {model.denominator_std[-1] / scale:.4f}',
-                     f"{white}white (p {verdicts['whiteness_p']:.2g})",
-                     f"{independent}independent of u (p {verdicts['cross_correlation_p']:.2g})"))
+                     whiteness_text(verdicts['whiteness_passed'], verdicts['whiteness_p']),
+                     independence_text(verdicts['cross_correlation_passed'],
+                                       verdicts['cross_correlation_p'])))
     if not rows:
         return []
     white = sum(model.residuals['whiteness_passed'] for model in models if model.residuals)
