@@ -29,7 +29,7 @@ import numpy as np
 import scipy.linalg.lapack
 import scipy.optimize
 
-from pm_muscle_ident.core import fit
+from pm_muscle_ident.core import fit, minimize
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.core.predictors import ArmaxErrors
 
@@ -69,7 +69,7 @@ def with_minpack(u, y):
         solution = scipy.optimize.least_squares(residuals, start, jac=jacobian, method='lm',
                                                 max_nfev=max_evaluations, xtol=1e-12,
                                                 ftol=ftol)
-        return fit.Minimum(solution.x, solution.fun, solution.nfev)
+        return minimize.Minimum(solution.x, solution.fun, solution.nfev)
     with unittest.mock.patch.object(fit, 'levenberg_marquardt', minpack):
         return ours(u, y)
 
@@ -97,7 +97,7 @@ def qr_levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-
         R, projected = np.triu(factor[:count, :count]), factor[:count, count]
         gradient = R.T @ projected
         if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
-            return fit.Minimum(x, errors, evaluations)
+            return minimize.Minimum(x, errors, evaluations)
         while True:
             if evaluations >= max_evaluations:
                 raise fit.FitError('the prediction-error minimization did not converge in '
@@ -120,7 +120,7 @@ def qr_levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-
         damping *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
         if (np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x)
                 or (abs(actual) <= ftol * previous_cost and predicted <= ftol * previous_cost)):
-            return fit.Minimum(x, errors, evaluations)
+            return minimize.Minimum(x, errors, evaluations)
 
 
 def previous(u, y):

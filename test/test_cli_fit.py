@@ -238,3 +238,66 @@ def test_a_reader_that_goes_away_ends_the_output_quietly(tmp_path, lab_record):
     process.stdout.close()                  # the reader is gone before the first line
     errors = process.stderr.read()
     assert process.wait(timeout=120) == 1 and errors == b''
+
+
+def closed_loop_bag(path, u, y, r, namespace='', condition=(4.0, 5.0)):
+    """Write a controller's run as rosbag2 records it: measurement, tracked reference, command."""
+    records = []
+    for k, (command, position, reference) in enumerate(zip(u, y, r)):
+        stamp = 1_700_000_000 * 10 ** 9 + k * PERIOD_NS
+        records.append(('muscle_state', stamp, joint_state(stamp, position)))
+        records.append(('tracked_reference', stamp + 200_000, joint_state(stamp, reference)))
+        records.append(('valve_voltage', stamp + 300_000, float64(command)))
+    return write_bag(path, records, {'load_kg': condition[0],
+                                     'supply_pressure_bar': condition[1]},
+                     namespace=namespace)
+
+
+def test_fit_of_a_closed_loop_bag_is_the_direct_method_and_warns_of_oe(tmp_path, ros_domain):
+    from closed_loop_truth import closed_loop_record, TRUTH
+    u, y, r = closed_loop_record('hinf', 1)
+    bag = closed_loop_bag(tmp_path / 'run', u, y, r, namespace='/rig1')
+    models = tmp_path / 'models.yaml'
+    done = pm_muscle('fit', bag, '--structure', 'bj', '--output', models,
+                     env=ros_domain.environment(), timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert 'u at lags 1–25 (closed loop)' in done.stdout
+    assert 'the reference as instrument (closed loop)' in done.stdout
+    assert 'biased' not in done.stdout
+    (model,), _, _ = load_models_file(models)
+    assert model.closed_loop and model.records == 1
+    estimate = model.region_estimate
+    sigma = np.sqrt(np.diag(estimate.covariance))
+    truth_cm = TRUTH * np.array([1.0, 100.0])
+    assert np.all(np.abs(estimate.parameters - truth_cm) <= 2.58 * sigma)
+    oe = pm_muscle('fit', bag, '--structure', 'oe', env=ros_domain.environment(),
+                   timeout=120)
+    assert oe.returncode == 0, oe.stderr
+    assert 'OE is biased on closed-loop records' in oe.stdout
+
+
+def test_fit_merge_fits_one_model_with_a_smaller_sigma(tmp_path, ros_domain):
+    from closed_loop_truth import closed_loop_record
+    bags = [closed_loop_bag(tmp_path / f'run{seed}', *closed_loop_record('pid', seed))
+            for seed in range(4)]
+
+    def fit(*args):
+        output = tmp_path / f'models{len(list(tmp_path.glob("models*")))}.yaml'
+        done = pm_muscle('fit', *args, '--structure', 'bj', '--output', output,
+                         env=ros_domain.environment(), timeout=180)
+        assert done.returncode == 0, done.stderr
+        return done, load_models_file(output)[0]
+    alone, (single,) = fit(bags[0])
+    merged_output, (merged,) = fit(*bags, '--merge')
+    assert merged.name == 'run0_merged4' and merged.records == 4
+    assert '4 records merged' in merged_output.stdout
+    ratio = (np.sqrt(np.diag(merged.region_estimate.covariance))
+             / np.sqrt(np.diag(single.region_estimate.covariance)))
+    assert np.all((ratio > 0.35) & (ratio < 0.65)), ratio       # about 1/√4
+    one = pm_muscle('fit', bags[0], '--merge', env=ros_domain.environment())
+    assert one.returncode == 2 and 'two or more' in one.stderr
+    other = closed_loop_bag(tmp_path / 'other', *closed_loop_record('pid', 9),
+                            condition=(8.0, 5.0))
+    mixed = pm_muscle('fit', bags[0], other, '--merge', env=ros_domain.environment())
+    assert mixed.returncode == 2 and 'records of one condition' in mixed.stderr
+    assert len(mixed.stderr.strip().splitlines()) == 1

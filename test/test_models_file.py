@@ -19,10 +19,15 @@ RESIDUALS = {'whiteness_passed': True, 'cross_correlation_passed': False, 'white
              'worst_cross_correlation': 0.09}
 
 
+ESTIMATE = {'sample_time_s': 0.01, 'denominator': (-0.99663,), 'numerator': (0.0014609,),
+            'covariance': ((1.1e-09, -4.6e-12), (-4.6e-12, 2.2e-14))}
+
+
 def identified(delay_s=0.03):
     return Model('G2', 4.0, 5.0, control.tf([0.1464], [1.0, 0.3376]), 87.5, structure='bj',
                  numerator_std=(0.0012,), denominator_std=(0.0, 0.0031), delay_samples=4,
-                 delay_s=delay_s, residuals=dict(RESIDUALS))
+                 delay_s=delay_s, residuals=dict(RESIDUALS), records=3, closed_loop=True,
+                 estimate=dict(ESTIMATE))
 
 
 def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
@@ -31,9 +36,14 @@ def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
     (model,), unit, _ = load_models_file(path)
     expected = identified()
     for key in ('name', 'load_kg', 'supply_pressure_bar', 'fit_percent', 'structure',
-                'numerator_std', 'denominator_std', 'delay_samples', 'delay_s', 'residuals'):
+                'numerator_std', 'denominator_std', 'delay_samples', 'delay_s', 'residuals',
+                'records', 'closed_loop', 'estimate'):
         assert getattr(model, key) == getattr(expected, key), key
     assert unit == 'cm'
+    region = model.region_estimate
+    assert region.parameters.tolist() == [-0.99663, 0.0014609]
+    assert region.covariance.tolist() == [list(row) for row in ESTIMATE['covariance']]
+    assert (region.sample_time, region.delay_s) == (0.01, 0.03)
 
 
 def test_a_file_without_them_is_read_as_before(tmp_path):
@@ -42,6 +52,8 @@ def test_a_file_without_them_is_read_as_before(tmp_path):
     (model,), _, _ = load_models_file(path)
     assert (model.structure, model.numerator_std, model.delay_s, model.residuals) == \
         ('', (), 0.0, None)
+    assert (model.records, model.closed_loop, model.estimate, model.region_estimate) == \
+        (1, False, None, None)
     assert model.rational is model.system
 
 
@@ -78,6 +90,21 @@ def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
     (', residuals: {whiteness_passed: true, cross_correlation_passed: true, whiteness_p: 1.4,'
      ' cross_correlation_p: 0.1, worst_autocorrelation: 0.1, worst_cross_correlation: 0.1}',
      'residuals.whiteness_p'),
+    (', records: 0', 'records'),
+    (', closed_loop: 1', 'closed_loop must be true or false'),
+    (', estimate: {sample_time_s: 0.01}', 'estimate must be a mapping of'),
+    (', estimate: {sample_time_s: 0, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, 0], [0, 1]]}', 'estimate.sample_time_s'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9, 0.1], numerator: [0.1], '
+     'covariance: [[1, 0], [0, 1]]}', 'estimate.denominator must have 1 coefficients'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, 0.5], [0, 1]]}', 'covariance must be a symmetric positive semidefinite 2 x 2'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, 2], [2, 1]]}', 'covariance must be a symmetric positive semidefinite'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, 0, 0], [0, 1, 0]]}', 'covariance must be a symmetric positive semidefinite'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, x], [0, 1]]}', 'covariance must be a symmetric positive semidefinite'),
 ])
 def test_a_bad_identification_entry_is_refused_naming_it(tmp_path, extra, message):
     path = tmp_path / 'bad.yaml'

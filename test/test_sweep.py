@@ -2,13 +2,15 @@
 
 import math
 
+import control
 import numpy as np
 import pytest
 
 from pm_muscle_control.core.closed_loop import LoopRecord
 from pm_muscle_control.core.laws import (make_law, paper_hinf_controller, paper_pid,
                                          paper_pid_gains, Pid)
-from pm_muscle_ident.reproduction import sweep
+from pm_muscle_ident.reproduction import guarantee, sweep
+from pm_muscle_sim.model import paper
 
 TS = sweep.SAMPLE_TIME
 
@@ -167,3 +169,60 @@ def test_a_point_whose_fit_is_not_a_plant_has_no_local_model(monkeypatch, identi
         return identified
     monkeypatch.setattr(sweep.calibration, 'identify', identify)
     assert sweep.local_model(4.0, 5.0) == expected
+
+
+def test_the_sweep_holds_each_local_models_region_against_the_margins():
+    nominal = ((0.1464,), (1.0, 0.3376))
+    # at 40 kg and 1.5 bar the muscle does not lift the load: no local model
+    result = sweep.sweep({'hinf': 'hinf'}, loads_kg=(4.0, 40.0), supplies_bar=(5.0, 1.5),
+                         test=sweep.SweepTest(samples=2100), processes=2, refine=False,
+                         nominal=nominal)
+    (near, _), (_, far) = result.worst_gaps
+    model, estimate = sweep.local_estimate(4.0, 5.0)
+    assert model == pytest.approx(result.models[0][0])
+    assert near == pytest.approx(guarantee.worst_local_gaps(estimate, nominal, paper.W1))
+    # the worst of a region is further than its estimate, and 1 where there is no model
+    gaps = guarantee.nu_gaps([[result.models[0][0]]], control.tf(*nominal))
+    assert near[0] > gaps[0, 0]
+    assert result.models[1][1] is None and far is None
+    controllers = {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1)}
+    mapped = sweep.robustness_map({'hinf': 'hinf'}, result, (4.0, 5.0, {}), ('G2', control.tf(
+        *nominal)), controllers, sweep.SweepTest(samples=2100))
+    entry = mapped.laws['hinf']
+    assert mapped.worst_nugap[1, 1] == 1.0 and not entry.guaranteed_worst[1, 1]
+    assert mapped.worst_nugap[0, 0] == pytest.approx(near[0])
+    # every point guaranteed for its whole region is guaranteed for its estimate, by either
+    # of the theorem's two conditions on the worst plant of the region
+    assert np.all(entry.guaranteed[entry.guaranteed_worst])
+    assert np.array_equal(entry.guaranteed_worst,
+                          (mapped.worst_nugap < entry.margin)
+                          | (mapped.worst_shaped_nugap < entry.shaped_margin))
+    again = sweep.RobustnessMap.from_document(mapped.to_document())
+    assert np.array_equal(again.laws['hinf'].guaranteed_worst, entry.guaranteed_worst)
+    np.testing.assert_allclose(again.worst_shaped_nugap, mapped.worst_shaped_nugap, rtol=1e-5)
+    # a sweep.yaml written before the regions reads back without them
+    document = mapped.to_document()
+    del document['worst_nugap'], document['worst_shaped_nugap']
+    del document['controllers']['hinf']['guaranteed_worst']
+    old = sweep.RobustnessMap.from_document(document)
+    assert old.worst_nugap is None and old.laws['hinf'].guaranteed_worst is None
+
+
+def test_a_point_is_guaranteed_for_its_region_only_if_its_worst_plant_is_inside():
+    # a synthetic sweep: two local models, the nominal plant itself, one known well and one
+    # whose region reaches beyond both margins
+    shape = (1, 2)
+    status = {'hinf': np.full(shape, sweep.STABLE, dtype=object)}
+    nan = {'hinf': np.full(shape, np.nan)}
+    nominal = control.tf([0.1464], [1.0, 0.3376])
+    model = (0.1464, 0.3376)
+    result = sweep.SweepResult((4.0,), (4.5, 5.0), status, nan, nan, nan, [[model, model]],
+                               {'hinf': []}, [[(0.01, 0.01), (0.05, 0.5)]])
+    controllers = {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1)}
+    mapped = sweep.robustness_map({'hinf': 'hinf'}, result, (4.0, 4.5, {}), ('G2', nominal),
+                                  controllers, sweep.SweepTest(samples=2100))
+    entry = mapped.laws['hinf']
+    assert entry.margin < 0.05 < entry.shaped_margin < 0.5
+    assert entry.guaranteed.tolist() == [[True, True]]
+    assert entry.guaranteed_worst.tolist() == [[True, False]]
+    assert entry.guarantee_classes(worst=True).tolist() == [[0, 1]]

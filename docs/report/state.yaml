@@ -2,38 +2,42 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 18.52
+    wall_s: 26.07
     done: true
-    finished: '2026-12-17T11:14:06+00:00'
+    finished: '2026-12-17T13:39:35+00:00'
   fits:
-    wall_s: 3.27
+    wall_s: 5.69
     done: true
-    finished: '2026-12-17T11:14:09+00:00'
+    finished: '2026-12-17T13:39:40+00:00'
   gaps:
-    wall_s: 0.06
+    wall_s: 0.07
     done: true
-    finished: '2026-12-17T11:14:09+00:00'
+    finished: '2026-12-17T13:39:40+00:00'
   design:
-    wall_s: 2.11
+    wall_s: 4.25
     done: true
-    finished: '2026-12-17T11:14:11+00:00'
+    finished: '2026-12-17T13:39:45+00:00'
   experiments:
-    wall_s: 72.19
+    wall_s: 100.43
     done: true
-    finished: '2026-12-17T11:15:23+00:00'
+    finished: '2026-12-17T13:41:25+00:00'
+  closed_loop_identification:
+    wall_s: 39.71
+    done: true
+    finished: '2026-12-17T13:42:05+00:00'
   sweep:
-    wall_s: 40.26
+    wall_s: 63.49
     done: true
-    finished: '2026-12-17T11:16:04+00:00'
+    finished: '2026-12-17T13:43:08+00:00'
   ideal:
-    wall_s: 2.94
+    wall_s: 4.26
     done: true
-    finished: '2026-12-17T11:16:07+00:00'
+    finished: '2026-12-17T13:43:12+00:00'
   weights:
-    wall_s: 8.54
+    wall_s: 15.35
     done: true
-    finished: '2026-12-17T11:16:15+00:00'
+    finished: '2026-12-17T13:43:28+00:00'
   report:
-    wall_s: 27.49
+    wall_s: 30.29
     done: true
-    finished: '2026-12-17T11:16:43+00:00'
+    finished: '2026-12-17T13:49:11+00:00'

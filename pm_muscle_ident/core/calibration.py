@@ -52,11 +52,16 @@ def simulate_experiment(params, experiment=None, sensor=None):
     return u, y
 
 
-def identify(params, experiment=None, sensor=None):
-    """Return the first-order fit (b [cm/V], a [1/s]) of ``experiment`` on ``params``."""
+def identify_fit(params, experiment=None, sensor=None):
+    """Return the first-order :class:`~pm_muscle_ident.core.fit.FitResult` of ``experiment``."""
     experiment = experiment or PrbsExperiment()
     u, y = simulate_experiment(params, experiment, sensor)
-    b, a = first_order_coefficients(fit_pem(u, y, experiment.sample_time_s, order=1).continuous)
+    return fit_pem(u, y, experiment.sample_time_s, order=1)
+
+
+def identify(params, experiment=None, sensor=None):
+    """Return the first-order fit (b [cm/V], a [1/s]) of ``experiment`` on ``params``."""
+    b, a = first_order_coefficients(identify_fit(params, experiment, sensor).continuous)
     return units.plant_gain_si_to_paper(b), a
 
 

@@ -11,6 +11,12 @@ continuous time by the inverse zero-order hold (:func:`pm_muscle_control.core.ro
 the delay beyond the hold's one sample as a transport delay (MATLAB's IODelay).  A constant
 absorbs the operating point, reported as the offsets of u and y.
 
+Several records of one system fit one model, as MATLAB's ``pem`` of iddata joined by
+``merge``: ``u`` and ``y`` are then lists of records.  Each record keeps its own operating
+point and initial state (its own constant and B/F's initial states); the other parameters
+are shared, and the records' prediction errors are minimized together.  Each record's last
+``validation_fraction`` is held out.
+
 Each fit reports the asymptotic covariance of its parameters, the noise variance times the
 inverse of the information matrix ψᵀψ of the predictor's gradient (as MATLAB's ``getcov``),
 the residual analysis of :mod:`pm_muscle_ident.core.residuals` and its loss; the fit on
@@ -25,7 +31,10 @@ import numpy as np
 import scipy.signal
 
 from pm_muscle_control.core.robust import d2c
-from pm_muscle_ident.core.predictors import ArmaxErrors, arx_regressors, BoxJenkinsErrors
+from pm_muscle_ident.core.errors import FitError
+from pm_muscle_ident.core.minimize import levenberg_marquardt
+from pm_muscle_ident.core.predictors import (ArmaxErrors, BoxJenkinsErrors,
+                                             merged_arx_regressors, MergedErrors)
 from pm_muscle_ident.core.residuals import analyse
 from pm_muscle_sim.model.checks import check_number
 
@@ -34,10 +43,6 @@ MAX_DELAY = 20
 """The longest input delay nk fitted [samples]."""
 STRUCTURES = ('armax', 'arx', 'oe', 'bj')
 """The model structures, MATLAB's (see the module's docstring)."""
-
-
-class FitError(ValueError):
-    """Data that cannot give a model, or a fit that failed, with the reason."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,6 +83,11 @@ class FitResult:
         The covariance of the plant's parameters (the denominator's, then b's).
     residuals:
         The :class:`~pm_muscle_ident.core.residuals.ResidualAnalysis` of the held-out data.
+    records:
+        The records fitted together (1 but for merged records); ``u_offset`` and
+        ``y_offset`` are then the first record's.
+    feedback:
+        Whether the records are closed-loop (a controller set u from y).
 
     """
 
@@ -103,6 +113,8 @@ class FitResult:
     parameters: int = 0
     covariance: np.ndarray = None
     residuals: object = None
+    records: int = 1
+    feedback: bool = False
 
     def __reduce__(self):
         """Pickle the discrete model by its matrices: python-control's StateSpace does not pickle.
@@ -148,16 +160,16 @@ def _unpickled_fit(fields):
 
 
 def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
-    """Return ``u`` and ``y`` as float arrays, or raise :class:`FitError` naming the problem.
+    """Return the records of ``u`` and ``y``: lists of float arrays, one per record.
 
-    The arguments are :func:`fit_pem`'s.
+    ``u`` and ``y`` are one record's samples, or lists of records (merged); the other
+    arguments are :func:`fit_pem`'s.  Raises :class:`FitError` naming the problem.
     """
-    u = np.asarray(u, dtype=float)
-    y = np.asarray(y, dtype=float)
-    if u.ndim != 1 or y.ndim != 1 or u.size != y.size:
-        raise FitError(f'u and y must be 1-D and of equal length, got {u.shape} and {y.shape}')
-    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(y))):
-        raise FitError('the data contain NaN or infinite samples')
+    merged = isinstance(u, (list, tuple)) and not np.isscalar(u[0]) if len(u) else False
+    us = [np.asarray(part, dtype=float) for part in (u if merged else [u])]
+    ys = [np.asarray(part, dtype=float) for part in (y if merged else [y])]
+    if len(us) != len(ys):
+        raise FitError(f'{len(us)} input records for {len(ys)} output records')
     check_number('order', order, 1, MAX_ORDER, integer=True, error=FitError)
     check_number('the sample time', ts, above=0.0, error=FitError)
     check_number('validation_fraction', validation_fraction, above=0.0, high=0.9,
@@ -165,99 +177,44 @@ def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
     if structure not in STRUCTURES:
         raise FitError(f'structure must be one of {", ".join(STRUCTURES)}, got {structure!r}')
     check_number('the delay nk', delay, 1, MAX_DELAY, integer=True, error=FitError)
-    estimation = u.size * (1 - validation_fraction)
-    # 50 estimation samples a parameter, beyond the delay's
+    # 50 estimation samples a parameter, beyond the delay's; a record of a merge needs as
+    # many for its own constant and initial states, and enough to start its predictor.
     needed = 50 * (3 * order) + delay
+    own = 50 * (order + 1) + order + delay
+    for k, (u, y) in enumerate(zip(us, ys)):
+        which = f'record {k + 1}: ' if merged else ''
+        if u.ndim != 1 or y.ndim != 1 or u.size != y.size:
+            raise FitError(f'{which}u and y must be 1-D and of equal length, got {u.shape} and '
+                           f'{y.shape}')
+        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(y))):
+            raise FitError(f'{which}the data contain NaN or infinite samples')
+        if merged and u.size * (1 - validation_fraction) < own:
+            raise FitError(f'{which}too short: {u.size} samples, at least '
+                           f'{int(own / (1 - validation_fraction)) + 1} needed in each '
+                           f'record of a merge for order {order}')
+    estimation = sum(u.size for u in us) * (1 - validation_fraction)
+    needed += 50 * (order + 1) * (len(us) - 1)
     if estimation < needed:
         delayed = f' and a delay of {delay} samples' if delay > 1 else ''
-        raise FitError(f'too short: {u.size} samples, at least '
+        size = sum(u.size for u in us)
+        raise FitError(f'too short: {size} samples, at least '
                        f'{int(needed / (1 - validation_fraction)) + 1} needed for order '
-                       f'{order}{delayed}')
-    if np.std(u) <= 1e-12 * max(1.0, np.max(np.abs(u))):
+                       f'{order}{delayed}' + (f' and {len(us)} records' if merged else ''))
+    if all(np.std(u) <= 1e-12 * max(1.0, np.max(np.abs(u))) for u in us):
         raise FitError('the input is constant: it does not excite the system')
-    if np.std(y) == 0.0:
+    if all(np.std(y) == 0.0 for y in ys):
         raise FitError('the output is constant: nothing to fit')
-    return u, y
-
-
-@dataclasses.dataclass(frozen=True)
-class Minimum:
-    """Where :func:`levenberg_marquardt` stopped: θ, ε(θ) and the evaluations of ε it took."""
-
-    x: np.ndarray
-    fun: np.ndarray
-    evaluations: int
-
-
-def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12, ftol=1e-12,
-                        gtol=1e-8):
-    """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
-
-    MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) in outline, with its stopping
-    tests: Moré's column scaling D (the largest column norms of the Jacobian so far), each
-    step solving (JᵀJ + λD²)·δ = −Jᵀε; the damping λ is adapted by the ratio of actual to
-    predicted reduction by Nielsen's rule, where MINPACK adjusts a trust radius.  It stops
-    when the scaled step is within ``xtol`` of the scaled θ, when both the actual and the
-    predicted relative reductions are within ``ftol``, or when ε is within ``gtol`` (cosine)
-    of orthogonal to every column of J (a damping so large that the step itself is within
-    ``xtol`` ends it too).  MINPACK factors J itself (a QR of thousands of
-    rows per iteration); on a fit's few parameters the normal equations are a p × p
-    product, solved as D⁻¹(JᵀJ)D⁻¹ + λI, whose diagonal the scaling keeps at most one, to
-    the same minimum (tested against MINPACK; benchmarks/bench_fit.py times both).
-    Raises FitError if ``max_evaluations`` of ``residuals`` do not reach a stopping test.
-    """
-    x = np.array(start, dtype=float)
-    count = x.size
-    identity = np.eye(count)
-    errors = residuals(x)
-    cost = float(errors @ errors)
-    evaluations, damping, scale = 1, 1e-3, np.zeros(count)
-    while True:
-        columns = np.ascontiguousarray(jacobian(x).T)     # a row per parameter
-        gram, gradient = columns @ columns.T, columns @ errors
-        if not (np.all(np.isfinite(gram)) and np.all(np.isfinite(gradient))):
-            raise FitError('the prediction-error minimization diverged (its gradient is not '
-                           'finite)')
-        scale = np.maximum(scale, np.sqrt(np.diag(gram)))
-        scale[scale == 0.0] = 1.0
-        if cost == 0.0 or np.max(np.abs(gradient) / (scale * math.sqrt(cost))) <= gtol:
-            return Minimum(x, errors, evaluations)
-        scaled_gram = gram / np.outer(scale, scale)
-        scaled_gradient = gradient / scale
-        while True:
-            if evaluations >= max_evaluations:
-                raise FitError('the prediction-error minimization did not converge in '
-                               f'{max_evaluations} evaluations')
-            step = -np.linalg.solve(scaled_gram + damping * identity, scaled_gradient) / scale
-            if np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x):
-                return Minimum(x, errors, evaluations)   # no step left can lower the cost
-            # |ε + Jδ|² = cost + 2·gᵀδ + δᵀJᵀJδ, which the step lowers by this much.
-            predicted = -float(2.0 * gradient @ step + step @ gram @ step)
-            trial = x + step
-            trial_errors = residuals(trial)
-            evaluations += 1
-            with np.errstate(over='ignore', invalid='ignore'):   # a step into instability
-                trial_cost = float(trial_errors @ trial_errors)
-            actual = cost - trial_cost       # NaN where the trial's errors are not finite
-            ratio = actual / predicted if predicted > 0.0 else -1.0
-            if ratio > 1e-4:
-                break
-            damping *= 4.0
-        previous_cost = cost
-        x, errors, cost = trial, trial_errors, trial_cost
-        damping *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
-        if (np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x)
-                or (abs(actual) <= ftol * previous_cost and predicted <= ftol * previous_cost)):
-            return Minimum(x, errors, evaluations)
+    return us, ys
 
 
 def arx_least_squares(u, y, n, nk=1):
     """Return θ = (a, b, d) of ARX(n, n, nk) by least squares.
 
-    The constant d absorbs the operating point.
+    The constant d absorbs the operating point; for a list of records (merged), each has
+    its own: θ = (a, b, d₁, d₂, …).
     """
-    regressors, target = arx_regressors(u, y, n, n, nk)
-    if np.linalg.matrix_rank(regressors) < 2 * n + 1:
+    regressors, target = merged_arx_regressors(u, y, n, nk)
+    if np.linalg.matrix_rank(regressors) < regressors.shape[1]:
         raise FitError('the input does not excite the system enough for this order '
                        '(the regression is rank deficient)')
     theta, *_ = np.linalg.lstsq(regressors, target, rcond=None)
@@ -344,53 +301,74 @@ def _plant_parameters(structure, n):
     return np.r_[n:2 * n], np.r_[0:n], {'oe': 2 * n, 'bj': 4 * n}[structure]
 
 
+def own_parameters(structure, n):
+    """Return how many of θ's last parameters belong to one record: constant, initial states."""
+    return 1 if structure in ('arx', 'armax') else n + 1
+
+
 def predictor(structure, ue, ye, n, nk):
-    """Return the one-step predictor of ``structure``, order ``n``, delay ``nk``."""
+    """Return the one-step predictor of ``structure``, order ``n``, delay ``nk``.
+
+    ``ue`` and ``ye`` are one record, or lists of records (a :class:`MergedErrors`).
+    """
+    if isinstance(ue, (list, tuple)):
+        if len(ue) == 1:
+            return predictor(structure, ue[0], ye[0], n, nk)
+        return MergedErrors([predictor(structure, u, y, n, nk) for u, y in zip(ue, ye)],
+                            own_parameters(structure, n))
     if structure in ('arx', 'armax'):
         return ArmaxErrors(ue, ye, n, n, n if structure == 'armax' else 0, nk)
     noise_orders = n if structure == 'bj' else 0
     return BoxJenkinsErrors(ue, ye, n, n, noise_orders, noise_orders, nk)
 
 
-def linear_parameters(structure, n):
+def linear_parameters(structure, n, records=1):
     """Return the indices of θ that the prediction errors are linear in: B and the offsets.
 
-    With the rest of θ held (A or F and the noise model), the errors are affine in these.
+    With the rest of θ held (A or F and the noise model), the errors are affine in these;
+    ``records`` is the count of merged records, each with its own constant and states.
     """
+    own = own_parameters(structure, n)
     if structure in ('arx', 'armax'):
-        return np.r_[n:2 * n, {'arx': 2 * n, 'armax': 3 * n}[structure]]
+        common = {'arx': 2 * n, 'armax': 3 * n}[structure]
+        return np.r_[n:2 * n, common:common + records * own]
     noise_orders = n if structure == 'bj' else 0
-    offset = 2 * n + 2 * noise_orders
-    return np.r_[0:n, offset:offset + n + 1]
+    common = 2 * n + 2 * noise_orders
+    return np.r_[0:n, common:common + records * own]
 
 
 def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
                                warm_start=None):
     """Return θ fitted to ``ue``, ``ye``, its errors ε, a function of ∂ε/∂θ, the evaluations.
 
-    ``ue`` and ``ye`` are the de-meaned estimation data, ``n`` the order and ``nk`` the delay;
-    θ is ordered as the structure's predictor orders it
-    (:mod:`~pm_muscle_ident.core.predictors`).  The minimization starts from least-squares
-    ARX, or from ``warm_start`` (a θ of the same structure and order, a neighbouring delay's)
-    where that has the smaller loss.  Raises :class:`FitError` if the regression is rank
-    deficient or the minimization does not converge.
+    ``ue`` and ``ye`` are the de-meaned estimation data (one record, or lists of records),
+    ``n`` the order and ``nk`` the delay; θ is ordered as the structure's predictor orders it
+    (:mod:`~pm_muscle_ident.core.predictors`), each merged record's own parameters last.
+    The minimization starts from least-squares ARX, or from ``warm_start`` (a θ of the same
+    structure and order, a neighbouring delay's) where that has the smaller loss.  Raises
+    :class:`FitError` if the regression is rank deficient or the minimization does not
+    converge.
     """
     arx = arx_least_squares(ue, ye, n, nk)
     if structure == 'arx':
-        regressors, target = arx_regressors(ue, ye, n, n, nk)
+        regressors, target = merged_arx_regressors(ue, ye, n, nk)
         return arx, target - regressors @ arx, lambda: -regressors, 1
     errors = predictor(structure, ue, ye, n, nk)
+    constants = arx[2 * n:]
     if structure == 'armax':
-        start = np.r_[arx[:2 * n], np.zeros(n), arx[2 * n]]
+        start = np.r_[arx[:2 * n], np.zeros(n), constants]
     else:
-        # B/F from ARX's B/A (A kept stable), the offset d/A(1) and the initial state at the
-        # first output; the noise model from white.
+        # B/F from ARX's B/A (A kept stable), each record's offset d/A(1) and its initial
+        # state at its first output; the noise model from white.
         f = np.asarray(_stabilize(arx[:n]))
-        offset = arx[2 * n] / (1.0 + float(np.sum(f)))
-        states = np.zeros(n)
-        states[0] = ye[0] - offset
+        own = []
+        for constant, first in zip(constants, _records(ye)):
+            offset = constant / (1.0 + float(np.sum(f)))
+            states = np.zeros(n)
+            states[0] = first[0] - offset
+            own += [offset, *states]
         noise_orders = n if structure == 'bj' else 0
-        start = np.r_[arx[n:2 * n], f, np.zeros(2 * noise_orders), offset, states]
+        start = np.r_[arx[n:2 * n], f, np.zeros(2 * noise_orders), own]
     if warm_start is not None:
         with np.errstate(over='ignore', invalid='ignore'):
             costs = [float(np.sum(errors.residuals(theta) ** 2)) for theta in (start, warm_start)]
@@ -400,11 +378,17 @@ def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
     # that the minimizer crawls along; a loss reduction of a hundredth of one χ² unit,
     # 0.01/N relative, changes nothing the data can tell, so they stop there.  ARMAX keeps
     # the tight test its fits (the paper's) were made with.
-    ftol = 1e-12 if structure == 'armax' else min(1e-8, 0.01 / ye.size)
+    samples = sum(part.size for part in _records(ye))
+    ftol = 1e-12 if structure == 'armax' else min(1e-8, 0.01 / samples)
     solution = levenberg_marquardt(errors.residuals, errors.jacobian, start, max_evaluations,
                                    ftol=ftol)
     return (solution.x, solution.fun, lambda: errors.jacobian(solution.x),
             solution.evaluations)
+
+
+def _records(data):
+    """Return one record's samples, or a list of records, as a list of records."""
+    return list(data) if isinstance(data, (list, tuple)) else [data]
 
 
 def _covariance(jacobian, prediction_errors):
@@ -423,9 +407,10 @@ def _covariance(jacobian, prediction_errors):
 
 
 def _validation_errors(structure, theta, u, y, n, nk, split):
-    """Return the one-step prediction errors of θ on the held-out data, and u beside them.
+    """Return the one-step prediction errors of θ on a record's held-out data, and u beside.
 
-    ``u`` and ``y`` are the whole de-meaned record and ``split`` the first held-out sample.
+    ``u`` and ``y`` are the whole de-meaned record, ``split`` its first held-out sample and
+    θ the record's own (:meth:`MergedErrors.record_parameters`).
     The predictor runs over the whole record, so that it enters the held-out data in the
     state the estimation data left it: restarted there, a noise model with a root near the
     unit circle (ARMAX's C of a drifting output) would add a transient of hundreds of
@@ -441,37 +426,65 @@ def _floats(values):
 
 
 def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
-            structure='armax', delay=1):
+            structure='armax', delay=1, feedback=False):
     """Fit a polynomial model of ``structure`` and ``order`` to input ``u`` and output ``y``.
 
-    ``ts`` is the sample time [s] and ``delay`` the input delay nk [samples].  The last
-    ``validation_fraction`` of the record is held out: the fit figure and the residual
-    analysis are computed on it.  Raises :class:`FitError` naming the problem for unusable
-    data (lengths, NaN, constant input, a record too short for the order and the delay,
+    ``ts`` is the sample time [s] and ``delay`` the input delay nk [samples].  ``u`` and
+    ``y`` are one record, or lists of records of one system fitted together (merged; see the
+    module).  The last ``validation_fraction`` of each record is held out: the fit figure
+    and the residual analysis are computed on it.  ``feedback`` says the records are
+    closed-loop: the fit is then the direct prediction-error method, consistent for ARMAX
+    and BJ (:func:`~pm_muscle_ident.core.predictors.closed_loop_bias`), and the residuals
+    are tested as such.  Raises :class:`FitError` naming the problem for unusable data
+    (lengths, NaN, constant input, a record too short for the order and the delay,
     rank-deficient regression), an unstable or non-convertible model, unidentifiable
     parameters, or a minimization that does not converge.
     """
-    u, y = check_fit_data(u, y, ts, order, validation_fraction, structure, delay)
-    split = int(round(u.size * (1.0 - validation_fraction)))
-    u_offset, y_offset = float(u[:split].mean()), float(y[:split].mean())
-    ue, ye = u[:split] - u_offset, y[:split] - y_offset
+    us, ys = check_fit_data(u, y, ts, order, validation_fraction, structure, delay)
+    splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
+    u_offsets = [float(u[:split].mean()) for u, split in zip(us, splits)]
+    y_offsets = [float(y[:split].mean()) for y, split in zip(ys, splits)]
+    ue = [u[:split] - offset for u, split, offset in zip(us, splits, u_offsets)]
+    ye = [y[:split] - offset for y, split, offset in zip(ys, splits, y_offsets)]
     n, nk = order, delay
     theta, errors, jacobian, evaluations = minimize_prediction_errors(
-        structure, ue, ye, n, nk, max_evaluations)
+        structure, ue if len(us) > 1 else ue[0], ye if len(us) > 1 else ye[0], n, nk,
+        max_evaluations)
     denominator_index, numerator_index, coefficients = _plant_parameters(structure, n)
     plant_index = np.r_[denominator_index, numerator_index]
     covariance = _covariance(jacobian(), errors)[np.ix_(plant_index, plant_index)]
     denominator, b = theta[denominator_index], theta[numerator_index]
+    record_thetas, offsets = _record_parameters(structure, theta, n, len(us))
     a = f = c = d = ()
     if structure in ('arx', 'armax'):
         a = denominator
         c = _stabilize(theta[2 * n:3 * n]) if structure == 'armax' else ()
-        offset = theta[-1] / (1.0 + float(np.sum(a)))
     else:
         f = denominator
         if structure == 'bj':
             c, d = theta[2 * n:3 * n], theta[3 * n:4 * n]
-        offset = theta[-n - 1]
+    discrete, noise_gain, continuous = _plant_models(structure, denominator, b, c, ts)
+    samples = errors.size
+    result = FitResult(order=n, sample_time=float(ts), a=_floats(a), b=_floats(b),
+                       c=_floats(c), discrete=discrete, noise_gain=noise_gain,
+                       continuous=continuous, fit_percent=math.nan, u_offset=u_offsets[0],
+                       y_offset=y_offsets[0] + offsets[0],
+                       noise_variance=float(np.var(errors)), iterations=evaluations,
+                       structure=structure, delay=nk, f=_floats(f), d=_floats(d),
+                       loss=float(errors @ errors) / samples, samples=samples,
+                       parameters=coefficients, covariance=covariance, records=len(us),
+                       feedback=bool(feedback))
+    points = [(u_offset, y_offset + offset)
+              for u_offset, y_offset, offset in zip(u_offsets, y_offsets, offsets)]
+    fit, residuals = _held_out(result, record_thetas, points, us, ys, splits)
+    return dataclasses.replace(result, fit_percent=fit, residuals=residuals)
+
+
+def _plant_models(structure, denominator, b, c, ts):
+    """Return the discrete model, its innovations gain and the continuous deterministic part.
+
+    Raises :class:`FitError` for an unstable model or one with no continuous equivalent.
+    """
     discrete, noise_gain = canonical_form(denominator, b, c, ts)
     if structure == 'oe':
         noise_gain = np.zeros_like(noise_gain)      # y = B/F u + e: e enters no state
@@ -485,19 +498,44 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
         continuous = control.tf(d2c(discrete, 'zoh'))
     except ValueError as error:
         raise FitError(f'no continuous-time equivalent: {error}') from error
-    samples = errors.size
-    result = FitResult(order=n, sample_time=float(ts), a=_floats(a), b=_floats(b),
-                       c=_floats(c), discrete=discrete, noise_gain=noise_gain,
-                       continuous=continuous, fit_percent=math.nan, u_offset=u_offset,
-                       y_offset=y_offset + offset, noise_variance=float(np.var(errors)),
-                       iterations=evaluations, structure=structure, delay=nk,
-                       f=_floats(f), d=_floats(d), loss=float(errors @ errors) / samples,
-                       samples=samples, parameters=coefficients, covariance=covariance)
-    validation_errors, aligned_input = _validation_errors(
-        structure, theta, u - u_offset, y - y_offset, n, nk, split)
-    fit = nrmse_fit(y[split:], simulated_output(result, u[split:], measured=y[split:]))
-    return dataclasses.replace(result, fit_percent=fit,
-                               residuals=analyse(validation_errors, aligned_input))
+    return discrete, noise_gain, continuous
+
+
+def _record_parameters(structure, theta, n, records):
+    """Return each record's θ (in its own predictor's order) and its output offset."""
+    own = own_parameters(structure, n)
+    common = theta.size - own * records
+    thetas = [np.r_[theta[:common], theta[common + k * own:common + (k + 1) * own]]
+              for k in range(records)]
+    if structure in ('arx', 'armax'):
+        gain = 1.0 + float(np.sum(theta[:n]))
+        return thetas, [own_theta[-1] / gain for own_theta in thetas]
+    return thetas, [own_theta[-n - 1] for own_theta in thetas]
+
+
+def _held_out(result, record_thetas, points, us, ys, splits):
+    """Return compare's fit and the residual analysis of the records' held-out data.
+
+    ``points`` are each record's operating point (u offset, y offset); the fit is of the
+    held-out data of every record about its own mean.
+    """
+    held_out, inputs, measured, simulated = [], [], [], []
+    n, nk = result.order, result.delay
+    for k, (u, y, split) in enumerate(zip(us, ys, splits)):
+        u_offset, y_offset = points[k]
+        own_point = dataclasses.replace(result, u_offset=u_offset, y_offset=y_offset)
+        de_meaned = y - float(y[:split].mean())
+        errors, aligned = _validation_errors(result.structure, record_thetas[k],
+                                             u - float(u[:split].mean()), de_meaned, n, nk,
+                                             split)
+        held_out.append(errors)
+        inputs.append(aligned)
+        simulated.append(simulated_output(own_point, u[split:], measured=y[split:])
+                         - y[split:].mean())
+        measured.append(y[split:] - y[split:].mean())
+    return (nrmse_fit(np.concatenate(measured), np.concatenate(simulated)),
+            analyse(np.concatenate(held_out), np.concatenate(inputs),
+                    feedback=result.feedback))
 
 
 def first_order_coefficients(system):

@@ -11,7 +11,9 @@ hold's step alone):
 with A = 1 + a1 q⁻¹ + … (and so C, D, F) and B = b1 q⁻ⁿᵏ + … + b_nb q⁻ⁿᵏ⁻ⁿᵇ⁺¹.  Each
 predictor gives the prediction errors ε(θ) of a de-meaned record and ∂ε/∂θ, for the
 minimizer of :mod:`pm_muscle_ident.core.fit` and for the covariance of its estimate.  A
-constant parameter absorbs what the means left of the operating point.
+constant parameter absorbs what the means left of the operating point.  :class:`MergedErrors`
+stacks the predictors of several records of one system, each with its own constant and
+initial state.
 """
 
 import numpy as np
@@ -194,3 +196,77 @@ class BoxJenkinsErrors:
         rows[self._offset] = -scipy.signal.lfilter(*noise_filter, np.ones(errors.size))
         rows[self._states] = -scipy.signal.lfilter(*noise_filter, free)
         return rows.T
+
+
+class MergedErrors:
+    """ε(θ) of several records of one system, stacked, as MATLAB's ``merge`` of iddata.
+
+    ``parts`` are one predictor per record (all of one structure, orders and delay); the
+    last ``own`` parameters of each are the record's own (its constant and, for B/F, its
+    initial states: each record starts where it started), the others are shared.  θ is
+    the shared parameters, then each record's own in turn.
+    """
+
+    def __init__(self, parts, own):
+        """Stack the predictors ``parts``, of which the last ``own`` parameters are per record."""
+        self.parts = tuple(parts)
+        self.own = own
+        self.common = self.parts[0].size - own
+        self.size = self.common + own * len(self.parts)
+
+    def record_parameters(self, theta, record):
+        """Return the θ of record number ``record`` in its own predictor's order."""
+        start = self.common + record * self.own
+        return np.r_[theta[:self.common], theta[start:start + self.own]]
+
+    def residuals(self, theta):
+        """Return ε(θ), record after record."""
+        theta = np.asarray(theta, dtype=float)
+        return np.concatenate([part.residuals(self.record_parameters(theta, k))
+                               for k, part in enumerate(self.parts)])
+
+    def jacobian(self, theta):
+        """Return ∂ε/∂θ, columns in the order of θ."""
+        theta = np.asarray(theta, dtype=float)
+        blocks = []
+        for k, part in enumerate(self.parts):
+            rows = part.jacobian(self.record_parameters(theta, k))
+            block = np.zeros((rows.shape[0], self.size))
+            block[:, :self.common] = rows[:, :self.common]
+            start = self.common + k * self.own
+            block[:, start:start + self.own] = rows[:, self.common:]
+            blocks.append(block)
+        return np.vstack(blocks)
+
+
+def merged_arx_regressors(u, y, n, nk):
+    """Return ARX's regressors and target of one record or of a list of records.
+
+    Each record of a list has a constant of its own: the last columns.
+    """
+    if not isinstance(u, (list, tuple)):
+        return arx_regressors(u, y, n, n, nk)
+    parts = [arx_regressors(part_u, part_y, n, n, nk) for part_u, part_y in zip(u, y)]
+    rows = [regressors.shape[0] for regressors, _ in parts]
+    constants = np.zeros((sum(rows), len(parts)))
+    for k, first in enumerate(np.cumsum([0] + rows[:-1])):
+        constants[first:first + rows[k], k] = 1.0
+    shared = np.vstack([regressors[:, :-1] for regressors, _ in parts])
+    return np.hstack([shared, constants]), np.concatenate([target for _, target in parts])
+
+
+def closed_loop_bias(structure):
+    """Return why ``structure`` is biased on closed-loop records, or '' where it is not.
+
+    The direct prediction-error method is consistent in closed loop when the noise model
+    can be the true one (ARMAX's C/A, BJ's C/D); a fixed noise model is biased, since the
+    feedback correlates the input with the noise it leaves out.
+    """
+    if structure == 'oe':
+        return ('OE is biased on closed-loop records: its noise model is fixed at white, and '
+                'the feedback correlates u with the coloured noise it leaves out; fit '
+                'armax or bj (the direct prediction-error method with a noise model)')
+    if structure == 'arx':
+        return ('ARX is consistent on closed-loop records only if the noise is an equation '
+                'error, 1/A·e; fit armax or bj for any other noise')
+    return ''

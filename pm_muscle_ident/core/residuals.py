@@ -11,6 +11,10 @@ cross-correlation with the input at lags −M…M (M = 25, as ``resid``), the 99
   differences), so ζ = N·cᵀ(λR_u)⁺c is χ² with as many degrees of freedom as R_u has rank
   (a PRBS held for many samples spans few directions: its pseudo-inverse keeps those).
 
+In closed loop (``feedback``) the input answers the output, so ε(t) is correlated with the
+inputs that follow it (and, the law reading y(t), with u(t)): only the lags 1…M, where u
+precedes ε, are tested, as ``resid`` reads closed-loop data.
+
 A lag-by-lag reading of the band is not a 1 % test: 25 lags each inside a 99 % band would
 fail a correct model about one time in five.  Each statistic here is one test, so a correct
 model passes it about 99 % of the time.
@@ -34,8 +38,9 @@ BAND_SIGMAS = 2.576
 class ResidualAnalysis:
     """The residual analysis of a fit (see the module's docstring).
 
-    ``autocorrelation`` is r(1…M), ``cross_correlation`` r_εu(−M…M), both normalized;
-    ``band`` the 99 % band of one lag; the p-values are the tests', passed at ``LEVEL``.
+    ``autocorrelation`` is r(1…M), ``cross_correlation`` r_εu at ``cross_lags`` (−M…M, or
+    1…M in closed loop), both normalized; ``band`` the 99 % band of one lag; the p-values
+    are the tests', passed at ``LEVEL``.
     """
 
     samples: int
@@ -45,6 +50,7 @@ class ResidualAnalysis:
     whiteness_p: float
     cross_correlation_p: float
     cross_correlation_dof: int
+    cross_lags: tuple = tuple(range(-LAGS, LAGS + 1))
 
     @property
     def whiteness_passed(self):
@@ -100,10 +106,11 @@ def _covariances(x, z, lags):
     return np.array([full[k] if k >= 0 else full[size + k] for k in lags])
 
 
-def analyse(errors, u, lags=LAGS):
+def analyse(errors, u, lags=LAGS, feedback=False):
     """Return the :class:`ResidualAnalysis` of prediction ``errors`` against the input ``u``.
 
-    ``errors`` and ``u`` are aligned sample by sample (u(t) beside ε(t)).
+    ``errors`` and ``u`` are aligned sample by sample (u(t) beside ε(t)); with ``feedback``
+    (a closed-loop record) the cross-correlation is tested at the lags 1…M alone.
     """
     e = np.asarray(errors, dtype=float)
     u = np.asarray(u, dtype=float)
@@ -113,9 +120,9 @@ def analyse(errors, u, lags=LAGS):
     auto = _covariances(e, e, range(1, lags + 1)) / variance
     q = n * (n + 2) * float(np.sum(auto ** 2 / (n - np.arange(1, lags + 1))))
     whiteness_p = float(scipy.stats.chi2.sf(q, lags))
-    shifts = np.arange(-lags, lags + 1)
+    shifts = np.arange(1, lags + 1) if feedback else np.arange(-lags, lags + 1)
     cross = _covariances(e, u, shifts)
-    u_auto = _covariances(u, u, range(0, 2 * lags + 1))
+    u_auto = _covariances(u, u, range(0, shifts.size))
     normalized = cross / np.sqrt(variance * u_auto[0])
     # ζ = N cᵀ (λ R_u)⁺ c, R_u the Toeplitz matrix of the input's autocovariances.
     values, vectors = scipy.linalg.eigh(scipy.linalg.toeplitz(u_auto))
@@ -124,4 +131,5 @@ def analyse(errors, u, lags=LAGS):
     zeta = n * float(np.sum(projected ** 2 / values[keep])) / variance
     dof = int(keep.sum())
     return ResidualAnalysis(n, auto, normalized, BAND_SIGMAS / np.sqrt(n), whiteness_p,
-                            float(scipy.stats.chi2.sf(zeta, dof)), dof)
+                            float(scipy.stats.chi2.sf(zeta, dof)), dof,
+                            tuple(int(k) for k in shifts))

@@ -25,9 +25,9 @@ import numpy as np
 import scipy.stats
 
 from pm_muscle_ident.core.fit import (check_fit_data, fit_pem, FitError, linear_parameters,
-                                      MAX_DELAY, MAX_ORDER, minimize_prediction_errors,
-                                      predictor)
-from pm_muscle_ident.core.predictors import arx_regressors, start_index
+                                      MAX_DELAY, MAX_ORDER, merged_arx_regressors,
+                                      minimize_prediction_errors, predictor)
+from pm_muscle_ident.core.predictors import start_index
 
 CRITERIA = ('aic', 'bic')
 """The criteria an order is chosen by (MATLAB ``selstruc``'s 'aic' and 'mdl')."""
@@ -64,10 +64,13 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
     Raises :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, or if no delay
     can be fitted.
     """
-    u, y = check_fit_data(u, y, ts, order, validation_fraction, structure, 1)
-    split = int(round(u.size * (1.0 - validation_fraction)))
-    ue, ye = u[:split] - u[:split].mean(), y[:split] - y[:split].mean()
-    longest = max(1, min(max_delay, split // 4))
+    us, ys = check_fit_data(u, y, ts, order, validation_fraction, structure, 1)
+    splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
+    ue = [u[:split] - u[:split].mean() for u, split in zip(us, splits)]
+    ye = [y[:split] - y[:split].mean() for y, split in zip(ys, splits)]
+    if len(us) == 1:
+        ue, ye = ue[0], ye[0]
+    longest = max(1, min(max_delay, min(splits) // 4))
     # Equation-error predictors start where their lags are known: compare on common samples.
     common = start_index(order, order, longest) if structure in ('arx', 'armax') else 0
     fitted, theta = 1, minimize_prediction_errors(structure, ue, ye, order, 1)[0]
@@ -80,7 +83,8 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
         theta = minimize_prediction_errors(structure, ue, ye, order, best,
                                            warm_start=theta)[0]
         fitted = best
-    return DelayEstimate(best, order, structure, tuple(losses), ye.size - common)
+    return DelayEstimate(best, order, structure, tuple(losses),
+                         sum(split - common for split in splits))
 
 
 def _profile_loss(structure, ue, ye, order, nk, theta, common):
@@ -88,11 +92,13 @@ def _profile_loss(structure, ue, ye, order, nk, theta, common):
 
     The prediction errors are affine in B and the offsets (:func:`linear_parameters`), which
     are fitted by least squares: the loss profile over the delays, exact at the delay θ was
-    fitted at and an upper bound of the others' fits.
+    fitted at and an upper bound of the others' fits.  ``ue`` and ``ye`` are one record or
+    lists of records; the loss is over the samples from ``common`` of each.
     """
-    linear = linear_parameters(structure, order)
+    records = len(ue) if isinstance(ue, list) else 1
+    linear = linear_parameters(structure, order, records)
     if structure == 'arx':
-        regressors, target = arx_regressors(ue, ye, order, order, nk)
+        regressors, target = merged_arx_regressors(ue, ye, order, nk)
         errors = target - regressors @ np.linalg.lstsq(regressors, target, rcond=None)[0]
     else:
         errors_of = predictor(structure, ue, ye, order, nk)
@@ -104,7 +110,11 @@ def _profile_loss(structure, ue, ye, order, nk, theta, common):
         columns = errors_of.jacobian(trial)[:, linear]
         errors = base + columns @ np.linalg.lstsq(columns, -base, rcond=None)[0]
     if common:
-        errors = errors[common - start_index(order, order, nk):]
+        skip = common - start_index(order, order, nk)
+        lengths = [part.size - start_index(order, order, nk)
+                   for part in (ye if records > 1 else [ye])]
+        errors = np.concatenate([part[skip:] for part in
+                                 np.split(errors, np.cumsum(lengths)[:-1])])
     return float(errors @ errors) / errors.size
 
 
@@ -121,39 +131,40 @@ class OrderCandidate:
     delay: object = None
 
 
-def _candidate(u, y, ts, structure, order, delay, validation_fraction):
+def _candidate(u, y, ts, structure, order, delay, validation_fraction, feedback):
     estimate = None
     try:
         if delay == 'auto':
             estimate = estimate_delay(u, y, ts, structure, order, validation_fraction)
             delay = estimate.delay
         result = fit_pem(u, y, ts, order=order, validation_fraction=validation_fraction,
-                         structure=structure, delay=delay)
+                         structure=structure, delay=delay, feedback=feedback)
     except FitError as error:
         return OrderCandidate(order, error=str(error), delay=estimate)
     return OrderCandidate(order, result, delay=estimate)
 
 
 def fit_auto(u, y, ts, structure='armax', order=1, delay=1, validation_fraction=0.3,
-             criterion='aic'):
+             criterion='aic', feedback=False):
     """Fit with ``order`` and ``delay`` each given or ``'auto'``; return (fit, delay, orders).
 
     ``delay`` is the chosen fit's :class:`DelayEstimate` (None when the delay was given),
     ``orders`` the order search's :class:`OrderCandidate` (empty when the order was given);
-    ``criterion`` one of :data:`CRITERIA`.  Raises
+    ``criterion`` one of :data:`CRITERIA`; ``feedback`` as :func:`fit_pem` takes it.  Raises
     :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, or if no order can be
     fitted, with each order's reason.
     """
     if criterion not in CRITERIA:
         raise FitError(f'criterion must be one of {", ".join(CRITERIA)}, got {criterion!r}')
     if order != 'auto':
-        candidate = _candidate(u, y, ts, structure, order, delay, validation_fraction)
+        candidate = _candidate(u, y, ts, structure, order, delay, validation_fraction,
+                               feedback)
         if candidate.result is None:
             raise FitError(candidate.error)
         return candidate.result, candidate.delay, ()
     check_fit_data(u, y, ts, 1, validation_fraction, structure, 1 if delay == 'auto' else delay)
-    candidates = tuple(_candidate(u, y, ts, structure, n, delay, validation_fraction)
-                       for n in range(1, MAX_ORDER + 1))
+    candidates = tuple(_candidate(u, y, ts, structure, n, delay, validation_fraction,
+                                  feedback) for n in range(1, MAX_ORDER + 1))
     fitted = [candidate for candidate in candidates if candidate.result is not None]
     if not fitted:
         raise FitError('no order could be fitted: ' + '; '.join(

@@ -3,7 +3,8 @@
 A case file (format ``pm_muscle_case/1``, YAML) defines one of the paper's cases: the number
 of samples N, the settling window and, per operating point, the load, the supply pressure, the
 reference wave (the controller node's ``reference.*`` parameters) and the paper's RMS figures.
-The package ships the paper's three cases (:data:`BUILTIN_CASES`); a user can write others.
+The package ships the paper's three cases (:data:`BUILTIN_CASES`) and the closed-loop
+identification runs (:data:`SHIPPED_CASES`); a user can write others.
 """
 
 import dataclasses
@@ -18,6 +19,10 @@ from pm_muscle_sim.model.checks import check_number
 FORMAT = 'pm_muscle_case/1'
 BUILTIN_CASES = {'case1': 'case1_steps.yaml', 'case2': 'case2_square.yaml',
                  'case3': 'case3_sine.yaml'}
+SHIPPED_CASES = {**BUILTIN_CASES,
+                 'closed_loop_identification': 'closed_loop_identification.yaml'}
+"""The case files the package ships: the paper's three, and the closed-loop identification
+runs of ``pm-muscle reproduce`` (the nine conditions under one law)."""
 _REFERENCE_KEYS = ('mode', 'offset_m', 'amplitude_m', 'period_s', 'start_s')
 
 
@@ -88,20 +93,20 @@ def _number(path, where, value, low=None, high=None, **options):
 
 
 def load_case(name_or_path):
-    """Read a case: a built-in name (``case1``, ``case2``, ``case3``) or a case file's path.
+    """Read a case: a shipped name (:data:`SHIPPED_CASES`) or a case file's path.
 
     Raises :class:`CaseError` naming the problem for a missing file, invalid YAML or a wrong
     field.
     """
-    if name_or_path in BUILTIN_CASES:
+    if name_or_path in SHIPPED_CASES:
         resource = importlib.resources.files(__package__) / 'cases' \
-            / BUILTIN_CASES[name_or_path]
+            / SHIPPED_CASES[name_or_path]
         with importlib.resources.as_file(resource) as file:
             return load_case(str(file))
     path = str(name_or_path)
     if not pathlib.Path(path).is_file():
-        raise CaseError(f'{path}: no such case file (built-in cases: '
-                        f'{", ".join(BUILTIN_CASES)})')
+        raise CaseError(f'{path}: no such case file (shipped cases: '
+                        f'{", ".join(SHIPPED_CASES)})')
     document = read_yaml_mapping(path, CaseError)
     if document.get('format') != FORMAT:
         raise CaseError(f'{path}: format must be {FORMAT!r}, got {document.get("format")!r}')

@@ -20,6 +20,13 @@
         residuals: {whiteness_passed: true, cross_correlation_passed: true,
                     whiteness_p: 0.41, cross_correlation_p: 0.12,
                     worst_autocorrelation: 0.03, worst_cross_correlation: 0.04}
+        records: 1                   # the records fitted together (pm-muscle fit --merge)
+        closed_loop: false           # whether they were closed-loop runs
+        estimate:                    # the discrete estimate and its covariance (getcov)
+          sample_time_s: 0.01
+          denominator: [-0.99663]    # a1…an (or f1…fn), then b1…bn in output_unit/V
+          numerator: [0.0014609]
+          covariance: [[1.1e-09, -4.6e-12], [-4.6e-12, 2.2e-14]]
 
 ``pm-muscle fit`` writes it; ``pm-muscle gap`` and ``pm-muscle design`` read it (a delay as
 its Padé approximation, :data:`PADE_ORDER`).  The models keep the file's output unit:
@@ -30,6 +37,7 @@ import dataclasses
 import math
 
 import control
+import numpy as np
 import yaml
 
 from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
@@ -73,6 +81,19 @@ class Model:
     delay_samples: int = 0
     delay_s: float = 0.0
     residuals: dict = None
+    records: int = 1
+    closed_loop: bool = False
+    estimate: dict = None
+
+    @property
+    def region_estimate(self):
+        """The :class:`~pm_muscle_ident.core.region.Estimate` of ``estimate``, or None."""
+        from pm_muscle_ident.core.region import Estimate
+        if self.estimate is None:
+            return None
+        return Estimate(tuple(self.estimate['denominator']), tuple(self.estimate['numerator']),
+                        np.array(self.estimate['covariance']),
+                        self.estimate['sample_time_s'], self.delay_s)
 
     @property
     def rational(self):
@@ -160,6 +181,45 @@ def _identification(entry, where, numerator_size, denominator_size, sample_time)
                                   'in its polynomials')
     if 'residuals' in entry:
         found['residuals'] = _residuals(entry['residuals'], where)
+    if 'records' in entry:
+        found['records'] = int(check_number(f'{where}: records', entry['records'], 1, 10 ** 6,
+                                            integer=True, error=ModelsFileError))
+    if 'closed_loop' in entry:
+        if not isinstance(entry['closed_loop'], bool):
+            raise ModelsFileError(f'{where}: closed_loop must be true or false')
+        found['closed_loop'] = entry['closed_loop']
+    if 'estimate' in entry:
+        found['estimate'] = _estimate(entry['estimate'], where, denominator_size - 1)
+    return found
+
+
+def _estimate(value, where, order):
+    """Return a model's discrete ``estimate`` mapping, checked: order n, a 2n × 2n covariance."""
+    keys = ('sample_time_s', 'denominator', 'numerator', 'covariance')
+    if not isinstance(value, dict) or set(value) != set(keys):
+        raise ModelsFileError(f'{where}: estimate must be a mapping of {", ".join(keys)}')
+    here = f'{where}: estimate'
+    found = {'sample_time_s': check_number(f'{here}.sample_time_s', value['sample_time_s'],
+                                           above=0.0, high=10.0, error=ModelsFileError)}
+    for key in ('denominator', 'numerator'):
+        found[key] = tuple(read_coefficients(value, key, here, ModelsFileError,
+                                             MAX_COEFFICIENT))
+        if len(found[key]) != order:
+            raise ModelsFileError(f'{here}.{key} must have {order} coefficients, one per '
+                                  'order of the model')
+    rows = value['covariance']
+    size = 2 * order
+    try:
+        covariance = np.array(rows, dtype=float)
+    except (TypeError, ValueError):
+        covariance = None
+    if (covariance is None or covariance.shape != (size, size)
+            or not np.all(np.isfinite(covariance))
+            or not np.allclose(covariance, covariance.T, rtol=1e-6, atol=0.0)
+            or np.min(np.linalg.eigvalsh(covariance)) < -1e-9 * np.max(np.abs(covariance))):
+        raise ModelsFileError(f'{here}.covariance must be a symmetric positive semidefinite '
+                              f'{size} x {size} matrix of numbers')
+    found['covariance'] = tuple(tuple(float(v) for v in row) for row in covariance)
     return found
 
 
@@ -203,6 +263,16 @@ def save_models_file(path, models, output_unit, source):
             entry['delay_s'] = float(model.delay_s)
         if model.residuals is not None:
             entry['residuals'] = dict(model.residuals)
+        if model.records != 1:
+            entry['records'] = int(model.records)
+        if model.closed_loop:
+            entry['closed_loop'] = True
+        if model.estimate is not None:
+            entry['estimate'] = {
+                'sample_time_s': float(model.estimate['sample_time_s']),
+                'denominator': [float(v) for v in model.estimate['denominator']],
+                'numerator': [float(v) for v in model.estimate['numerator']],
+                'covariance': [[float(v) for v in row] for row in model.estimate['covariance']]}
         entries.append(entry)
     document = {'format': FORMAT, 'source': str(source), 'input_unit': 'V',
                 'output_unit': output_unit, 'models': entries}

@@ -11,8 +11,8 @@ import numpy as np
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask
 from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
-                                        read_bag, read_serialized, resolve_topic, typestore,
-                                        VALVE_VOLTAGE)
+                                        read_bag, read_serialized, resolve_topic,
+                                        TRACKED_REFERENCE, typestore, VALVE_VOLTAGE)
 from pm_muscle_sim.interface import cdr
 from pm_muscle_sim.interface.stamps import cdr_byte_order, NS_PER_S, stamp_ns
 
@@ -28,6 +28,10 @@ COMMAND_TYPES = ('std_msgs/msg/Float64',)
 MEASUREMENT_TYPES = ('sensor_msgs/msg/JointState', 'std_msgs/msg/Float64')
 MEASUREMENT_NAMES = (MUSCLE_STATE, 'muscle_length')
 """Where a measurement is looked for: the package's JointState, or a DAQ's Float64 [m]."""
+REFERENCE_TOPICS = ((TRACKED_REFERENCE, ('sensor_msgs/msg/JointState',)),
+                    ('reference', ('std_msgs/msg/Float64',)))
+"""Where a closed-loop record's reference is looked for: the controller's tracked reference
+(stamped with the measurement it answered), else the reference it was sent [m]."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,7 +68,8 @@ class IdentificationData:
     """A PRBS experiment on its sample grid: u [V] held from sample k to k + 1, y [m] at k.
 
     ``condition`` is the bag's (or the one given), ``topics`` the bag topics read and
-    ``timing`` what the alignment did.
+    ``timing`` what the alignment did.  ``reference`` is a closed-loop record's reference
+    r [m] on the grid (NaN before the first), None for an open-loop record.
     """
 
     u: np.ndarray
@@ -72,6 +77,12 @@ class IdentificationData:
     condition: dict
     topics: tuple
     timing: Timing
+    reference: np.ndarray = None
+
+    @property
+    def closed_loop(self):
+        """Whether a controller closed the loop: the record has its reference."""
+        return self.reference is not None
 
 
 def _measurements(path, topic, msgtype, serialized, joint, time):
@@ -242,7 +253,9 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
     ``command_topic``, ``measurement_topic`` and ``joint``.  Measurements are timed by their
     header stamps (``time='receive'``: when the bag recorded them), aligned on the grid
     (:func:`align_on_grid`); u(k) is the last command recorded before the middle of period k,
-    as the valve held it (zero-order hold).  Raises :class:`BagError` naming the problem.
+    as the valve held it (zero-order hold).  A bag with a controller's ``tracked_reference``
+    (or ``reference``) under the same namespace is a closed-loop record: its reference is read
+    too, held as the commands are.  Raises :class:`BagError` naming the problem.
     """
     if time not in ('header', 'receive'):
         raise ValueError(f"time must be 'header' or 'receive', got {time!r}")
@@ -260,7 +273,8 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
         raise BagError(f'{path}: no {missing} messages: no topic of that name and type '
                        f'(name one with --{"command" if command is None else "measurement"}'
                        f'-topic); the bag has {listing or "no topics"}')
-    messages = read_serialized(path, (command, measurement))
+    reference = _reference_topic(path, available, command)
+    messages = read_serialized(path, (command, measurement) + ((reference,) if reference else ()))
     for topic in (command, measurement):
         if not messages[topic][1]:
             raise BagError(f'{path}: no {topic.lstrip("/")} messages')
@@ -279,7 +293,38 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
     if answered.sum() < 2:
         raise BagError(f'{path}: the valve commands do not answer the measurements')
     u = u_values[order][held[answered]]
-    return IdentificationData(u, y[answered], condition, (command, measurement), timing)
+    r = None
+    if reference is not None and messages[reference][1]:
+        r = _held_on_grid(path, reference, available[reference], messages[reference],
+                          grid[answered], sample_time, time)
+    return IdentificationData(u, y[answered], condition, (command, measurement), timing, r)
+
+
+def _reference_topic(path, available, command):
+    """Return the reference topic beside ``command`` (same namespace), or None."""
+    namespace = command[:command.rfind('/') + 1]
+    for name, msgtypes in REFERENCE_TOPICS:
+        topic = namespace + name
+        if available.get(topic) in msgtypes:
+            return topic
+    return None
+
+
+def _held_on_grid(path, topic, msgtype, serialized, grid, sample_time, time):
+    """Return a topic's value held at each grid instant: the last before its period's middle.
+
+    NaN before the first; a JointState is timed as the measurements are (``time``), a Float64
+    by when the bag received it.
+    """
+    times, values = _measurements(path, topic, msgtype, serialized, None, time)
+    if not np.all(np.isfinite(values)):
+        raise BagError(f'{path}: {topic}: NaN or infinite samples')
+    order = np.argsort(times, kind='stable')
+    held = np.searchsorted(times[order] / NS_PER_S, grid + 0.5 * sample_time,
+                           side='right') - 1
+    out = np.full(grid.size, math.nan)
+    out[held >= 0] = values[order][held[held >= 0]]
+    return out
 
 
 @dataclasses.dataclass(frozen=True)

@@ -130,6 +130,16 @@ def _add_fit(sub):
                           "hold's alone, the default), or auto: the fit of smallest loss")
     fit.add_argument('--criterion', choices=CRITERIA, default='aic',
                      help='what --order auto minimizes (default aic)')
+    fit.add_argument('--merge', action='store_true',
+                     help='fit one model to all the bags, records of one condition (as '
+                          "MATLAB's merge): each keeps its own operating point and initial "
+                          'state')
+    fit.add_argument('--w1-num', type=_finite(float, -1e9, 1e9), nargs='+', default=[49.86],
+                     help='numerator of the loop-shaping weight W1 in V/cm per cm/V, whose '
+                          "shaped loop's crossover centres the nonparametric check (default "
+                          "49.86: the paper's 49.86/s)")
+    fit.add_argument('--w1-den', type=_finite(float, -1e9, 1e9), nargs='+',
+                     default=[1.0, 0.0], help='denominator of W1 (default 1 0)')
     fit.add_argument('--plot', metavar='DIR',
                      help="write each fit's figure, DIR/<model>_fit.png: Bode with its 99 %% "
                           'band, residual correlations')
@@ -167,7 +177,8 @@ def _add_recover(sub):
 
 def _add_experiment(sub):
     experiment = sub.add_parser('experiment', help='closed-loop experiments of a case')
-    experiment.add_argument('case', help='case1, case2, case3 or a case file '
+    experiment.add_argument('case', help='case1, case2, case3, closed_loop_identification '
+                            '(the nine conditions, for pm-muscle fit) or a case file '
                             '(pm_muscle_case/1)')
     experiment.add_argument('--law', action='append', metavar='LAW',
                             help='hinf, pid or a controller file; repeat for several '
@@ -215,22 +226,31 @@ def _run_fit(args):
     _check_output(args.output)
     if args.plot is not None:
         _check_output_folder(args.plot)
-    options = FitOptions(args.structure, args.order, args.delay, args.criterion)
+    if args.merge and len(args.bags) < 2:
+        raise UsageError('--merge fits several bags together: give two or more')
+    options = FitOptions(args.structure, args.order, args.delay, args.criterion,
+                         (tuple(args.w1_num), tuple(args.w1_den)))
     fitted = fit_bags(args.bags, options, args.sample_time, args.load_kg, args.supply_bar,
-                      command_topic=args.command_topic,
+                      merge=args.merge, command_topic=args.command_topic,
                       measurement_topic=args.measurement_topic, joint=args.joint,
                       time=args.time)
     print(f'{"bag":<28}{"load":>6}{"supply":>8}{"fit %":>8}   model [cm/V]')
     for item in fitted:
         print(_fit_row(item))
     for item in fitted:
-        print(f'\n{item.model.name}: {item.timing.summary()}')
+        if len(item.records) > 1:
+            print(f'\n{item.model.name}: {len(item.records)} records merged')
+            for bag, data in zip(args.bags, item.records):
+                print(f'  {bag}: {data.u.size} samples, {data.timing.summary()}')
+        else:
+            print(f'\n{item.model.name}: {item.timing.summary()}')
         if item.delay is not None:
             print('\n'.join(fit_report.delay_lines(item.delay, args.sample_time)))
         if item.orders:
             print('\n'.join(fit_report.order_table(item.orders, item.result,
                                                    args.criterion)))
         print('\n'.join(fit_report.parameter_lines(item)))
+        print('\n'.join(fit_report.spectral_lines(item)))
     if args.plot is not None:
         _write_fit_figures(fitted, args.plot)
     if args.output:
@@ -458,6 +478,14 @@ def _run_design(args):
     for check in design.checks:
         print(f'{check.name:<8}{check.gap:>11.4f}{check.shaped_gap:>12.4f}'
               f'{"yes" if check.inside else "NO":>8}{check.margin:>9.4f}')
+    held = [check for check in design.checks if check.worst_inside is not None]
+    if held:
+        print("\nwhat the data cannot rule out: the worst shaped gap over each fit's 99 % "
+              "parameter region, the reduced K's margin there")
+        print(f'{"plant":<8}{"worst gap":>11}{"inside":>8}{"margin":>9}')
+        for check in held:
+            print(f'{check.name:<8}{check.worst_shaped_gap:>11.4f}'
+                  f'{"yes" if check.worst_inside else "NO":>8}{check.worst_margin:>9.4f}')
     save_controller_file(args.output, design.reduced,
                          f'ncfsyn on {chosen.name}, W1 = {weight_text}', feedback='positive',
                          input_unit=unit, margins=design.margins)

@@ -146,36 +146,84 @@ def _figure_guarantee(sweep, path):
     from matplotlib.patches import Patch
     laws = list(sweep.laws)
     cmap = ListedColormap(GUARANTEE_COLOURS)
-    fig, axes = plt.subplots(1, len(laws), figsize=(4.8 * len(laws), 4.9), squeeze=False)
-    for ax, law in zip(axes[0], laws):
-        entry = sweep.laws[law]
-        ax.imshow(entry.guarantee_classes(), origin='lower', aspect='auto', cmap=cmap,
-                  vmin=-0.5, vmax=len(GUARANTEE_CLASSES) - 0.5)
-        for (i, j), value in np.ndenumerate(sweep.nugap):
-            ax.text(j, i, f'{value:.2f}'[1:] if value < 1 else '1', ha='center',
-                    va='center', fontsize=5)
-        shaped = entry.shaped_margin
-        ax.set_title(f'{law}: δν(G0, G) in each cell, b(G0, K) = {entry.margin:.3f}'
-                     + (f'\nor shaped: δν(W1G0, W1G) < b(W1G0, K∞) = {shaped:.3f}'
-                        if shaped else ''), fontsize=9)
-        _grid_axes(ax, sweep.loads_kg, sweep.supplies_bar)
+    rows = [(False, sweep.nugap, 'δν(G0, G)')]
+    if sweep.worst_nugap is not None:
+        rows.append((True, sweep.worst_nugap, "worst δν over G's 99 % region"))
+    fig, axes = plt.subplots(len(rows), len(laws), figsize=(4.8 * len(laws), 4.9 * len(rows)),
+                             squeeze=False)
+    for (worst, gaps, what), axes_row in zip(rows, axes):
+        for ax, law in zip(axes_row, laws):
+            entry = sweep.laws[law]
+            ax.imshow(entry.guarantee_classes(worst=worst), origin='lower', aspect='auto',
+                      cmap=cmap, vmin=-0.5, vmax=len(GUARANTEE_CLASSES) - 0.5)
+            for (i, j), value in np.ndenumerate(gaps):
+                ax.text(j, i, f'{value:.2f}'[1:] if value < 1 else '1', ha='center',
+                        va='center', fontsize=5)
+            shaped = entry.shaped_margin
+            ax.set_title(f'{law}: {what} in each cell, b(G0, K) = {entry.margin:.3f}'
+                         + (f'\nor shaped: δν(W1G0, W1G) < b(W1G0, K∞) = {shaped:.3f}'
+                            if shaped else ''), fontsize=9)
+            _grid_axes(ax, sweep.loads_kg, sweep.supplies_bar)
     fig.legend(handles=[Patch(color=colour, label=label)
                         for label, colour in zip(GUARANTEE_CLASSES, GUARANTEE_COLOURS)],
                loc='lower center', ncol=len(GUARANTEE_CLASSES), fontsize=8)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.tight_layout(rect=(0, 0.07 / len(rows), 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def write_figures(folder, cases, laws, models, gaps, sweep, data):
+def _figure_spectral(spectral, path):
+    """Draw each fit against its record's empirical response: a panel per model."""
+    plt = pyplot()
+    names = [name for name, entry in spectral.items() if 'omega' in entry]
+    if not names:
+        return
+    columns = 3
+    rows = -(-len(names) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(12, 3.0 * rows), squeeze=False,
+                             sharex=True)
+    for ax, name in zip(axes.ravel(), names):
+        entry = spectral[name]
+        omega = np.array(entry['omega'])
+        magnitude = np.array(entry['magnitude'])
+        # a band that reaches |G| = 0 is drawn down to 40 dB below the estimate
+        low = np.maximum(np.array(entry['magnitude_low']), magnitude / 100.0)
+        ax.fill_between(omega, 20 * np.log10(low), 20 * np.log10(entry['magnitude_high']),
+                        color='C1', alpha=0.25, label='spa, 99 % band')
+        ax.semilogx(omega, 20 * np.log10(magnitude), 'C1--', lw=1, label='spa')
+        ax.semilogx(omega, 20 * np.log10(entry['model_magnitude']), 'C0', label='the fit')
+        if entry['checked_rad_s'] is not None:
+            ax.axvspan(*entry['checked_rad_s'], color='0.5', alpha=0.08)
+        for frequency in entry['outside_rad_s']:
+            ax.axvline(frequency, color='C3', alpha=0.3, lw=0.8)
+        ax.set_title(f"{name}: {len(entry['outside_rad_s'])} of {entry['checked_points']} "
+                     'outside', fontsize=9)
+        ax.grid(True, which='both', alpha=0.3)
+    for ax in axes.ravel()[len(names):]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel('dB re 1 cm/V')
+    for ax in axes[-1]:
+        ax.set_xlabel('frequency [rad/s]')
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("Each fit against its record's empirical response (shaded: the range "
+                 'checked; red: where the fit leaves the band)', fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def write_figures(folder, cases, laws, models, gaps, sweep, data, spectral=None):
     """Write the report's figures into ``folder``: Bode, gaps, each case, the sweep's maps.
 
     ``models`` are the fitted models, ``gaps`` the mapping of ``gaps.yaml``, ``sweep`` the
     :class:`~pm_muscle_ident.reproduction.sweep.RobustnessMap`, ``data`` the closed-loop
-    records by (case, law, run label).
+    records by (case, law, run label), ``spectral`` the mapping of ``spectral.yaml``.
     """
     folder.mkdir(exist_ok=True)
     _figure_bode(models, folder / 'bode.png')
+    if spectral:
+        _figure_spectral(spectral, folder / 'spa.png')
     _figure_gaps(gaps, folder / 'gaps.png')
     for case in cases:
         _figure_case(case, laws, data, folder / f'{case.name}.png')

@@ -1,7 +1,10 @@
 """The figure of one fit (``pm-muscle fit --plot DIR``): Bode with its band, and residuals.
 
 The top row is the continuous model's Bode plot with the band that holds 99 % of the plants
-drawn from the fit's covariance (:func:`~pm_muscle_ident.core.uncertainty.frequency_band`);
+drawn from the fit's covariance (:func:`~pm_muscle_ident.core.uncertainty.frequency_band`),
+and each record's empirical response with its 99 % band (:mod:`~pm_muscle_ident.core.spectral`)
+around the shaped loop's crossover, the range checked shaded, red lines where the fit
+leaves the band;
 the bottom row is ``resid``'s: the residuals' autocorrelation and their cross-correlation
 with the input, against the 99 % band of one lag.
 """
@@ -28,6 +31,11 @@ def _bode(axes, item, omega):
     phase_axis.fill_between(omega, band['phase_low'], band['phase_high'], color='C0',
                             alpha=0.25)
     phase_axis.semilogx(omega, band['phase_deg'], 'C0')
+    for number, check in enumerate(item.spectral):
+        if check.estimate is None:
+            continue
+        _spectral(axes, check, to_db, f'C{number + 1}',
+                  f'spa, record {number + 1}' if len(item.spectral) > 1 else 'spa')
     magnitude_axis.set_ylabel('magnitude [dB re 1 cm/V]')
     phase_axis.set_ylabel('phase [deg]')
     for axis in axes:
@@ -37,12 +45,33 @@ def _bode(axes, item, omega):
     magnitude_axis.legend(fontsize=8)
 
 
+def _spectral(axes, check, to_db, colour, label):
+    """Draw a record's empirical response, its 99 % band, and the range checked against it."""
+    magnitude_axis, phase_axis = axes
+    estimate = check.estimate
+    low_m, high_m, low_p, high_p = estimate.band()
+    omega = estimate.omega
+    # a band that reaches |G| = 0 is drawn down to 40 dB below the estimate
+    floor = np.abs(estimate.response) / 100.0
+    magnitude_axis.fill_between(omega, to_db(np.maximum(low_m, floor)), to_db(high_m),
+                                color=colour, alpha=0.2)
+    magnitude_axis.semilogx(omega, to_db(np.abs(estimate.response)), colour + '--',
+                            label=f'{label} ({estimate.lags} lags) and its 99 % band')
+    phase_axis.fill_between(omega, low_p, high_p, color=colour, alpha=0.2)
+    phase_axis.semilogx(omega, np.degrees(np.unwrap(np.angle(estimate.response))),
+                        colour + '--')
+    if check.checked is not None:
+        for axis in axes:
+            axis.axvspan(*check.checked, color='0.5', alpha=0.08)
+    for frequency in check.outside:
+        magnitude_axis.axvline(frequency, color='C3', alpha=0.3, lw=0.8)
+
+
 def _correlations(axes, analysis):
     auto_axis, cross_axis = axes
     lags = np.arange(1, analysis.autocorrelation.size + 1)
     auto_axis.stem(lags, analysis.autocorrelation, basefmt=' ')
-    half = (analysis.cross_correlation.size - 1) // 2
-    cross_axis.stem(np.arange(-half, half + 1), analysis.cross_correlation, basefmt=' ')
+    cross_axis.stem(analysis.cross_lags, analysis.cross_correlation, basefmt=' ')
     auto_axis.set_title('autocorrelation of the residuals: ' + whiteness_text(
         analysis.whiteness_passed, analysis.whiteness_p), fontsize=9)
     cross_axis.set_title('cross-correlation with u: ' + independence_text(

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from pm_muscle_ident.core.predictors import closed_loop_bias
 from pm_muscle_ident.core.residuals import LAGS
 from pm_muscle_ident.files.models_file import PADE_ORDER
 
@@ -60,13 +61,15 @@ def parameter_lines(item, unit='cm'):
 
 def residual_line(analysis):
     """Return the residual verdicts of a fit's held-out data as one line."""
-    return (f'residuals ({analysis.samples} held-out samples, lags 1–{LAGS}, 1 % tests): '
-            f'{analysis.verdicts()}')
+    closed = f', u at lags 1–{LAGS} (closed loop)' if analysis.cross_lags[0] > 0 else ''
+    return (f'residuals ({analysis.samples} held-out samples, lags 1–{LAGS}{closed}, 1 % '
+            f'tests): {analysis.verdicts()}')
 
 
 def warnings(result):
-    """Return what the residual tests say a user should not trust, one line each."""
-    found = []
+    """Return what the residual tests and the records say not to trust, one line each."""
+    found = [closed_loop_bias(result.structure)] if result.feedback else []
+    found = [line for line in found if line]
     if not result.residuals.whiteness_passed:
         found.append('the residuals are not white: the ±σ above assume they are and '
                      'understate the uncertainty' + (
@@ -129,3 +132,30 @@ def delay_note(models):
     return (f'delays as Padé approximations of order {PADE_ORDER} (exp(−sT) ≈ '
             f'(1 − sT/2 + (sT)²/12)/(1 + sT/2 + (sT)²/12)): ' + ', '.join(
                 f'{model.name} {model.delay_s:g} s' for model in delayed))
+
+
+def spectral_lines(item):
+    """Return the lines of a fit held against each record's empirical frequency response."""
+    lines = []
+    for number, check in enumerate(item.spectral, start=1):
+        record = f'record {number}: ' if len(item.spectral) > 1 else ''
+        estimate = check.estimate
+        if estimate is None:
+            lines.append(f'  {record}spa: no empirical response: {check.reason}')
+            continue
+        instrument = ('the reference as instrument (closed loop)'
+                      if estimate.instrument == 'reference' else 'open loop')
+        how = f'spa: Blackman–Tukey, Hann window of {estimate.lags} lags, {instrument}'
+        if check.crossover is None:
+            lines.append(f'  {record}{how}; the shaped loop never crosses 1: nothing checked')
+        elif check.checked is None:
+            lines.append(f'  {record}{how}; the record is too short to resolve the crossover '
+                         f'band (it resolves from {estimate.resolved_from:.3g} rad/s)')
+        else:
+            low, high = check.checked
+            where = (f'LEAVES the 99 % band at {len(check.outside)} of its frequencies, '
+                     f'{min(check.outside):.3g}–{max(check.outside):.3g} rad/s'
+                     if check.flagged else 'stays inside the 99 % band')
+            lines.append(f'  {record}{how}; shaped-loop crossover {check.crossover:.3g} rad/s, '
+                         f'checked {low:.3g}–{high:.3g} rad/s: the fit {where}')
+    return lines

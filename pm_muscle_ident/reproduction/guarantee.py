@@ -13,6 +13,10 @@ import scipy.optimize
 
 from pm_muscle_control.core.robust import gapmetric, ncfmargin
 from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.core.region import response_of, worst_nu_gap
+
+WORST_CASE_DIRECTIONS = 32
+"""The directions a local model's 99 % region is sampled in (three shells each)."""
 
 
 def controller_margin(nominal, controller, sign):
@@ -119,3 +123,15 @@ def law_margins(nominal, controllers, weight):
 def _degree(polynomials):
     """Return the degree of a SISO transfer function's numerator or denominator."""
     return np.trim_zeros(np.ravel(polynomials[0][0]), 'f').size - 1
+
+
+def worst_local_gaps(estimate, nominal, weight):
+    """Return the worst (δν(G0, G), δν(W1·G0, W1·G)) over a local model's 99 % region.
+
+    ``nominal`` is G0's (numerator, denominator) [cm/V] and ``weight`` W1 as
+    :data:`~pm_muscle_sim.model.paper.W1` gives it.
+    """
+    plant = response_of(control.tf(*nominal))
+    shaping = response_of(control.tf(*weight))
+    return (worst_nu_gap(estimate, plant, count=WORST_CASE_DIRECTIONS).gap,
+            worst_nu_gap(estimate, plant, shaping, count=WORST_CASE_DIRECTIONS).gap)

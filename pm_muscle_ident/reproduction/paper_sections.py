@@ -85,6 +85,114 @@ def identification_section(profile, models, ideal):
     return lines
 
 
+def spectral_lines(spectral, what='fit'):
+    """Return the table of the fits held against their records' empirical responses."""
+    rows, flagged, checked = [], 0, 0
+    for name, entry in spectral.items():
+        if 'reason' in entry:
+            rows.append((name, _crossover(entry), '—', '—', '—',
+                         f"not checked: {entry['reason']}"))
+            continue
+        if entry['checked_rad_s'] is None:
+            rows.append((name, _crossover(entry), '—', str(entry['lags']), '—',
+                         'not checked: the record does not resolve the crossover band'))
+            continue
+        low, high = entry['checked_rad_s']
+        outside = entry['outside_rad_s']
+        checked += 1
+        flagged += bool(outside)
+        rows.append((name, _crossover(entry), f'{low:.3g}–{high:.3g}', str(entry['lags']),
+                     f"{len(outside)} of {entry['checked_points']}",
+                     (f'LEAVES the band, {min(outside):.3g}–{max(outside):.3g} rad/s'
+                      if outside else 'inside the band')))
+    instrument = next((entry['instrument'] for entry in spectral.values()
+                       if 'instrument' in entry), 'input')
+    text = (f"Each {what} held against its record's empirical frequency response (MATLAB's "
+            '`spa`: Blackman–Tukey, Hann lag window, '
+            + ('the reference as instrument, Φyr/Φur, which the feedback does not bias'
+               if instrument == 'reference' else 'Φyu/Φu')
+            + ') and its 99 % band, from 0.1× to 10× the crossover of the shaped loop '
+            "W1·G (W1 the paper's 49.86/s), from where the window resolves the response "
+            f'(2·2π/(M·Ts)) on: {flagged} of {checked} leave the band.')
+    lines = [text, ''] + markdown_table(
+        ('plant', 'crossover [rad/s]', 'checked [rad/s]', 'lags M',
+         'frequencies outside', 'verdict'), rows) + ['']
+    if flagged:
+        lines += [f'Where a {what} leaves the band, the data show dynamics it misses in the '
+                  'band the loop shaping rests on: the margins and ν-gaps computed from it '
+                  'are of the model, not of the rig, by as much as the band and the fit '
+                  'disagree there.', '']
+    return lines
+
+
+def _crossover(entry):
+    value = entry['crossover_rad_s']
+    return '—' if value is None else f'{value:.3g}'
+
+
+def closed_loop_identification_section(closed, models, spectral, case):
+    """Return the nine conditions identified again from closed-loop runs, beside Table 1.
+
+    ``case`` is the closed-loop identification case the runs were made of.
+    """
+    lines = heading('Identification from closed-loop runs')
+    add = lines.append
+    open_loop = {(m.load_kg, m.supply_pressure_bar): m for m in models}
+    add("The paper's H∞ law (eq. 14) at the nine conditions, through the nodes, each run "
+        'recorded to a bag (`bags/closed_loop_identification`) and fitted as `pm-muscle fit` '
+        'fits it: the bag holds the reference, so the fit is the direct prediction-error '
+        'method (ARMAX(1): its noise model makes it consistent in closed loop), and the '
+        "residuals' cross-correlation with u is tested at lags 1–25 only (where u precedes "
+        f'them). The case: {case.title}, {case.samples} samples a run.')
+    add('')
+    rows = []
+    for model in closed:
+        b, a = first_order_coefficients(model.system)
+        scale = float(model.system.den[0][0][0])
+        condition = (model.load_kg, model.supply_pressure_bar)
+        ref = paper.TABLE_1.get(condition)
+        prbs = open_loop.get(condition)
+        b_open, a_open = first_order_coefficients(prbs.system) if prbs else (math.nan,) * 2
+        verdicts = model.residuals
+        rows.append((model.name, f'{model.load_kg:g} kg', f'{model.supply_pressure_bar:g} bar',
+                     f'{b:.4f} ± {model.numerator_std[-1] / scale:.4f}',
+                     f'{a:.4f} ± {model.denominator_std[-1] / scale:.4f}',
+                     f'{b_open:.4f}/(s + {a_open:.4f})',
+                     f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
+                     f'{b / ref[0] - 1:+.1%}, {a / ref[1] - 1:+.1%}' if ref else '—',
+                     verdicts and whiteness_text(verdicts['whiteness_passed'],
+                                                 verdicts['whiteness_p'])))
+    for name, entry in spectral.items():
+        if 'fit_error' in entry:
+            rows.append((name, '', '', f"no model: {entry['fit_error']}", '', '', '', '', ''))
+    lines += markdown_table(('plant', 'load', 'supply', 'b [cm/(V·s)] ± σ', 'a [1/s] ± σ',
+                             'open loop (PRBS, above)', 'paper', 'b, a error', 'residuals'),
+                            rows)
+    add('')
+    differ = [model.name for model in closed
+              if _outside_sigma(model, open_loop.get((model.load_kg,
+                                                      model.supply_pressure_bar)))]
+    add(f'{len(differ)} of {len(closed)} closed-loop fits differ from the open-loop fit at '
+        'the same condition by more than 2.58 σ (their own): the two experiments move the '
+        'nonlinear muscle differently (a small square wave about one contraction here, the '
+        'PRBS over its stroke), and a linear model of a nonlinear muscle is the local model '
+        'of its own experiment; σ, which assumes white residuals, bounds neither that '
+        'difference nor the bias of a model that misses dynamics.')
+    add('')
+    return lines + spectral_lines(spectral, 'closed-loop fit')
+
+
+def _outside_sigma(model, other):
+    """Whether a first-order model's b or a lies beyond 2.58 of its σ from ``other``'s."""
+    if other is None:
+        return False
+    b, a = first_order_coefficients(model.system)
+    b_other, a_other = first_order_coefficients(other.system)
+    scale = float(model.system.den[0][0][0])
+    return (abs(b - b_other) > 2.58 * model.numerator_std[-1] / scale
+            or abs(a - a_other) > 2.58 * model.denominator_std[-1] / scale)
+
+
 def uncertainty_lines(models):
     """Return the table of the fits' b and a with their σ and their residual verdicts."""
     rows = []
@@ -174,6 +282,40 @@ def design_section(design):
                               f'{c["margin"]:.4f}', 'yes' if c['inside'] else 'NO')
                              for c in design['checks']])
     add('')
+    lines += data_guarantee_lines(design)
+    return lines
+
+
+def data_guarantee_lines(design):
+    """Return the design held against every plant each fit's 99 % region allows."""
+    checks = [c for c in design['checks'] if c.get('worst_inside') is not None]
+    if not checks:
+        return []
+    nominal = next((c for c in checks if c['name'] == design['nominal']), None)
+    held = all(c['worst_inside'] for c in checks)
+    lines = ['The same check on what the data cannot rule out: for each plant, the largest '
+             "shaped ν-gap δν(W1·G0, W1·G) to the nominal estimate G0 over the plant's 99 % "
+             "parameter region (the ellipsoid of its fit's covariance, 192 plants on its "
+             'boundary and on two shells inside), against b_max, and the reduced '
+             "controller's stability margin on the plant that attains it.  Every plant the "
+             f"data allow inside: **{'yes' if held else 'no'}**."]
+    if nominal is not None:
+        lines.append('')
+        lines.append(f"The nominal's own uncertainty: its region reaches a shaped ν-gap of "
+                     f"{nominal['worst_shaped_gap']:.4f} from its estimate, "
+                     f"{100 * nominal['worst_shaped_gap'] / design['b_max']:.0f} % of b_max.")
+    lines.append('')
+    lines += markdown_table(
+        ('plant', 'shaped ν-gap of the estimate', 'worst in its 99 % region', 'b_max',
+         'margin at the worst', 'inside'),
+        [(c['name'], f'{c["shaped_gap"]:.4f}', f'{c["worst_shaped_gap"]:.4f}',
+          f'{design["b_max"]:.4f}', f'{c["worst_margin"]:.4f}',
+          'yes' if c['worst_inside'] else 'NO') for c in checks])
+    lines.append('')
+    lines.append('This guarantee covers the linear models the data allow.  It does not cover '
+                 "friction's limit cycles, which no linear model has: the sweep below shows "
+                 'them separately.')
+    lines.append('')
     return lines
 
 

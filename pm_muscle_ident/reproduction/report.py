@@ -97,7 +97,9 @@ def _model_section():
 def _files_section():
     """Return the list of the folder's files."""
     return heading('Files') + [
-        '`models.yaml` (Table 1 models, cm/V), `gaps.yaml`, `design.yaml`, '
+        '`models.yaml` (Table 1 models, cm/V), `spectral.yaml` (their nonparametric check), '
+        '`closed_loop_models.yaml` and `closed_loop_spectral.yaml` (the same from the H∞ '
+        "law's closed-loop runs), `gaps.yaml`, `design.yaml`, "
         '`controller_designed.yaml` (load it with `controller --ros-args -p law:=<file>`), '
         "`rms.yaml`, `sweep.yaml`, `ideal.yaml` (the ideal model's replays), `weights.yaml` "
         'and `controller_w1_*.yaml` (the design with other weights), `bags/` (every '
@@ -122,6 +124,9 @@ def write_report(reproduction, log, prefix):
     sweep = RobustnessMap.load(folder / 'sweep.yaml')
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     weights = yaml.safe_load((folder / 'weights.yaml').read_text())
+    spectral = yaml.safe_load((folder / 'spectral.yaml').read_text())
+    closed, _, _ = load_models_file(reproduction.closed_loop_models_path)
+    closed_spectral = yaml.safe_load((folder / 'closed_loop_spectral.yaml').read_text())
     log(f'{prefix} RMS from the bags ...')
     rms, data = collect_rms(reproduction, reproduction.pool())
     (folder / 'rms.yaml').write_text(yaml.safe_dump(
@@ -131,10 +136,15 @@ def write_report(reproduction, log, prefix):
     log(f'{prefix} figures ...')
     cases = reproduction.cases()
     figures.write_figures(folder / 'figures', cases, reproduction.laws, models, gaps, sweep,
-                          data)
+                          data, spectral)
     profile = reproduction.profile
     lines = (_header_section(profile) + _stages_section(reproduction.state['stages'])
              + _model_section() + paper_sections.identification_section(profile, models, ideal)
+             + paper_sections.spectral_lines(spectral)
+             + (['![Each fit against the empirical response of its record](figures/spa.png)',
+                 ''] if any('omega' in entry for entry in spectral.values()) else [])
+             + paper_sections.closed_loop_identification_section(
+                 closed, models, closed_spectral, reproduction.identification_case())
              + paper_sections.gap_section(gaps) + paper_sections.design_section(design)
              + paper_sections.experiments_section(cases, reproduction.laws, rms, ideal)
              + paper_sections.targets_section(models, cases, rms, data,

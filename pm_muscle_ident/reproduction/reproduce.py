@@ -4,7 +4,8 @@ Stages, each writing its artefacts into the folder before the next starts:
 
 1. ``identification``: the nine PRBS experiments (the simulator and ``ident_recorder`` nodes in
    lockstep, composed into one process) into ``bags/identification``;
-2. ``fits``: first-order fits of the bags (Table 1) into ``models.yaml``;
+2. ``fits``: first-order fits of the bags (Table 1) into ``models.yaml``, and each fit held
+   against its record's empirical frequency response, ``spectral.yaml``;
 3. ``gaps``: gap and ν-gap between the nine plants and the nominal plant (Table 2),
    ``gaps.yaml``;
 4. ``design``: loop shaping on the nominal plant with the paper's W1, ``design.yaml`` and the
@@ -12,15 +13,20 @@ Stages, each writing its artefacts into the folder before the next starts:
 5. ``experiments``: Cases 1-3 with the paper's H∞ law, the designed controller and the PID,
    through the simulator and controller nodes (composed into the run's process), one bag per
    run under ``bags/<case>``;
-6. ``sweep``: the robustness map over loads and supply pressures on the realistic model
+6. ``closed_loop_identification``: the paper's H∞ law at the nine conditions through the
+   nodes (the case ``closed_loop_identification``), one bag per run under
+   ``bags/closed_loop_identification``, fitted as ``pm-muscle fit`` fits them (the direct
+   prediction-error method) into ``closed_loop_models.yaml``;
+7. ``sweep``: the robustness map over loads and supply pressures on the realistic model
    (plant core, in parallel), with the local model at every point and its ν-gap to the
-   nominal plant against each law's stability margin, ``sweep.yaml``;
-7. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
+   nominal plant (and the worst over the local model's 99 % region) against each law's
+   stability margin, ``sweep.yaml``;
+8. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
    without the rig's effects), for the report's comparison, ``ideal.yaml``;
-8. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
+9. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
    b_max and their settled RMS in Cases 1-3 on the realistic model (core), ``weights.yaml``
    and a controller file per weight;
-9. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
+10. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
 
 The simulator is the realistic model (:data:`~pm_muscle_sim.model.effects.REALISTIC`)
 everywhere but in the ``ideal`` stage.
@@ -52,8 +58,8 @@ from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
 FORMAT = 'pm_muscle_reproduce/1'
-STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments', 'sweep', 'ideal',
-          'weights', 'report')
+STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments',
+          'closed_loop_identification', 'sweep', 'ideal', 'weights', 'report')
 WEIGHT_FACTORS = {'slower': 0.5, 'paper': 1.0, 'faster': 2.0}
 """The weights of the ``weights`` stage: W1 = factor × 49.86/s."""
 LAWS = ('hinf', 'designed', 'pid')
@@ -77,13 +83,14 @@ class Profile:
     sweep_loads_kg: tuple = sweep_core.LOADS_KG
     sweep_supplies_bar: tuple = sweep_core.SUPPLIES_BAR
     sweep_samples: int = 6000
+    closed_loop_samples: int = None     # None: the closed-loop identification case's N
 
 
 PROFILES = {
     'full': Profile('full', 120.0, 10.0),
     'quick': Profile('quick', 20.0, 2.0, case_samples=400, case_runs=1,
                      sweep_loads_kg=(2.0, 8.0), sweep_supplies_bar=(3.0, 6.0),
-                     sweep_samples=2000),
+                     sweep_samples=2000, closed_loop_samples=2000),
 }
 
 
@@ -240,6 +247,15 @@ class Reproduction:
         _replace(self.models_path, lambda path: save_models_file(
             path, models, 'cm', 'pm-muscle reproduce: first-order fits of '
             + str(self.identification_folder.relative_to(self.folder))))
+        self._write_spectral(self.folder / 'spectral.yaml', models, fitted)
+
+    def _write_spectral(self, path, models, fitted, failures=None):
+        document = {model.name: pipeline.spectral_summary(item.spectral[0])
+                    for model, item in zip(models, fitted)}
+        document.update({name: {'crossover_rad_s': None, 'checked_rad_s': None,
+                                'reason': 'no model', 'fit_error': error}
+                         for name, error in (failures or {}).items()})
+        _replace(path, lambda out: out.write_text(yaml.safe_dump(document, sort_keys=False)))
 
     def _models(self):
         models, _, _ = load_models_file(self.models_path)
@@ -305,6 +321,57 @@ class Reproduction:
         run_side_by_side(run_closed_loop, pending,
                          finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
 
+    def identification_case(self):
+        """Return the closed-loop identification case, shortened as the profile says."""
+        case = load_case('closed_loop_identification')
+        if self.profile.closed_loop_samples:
+            case = case.shortened(self.profile.closed_loop_samples)
+        return case
+
+    @property
+    def closed_loop_models_path(self):
+        """The models file of the closed-loop identification."""
+        return self.folder / 'closed_loop_models.yaml'
+
+    def _stage_closed_loop_identification(self, prefix):
+        from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
+        from pm_muscle_ident.runs.side_by_side import run_side_by_side
+        case = self.identification_case()
+        pending, bags = {}, []
+        for number, run in enumerate(case.runs, start=1):
+            bag = self.closed_loop_bag(case, 'hinf', run)
+            bags.append(bag)
+            where = f'{prefix} {number}/{len(case.runs)} hinf {run.label}'
+            if bag.exists():
+                self.log(f'{where}: recorded earlier')
+            else:
+                pending[where] = (case, run, 'hinf', self.law_parameter('hinf'), bag,
+                                  self.folder / 'logs')
+        run_side_by_side(run_closed_loop, pending,
+                         finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
+        # a record that gives no model is reported as such, not the end of the run
+        outcomes = self.pool().map(_fit_or_error, bags)
+        models, fitted, failures = [], [], {}
+        for outcome, run in zip(outcomes, case.runs):
+            name = paper.PLANT_NAMES[(run.load_kg, run.supply_pressure_bar)]
+            if isinstance(outcome, str):
+                failures[name] = outcome
+                self.log(f'{prefix} {name} from closed loop: no model: {outcome}')
+                continue
+            models.append(dataclasses.replace(outcome.model, name=name))
+            fitted.append(outcome)
+            b, a = outcome.first_order
+            self.log(f'{prefix} {name} from closed loop: {b:.4f}/(s + {a:.4f})')
+        if not models:
+            raise ReproduceError('no closed-loop record gave a model: '
+                                 + '; '.join(f'{k}: {v}' for k, v in failures.items()))
+        _replace(self.closed_loop_models_path, lambda path: save_models_file(
+            path, models, 'cm', 'pm-muscle reproduce: first-order fits (direct prediction '
+            "error) of the H∞ law's closed-loop runs in "
+            + str(bags[0].parent.relative_to(self.folder))))
+        self._write_spectral(self.folder / 'closed_loop_spectral.yaml', models, fitted,
+                             failures)
+
     def _stage_sweep(self, prefix):
         specs = {law: self.law_parameter(law) for law in self.laws}
         profile = self.profile
@@ -313,9 +380,11 @@ class Reproduction:
             if done % 25 == 0 or done == total:
                 self.log(f'{prefix} {done}/{total} points')
         test = sweep_core.SweepTest(samples=profile.sweep_samples)
-        result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
-                                  test, progress=progress, pool=self.pool())
         models, nominal_index, nominal_name = self._models_and_nominal()
+        system = control.tf(models[nominal_index].system)
+        result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
+                                  test, progress=progress, pool=self.pool(),
+                                  nominal=(tuple(system.num[0][0]), tuple(system.den[0][0])))
         # The grid raises the loop gain little: the laws' own edge, at the nominal's condition.
         at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
         probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
@@ -389,6 +458,14 @@ class Reproduction:
     def _stage_report(self, prefix):
         from pm_muscle_ident.reproduction import report
         report.write_report(self, self.log, prefix)
+
+
+def _fit_or_error(bag):
+    """Return the fit (a :class:`~pm_muscle_ident.reproduction.pipeline.FittedBag`), or why not."""
+    try:
+        return pipeline.fit_bags([bag])[0]
+    except ValueError as error:
+        return str(error)
 
 
 def _core_case_job(item):

@@ -51,7 +51,9 @@ from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_ident.core import calibration
-from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins
+from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.core.region import Estimate
+from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins, worst_local_gaps
 from pm_muscle_sim.model import effects as effects_model, paper, units, valve
 from pm_muscle_sim.model.plant import PlantParameters
 from pm_muscle_sim.model.sensor import PotentiometerParameters
@@ -193,10 +195,30 @@ def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
     None when the record cannot be fitted (the muscle does not move: a load it cannot lift).
     """
     try:
-        b, a = calibration.identify(_params(load_kg, supply_bar, effects))
+        return _plant(*calibration.identify(_params(load_kg, supply_bar, effects)))
     except (ValueError, ArithmeticError):
         return None
+
+
+def _plant(b, a):
+    """Return (b, a) if they are a plant's (finite, b > 0), else None."""
     return (b, a) if math.isfinite(b) and math.isfinite(a) and b > 0.0 else None
+
+
+def local_estimate(load_kg, supply_bar, effects=effects_model.REALISTIC):
+    """Return the local model (b, a) and its :class:`~pm_muscle_ident.core.region.Estimate`.
+
+    The estimate is in cm/V, as the model; None where :func:`local_model` has none.
+    """
+    try:
+        fit = calibration.identify_fit(_params(load_kg, supply_bar, effects))
+        b, a = first_order_coefficients(fit.continuous)
+    except (ValueError, ArithmeticError):
+        return None
+    model = _plant(units.plant_gain_si_to_paper(b), a)
+    if model is None:
+        return None
+    return model, Estimate.of_fit(fit, scale=units.plant_gain_si_to_paper(1.0))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -205,7 +227,10 @@ class SweepResult:
 
     ``status``, ``rms_settled``, ``rms_whole`` and ``hunting`` map a controller to arrays over
     (load, supply); ``models`` is the (load, supply) array of local (b, a) or None;
-    ``boundary`` maps a controller to the refinement points [(load, supply, status)].
+    ``boundary`` maps a controller to the refinement points [(load, supply, status)];
+    ``worst_gaps`` the (load, supply) array of
+    :func:`~pm_muscle_ident.reproduction.guarantee.worst_local_gaps` or None (no model, or no
+    nominal plant given).
     """
 
     loads_kg: tuple
@@ -216,6 +241,7 @@ class SweepResult:
     hunting: dict
     models: list
     boundary: dict
+    worst_gaps: list = None
 
     @property
     def stable(self):
@@ -240,13 +266,15 @@ def _neighbour_midpoints(status, loads, supplies):
 
 def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
           processes=None, progress=None, effects=effects_model.REALISTIC, refine=True,
-          pool=None):
+          pool=None, nominal=None, weight=paper.W1):
     """Run every controller of ``specs`` (name → spec) at every grid point, in parallel.
 
-    Also identifies the local model at every point and, with ``refine``, runs the midpoints
-    next to the unstable region.  ``progress`` is called with (points done, points known).
-    The points run on ``pool`` (an open ``multiprocessing`` pool) if given, else on a pool of
-    ``processes`` (default: one per core) started for the sweep.
+    Also identifies the local model at every point (with ``nominal``, G0 as (numerator,
+    denominator) in cm/V, its worst ν-gaps to G0 over its 99 % region, shaped by ``weight``
+    too) and, with ``refine``, runs the midpoints next to the unstable region.  ``progress``
+    is called with (points done, points known).  The points run on ``pool`` (an open
+    ``multiprocessing`` pool) if given, else on a pool of ``processes`` (default: one per
+    core) started for the sweep.
     """
     shape = (len(loads_kg), len(supplies_bar))
     status = {name: np.full(shape, STABLE, dtype=object) for name in specs}
@@ -254,11 +282,12 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     whole = {name: np.full(shape, np.nan) for name in specs}
     hunts = {name: np.full(shape, np.nan) for name in specs}
     models = [[None] * shape[1] for _ in range(shape[0])]
+    worst = [[None] * shape[1] for _ in range(shape[0])]
     boundary = {name: [] for name in specs}
     jobs = [('run', name, i, j, spec, load, bar, test, effects)
             for name, spec in specs.items()
             for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
-    jobs += [('model', None, i, j, None, load, bar, None, effects)
+    jobs += [('model', None, i, j, (nominal, weight), load, bar, None, effects)
              for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
     with (contextlib.nullcontext(pool) if pool is not None else
@@ -266,7 +295,7 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
         done = 0
         for kind, name, i, j, values in pool.imap_unordered(_job, jobs):
             if kind == 'model':
-                models[i][j] = values
+                models[i][j], worst[i][j] = values
             else:
                 (status[name][i, j], settled[name][i, j], whole[name][i, j],
                  hunts[name][i, j]) = values
@@ -286,13 +315,19 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     for points in boundary.values():
         points.sort()
     return SweepResult(tuple(loads_kg), tuple(supplies_bar), status, settled, whole, hunts,
-                       models, boundary)
+                       models, boundary, worst)
 
 
 def _job(item):
     kind, name, i, j, spec, load, bar, test, effects = item
     if kind == 'model':
-        return kind, name, i, j, local_model(load, bar, effects)
+        nominal, weight = spec
+        found = local_estimate(load, bar, effects)
+        if found is None:
+            return kind, name, i, j, (None, None)
+        model, estimate = found
+        gaps = worst_local_gaps(estimate, nominal, weight) if nominal is not None else None
+        return kind, name, i, j, (model, gaps)
     return kind, name, i, j, run_point(spec, load, bar, test, effects)
 
 
@@ -333,8 +368,10 @@ class LawMap:
 
     The arrays are over (load, supply): ``status`` (:data:`STATUSES`), ``rms_settled``,
     ``rms_whole`` and ``hunting`` [m] (NaN where not finite), ``guaranteed`` (where the
-    gap-metric theorem promises stability); ``boundary`` holds the refinement points
-    (load, supply, status), ``broken`` the :class:`BrokenPoint` of the guarantee.
+    gap-metric theorem promises stability) and ``guaranteed_worst`` (where it does for every
+    plant of the local model's 99 % region; None if not computed); ``boundary`` holds the
+    refinement points (load, supply, status), ``broken`` the :class:`BrokenPoint` of the
+    guarantee.
     """
 
     status: np.ndarray
@@ -346,17 +383,22 @@ class LawMap:
     rms_settled: np.ndarray
     rms_whole: np.ndarray
     hunting: np.ndarray
+    guaranteed_worst: np.ndarray = None
 
     @property
     def stable(self):
         """The (load, supply) array of stable points."""
         return self.status == STABLE
 
-    def guarantee_classes(self):
-        """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices."""
-        classes = np.where(self.status == STABLE, np.where(self.guaranteed, 0, 1),
+    def guarantee_classes(self, worst=False):
+        """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices.
+
+        ``worst``: of the guarantee for every plant of each local model's region.
+        """
+        guaranteed = self.guaranteed_worst if worst else self.guaranteed
+        classes = np.where(self.status == STABLE, np.where(guaranteed, 0, 1),
                            np.where(self.status == OUT_OF_REACH, 2,
-                                    np.where(self.guaranteed, 4, 3)))
+                                    np.where(guaranteed, 4, 3)))
         return classes.astype(int)
 
 
@@ -371,9 +413,12 @@ class RobustnessMap:
 
     ``local_models`` is the (load, supply) nested list of local (b, a) [cm/V, 1/s] or None;
     ``nugap`` and ``shaped_nugap`` their ν-gaps to the nominal plant, unshaped and shaped
-    by ``weight`` (W1 as numerator and denominator); ``gain_probe`` is (load, supply,
-    {law: [(factor, status, hunting)]}) of :func:`gain_probe`; ``laws`` maps a law to its
-    :class:`LawMap`.  :meth:`save` and :meth:`load` write and read ``sweep.yaml``.
+    by ``weight`` (W1 as numerator and denominator), and ``worst_nugap`` and
+    ``worst_shaped_nugap`` the largest over each local model's 99 % parameter region
+    (:func:`~pm_muscle_ident.reproduction.guarantee.worst_local_gaps`; 1 without a model,
+    None if not computed); ``gain_probe`` is (load, supply, {law: [(factor, status,
+    hunting)]}) of :func:`gain_probe`; ``laws`` maps a law to its :class:`LawMap`.
+    :meth:`save` and :meth:`load` write and read ``sweep.yaml``.
     """
 
     effects: dict
@@ -387,6 +432,8 @@ class RobustnessMap:
     weight: tuple
     gain_probe: tuple
     laws: dict
+    worst_nugap: np.ndarray = None
+    worst_shaped_nugap: np.ndarray = None
 
     def to_document(self):
         """Return the map as the mapping ``sweep.yaml`` holds (six significant digits)."""
@@ -402,7 +449,9 @@ class RobustnessMap:
                                'laws': {law: [[float(factor), status, _six(hunting)]
                                               for factor, status, hunting in points]
                                         for law, points in probe.items()}},
-                'controllers': {law: _law_document(entry) for law, entry in self.laws.items()}}
+                'controllers': {law: _law_document(entry) for law, entry in self.laws.items()},
+                'worst_nugap': _optional_rows(self.worst_nugap),
+                'worst_shaped_nugap': _optional_rows(self.worst_shaped_nugap)}
 
     def save(self, path):
         """Write the map to ``path`` (YAML)."""
@@ -425,7 +474,9 @@ class RobustnessMap:
                         {law: [(factor, status, _nan(hunting))
                                for factor, status, hunting in points]
                          for law, points in probe['laws'].items()}),
-            laws={law: _law_map(entry) for law, entry in document['controllers'].items()})
+            laws={law: _law_map(entry) for law, entry in document['controllers'].items()},
+            worst_nugap=_optional_array(document.get('worst_nugap')),
+            worst_shaped_nugap=_optional_array(document.get('worst_shaped_nugap')))
 
     @classmethod
     def load(cls, path):
@@ -451,11 +502,21 @@ def _array(rows):
     return np.array([[_nan(v) for v in row] for row in rows], dtype=float)
 
 
+def _optional_rows(array):
+    return None if array is None else _rounded(array)
+
+
+def _optional_array(rows):
+    return None if rows is None else _array(rows)
+
+
 def _law_document(entry):
     return {'status': entry.status.tolist(), 'stable': entry.stable.tolist(),
             'margin': _six(entry.margin),
             'shaped_margin': None if entry.shaped_margin is None else _six(entry.shaped_margin),
             'guaranteed': entry.guaranteed.tolist(),
+            'guaranteed_worst': (None if entry.guaranteed_worst is None
+                                 else entry.guaranteed_worst.tolist()),
             'boundary': [[load, bar, status] for load, bar, status in entry.boundary],
             'guarantee_broken': [[float(p.load_kg), float(p.supply_bar), p.ideal_status,
                                   _six(p.ideal_hunting)] for p in entry.broken],
@@ -471,7 +532,9 @@ def _law_map(entry):
                   broken=tuple(BrokenPoint(load, bar, status, _nan(hunting))
                                for load, bar, status, hunting in entry['guarantee_broken']),
                   rms_settled=_array(entry['rms_settled_m']),
-                  rms_whole=_array(entry['rms_whole_m']), hunting=_array(entry['hunting_m']))
+                  rms_whole=_array(entry['rms_whole_m']), hunting=_array(entry['hunting_m']),
+                  guaranteed_worst=(None if entry.get('guaranteed_worst') is None
+                                    else np.array(entry['guaranteed_worst'], dtype=bool)))
 
 
 def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
@@ -489,6 +552,17 @@ def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
     margins, shaped_margins = law_margins(system, controllers, weight)
     nugaps, shaped_nugaps, guaranteed = guarantee(result.models, system, margins, weight,
                                                   shaped_margins)
+    worst = worst_shaped = None
+    guaranteed_worst = {}
+    if result.worst_gaps is not None and any(g is not None for row in result.worst_gaps
+                                             for g in row):
+        # no local model: the largest ν-gap, as the estimates' own map has it
+        worst, worst_shaped = (np.array([[1.0 if g is None else g[k] for g in row]
+                                         for row in result.worst_gaps]) for k in (0, 1))
+        for law, margin in margins.items():
+            guaranteed_worst[law] = worst < margin
+            if law in shaped_margins:
+                guaranteed_worst[law] |= worst_shaped < shaped_margins[law]
     laws = {}
     for law, spec in specs.items():
         broken = []
@@ -501,7 +575,8 @@ def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
                     f'the ideal model: {ideal.status}')
         laws[law] = LawMap(result.status[law], margins[law], shaped_margins.get(law),
                            guaranteed[law], tuple(result.boundary[law]), tuple(broken),
-                           result.rms_settled[law], result.rms_whole[law], result.hunting[law])
+                           result.rms_settled[law], result.rms_whole[law], result.hunting[law],
+                           guaranteed_worst.get(law))
     load, supply, points_of = probe
     return RobustnessMap(
         effects=dataclasses.asdict(effects_model.REALISTIC), loads_kg=result.loads_kg,
@@ -509,4 +584,5 @@ def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
         local_models=result.models, nugap=nugaps, shaped_nugap=shaped_nugaps,
         weight=weight, gain_probe=(load, supply, {
             law: [(factor, point.status, point.hunting) for factor, point in points]
-            for law, points in points_of.items()}), laws=laws)
+            for law, points in points_of.items()}), laws=laws, worst_nugap=worst,
+        worst_shaped_nugap=worst_shaped)

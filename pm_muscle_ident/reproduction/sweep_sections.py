@@ -151,16 +151,24 @@ def _guarantee_lines(sweep):
              "K∞ = K/W1 is proper (the paper's eq. 14; not the reduced design's, whose K is "
              'biproper). How it held on the nonlinear rig:', '']
     rows = []
+    worst = sweep.worst_nugap is not None
     for law, entry in sweep.laws.items():
         classes = entry.guarantee_classes()
         counts = [int((classes == k).sum()) for k in range(len(GUARANTEE_CLASSES))]
         shaped = entry.shaped_margin
-        rows.append((law, f'{entry.margin:.4f}', f'{shaped:.4f}' if shaped else '—',
-                     str(counts[0] + counts[4]), str(counts[4]),
-                     str(counts[1]), str(counts[3]), str(counts[2])))
+        row = [law, f'{entry.margin:.4f}', f'{shaped:.4f}' if shaped else '—',
+               str(counts[0] + counts[4]), str(counts[4])]
+        if worst:
+            held = entry.guarantee_classes(worst=True)
+            row += [str(int(((held == 0) | (held == 4)).sum())), str(int((held == 4).sum()))]
+        rows.append(tuple(row + [str(counts[1]), str(counts[3]), str(counts[2])]))
     lines += markdown_table(('controller', 'b(G0, K)', 'b(W1·G0, K∞)', 'points guaranteed',
-                             'of which unstable', 'stable, not guaranteed', 'unstable',
-                             'out of reach'), rows)
+                             'of which unstable')
+                            + (('guaranteed for every plant its data allow',
+                                'of which unstable') if worst else ())
+                            + ('stable, not guaranteed', 'unstable', 'out of reach'), rows)
+    if worst:
+        lines += ['', _worst_case_text(sweep)]
     lines += ['', 'The guarantee is sufficient, not necessary: the loop is stable far outside '
               'the ball (the yellow cells), because b(G0, K) bounds the worst perturbation of '
               "any kind at any frequency, while the rig's conditions only move b and a. Where "
@@ -168,6 +176,33 @@ def _guarantee_lines(sweep):
               'theory from the rig:', '']
     lines += [_broken_line(law, entry.broken) for law, entry in sweep.laws.items()]
     return lines + ['']
+
+
+def _worst_case_text(sweep):
+    """Say what holding each local model's 99 % region against the margins changed."""
+    plain = sweep.worst_nugap - sweep.nugap
+    shaped = sweep.worst_shaped_nugap - sweep.shaped_nugap
+    modelled = np.array([[model is not None for model in row] for row in sweep.local_models])
+    lost = {law: int((entry.guaranteed & ~entry.guaranteed_worst).sum())
+            for law, entry in sweep.laws.items()}
+    return ('**What the data cannot rule out.** Each local model is itself an estimate: its '
+            "fit's covariance gives a 99 % parameter region, and the guarantee above is held "
+            'again against the worst plant of each region (96 plants on its boundary and on '
+            "two shells inside; `pm_muscle_ident/core/region.py`). Over the grid's "
+            f'{int(modelled.sum())} local models the region adds '
+            f'{_median_and_largest(plain[modelled])} to δν(G0, G) and '
+            f'{_median_and_largest(shaped[modelled])} to δν(W1·G0, W1·G) (median, largest). '
+            'Points guaranteed for the estimate but not for every plant its data allow: '
+            + ', '.join(f'{law} {count}' for law, count in lost.items())
+            + ". The regions rest on the fits' covariances, which assume white residuals: "
+            'where the residual tests fail (Identification above) they understate what the '
+            "data cannot rule out. And they hold linear models only: friction's limit cycles "
+            'are not among them (the points unstable inside the ball, below).')
+
+
+def _median_and_largest(values):
+    """Return 'median, largest' of ``values`` to four decimals."""
+    return f'{float(np.median(values)):.4f}, {float(np.max(values)):.4f}'
 
 
 def _broken_line(law, broken):

@@ -1,0 +1,203 @@
+"""A record's empirical frequency response and its band, as MATLAB's ``spa`` (no ROS).
+
+Blackman–Tukey: the sample covariances of the signals up to M lags, weighted by the Hann lag
+window w(τ) = ½(1 + cos πτ/M), Fourier transformed into the spectra Φ.  The frequency
+response is Ĝ = Φyz/Φuz with an instrument z: the input itself for an open-loop record
+(Ĝ = Φyu/Φu, ``spa``'s), the reference of a closed-loop one, which the noise does not reach
+through the feedback (Φyu/Φu would tend to −1/K where the noise dominates).  Its variance is
+Ljung's (System Identification, eq. 6.73, with z for u):
+
+    Var Ĝ(ω) ≈ (Σ w(τ)²/N)·Φv(ω)·Φz(ω)/|Φuz(ω)|²,
+
+with Φv the spectrum of the output left unexplained, Φy − 2 Re(Ĝ*·Φyu) + |Ĝ|²Φu.  The band
+of level 99 % is a disc about Ĝ of radius √(χ²₂,₀.₉₉/2·Var Ĝ): its real and imaginary
+errors are each normal with half the variance.  The smoothing also biases Ĝ, by about the
+window's resolution 2π/(M·Ts) times the response's curvature: the band is only good where
+the response changes little over that width, from :attr:`SpectralEstimate.resolved_from` on.
+:func:`check_model` holds a fitted model against the band around a shaped loop's crossover.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import scipy.stats
+
+LEVEL = 0.99
+"""The probability inside the band."""
+RESOLUTION_PERIODS = 2.0
+"""A frequency is resolved from this many times the window's resolution 2π/(M·Ts) on."""
+
+
+@dataclasses.dataclass(frozen=True)
+class SpectralEstimate:
+    """The empirical frequency response at ``omega`` [rad/s] and its variance.
+
+    ``response`` is Ĝ(jω) (complex, units of y per u), ``variance`` Var Ĝ, ``lags`` M,
+    ``samples`` N, ``sample_time`` Ts and ``instrument`` 'input' or 'reference'.
+    """
+
+    omega: np.ndarray
+    response: np.ndarray
+    variance: np.ndarray
+    lags: int
+    samples: int
+    sample_time: float
+    instrument: str
+
+    @property
+    def radius(self):
+        """The radius of the :data:`LEVEL` disc about Ĝ at each frequency."""
+        return np.sqrt(scipy.stats.chi2.ppf(LEVEL, 2) * self.variance / 2.0)
+
+    @property
+    def resolved_from(self):
+        """The lowest frequency the window resolves [rad/s] (:data:`RESOLUTION_PERIODS`)."""
+        return RESOLUTION_PERIODS * 2.0 * math.pi / (self.lags * self.sample_time)
+
+    def band(self):
+        """Return (magnitude low, magnitude high, phase low, phase high [deg]) of the disc."""
+        magnitude = np.abs(self.response)
+        radius = self.radius
+        spread = np.degrees(np.arcsin(np.clip(radius / np.maximum(magnitude, 1e-300),
+                                              0.0, 1.0)))
+        spread[radius >= magnitude] = 180.0
+        phase = np.degrees(np.unwrap(np.angle(self.response)))
+        return (np.maximum(magnitude - radius, 0.0), magnitude + radius, phase - spread,
+                phase + spread)
+
+    def outside(self, response):
+        """Return where a model's ``response`` at :attr:`omega` leaves the disc (booleans)."""
+        return np.abs(np.asarray(response) - self.response) > self.radius
+
+
+def default_lags(samples, sample_time, lowest_omega=None):
+    """Return M: ``spa``'s min(N/10, 30), or enough to resolve ``lowest_omega`` [rad/s].
+
+    Resolving ``lowest_omega`` takes M = 2·2π/(ω·Ts) (:data:`RESOLUTION_PERIODS`), at
+    most N/10 (beyond it the variance is no longer small).
+    """
+    if lowest_omega is None:
+        return int(max(1, min(samples // 10, 30)))
+    wanted = math.ceil(RESOLUTION_PERIODS * 2.0 * math.pi / (lowest_omega * sample_time))
+    return int(max(1, min(samples // 10, wanted)))
+
+
+def _covariances(x, z, lags):
+    """Return R_xz(τ) = (1/N)·Σ x(t)·z(t − τ) for τ = −M…M (zero-mean signals, one FFT)."""
+    n = x.size
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    full = np.fft.irfft(np.fft.rfft(x, size) * np.conj(np.fft.rfft(z, size)), size) / n
+    return np.r_[full[size - lags:], full[:lags + 1]]
+
+
+def spa(u, y, sample_time, omega, lags=None, reference=None):
+    """Return the :class:`SpectralEstimate` of a record at ``omega`` [rad/s].
+
+    ``u`` and ``y`` are the record's input and output, ``reference`` (optional) a closed-loop
+    record's reference, the instrument then; ``lags`` M defaults to :func:`default_lags`
+    resolving the lowest ``omega``.  Raises ValueError for unusable data.
+    """
+    u = np.asarray(u, dtype=float)
+    y = np.asarray(y, dtype=float)
+    z = u if reference is None else np.asarray(reference, dtype=float)
+    if not (u.ndim == y.ndim == z.ndim == 1 and u.size == y.size == z.size):
+        raise ValueError('u, y and the reference must be 1-D and of one length')
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(y))):
+        raise ValueError('the data contain NaN or infinite samples')
+    keep = np.isfinite(z)          # a reference starts when the controller does
+    u, y, z = u[keep], y[keep], z[keep]
+    n = u.size
+    omega = np.asarray(omega, dtype=float)
+    if lags is None:
+        lags = default_lags(n, sample_time, float(np.min(omega)))
+    if n < 20 or not 1 <= lags < n:
+        raise ValueError(f'{n} samples are too few for a spectral estimate of {lags} lags')
+    u, y, z = u - u.mean(), y - y.mean(), z - z.mean()
+    if np.std(z) == 0.0:
+        raise ValueError('the instrument is constant: nothing excites the system')
+    tau = np.arange(-lags, lags + 1)
+    window = 0.5 * (1.0 + np.cos(np.pi * tau / lags))
+    kernel = np.exp(-1j * np.outer(omega * sample_time, tau)) * window
+
+    def spectrum(x, w):
+        return kernel @ _covariances(x, w, lags)
+    phi_yz, phi_uz, phi_z = spectrum(y, z), spectrum(u, z), spectrum(z, z).real
+    phi_y, phi_u, phi_yu = spectrum(y, y).real, spectrum(u, u).real, spectrum(y, u)
+    response = phi_yz / phi_uz
+    unexplained = np.maximum(phi_y - 2.0 * np.real(np.conj(response) * phi_yu)
+                             + np.abs(response) ** 2 * phi_u, 0.0)
+    variance = (np.sum(window ** 2) / n) * unexplained * phi_z / np.abs(phi_uz) ** 2
+    return SpectralEstimate(omega, response, variance, int(lags), n, float(sample_time),
+                            'input' if reference is None else 'reference')
+
+
+def crossover(response_of, omega):
+    """Return the lowest frequency of ``omega`` where |L| falls through 1, or None.
+
+    ``response_of`` maps ω to the loop's response L(jω).
+    """
+    magnitude = np.abs(response_of(omega))
+    falls = np.flatnonzero((magnitude[:-1] >= 1.0) & (magnitude[1:] < 1.0))
+    if not falls.size:
+        return None
+    k = int(falls[0])
+    # log-linear between the two grid points
+    t = math.log(magnitude[k]) / (math.log(magnitude[k]) - math.log(magnitude[k + 1]))
+    return float(omega[k] * (omega[k + 1] / omega[k]) ** t)
+
+
+@dataclasses.dataclass(frozen=True)
+class SpectralCheck:
+    """A model held against a record's empirical frequency response.
+
+    ``estimate`` is the :class:`SpectralEstimate` between 0.1× and 10× the shaped loop's
+    ``crossover`` [rad/s] (None: the loop never crosses 1, and nothing is checked),
+    ``model`` the model's response at its frequencies, ``checked`` the (low, high) range
+    held against the band (from where the window resolves) and ``outside`` the frequencies
+    of it where the model leaves the band.  A record that gives no estimate (a constant
+    reference: nothing but the noise excites the loop) has ``estimate`` None and the
+    ``reason``.
+    """
+
+    estimate: SpectralEstimate
+    model: np.ndarray
+    crossover: float
+    checked: tuple
+    outside: tuple
+    reason: str = ''
+
+    @property
+    def flagged(self):
+        """Whether the model leaves the band in the checked range."""
+        return bool(self.outside)
+
+
+CHECK_DECADE = 10.0
+"""The check spans the crossover divided and multiplied by this."""
+
+
+def check_model(u, y, sample_time, model_of, loop_of, reference=None, points=60):
+    """Return the :class:`SpectralCheck` of a model against one record.
+
+    ``model_of`` and ``loop_of`` map ω to the model's response (units of y per u) and to
+    the shaped loop's (W·G, dimensionless); ``reference`` is a closed-loop record's.
+    """
+    nyquist = math.pi / sample_time
+    grid = np.logspace(-4.0, math.log10(nyquist), 4000)
+    found = crossover(loop_of, grid)
+    centre = found if found is not None else 1.0
+    high = min(CHECK_DECADE * centre, 0.9 * nyquist)
+    omega = np.logspace(math.log10(centre / CHECK_DECADE), math.log10(high), points)
+    model = model_of(omega)
+    try:
+        estimate = spa(u, y, sample_time, omega, reference=reference)
+    except ValueError as error:
+        return SpectralCheck(None, model, found, None, (), str(error))
+    if found is None:
+        return SpectralCheck(estimate, model, None, None, ())
+    low = max(centre / CHECK_DECADE, estimate.resolved_from)
+    checked = (omega >= low) & (omega <= high)
+    outside = omega[checked & estimate.outside(model)]
+    return SpectralCheck(estimate, model, found, (low, high) if checked.any() else None,
+                         tuple(float(w) for w in outside))
