@@ -37,11 +37,11 @@ TS = 0.01
 TRUTH = (0.001464, 0.3376)
 
 
-def record(samples):
+def record(samples, seed=0):
     truth = control.c2d(control.tf(TRUTH[0], [1.0, TRUTH[1]]), TS, 'zoh')
     u = prbs(samples, clock_period=100, levels=(0.0, 10.0), seed=3)
     y = np.asarray(control.forced_response(truth, U=u).outputs).ravel()
-    return u, y + np.random.default_rng(0).normal(0.0, 5e-5, samples)
+    return u, y + np.random.default_rng(seed).normal(0.0, 5e-5, samples)
 
 
 def timed(function, repeats):

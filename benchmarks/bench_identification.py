@@ -4,6 +4,9 @@
   a PRBS) as ``fit_pem`` makes it, with its covariance, the held-out fit and the residual
   tests; beside it the bare minimization alone, timed round-robin, seven rounds.
 * ``--order auto --delay auto`` (``fit_auto``) on the same record, for each structure.
+* The nonparametric check of that fit (``spa`` around the shaped crossover), the worst
+  shaped ν-gap over its 99 % region (192 plants), and a merge of four such records, seven
+  rounds each.
 * ``pm-muscle fit`` of a 30-minute bag at 100 Hz (180,000 samples: 360,000 messages, MCAP
   with zstd chunks as ``ros2 bag record`` writes them), end to end in a process of its own:
   wall time and that process's peak resident memory (its VmHWM), three runs.
@@ -68,6 +71,43 @@ def fit_process(bag):
     return wall, int(done.stderr.split()[-1]) / 1024.0
 
 
+def median_time(job, rounds=7):
+    """Return the median wall time of ``job()`` over ``rounds`` calls [s]."""
+    times = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        job()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def guarantee_rows(u, y):
+    """Time the spa check, the worst ν-gap over a region and a merge of four records."""
+    import control
+
+    from pm_muscle_ident.core.region import Estimate, response_of, worst_nu_gap
+    from pm_muscle_ident.core.spectral import check_model
+    from pm_muscle_sim.model import paper, units
+    result = fit.fit_pem(u, y, TS)
+    to_cm = units.plant_gain_si_to_paper(1.0)
+    model_of = response_of(result.continuous)
+    loop_of = response_of(to_cm * result.continuous * control.tf(*paper.W1))
+    spa_time = median_time(lambda: check_model(u, y, TS, model_of, loop_of))
+    estimate = Estimate.of_fit(result, scale=to_cm)
+    nominal = response_of(control.tf([0.1464], [1.0, 0.3376]))
+    weight = response_of(control.tf(*paper.W1))
+    region_time = median_time(lambda: worst_nu_gap(estimate, nominal, weight, count=64))
+    records = [record(12000, seed=seed) for seed in range(4)]
+    merge_time = median_time(lambda: fit.fit_pem([r[0] for r in records],
+                                                 [r[1] for r in records], TS), rounds=3)
+    return [('the fit against `spa` (Hann, 1200 lags) from 0.1× to 10× the shaped crossover',
+             '12,000', f'{spa_time * 1e3:.1f} ms', '', '7', ''),
+            ("worst shaped ν-gap over the fit's 99 % region, 192 plants", '',
+             f'{region_time * 1e3:.0f} ms', '', '7', ''),
+            ('`--merge` of four such records, ARMAX(1)', '48,000',
+             f'{merge_time * 1e3:.0f} ms', '', '3', '')]
+
+
 def run():
     u, y = record(12000)
     rows = []
@@ -82,6 +122,7 @@ def run():
     rows.append(('first-order ARMAX fit with covariance, held-out fit and residual tests',
                  '12,000', f'{with_all * 1e3:.1f} ms', '', '7',
                  f'≤ 20 ms; the minimization alone {alone * 1e3:.1f} ms'))
+    rows += guarantee_rows(u, y)
     for structure in ('armax', 'oe', 'bj'):
         runs = []
         for _ in range(3):

@@ -45,7 +45,7 @@ def synthetic_bag(path, voltages, positions, with_state=True):
         if with_state:
             records.append(('muscle_state', k * PERIOD_NS, joint_state(k * PERIOD_NS, y)))
         records.append(('valve_voltage', k * PERIOD_NS, float64(u)))
-    write_bag(path, records, {'load_kg': 4.0, 'supply_pressure_bar': 5.0})
+    return write_bag(path, records, {'load_kg': 4.0, 'supply_pressure_bar': 5.0})
 
 
 def test_fit_of_order_3_recovers_a_known_third_order_plant(tmp_path):
@@ -204,11 +204,22 @@ def test_fit_takes_each_structure_and_says_what_its_residuals_miss(tmp_path, str
     (('--delay', '2.5'), "--delay: must be 1 to 20 or 'auto'"),
     (('--structure', 'ssest'), "--structure: invalid choice: 'ssest'"),
     (('--criterion', 'fpe'), "--criterion: invalid choice: 'fpe'"),
+    (('--w1-num', 'nan'), '--w1-num'),
 ])
 def test_bad_fit_options_are_one_line_errors(tmp_path, arguments, message):
     result = pm_muscle('fit', tmp_path / 'unread', *arguments)
     assert result.returncode == 2 and message in result.stderr, result.stderr
     assert len([line for line in result.stderr.splitlines() if 'error' in line]) == 1
+
+
+@pytest.mark.parametrize('arguments', [('--w1-den', '0', '1'), ('--w1-num', '1', '0', '0'),
+                                       ('--w1-num', '0')])
+def test_a_weight_that_is_not_a_proper_transfer_function_is_refused(tmp_path, arguments):
+    result = pm_muscle('fit', tmp_path / 'unread', *arguments)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.strip() == ('pm-muscle fit: W1 = --w1-num/--w1-den must be a proper, '
+                                     'non-zero transfer function with a non-zero leading '
+                                     'denominator coefficient')
 
 
 @pytest.mark.parametrize('samples, arguments, message', [
@@ -301,3 +312,7 @@ def test_fit_merge_fits_one_model_with_a_smaller_sigma(tmp_path, ros_domain):
     mixed = pm_muscle('fit', bags[0], other, '--merge', env=ros_domain.environment())
     assert mixed.returncode == 2 and 'records of one condition' in mixed.stderr
     assert len(mixed.stderr.strip().splitlines()) == 1
+    u, y, _ = closed_loop_record('pid', 5)
+    open_loop = synthetic_bag(tmp_path / 'prbs', u, y)          # no reference: open loop
+    kinds = pm_muscle('fit', bags[0], open_loop, '--merge', env=ros_domain.environment())
+    assert kinds.returncode == 2 and 'some are closed-loop' in kinds.stderr

@@ -217,6 +217,14 @@ def build_parser():
     return parser
 
 
+def _weight(args):
+    """Return W1 = --w1-num/--w1-den as (numerator, denominator), or raise UsageError."""
+    if not any(args.w1_num) or not args.w1_den[0] or len(args.w1_num) > len(args.w1_den):
+        raise UsageError('W1 = --w1-num/--w1-den must be a proper, non-zero transfer function '
+                         'with a non-zero leading denominator coefficient')
+    return tuple(args.w1_num), tuple(args.w1_den)
+
+
 def _run_fit(args):
     import os
 
@@ -228,8 +236,7 @@ def _run_fit(args):
         _check_output_folder(args.plot)
     if args.merge and len(args.bags) < 2:
         raise UsageError('--merge fits several bags together: give two or more')
-    options = FitOptions(args.structure, args.order, args.delay, args.criterion,
-                         (tuple(args.w1_num), tuple(args.w1_den)))
+    options = FitOptions(args.structure, args.order, args.delay, args.criterion, _weight(args))
     fitted = fit_bags(args.bags, options, args.sample_time, args.load_kg, args.supply_bar,
                       merge=args.merge, command_topic=args.command_topic,
                       measurement_topic=args.measurement_topic, joint=args.joint,
@@ -454,10 +461,7 @@ def _run_design(args):
         if args.nominal not in names:
             raise UsageError(f'no model named {args.nominal!r} (have {", ".join(names)})')
         nominal = names.index(args.nominal)
-    if not any(args.w1_num) or not args.w1_den[0] or len(args.w1_num) > len(args.w1_den):
-        raise UsageError('W1 = --w1-num/--w1-den must be a proper, non-zero transfer function '
-                         'with a non-zero leading denominator coefficient')
-    weight = control.tf(args.w1_num, args.w1_den)
+    weight = control.tf(*_weight(args))
     design = loop_shaping_design(models, weight, nominal, args.order, args.tol)
     _print_delay_note(models)
     chosen = models[design.nominal]

@@ -12,6 +12,7 @@ import numpy as np
 from pm_muscle_ident.core.predictors import closed_loop_bias
 from pm_muscle_ident.core.residuals import LAGS
 from pm_muscle_ident.files.models_file import PADE_ORDER
+from pm_muscle_ident.reproduction.formatting import frequency_span
 
 STRUCTURE_NAMES = {'armax': 'ARMAX', 'arx': 'ARX', 'oe': 'OE', 'bj': 'BJ'}
 
@@ -154,7 +155,7 @@ def spectral_lines(item):
         else:
             low, high = check.checked
             where = (f'LEAVES the 99 % band at {len(check.outside)} of its frequencies, '
-                     f'{min(check.outside):.3g}–{max(check.outside):.3g} rad/s'
+                     f'{frequency_span(check.outside)}'
                      if check.flagged else 'stays inside the 99 % band')
             lines.append(f'  {record}{how}; shaped-loop crossover {check.crossover:.3g} rad/s, '
                          f'checked {low:.3g}–{high:.3g} rad/s: the fit {where}')

@@ -48,3 +48,9 @@ def markdown_table(header, rows):
 def heading(title):
     """Return the lines that open a report section."""
     return [f'## {title}', '']
+
+
+def frequency_span(frequencies):
+    """Return where a list of frequencies lies: ``4.6 rad/s`` or ``1.4–22 rad/s``."""
+    low, high = min(frequencies), max(frequencies)
+    return f'{low:.3g} rad/s' if f'{low:.3g}' == f'{high:.3g}' else f'{low:.3g}–{high:.3g} rad/s'

@@ -12,7 +12,8 @@ import numpy as np
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.core.residuals import independence_text, whiteness_text
-from pm_muscle_ident.reproduction.formatting import heading, markdown_table, polynomial
+from pm_muscle_ident.reproduction.formatting import (frequency_span, heading, markdown_table,
+                                                     polynomial)
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.sensor import PotentiometerParameters
 
@@ -103,7 +104,7 @@ def spectral_lines(spectral, what='fit'):
         flagged += bool(outside)
         rows.append((name, _crossover(entry), f'{low:.3g}–{high:.3g}', str(entry['lags']),
                      f"{len(outside)} of {entry['checked_points']}",
-                     (f'LEAVES the band, {min(outside):.3g}–{max(outside):.3g} rad/s'
+                     (f'LEAVES the band, {frequency_span(outside)}'
                       if outside else 'inside the band')))
     instrument = next((entry['instrument'] for entry in spectral.values()
                        if 'instrument' in entry), 'input')
