@@ -316,3 +316,23 @@ def test_fit_merge_fits_one_model_with_a_smaller_sigma(tmp_path, ros_domain):
     open_loop = synthetic_bag(tmp_path / 'prbs', u, y)          # no reference: open loop
     kinds = pm_muscle('fit', bags[0], open_loop, '--merge', env=ros_domain.environment())
     assert kinds.returncode == 2 and 'some are closed-loop' in kinds.stderr
+
+
+def test_a_rigs_own_reference_topic_makes_a_closed_loop_record(tmp_path, ros_domain):
+    # `ros2 bag record /valve_voltage /muscle_state /reference` on a rig: no tracked
+    # reference, the std_msgs/Float64 reference the controller was sent, timed on receipt
+    from closed_loop_truth import closed_loop_record
+    u, y, r = closed_loop_record('hinf', 2)
+    records = []
+    for k, (command, position, reference) in enumerate(zip(u, y, r)):
+        stamp = 1_700_000_000 * 10 ** 9 + k * PERIOD_NS
+        records.append(('reference', stamp - 1_000_000, float64(reference)))
+        records.append(('muscle_state', stamp, joint_state(stamp, position)))
+        records.append(('valve_voltage', stamp + 300_000, float64(command)))
+    bag = write_bag(tmp_path / 'rig', records, {'load_kg': 4.0, 'supply_pressure_bar': 5.0},
+                    namespace='/rig1', types={'reference': 'std_msgs/msg/Float64'})
+    done = pm_muscle('fit', bag, '--structure', 'oe', env=ros_domain.environment(),
+                     timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert 'OE is biased on closed-loop records' in done.stdout
+    assert 'the reference as instrument (closed loop)' in done.stdout
