@@ -38,6 +38,6 @@ stages:
     done: true
     finished: '2026-12-17T13:43:28+00:00'
   report:
-    wall_s: 30.29
+    wall_s: 36.17
     done: true
-    finished: '2026-12-17T13:49:11+00:00'
+    finished: '2026-12-17T14:31:44+00:00'
