@@ -165,7 +165,7 @@ def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
     ``u`` and ``y`` are one record's samples, or lists of records (merged); the other
     arguments are :func:`fit_pem`'s.  Raises :class:`FitError` naming the problem.
     """
-    merged = isinstance(u, (list, tuple)) and not np.isscalar(u[0]) if len(u) else False
+    merged = isinstance(u, (list, tuple)) and len(u) > 0 and not np.isscalar(u[0])
     us = [np.asarray(part, dtype=float) for part in (u if merged else [u])]
     ys = [np.asarray(part, dtype=float) for part in (y if merged else [y])]
     if len(us) != len(ys):
@@ -362,7 +362,7 @@ def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
         # state at its first output; the noise model from white.
         f = np.asarray(_stabilize(arx[:n]))
         own = []
-        for constant, first in zip(constants, _records(ye)):
+        for constant, first in zip(constants, as_records(ye)):
             offset = constant / (1.0 + float(np.sum(f)))
             states = np.zeros(n)
             states[0] = first[0] - offset
@@ -378,7 +378,7 @@ def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
     # that the minimizer crawls along; a loss reduction of a hundredth of one χ² unit,
     # 0.01/N relative, changes nothing the data can tell, so they stop there.  ARMAX keeps
     # the tight test its fits (the paper's) were made with.
-    samples = sum(part.size for part in _records(ye))
+    samples = sum(part.size for part in as_records(ye))
     ftol = 1e-12 if structure == 'armax' else min(1e-8, 0.01 / samples)
     solution = levenberg_marquardt(errors.residuals, errors.jacobian, start, max_evaluations,
                                    ftol=ftol)
@@ -386,7 +386,7 @@ def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
             solution.evaluations)
 
 
-def _records(data):
+def as_records(data):
     """Return one record's samples, or a list of records, as a list of records."""
     return list(data) if isinstance(data, (list, tuple)) else [data]
 
@@ -447,9 +447,8 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
     ue = [u[:split] - offset for u, split, offset in zip(us, splits, u_offsets)]
     ye = [y[:split] - offset for y, split, offset in zip(ys, splits, y_offsets)]
     n, nk = order, delay
-    theta, errors, jacobian, evaluations = minimize_prediction_errors(
-        structure, ue if len(us) > 1 else ue[0], ye if len(us) > 1 else ye[0], n, nk,
-        max_evaluations)
+    theta, errors, jacobian, evaluations = minimize_prediction_errors(structure, ue, ye, n, nk,
+                                                                      max_evaluations)
     denominator_index, numerator_index, coefficients = _plant_parameters(structure, n)
     plant_index = np.r_[denominator_index, numerator_index]
     covariance = _covariance(jacobian(), errors)[np.ix_(plant_index, plant_index)]

@@ -64,13 +64,6 @@ class Estimate:
         """
         theta = self.parameters if theta is None else np.asarray(theta, dtype=float)
         n = len(self.denominator)
-        if n == 1:
-            # b/(z + a) is the ZOH of K/(s + p): e^(−p·Ts) = −a, K/p = b/(1 + a)
-            if not 0.0 < -theta[0] < 1.0:
-                raise ValueError('an unstable plant, or one with no continuous equivalent')
-            pole = -math.log(-theta[0]) / self.sample_time
-            num, den = np.array([pole * theta[1] / (1.0 + theta[0])]), np.array([1.0, pole])
-            return self.scale * num, den
         if not np.all(np.abs(np.roots(np.r_[1.0, theta[:n]])) < 1.0):
             raise ValueError('an unstable plant')
         num, den = _continuous_coefficients(theta[:n], theta[n:], self.sample_time)

@@ -24,9 +24,10 @@ import math
 import numpy as np
 import scipy.stats
 
-from pm_muscle_ident.core.fit import (check_fit_data, fit_pem, FitError, linear_parameters,
-                                      MAX_DELAY, MAX_ORDER, merged_arx_regressors,
-                                      minimize_prediction_errors, predictor)
+from pm_muscle_ident.core.fit import (as_records, check_fit_data, fit_pem, FitError,
+                                      linear_parameters, MAX_DELAY, MAX_ORDER,
+                                      merged_arx_regressors, minimize_prediction_errors,
+                                      predictor)
 from pm_muscle_ident.core.predictors import start_index
 
 CRITERIA = ('aic', 'bic')
@@ -68,8 +69,6 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
     splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
     ue = [u[:split] - u[:split].mean() for u, split in zip(us, splits)]
     ye = [y[:split] - y[:split].mean() for y, split in zip(ys, splits)]
-    if len(us) == 1:
-        ue, ye = ue[0], ye[0]
     longest = max(1, min(max_delay, min(splits) // 4))
     # Equation-error predictors start where their lags are known: compare on common samples.
     common = start_index(order, order, longest) if structure in ('arx', 'armax') else 0
@@ -95,8 +94,7 @@ def _profile_loss(structure, ue, ye, order, nk, theta, common):
     fitted at and an upper bound of the others' fits.  ``ue`` and ``ye`` are one record or
     lists of records; the loss is over the samples from ``common`` of each.
     """
-    records = len(ue) if isinstance(ue, list) else 1
-    linear = linear_parameters(structure, order, records)
+    linear = linear_parameters(structure, order, len(as_records(ue)))
     if structure == 'arx':
         regressors, target = merged_arx_regressors(ue, ye, order, nk)
         errors = target - regressors @ np.linalg.lstsq(regressors, target, rcond=None)[0]
@@ -111,8 +109,7 @@ def _profile_loss(structure, ue, ye, order, nk, theta, common):
         errors = base + columns @ np.linalg.lstsq(columns, -base, rcond=None)[0]
     if common:
         skip = common - start_index(order, order, nk)
-        lengths = [part.size - start_index(order, order, nk)
-                   for part in (ye if records > 1 else [ye])]
+        lengths = [part.size - start_index(order, order, nk) for part in as_records(ye)]
         errors = np.concatenate([part[skip:] for part in
                                  np.split(errors, np.cumsum(lengths)[:-1])])
     return float(errors @ errors) / errors.size

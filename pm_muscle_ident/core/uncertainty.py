@@ -23,11 +23,19 @@ def _continuous_coefficients(denominator, numerator, ts):
     """Return the continuous (numerator, denominator) of b/a with one sample of delay.
 
     Monic; the numerator without its s^n coefficient (zero: the plant is strictly proper).
-    The inverse zero-order hold logm([[Ad, Bd], [0, 1]])/Ts is taken through the
+    First order in closed form; above, the inverse zero-order hold logm([[Ad, Bd], [0, 1]])/Ts
+    is taken through the
     eigenvectors where the poles are distinct (a thousandth of d2c's Schur–Padé time: the
     sampled bands draw hundreds of plants), by :func:`d2c` otherwise.  Raises ValueError for
     a plant with no continuous equivalent.
     """
+    if len(denominator) == 1:
+        # b/(z + a) is the ZOH of K/(s + p): e^(−p·Ts) = −a, K/p = b/(1 + a)
+        a, b = float(denominator[0]), float(numerator[0])
+        if a >= 0.0:
+            raise ValueError('a negative real pole has no continuous ZOH equivalent')
+        pole = -math.log(-a) / ts
+        return np.array([pole * b / (1.0 + a)]), np.array([1.0, pole])
     discrete = canonical_form(denominator, numerator, (), ts)[0]
     n = discrete.A.shape[0]
     augmented = np.block([[discrete.A, discrete.B], [np.zeros((1, n)), np.ones((1, 1))]])

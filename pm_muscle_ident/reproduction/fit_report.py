@@ -69,8 +69,8 @@ def residual_line(analysis):
 
 def warnings(result):
     """Return what the residual tests and the records say not to trust, one line each."""
-    found = [closed_loop_bias(result.structure)] if result.feedback else []
-    found = [line for line in found if line]
+    bias = closed_loop_bias(result.structure) if result.feedback else ''
+    found = [bias] if bias else []
     if not result.residuals.whiteness_passed:
         found.append('the residuals are not white: the ±σ above assume they are and '
                      'understate the uncertainty' + (
