@@ -28,7 +28,10 @@ At every grid point the local first-order model is identified by the recorder's 
 experiment on the core (:func:`~pm_muscle_ident.core.calibration.identify`), and
 :func:`~pm_muscle_ident.reproduction.guarantee.guarantee` holds its ν-gap to the nominal plant
 against each law's stability margin b(G0, K): Vinnicombe's theorem promises a stable loop
-wherever δν(G0, G) < b(G0, K).  Points run in parallel over the cores;
+wherever δν(G0, G) < b(G0, K).  Given the nominal plant, each local model's 99 % parameter
+region is held against the same margins too (its worst ν-gaps,
+:func:`~pm_muscle_ident.reproduction.guarantee.worst_local_gaps`): the guarantee for every
+plant its data allow.  Points run in parallel over the cores;
 :func:`robustness_map` gathers it all into the :class:`RobustnessMap` that ``sweep.yaml``
 holds and the report reads.
 
