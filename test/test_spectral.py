@@ -74,7 +74,6 @@ def test_the_variance_is_the_spread_of_the_estimates(law):
 
 def test_the_check_is_centred_on_the_crossover_and_flags_a_wrong_model():
     u, y = open_loop_record(3)
-    weight = 49.86 / (1j * OMEGA)     # not used: check_model takes functions
 
     def loop(model):
         return lambda omega: 49.86 / (1j * omega) * 100.0 * model.response(omega)
@@ -90,7 +89,6 @@ def test_the_check_is_centred_on_the_crossover_and_flags_a_wrong_model():
     wrong = first_order(1.5 * 0.1439, 0.326)
     flagged = check_model(u, y, TS, wrong.response, loop(wrong))
     assert flagged.flagged and len(flagged.outside) > 10
-    assert weight.size == OMEGA.size
 
 
 def test_the_default_window_resolves_the_lowest_frequency_asked_for():
