@@ -38,6 +38,6 @@ stages:
     done: true
     finished: '2026-12-17T13:43:28+00:00'
   report:
-    wall_s: 36.17
+    wall_s: 30.34
     done: true
-    finished: '2026-12-17T14:31:44+00:00'
+    finished: '2026-12-17T15:10:51+00:00'
