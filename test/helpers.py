@@ -106,7 +106,8 @@ def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), posi
     measurements, ``position`` names a std_msgs/Float64 topic to carry the contraction instead
     of ``muscle_state``, ``extra`` adds /tf and /rosout, ``command`` names the command topic;
     ``header_shift_ns`` (one per sample) moves the header stamps away from the receive times;
-    ``compressed`` is :func:`write_bag`'s.
+    ``compressed`` is :func:`write_bag`'s.  The messages are written in the order of their
+    receive times, as a recorder writes them.
     """
     rng = np.random.default_rng(seed)
     start = 1_700_000_000 * 1_000_000_000        # wall-clock stamps, as a real rig's
@@ -132,6 +133,8 @@ def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), posi
                 stamp=TYPESTORE.types['builtin_interfaces/msg/Time'](sec=0, nanosec=0),
                 level=20, name='daq', msg='started', file='', function='', line=0),
             'rcl_interfaces/msg/Log')))
+    # In the order they were received, as a recorder writes them.
+    records.sort(key=lambda record: record[1])
     return write_bag(path, records, namespace=namespace, storage=storage, types=types,
                      compressed=compressed)
 

@@ -199,17 +199,32 @@ def test_fit_takes_each_structure_and_says_what_its_residuals_miss(tmp_path, str
 
 
 @pytest.mark.parametrize('arguments, message', [
-    (('--order', '4'), "--order: must be 1 to 3 or 'auto'"),
-    (('--delay', '0'), "--delay: must be 1 to 20 or 'auto'"),
-    (('--delay', '2.5'), "--delay: must be 1 to 20 or 'auto'"),
+    (('--order', '4'), "--order: must be 1 to 3 or 'auto', got '4'"),
+    (('--delay', '0'), "--delay: must be 1 to 1000000 or 'auto', got '0'"),
+    (('--delay', '2.5'), "--delay: must be 1 to 1000000 or 'auto', got '2.5'"),
     (('--structure', 'ssest'), "--structure: invalid choice: 'ssest'"),
     (('--criterion', 'fpe'), "--criterion: invalid choice: 'fpe'"),
     (('--w1-num', 'nan'), '--w1-num'),
 ])
 def test_bad_fit_options_are_one_line_errors(tmp_path, arguments, message):
+    # The reason and where the options are, not the usage before it.
     result = pm_muscle('fit', tmp_path / 'unread', *arguments)
     assert result.returncode == 2 and message in result.stderr, result.stderr
-    assert len([line for line in result.stderr.splitlines() if 'error' in line]) == 1
+    (line,) = result.stderr.splitlines()
+    assert line.startswith('pm-muscle fit: argument ') and \
+        line.endswith('(see pm-muscle fit --help)'), line
+
+
+def test_one_bag_given_twice_is_refused_through_a_link_or_another_name(tmp_path, lab_record):
+    # Merged as two records, one bag would halve its σ by √2.
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'bag', u[:3000], y[:3000])
+    (tmp_path / 'link').symlink_to(bag)
+    for other in (tmp_path / 'link', tmp_path / '.' / 'bag', f'{bag}/'):
+        result = pm_muscle('fit', '--merge', bag, other, '--load-kg', 4, '--supply-bar', 5)
+        assert result.returncode == 2, result.stderr
+        assert result.stderr.strip() == (f'pm-muscle fit: {other} and {bag} are the same bag '
+                                         f'({bag}): give each record once')
 
 
 @pytest.mark.parametrize('arguments', [('--w1-den', '0', '1'), ('--w1-num', '1', '0', '0'),

@@ -15,8 +15,8 @@ from sensor_msgs.msg import JointState
 
 from helpers import float64, fluid_pressure, joint_state, lab_bag, PERIOD_NS, write_bag
 from pm_muscle_ident.core.prbs import prbs
-from pm_muscle_ident.files import mcap_scan
-from pm_muscle_ident.files.bags import BagError, read_serialized
+from pm_muscle_ident.files import bags, mcap_scan
+from pm_muscle_ident.files.bags import BagError, JournalBagWriter, read_serialized
 from pm_muscle_ident.files.records import (align_on_grid, check_stamps_in_order,
                                            closed_loop_data, identification_data)
 from pm_muscle_ident.reproduction.pipeline import fit_bags
@@ -61,12 +61,12 @@ def test_a_position_as_float64_and_named_topics(tmp_path, lab_record):
 
 
 def test_receive_times_instead_of_header_stamps(tmp_path, lab_record):
-    # Header stamps from a clock at twice the rate: by them half the grid is missing, by the
-    # receive times the record is the clean one.
+    # Header stamps from a clock at half the rate: by them the record is one of 20 ms, by the
+    # receive times the clean one.
     u, y, clean = lab_record
     bag = lab_bag(tmp_path / 'recv', u, y, header_shift_ns=np.arange(u.size) * PERIOD_NS)
     assert fitted(bag, time='receive')[:2] == pytest.approx(clean, rel=1e-9)
-    with pytest.raises(BagError, match='too broken to fit: 11999 of 23999'):
+    with pytest.raises(BagError, match=r'measurements come every 0\.02 s, not every 0\.01 s'):
         fitted(bag, time='header')
 
 
@@ -216,13 +216,16 @@ def read_by_rosbags(path, topics, monkeypatch):
     """Return :func:`read_serialized` of ``path`` as rosbags' reader gives it."""
     with monkeypatch.context() as patch:
         patch.setattr(mcap_scan, 'scan', lambda *args: None)
+        patch.setattr(bags, '_sqlite_rows', lambda *args: None)
         return read_serialized(path, topics)
 
 
 @pytest.mark.parametrize('storage, compressed', [
     ('mcap', False), ('mcap', True), ('sqlite3', False)])
-def test_the_bag_scan_reads_what_rosbags_reads(tmp_path, monkeypatch, storage, compressed):
-    # Jittered, so that receive times cross between the two topics, and out of order.
+def test_the_bag_scan_reads_what_rosbags_reads_in_the_order_written(tmp_path, monkeypatch,
+                                                                    storage, compressed):
+    # Jittered, so that receive times cross between the two topics, and two periods written
+    # out of order.
     u = prbs(3000, clock_period=20, levels=(0.0, 10.0), seed=3)
     y = 0.01 + 1e-4 * np.cumsum(u - 5.0) / 100
     records = []
@@ -241,13 +244,16 @@ def test_the_bag_scan_reads_what_rosbags_reads(tmp_path, monkeypatch, storage, c
     expected = read_by_rosbags(bag, topics, monkeypatch)
     assert scanned.keys() == expected.keys()
     for topic in topics:
-        assert np.array_equal(scanned[topic][0], expected[topic][0])
-        assert scanned[topic][1] == expected[topic][1]
-        assert np.all(np.diff(scanned[topic][0]) >= 0) and len(scanned[topic][1]) == 3000
-    data = identification_data(bag)
-    with monkeypatch.context() as patch:
-        patch.setattr(mcap_scan, 'scan', lambda *args: None)
-        assert np.array_equal(identification_data(bag).y, data.y)
+        written = [(stamp, data) for name, stamp, data in records if name == topic]
+        assert scanned[topic][0].tolist() == [stamp for stamp, _ in written]
+        assert scanned[topic][1] == [data for _, data in written]
+        order = np.argsort(scanned[topic][0], kind='stable')
+        assert np.array_equal(scanned[topic][0][order], expected[topic][0])
+        assert [scanned[topic][1][i] for i in order] == expected[topic][1]
+    # Measurement 101 written after 102: its stamp goes back a period, which sorting by log
+    # time (rosbags' order) would hide.
+    with pytest.raises(BagError, match=r'go back by 0\.010 s at 1\.00 s .*measurement 102 of'):
+        identification_data(bag)
 
 
 def test_a_cut_short_mcap_file_is_a_bag_error(tmp_path, lab_record):
@@ -293,3 +299,71 @@ def test_an_mcap_file_without_its_summary_is_walked_record_by_record(tmp_path, l
     for topic in topics:
         assert np.array_equal(walked[topic][0], indexed[topic][0])
         assert walked[topic][1] == indexed[topic][1] and len(walked[topic][1]) == 3000
+
+
+def recorder_bag(path, y, u, storage='mcap', back_at=None, back_ns=0):
+    """Write ``y`` and ``u`` as the recorder does: its journal, each message at its stamp.
+
+    From measurement ``back_at`` on the stamp source is ``back_ns`` behind.
+    """
+    writer = JournalBagWriter(path, {'load_kg': 4.0, 'supply_pressure_bar': 5.0},
+                              storage=storage)
+    for k, (contraction, voltage) in enumerate(zip(y, u)):
+        stamp = k * PERIOD_NS - (back_ns if back_at is not None and k >= back_at else 0)
+        writer.write('muscle_state', stamp, joint_state(stamp, contraction))
+        writer.write('valve_voltage', stamp + 1_000_000, float64(voltage))
+    writer.close()
+    return path
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+@pytest.mark.parametrize('back_ns, size', [(1_000_000_000, r'0\.990'), (20_000_000, r'0\.010')])
+def test_a_step_back_in_a_bag_the_recorder_wrote_is_refused(tmp_path, lab_record, storage,
+                                                            back_ns, size):
+    # The recorder logs each message at its stamp: sorted by log time, the overlap of a step
+    # back looked like duplicates and the fit went on.
+    u, y, clean = lab_record
+    assert fitted(recorder_bag(tmp_path / 'clean', y, u, storage))[:2] == \
+        pytest.approx(clean, rel=1e-9)
+    bag = recorder_bag(tmp_path / 'stepped', y, u, storage, back_at=6000, back_ns=back_ns)
+    with pytest.raises(BagError, match=rf'stamps go back by {size} s at 59\.99 s into the record '
+                                       r'\(measurement 6001 of 12000'):
+        identification_data(bag)
+
+
+def two_source_bag(path, u, y, frame_ids, offset_ns=1_000_000, joints=('pm_muscle',) * 2):
+    """Write a lab bag whose muscle_state has a second publisher ``offset_ns`` earlier."""
+    records = []
+    start = 1_700_000_000 * 1_000_000_000
+    for k, (voltage, contraction) in enumerate(zip(u, y)):
+        stamp = start + k * PERIOD_NS
+        records.append(('muscle_state', stamp - offset_ns,
+                        joint_state(stamp - offset_ns, 0.0, joints[1], frame_ids[1])))
+        records.append(('muscle_state', stamp, joint_state(stamp, contraction, joints[0],
+                                                           frame_ids[0])))
+        records.append(('valve_voltage', stamp + 1_000_000, float64(voltage)))
+    return write_bag(path, records)
+
+
+def test_two_sources_on_the_measurement_topic_are_refused_unless_one_is_named(
+        tmp_path, lab_record):
+    u, y, clean = lab_record
+    # Indistinguishable publishers: more measurements than periods.
+    same = two_source_bag(tmp_path / 'same', u, y, ('', ''))
+    with pytest.raises(BagError, match=r'12000 of 24000 measurements share their 0\.01 s '
+                                       'period with another .*two sources on one topic'):
+        identification_data(same)
+    # Publishers of other frame ids: named, and either one can be chosen.
+    frames = two_source_bag(tmp_path / 'frames', u, y, ('daq', 'echo'))
+    with pytest.raises(BagError, match=r'24000 messages in 12000 periods, from 2 sources '
+                                       r"\(frame_id 'daq' .*12000 messages; frame_id 'echo'"
+                                       r'.*--source FRAME_ID'):
+        identification_data(frames)
+    assert fitted(frames, source='daq')[:2] == pytest.approx(clean, rel=1e-9)
+    with pytest.raises(BagError, match="no source is 'rig'"):
+        identification_data(frames, source='rig')
+    # Publishers of other joints: the joint names the source.
+    joints = two_source_bag(tmp_path / 'joints', u, y, ('', ''), joints=('pm_muscle', 'knee'))
+    with pytest.raises(BagError, match='from 2 sources'):
+        identification_data(joints)
+    assert fitted(joints, source='pm_muscle')[:2] == pytest.approx(clean, rel=1e-9)

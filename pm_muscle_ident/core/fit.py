@@ -40,6 +40,7 @@ from pm_muscle_sim.model.checks import check_number
 
 MAX_ORDER = 3
 MAX_DELAY = 20
+"""The delays a delay search tries first (1…20); it widens while its best is at the last."""
 """The longest input delay nk fitted [samples]."""
 STRUCTURES = ('armax', 'arx', 'oe', 'bj')
 """The model structures, MATLAB's (see the module's docstring)."""
@@ -176,7 +177,7 @@ def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
                  error=FitError)
     if structure not in STRUCTURES:
         raise FitError(f'structure must be one of {", ".join(STRUCTURES)}, got {structure!r}')
-    check_number('the delay nk', delay, 1, MAX_DELAY, integer=True, error=FitError)
+    check_number('the delay nk', delay, 1, integer=True, error=FitError)
     # 50 estimation samples a parameter, beyond the delay's; a record of a merge needs as
     # many for its own constant and initial states, and enough to start its predictor.
     needed = 50 * (3 * order) + delay

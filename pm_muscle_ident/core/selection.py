@@ -2,7 +2,9 @@
 
 * **Delay.**  For each nk in 1…20 the structure and order asked for are fitted, and the
   delay whose fit has the smallest loss V(nk) (on the same samples) is chosen: the
-  maximum-likelihood delay.  The delays the data cannot rule out are those within the 1 %
+  maximum-likelihood delay.  A smallest loss at the last delay searched widens the search
+  (doubled, up to what the record allows); at the record's limit it is an error, never a
+  delay chosen at the edge.  The delays the data cannot rule out are those within the 1 %
   likelihood-ratio bound of one parameter, N·(V(nk) − V_min)/V_min ≤ χ²₀.₉₉(1) (exact for
   white residuals).  MATLAB's ``delayest`` compares ARX fits instead, which is cheaper but
   biased whenever the noise is not ARX's 1/A (measured: with white output noise on a
@@ -61,18 +63,42 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
                    max_delay=MAX_DELAY):
     """Return the :class:`DelayEstimate` of input ``u`` to output ``y`` (see the module).
 
-    The delays searched are 1…``max_delay``, fewer if the record is too short for them.
-    Raises :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, or if no delay
-    can be fitted.
+    The delays searched are 1…``max_delay`` at first; while the smallest loss is at the
+    last of them the search is doubled, up to a quarter of the shortest record's estimation
+    samples.  Raises :class:`~pm_muscle_ident.core.fit.FitError` for unusable data, if no
+    delay can be fitted, or if the loss still falls at the longest delay the record allows
+    (the delay may be longer than the search).
     """
     us, ys = check_fit_data(u, y, ts, order, validation_fraction, structure, 1)
     splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
     ue = [u[:split] - u[:split].mean() for u, split in zip(us, splits)]
     ye = [y[:split] - y[:split].mean() for y, split in zip(ys, splits)]
-    longest = max(1, min(max_delay, min(splits) // 4))
+    allowed = max(1, min(splits) // 4)
+    longest = min(max_delay, allowed)
+    best, theta = 1, minimize_prediction_errors(structure, ue, ye, order, 1)[0]
+    while True:
+        best, losses, common, theta = _delay_profile(structure, ue, ye, order, longest, theta,
+                                                     best)
+        if best < longest or longest == 1:
+            break
+        if longest == allowed:
+            raise FitError(f'the smallest loss of the delay search is at its last delay, nk = '
+                           f'{longest} ({longest * ts:g} s), the longest this record allows '
+                           '(a quarter of its estimation samples): the delay may be longer; '
+                           'fit a longer record, or give the delay with --delay')
+        longest = min(allowed, 2 * longest)
+    return DelayEstimate(best, order, structure, tuple(losses),
+                         sum(split - common for split in splits))
+
+
+def _delay_profile(structure, ue, ye, order, longest, theta, fitted):
+    """Return (best delay, losses of 1…``longest``, the samples skipped, θ at the best).
+
+    θ, fitted at the delay ``fitted``, is refitted at the profile's best delay until that
+    delay stays.
+    """
     # Equation-error predictors start where their lags are known: compare on common samples.
     common = start_index(order, order, longest) if structure in ('arx', 'armax') else 0
-    fitted, theta = 1, minimize_prediction_errors(structure, ue, ye, order, 1)[0]
     for _ in range(_PROFILE_PASSES):
         losses = [_profile_loss(structure, ue, ye, order, nk, theta, common)
                   for nk in range(1, longest + 1)]
@@ -82,8 +108,7 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
         theta = minimize_prediction_errors(structure, ue, ye, order, best,
                                            warm_start=theta)[0]
         fitted = best
-    return DelayEstimate(best, order, structure, tuple(losses),
-                         sum(split - common for split in splits))
+    return best, losses, common, theta
 
 
 def _profile_loss(structure, ue, ye, order, nk, theta, common):

@@ -20,11 +20,13 @@ The experiment condition (load, supply pressure, PRBS settings, seed) is stored 
 ``custom_data`` under ``pm_muscle/condition`` (YAML), so a fit needs nothing else.
 """
 
+import contextlib
 import functools
 import math
 import os
 import pathlib
 import shutil
+import sqlite3
 import struct
 
 import numpy as np
@@ -264,7 +266,9 @@ def _write_bag(path, index, records):
             writer.add_connection(topic, msgtype, typestore=typestore(),
                                   offered_qos_profiles=[OFFERED_QOS[name]])
             for topic, (name, msgtype) in zip(index['topics'], TOPICS.items())]
-        for number, stamp, payload in sorted(records, key=lambda record: record[1]):
+        # In the journal's order, the order they came: a stamp source that stepped back
+        # stays visible in the bag (a reader sorting by stamp would hide it).
+        for number, stamp, payload in records:
             writer.write(connections[number], stamp, payload)
     finally:
         writer.close()
@@ -362,8 +366,12 @@ def read_serialized(path, topics):
     """Return {bag topic: (receive stamps [ns], [serialized message])} for ``topics``.
 
     The messages are left as the bag stores them (CDR bytes): reading a few numbers of each
-    (:mod:`pm_muscle_sim.interface.cdr`) costs far less than deserializing it.  MCAP bags
-    are scanned directly (:mod:`~pm_muscle_ident.files.mcap_scan`), others through rosbags.
+    (:mod:`pm_muscle_sim.interface.cdr`) costs far less than deserializing it.  They come in
+    the order the bag was written, which is the order a recorder received them: MCAP bags
+    are scanned directly (:mod:`~pm_muscle_ident.files.mcap_scan`), sqlite3 bags read by
+    row, so that a stamp that went back is seen where it went back even in a bag logged at
+    its stamps.  Bags of rosbag2's own compression are read through rosbags, in the order of
+    their log times.
     """
     wanted = {topic: ([], []) for topic in topics if topic is not None}
     with _reader(path):        # the checks and messages of a bag that rosbags cannot open
@@ -372,6 +380,8 @@ def read_serialized(path, topics):
         scanned = mcap_scan.scan(path, wanted)
     except mcap_scan.McapError as error:
         raise BagError(f'{path}: cannot read the bag: {error}') from None
+    if scanned is None:
+        scanned = _sqlite_rows(path, wanted)
     if scanned is not None:
         return scanned
     with _reader(path) as reader:
@@ -382,6 +392,28 @@ def read_serialized(path, topics):
             messages.append(data)
     return {topic: (np.array(stamps, dtype=np.int64), messages)
             for topic, (stamps, messages) in wanted.items()}
+
+
+def _sqlite_rows(path, topics):
+    """Return :func:`read_serialized`'s answer for a sqlite3 bag, by row; None for another."""
+    files = mcap_scan.storage_files(path, 'sqlite3')
+    if files is None:
+        return None
+    found = {topic: ([], []) for topic in topics}
+    names = list(found)
+    query = ('SELECT topics.name, messages.timestamp, messages.data FROM messages JOIN topics '
+             'ON messages.topic_id = topics.id WHERE topics.name IN '
+             f'({",".join("?" * len(names))}) ORDER BY messages.id')
+    for file in files:
+        try:
+            with contextlib.closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as db:
+                for topic, stamp, data in db.execute(query, names):
+                    found[topic][0].append(stamp)
+                    found[topic][1].append(bytes(data))
+        except sqlite3.Error as error:
+            raise BagError(f'{path}: cannot read the bag: {file.name}: {error}') from None
+    return {topic: (np.array(stamps, dtype=np.int64), messages)
+            for topic, (stamps, messages) in found.items()}
 
 
 def read_bag(path):

@@ -41,15 +41,23 @@ def mcap_files(path):
 
     None for another storage plugin or for rosbag2's own compression of files or messages.
     """
+    return storage_files(path, 'mcap')
+
+
+def storage_files(path, storage):
+    """Return the files of the bag folder ``path`` if its storage is ``storage``, else None.
+
+    None too for rosbag2's own compression of files or messages, which only ``rosbags`` reads.
+    """
     try:
         document = yaml.safe_load((pathlib.Path(path) / 'metadata.yaml').read_text())
         information = document['rosbag2_bagfile_information']
-        storage = information['storage_identifier']
         mode = str(information.get('compression_mode', '') or '').lower()
         names = information['relative_file_paths']
-    except (OSError, yaml.YAMLError, KeyError, TypeError):
+    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError):
         return None
-    if storage != 'mcap' or mode not in ('', 'none') or not isinstance(names, list):
+    if (information.get('storage_identifier') != storage or mode not in ('', 'none')
+            or not isinstance(names, list)):
         return None
     return [pathlib.Path(path) / pathlib.PurePath(str(name)).name for name in names]
 
@@ -57,8 +65,9 @@ def mcap_files(path):
 def scan(path, topics):
     """Return {topic: (log times [ns], [message bytes])} of ``topics`` in the bag ``path``.
 
-    Each topic's messages in the order of their log times (ties in file order), as rosbag2
-    plays them.  Returns None for a bag this module does not read (see the module's
+    Each topic's messages in the order they were written (the files' record order): a reader
+    that sorted them by log time would hide a stamp source that stepped back in a bag logged
+    at its stamps.  Returns None for a bag this module does not read (see the module's
     docstring); raises :class:`McapError` for a damaged file.
     """
     files = mcap_files(path)
@@ -67,12 +76,8 @@ def scan(path, topics):
     found = {topic: ([], []) for topic in topics}
     for file in files:
         _scan_file(file, found)
-    result = {}
-    for topic, (times, messages) in found.items():
-        times = np.array(times, dtype=np.int64)
-        order = np.argsort(times, kind='stable')
-        result[topic] = (times[order], [messages[i] for i in order])
-    return result
+    return {topic: (np.array(times, dtype=np.int64), messages)
+            for topic, (times, messages) in found.items()}
 
 
 def _scan_file(file, found):

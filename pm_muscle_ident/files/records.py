@@ -23,6 +23,9 @@ MAX_GAP_S = 0.1
 """The longest gap in the measurements that is bridged [s]; a longer one is refused."""
 MAX_JITTER_PERIODS = 0.35
 """The largest p99 stamp jitter accepted, in sample periods (beyond it samples get confused)."""
+MAX_DUPLICATE_FRACTION = 0.05
+"""The largest share of measurements dropped for sharing a grid instant with another: beyond
+it the topic carries more measurements than periods (two sources), and a fit is refused."""
 
 COMMAND_TYPES = ('std_msgs/msg/Float64',)
 MEASUREMENT_TYPES = ('sensor_msgs/msg/JointState', 'std_msgs/msg/Float64')
@@ -85,8 +88,13 @@ class IdentificationData:
         return self.reference is not None
 
 
-def _measurements(path, topic, msgtype, serialized, joint, time):
-    """Return (stamps [ns], values) of the measurement ``topic``, read from its CDR bytes."""
+def _measurements(path, topic, msgtype, serialized, joint, time, source=None,
+                  sample_time=0.01):
+    """Return (stamps [ns], values) of the measurement ``topic``, read from its CDR bytes.
+
+    A JointState topic must carry one source (one header frame id and one set of joints):
+    with several, ``source`` names the one to read (:func:`_one_source`).
+    """
     received, messages = serialized
     if msgtype == 'std_msgs/msg/Float64':
         # No header: a Float64 is timed by when it was recorded.
@@ -97,15 +105,70 @@ def _measurements(path, topic, msgtype, serialized, joint, time):
         raise BagError(f'{path}: {topic}: message 0: {error}') from None
     columns = layout and _uniform_rows(messages, layout[1])
     if columns is None:
-        stamps, values = _joint_states_one_by_one(path, topic, msgtype, messages, joint)
+        stamps, values, sources = _joint_states_one_by_one(path, topic, msgtype, messages,
+                                                           joint)
+        chosen, keep = _one_source(path, topic, sources, source,
+                                   stamps if time == 'header' else received, sample_time)
+        if keep is not None:
+            stamps, values, received = stamps[keep], values[keep], received[keep]
+        for key in (sources if chosen is None else (chosen,)):
+            _joint_index(path, topic, joint, key[1], len(key[1]))
     else:
         order, start, count, names = layout
+        _one_source(path, topic, {_source_of(messages[0], names): np.arange(len(messages))},
+                    source)
         index = _joint_index(path, topic, joint, names, count)
         stamps = (columns[:, 4:8].copy().view(order + 'i4').ravel().astype(np.int64) * NS_PER_S
                   + columns[:, 8:12].copy().view(order + 'u4').ravel())
         offset = start + 8 * index
         values = columns[:, offset:offset + 8].copy().view(order + 'f8').ravel().astype(float)
     return (stamps if time == 'header' else received), values
+
+
+def _source_of(data, names):
+    """Return the source of a serialized JointState: (its header frame id, its joints sorted).
+
+    The order of the joints may change from message to message (one publisher's dict).
+    """
+    try:
+        frame_id = cdr.header_frame_id(data)
+    except ValueError:
+        frame_id = None
+    return frame_id, tuple(sorted(names))
+
+
+def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
+    """Return the source to read and the indexes of its messages (None: all of them).
+
+    ``sources`` maps (frame id, joints) to the indexes of their messages.  A second source
+    on the topic (another publisher, another sensor) takes sample slots of the first and
+    gives a wrong record: sources whose messages are more than the periods of the record
+    (``stamps`` [ns] on periods of ``sample_time``) are refused unless ``chosen`` names one
+    by its frame id or one of its joints.  (One DAQ whose joints vary from message to
+    message, one message a period, is one source.)  A ``chosen`` that matches no source is
+    refused too.
+    """
+    def label(key):
+        frame_id, names = key
+        return f'frame_id {frame_id!r} with joints {list(names)}'
+    if chosen is not None:
+        matches = [key for key in sources if key[0] == chosen] or \
+            [key for key in sources if chosen in key[1]]
+        if len(matches) != 1:
+            listing = '; '.join(f'{label(key)}: {len(where)} messages'
+                                for key, where in sorted(sources.items(), key=str))
+            raise BagError(f'{path}: {topic}: {"no" if not matches else "more than one"} '
+                           f'source is {chosen!r} (the sources: {listing})')
+        return matches[0], None if len(sources) == 1 else np.sort(sources[matches[0]])
+    if len(sources) > 1:
+        periods = (stamps.max() - stamps.min()) / (sample_time * NS_PER_S) + 1
+        if stamps.size > (1 + MAX_DUPLICATE_FRACTION) * periods:
+            listing = '; '.join(f'{label(key)}: {len(where)} messages'
+                                for key, where in sorted(sources.items(), key=str))
+            raise BagError(f'{path}: {topic} has {stamps.size} messages in {periods:.0f} '
+                           f'periods, from {len(sources)} sources ({listing}): name the one '
+                           'to fit with --source FRAME_ID or --source JOINT')
+    return None, None
 
 
 def _uniform_rows(messages, prefix):
@@ -123,6 +186,7 @@ def _uniform_rows(messages, prefix):
 
 
 def _joint_index(path, topic, joint, names, count):
+    """Return the index of the joint to read in ``names``; refuse names without it."""
     name = joint or default_joint(names)
     if name not in names or count != len(names):
         raise BagError(f'{path}: {topic} has no position of joint {name!r} (joints '
@@ -131,9 +195,14 @@ def _joint_index(path, topic, joint, names, count):
 
 
 def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
+    """Return (stamps, values, {source: indexes}) of JointStates of different layouts.
+
+    A message without ``joint`` has the value NaN.
+    """
     stamps = np.empty(len(messages), dtype=np.int64)
-    values = np.empty(len(messages))
-    known = {}       # the joint's index by the joint names
+    values = np.full(len(messages), math.nan)
+    sources = {}
+    known = {}       # the joint's index by the joint names (None: it has not the joint)
     for k, data in enumerate(messages):
         try:
             reading = cdr.joint_state(data, names=True)
@@ -143,16 +212,21 @@ def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
             message = typestore().deserialize_cdr(bytes(data), msgtype)
             reading = (message.header.stamp.sec, message.header.stamp.nanosec,
                        tuple(message.position), tuple(message.name))
+            source = (message.header.frame_id, tuple(sorted(reading[3])))
+        else:
+            source = _source_of(data, reading[3])
+        sources.setdefault(source, []).append(k)
         sec, nanosec, position, names = reading
-        index = known.get(names)
-        if index is None:
-            index = known[names] = _joint_index(path, topic, joint, names, len(position))
         if len(position) != len(names):
             raise BagError(f'{path}: {topic}: message {k} has {len(position)} positions for '
                            f'{len(names)} joints')
         stamps[k] = sec * NS_PER_S + nanosec
-        values[k] = position[index]
-    return stamps, values
+        if names not in known:
+            name = joint or default_joint(names)
+            known[names] = names.index(name) if name in names else None
+        if known[names] is not None:
+            values[k] = position[known[names]]
+    return stamps, values, {key: np.array(where) for key, where in sources.items()}
 
 
 def _float64_values(path, topic, messages):
@@ -201,12 +275,19 @@ def align_on_grid(path, times_ns, values, sample_time):
     first = np.ones(index.size, dtype=bool)
     first[1:] = index[1:] != index[:-1]
     duplicates = int(index.size - first.sum())
+    _check_the_period(path, seconds, sample_time)
     index, seconds, values = index[first], seconds[first], values[first]
     jitter = np.abs(seconds - index * sample_time)
     jitter_p99 = float(np.percentile(jitter, 99)) if jitter.size else 0.0
     if jitter_p99 > MAX_JITTER_PERIODS * sample_time + 1e-9:      # a ns of rounding spared
         raise BagError(f'{path}: the stamps jitter by {jitter_p99 * 1e3:.2f} ms (p99), more than '
                        f'{MAX_JITTER_PERIODS:g} of the {sample_time:g} s period')
+    if duplicates > MAX_DUPLICATE_FRACTION * first.size:
+        raise BagError(f'{path}: {duplicates} of {first.size} measurements share their '
+                       f'{sample_time:g} s period with another (at most '
+                       f'{MAX_DUPLICATE_FRACTION:.0%}): more measurements than periods, as from '
+                       'two sources on one topic that the messages do not tell apart (one frame '
+                       'id, one set of joints): record one source')
     grid = np.arange(index[-1] + 1)
     gaps = np.diff(index) * sample_time if index.size > 1 else np.zeros(1)
     longest = float(gaps.max()) if gaps.size else 0.0
@@ -220,38 +301,68 @@ def align_on_grid(path, times_ns, values, sample_time):
     return start + grid * sample_time, filled, Timing(jitter_p99, missing, duplicates, longest)
 
 
-def check_stamps_in_order(path, times_ns, sample_time, time='header'):
+def _check_the_period(path, seconds, sample_time):
+    """Refuse measurements regularly spaced by another period than ``sample_time``.
+
+    They are named as such (a --sample-time that is not the record's), not as the gaps or
+    the jitter they would be on the grid of ``sample_time``.
+    """
+    steps = np.diff(seconds)
+    if steps.size < 2:
+        return
+    typical = float(np.median(steps))
+    regular = np.mean(np.abs(steps - typical) <= 0.25 * typical) >= 0.8
+    if regular and typical > 0 and abs(typical / sample_time - 1) > 0.25:
+        raise BagError(f'{path}: the measurements come every {typical:.6g} s, not every '
+                       f'{sample_time:g} s: give the record’s sample time with --sample-time')
+
+
+def check_stamps_in_order(path, times_ns, sample_time, received_ns=None):
     """Refuse measurement stamps that go back by more than the jitter a fit accepts.
 
     ``times_ns`` are in the order the bag recorded them.  A stamp earlier than one before it
     by more than :data:`MAX_JITTER_PERIODS` of a period is a clock that jumped (a stepped or
     reversed stamp source), which aligning on a grid would turn into a wrong record: raises
-    :class:`BagError` saying where and by how much.
+    :class:`BagError` saying where and by how much.  ``received_ns``, the receive times of
+    header stamps, are named as the way out when they are in order.
     """
-    if times_ns.size < 2:
-        return
-    latest = np.maximum.accumulate(times_ns)
-    back = latest[:-1] - times_ns[1:]
-    worst = np.flatnonzero(back > round(MAX_JITTER_PERIODS * sample_time * NS_PER_S))
-    if worst.size:
-        k = int(worst[0]) + 1
-        hint = ('; its receive times are in order: --time receive times the measurements by '
-                'them' if time == 'header' else '')
-        raise BagError(f'{path}: the measurement stamps go back by {back[k - 1] / NS_PER_S:.3f} s '
+    tolerance = round(MAX_JITTER_PERIODS * sample_time * NS_PER_S)
+    back, latest = _steps_back(times_ns, tolerance)
+    if back.size:
+        k = int(back[0]) + 1
+        hint = ''
+        if received_ns is not None and not _steps_back(received_ns, tolerance)[0].size:
+            hint = ('; its receive times are in order: --time receive times the measurements '
+                    'by them')
+        behind = latest[k - 1] - times_ns[k]
+        raise BagError(f'{path}: the measurement stamps go back by {behind / NS_PER_S:.3f} s '
                        f'at {(latest[k - 1] - times_ns[0]) / NS_PER_S:.2f} s into the record '
-                       f'(measurement {k + 1} of {times_ns.size}; {worst.size} go back in all), '
+                       f'(measurement {k + 1} of {times_ns.size}; {back.size} go back in all), '
                        f'more than the {MAX_JITTER_PERIODS:g} of a period of jitter a fit '
                        f'accepts{hint}')
 
 
+def _steps_back(times_ns, tolerance):
+    """Return (indexes k where time k + 1 is behind the latest before it, the running latest).
+
+    Behind by more than ``tolerance`` [ns].
+    """
+    if times_ns.size < 2:
+        return np.zeros(0, dtype=np.int64), times_ns
+    latest = np.maximum.accumulate(times_ns)
+    return np.flatnonzero(latest[:-1] - times_ns[1:] > tolerance), latest
+
+
 def identification_data(path, sample_time=0.01, command_topic=None, measurement_topic=None,
-                        joint=None, time='header'):
+                        joint=None, time='header', source=None):
     """Return the :class:`IdentificationData` of a bag: u and y on a grid of ``sample_time``.
 
     The command (std_msgs/Float64, V) and the measurement (sensor_msgs/JointState with the
     muscle's joint, or std_msgs/Float64, m) are found by name under any namespace, or named by
-    ``command_topic``, ``measurement_topic`` and ``joint``.  Measurements are timed by their
-    header stamps (``time='receive'``: when the bag recorded them), aligned on the grid
+    ``command_topic``, ``measurement_topic`` and ``joint``; a measurement topic with several
+    sources is refused unless ``source`` names one (a frame id or a joint).  Measurements
+    are timed by their header stamps (``time='receive'``: when the bag recorded them),
+    aligned on the grid
     (:func:`align_on_grid`); u(k) is the last command recorded before the middle of period k,
     as the valve held it (zero-order hold).  A bag with a controller's ``tracked_reference``
     (or ``reference``) under the same namespace is a closed-loop record: its reference is read
@@ -279,12 +390,13 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
         if not messages[topic][1]:
             raise BagError(f'{path}: no {topic.lstrip("/")} messages')
     times, y = _measurements(path, measurement, available[measurement], messages[measurement],
-                             joint, time)
+                             joint, time, source, sample_time)
     command_times = messages[command][0]
     u_values = _float64_values(path, command, messages[command][1])
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(u_values))):
         raise BagError(f'{path}: NaN or infinite samples')
-    check_stamps_in_order(path, times, sample_time, time)
+    check_stamps_in_order(path, times, sample_time,
+                          messages[measurement][0] if time == 'header' else None)
     grid, y, timing = align_on_grid(path, times, y, sample_time)
     order = np.argsort(command_times, kind='stable')
     held = np.searchsorted(command_times[order] / NS_PER_S, grid + 0.5 * sample_time,

@@ -32,6 +32,8 @@ from pm_muscle_sim.model import plant, units
 from pm_muscle_sim.model.checks import check_number
 
 EXIT_USAGE = 2
+MAX_DELAY_SAMPLES = 10 ** 6
+"""The largest --delay the parser takes; the record then says whether it is long enough."""
 DESCRIPTION = ('The offline tool of pm_muscle: fit models to recorded experiments, gap tables '
                'and the nominal plant, the loop-shaping design, closed-loop experiments '
                'through the real nodes, and the whole paper reproduced into a report.')
@@ -125,9 +127,11 @@ def _add_fit(sub):
     fit.add_argument('--order', type=_number_or_auto(1, MAX_ORDER), default=1,
                      help=f'model order 1-{MAX_ORDER}, or auto: the smallest --criterion '
                           '(default 1)')
-    fit.add_argument('--delay', type=_number_or_auto(1, MAX_DELAY), default=1,
-                     help=f'input delay nk in samples, 1-{MAX_DELAY} (1: the zero-order '
-                          "hold's alone, the default), or auto: the fit of smallest loss")
+    fit.add_argument('--delay', type=_number_or_auto(1, MAX_DELAY_SAMPLES), default=1,
+                     help="input delay nk in samples (1: the zero-order hold's alone, the "
+                          'default; at most what the record allows), or auto: the fit of '
+                          f'smallest loss, searched over 1-{MAX_DELAY} and wider while its '
+                          'best is at the edge')
     fit.add_argument('--criterion', choices=CRITERIA, default='aic',
                      help='what --order auto minimizes (default aic)')
     fit.add_argument('--merge', action='store_true',
@@ -153,6 +157,9 @@ def _add_fit(sub):
                           'm); default: muscle_state or muscle_length under any namespace')
     fit.add_argument('--joint', metavar='NAME',
                      help='the JointState joint to read (default pm_muscle, or the only one)')
+    fit.add_argument('--source', metavar='NAME',
+                     help='the source to read when the measurement topic carries several: '
+                          'its header frame_id, or one of its joints')
     fit.add_argument('--time', choices=('header', 'receive'), default='header',
                      help='time the measurements by their header stamps (default) or by '
                           'when the bag received them')
@@ -203,10 +210,18 @@ def _add_reproduce(sub):
     reproduce.set_defaults(run=_run_reproduce)
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line: the reason, and where --help is."""
+
+    def error(self, message):
+        """Print ``message`` and the way to the options on one line; exit with status 2."""
+        self.exit(EXIT_USAGE, f'{self.prog}: {message} (see {self.prog} --help)\n')
+
+
 def build_parser():
     """Return the argument parser of ``pm-muscle``."""
-    parser = argparse.ArgumentParser(prog='pm-muscle', description=DESCRIPTION)
-    sub = parser.add_subparsers(dest='command', required=True)
+    parser = _OneLineParser(prog='pm-muscle', description=DESCRIPTION)
+    sub = parser.add_subparsers(dest='command', required=True, parser_class=_OneLineParser)
     _add_step(sub)
     _add_gap(sub)
     _add_design(sub)
@@ -236,11 +251,12 @@ def _run_fit(args):
         _check_output_folder(args.plot)
     if args.merge and len(args.bags) < 2:
         raise UsageError('--merge fits several bags together: give two or more')
+    _check_distinct_bags(args.bags)
     options = FitOptions(args.structure, args.order, args.delay, args.criterion, _weight(args))
     fitted = fit_bags(args.bags, options, args.sample_time, args.load_kg, args.supply_bar,
                       merge=args.merge, command_topic=args.command_topic,
                       measurement_topic=args.measurement_topic, joint=args.joint,
-                      time=args.time)
+                      time=args.time, source=args.source)
     print(f'{"bag":<28}{"load":>6}{"supply":>8}{"fit %":>8}   model [cm/V]')
     for item in fitted:
         print(_fit_row(item))
@@ -267,6 +283,18 @@ def _run_fit(args):
                          f'pm-muscle fit of {sources}')
         print(f'wrote {args.output}')
     return 0
+
+
+def _check_distinct_bags(bags):
+    """Refuse a bag given twice, by another name or through a link: it is one record."""
+    import os
+    seen = {}
+    for bag in bags:
+        real = os.path.realpath(bag)
+        if real in seen:
+            raise UsageError(f'{bag} and {seen[real]} are the same bag ({real}): give each '
+                             'record once')
+        seen[real] = bag
 
 
 def _write_fit_figures(fitted, folder):

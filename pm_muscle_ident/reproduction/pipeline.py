@@ -117,7 +117,8 @@ def fit_bags(paths, options=FitOptions(), sample_time=0.01, load_kg=None, supply
     """Fit a model to each bag as ``options`` say; return a :class:`FittedBag` per bag.
 
     ``load_kg`` and ``supply_bar`` give the condition of bags that record none (or override
-    it); ``selection`` (``command_topic``, ``measurement_topic``, ``joint``, ``time``) goes to
+    it); ``selection`` (``command_topic``, ``measurement_topic``, ``joint``, ``time``,
+    ``source``) goes to
     :func:`~pm_muscle_ident.files.records.identification_data`; ``pool`` (a
     ``multiprocessing`` pool) reads and fits the bags in parallel.  With ``merge``, the bags
     are records of one condition fitted together: one FittedBag, named after the first.

@@ -65,6 +65,20 @@ def joint_state_layout(data, names=True):
     return order, start, count, tuple(joints)
 
 
+def header_frame_id(data):
+    """Return the frame id of a serialized message that starts with a std_msgs/Header.
+
+    None for bytes other than plain CDR; raises ValueError if the string does not fit.
+    """
+    order = cdr_byte_order(data)
+    if order is None:
+        return None
+    try:
+        return bytes(_skip_string(data, 12, _LENGTH[order])[1]).decode('utf-8', 'replace')
+    except struct.error as error:
+        raise ValueError(f'not a serialized message with a header: {error}') from None
+
+
 def float64(data):
     """Return the value of a serialized std_msgs/Float64, None for bytes other than plain CDR.
 
