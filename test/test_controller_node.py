@@ -663,9 +663,37 @@ def test_unstamped_measurements_are_timed_by_their_arrival(ros):
             return type('Now', (), {'nanoseconds': Clock.ns})()
     node = in_process_controller(ros, **INTEGRATOR)
     node.get_clock = Clock
-    for arrival in (0, 4, 10, 11, 20, 40):          # ms: 4 and 11 fall in periods that ran
+    for arrival in (1000, 1004, 1010, 1011, 1020, 1040):    # ms: 4 and 11 in periods that ran
         Clock.ns = arrival * 1_000_000
         node._on_state(joint_state(0, 0.0))
     assert node._counts['unstamped_measurements'] == 6
     assert node._counts['ticks'] == 4 and node._counts['dropped_measurements'] == 2
-    assert node._counts['skipped_periods'] == 1      # nothing arrived at 30 ms
+    assert node._counts['skipped_periods'] == 1      # nothing arrived at 1030 ms
+    # A stamp of 0 while the clock is in its first period (a simulation's start) is a stamp.
+    fresh = in_process_controller(ros, **INTEGRATOR)
+    fresh.get_clock = Clock
+    Clock.ns = 0
+    fresh._on_state(joint_state(0, 0.0))
+    Clock.ns = 3_000_000                  # the next measurement, stamped 10 ms, comes early
+    fresh._on_state(joint_state(10_000_000, 0.0))
+    assert fresh._counts['unstamped_measurements'] == 0 and fresh._counts['ticks'] == 2
+
+
+def test_shuffled_stamps_in_a_burst_are_late_and_never_restart_the_reference(ros):
+    # Four periods at a time come out of order: each period runs the law once, the stragglers
+    # are counted late, and nothing is a jump back in time.
+    from helpers import joint_state
+    node = in_process_controller(ros, **INTEGRATOR)
+    stamps = np.arange(400) * 10_000_000 + 5_000_000_000
+    rng = np.random.default_rng(2)
+    for start in range(0, 400, 4):
+        rng.shuffle(stamps[start:start + 4])
+    for stamp in stamps:
+        node._on_state(joint_state(int(stamp), 0.0))
+    ticks, late = node._counts['ticks'], node._counts['late_measurements']
+    assert node._counts['time_jumps'] == 0 and ticks + late == 400 and late > 100
+    assert node._counts['dropped_measurements'] == 0
+    # Never more than 4 s of integration in 4 s of stamps (each restart made it 1.65 s a
+    # second); a skip as long as the watchdog's restarts the law from its output, so less.
+    assert integrated(node, ticks) * (1 - 1e-9) <= node._output
+    assert node._output <= integrated(node, 400) * (1 + 1e-9)

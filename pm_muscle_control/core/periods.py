@@ -8,12 +8,14 @@ stamp, each stamp in the period nearest to it, so that a jitter under a quarter 
 (against a first stamp that may have jittered as much) moves no stamp into a neighbour's
 period, and admits the first measurement of each period:
 
-* a measurement in a period that has already run is **dropped** (and counted);
+* a measurement in the period that ran last is **dropped** (and counted);
+* a measurement of a period before it is **late** (shuffled stamps within a burst): dropped
+  too, and counted apart, so that the law never runs twice over the same time;
 * a measurement after periods that had none reports how many were **skipped**, so that the
   caller holds the law's input over them as the watchdog does;
-* a stamp more than a period before the last one is a **jump back** in time (a simulator's
-  ``/clock`` restarting at 0): the numbering restarts there and the caller restarts its
-  reference.
+* a stamp further back than the watchdog's span (``jump_periods`` periods) before the last
+  one is a **jump back** in time (a simulator's ``/clock`` restarting at 0): the numbering
+  restarts there and the caller restarts its reference.
 """
 
 import dataclasses
@@ -25,22 +27,32 @@ class Admission:
 
     ``run``: whether it runs the law (the first of its period); ``skipped``: periods without
     a measurement just before it; ``jumped_back_ns``: how far the stamps went back (0 if
-    they did not; the numbering then restarted at this measurement).
+    they did not; the numbering then restarted at this measurement); ``late``: a stamp of
+    a period before the last one run, dropped.
     """
 
     run: bool
     skipped: int = 0
     jumped_back_ns: int = 0
+    late: bool = False
 
 
 class StampedPeriods:
     """Number the control periods of stamped measurements; admit one measurement a period."""
 
-    def __init__(self, period_ns):
-        """Use periods of ``period_ns`` (positive integer nanoseconds)."""
+    def __init__(self, period_ns, jump_periods):
+        """Use periods of ``period_ns`` (positive integer nanoseconds).
+
+        A stamp more than ``jump_periods`` periods (a positive integer: the watchdog's) before
+        the last one restarts the numbering; a nearer one is late.
+        """
         if not (isinstance(period_ns, int) and period_ns > 0):
             raise ValueError(f'the period must be a positive number of ns, got {period_ns!r}')
+        if not (isinstance(jump_periods, int) and jump_periods > 0):
+            raise ValueError('a jump back must be a positive number of periods, got '
+                             f'{jump_periods!r}')
         self.period_ns = period_ns
+        self.jump_ns = jump_periods * period_ns
         self.restart()
 
     def restart(self):
@@ -50,7 +62,7 @@ class StampedPeriods:
     def admit(self, stamp_ns):
         """Return the :class:`Admission` of a measurement stamped ``stamp_ns`` (integer ns)."""
         jumped = 0
-        if self._last_stamp is not None and stamp_ns < self._last_stamp - self.period_ns:
+        if self._last_stamp is not None and stamp_ns < self._last_stamp - self.jump_ns:
             jumped = self._last_stamp - stamp_ns
             self.restart()
         if self._origin is None:
@@ -58,7 +70,7 @@ class StampedPeriods:
             return Admission(True, 0, jumped)
         period = (stamp_ns - self._origin + self.period_ns // 2) // self.period_ns
         if period <= self._last_period:
-            return Admission(False)
+            return Admission(False, late=period < self._last_period)
         skipped = period - self._last_period - 1
         self._last_period, self._last_stamp = period, stamp_ns
         return Admission(True, skipped)

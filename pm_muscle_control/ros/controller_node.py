@@ -92,9 +92,11 @@ class ControllerNode(LifecycleNode):
         self._output = 0.0
         self._reference = math.nan
         # Triggered by measurements, the law still runs once per period of their stamps.
-        self._periods = StampedPeriods(self._period_ns)
+        # Stamps back by less than the watchdog's span are late, not a restart.
+        self._periods = StampedPeriods(self._period_ns, self._watchdog.periods)
         self._counts = {'ticks': 0, 'invalid_measurements': 0, 'invalid_references': 0,
-                        'dropped_measurements': 0, 'skipped_periods': 0, 'time_jumps': 0,
+                        'dropped_measurements': 0, 'late_measurements': 0,
+                        'skipped_periods': 0, 'time_jumps': 0,
                         'unstamped_measurements': 0,
                         diagnostics.WATCHDOG_TRIPS: 0, 'saturated_ticks': 0, 'law_faults': 0}
         self._compute_times = []
@@ -270,9 +272,12 @@ class ControllerNode(LifecycleNode):
         held = self._measurement
         self._measurement = reading.position[0]
         stamp_ns = reading.sec * NS_PER_S + reading.nanosec
-        if not stamp_ns and self._measurement_triggered:
+        if not stamp_ns and self._measurement_triggered and \
+                self.get_clock().now().nanoseconds > self._period_ns:
             # An unstamped measurement (a DAQ that leaves the header empty) cannot time a
-            # period: it is timed on arrival.  (A timer's periods are the node clock's.)
+            # period: it is timed on arrival.  (A timer's periods are the node clock's; a
+            # stamp of 0 while the clock is in its first period, a simulation's start, is
+            # a stamp.)
             stamp_ns = self.get_clock().now().nanoseconds
             if not self._counts['unstamped_measurements']:
                 self.get_logger().warning('muscle_state has no header stamp: its periods are '
@@ -294,7 +299,7 @@ class ControllerNode(LifecycleNode):
         if admission.jumped_back_ns:
             self._time_jumped_back(admission.jumped_back_ns)
         if not admission.run:
-            self._counts['dropped_measurements'] += 1
+            self._counts['late_measurements' if admission.late else 'dropped_measurements'] += 1
             return
         self._watchdog.feed()
         if admission.skipped:
