@@ -103,18 +103,74 @@ def test_never_overwrites_a_bag(ros, tmp_path):
 
 
 def test_two_recorders_on_one_bag_path_one_records_the_other_exits_2(ros, tmp_path):
-    # Both pass the start-up check (neither has begun); the one that reaches the path second
-    # finds the other's recording there and stops with that reason, not a traceback.
+    # The path is claimed before anything is commanded: the recorder that comes second stops
+    # at once, and the first one's lockstep record has no gap and no missing pressure.
+    from rclpy.node import Node
+    from std_msgs.msg import Float64
+    ros.start('simulator', SIM)
     bag = tmp_path / 'contested'
     first = ros.start('ident_recorder', recorder_parameters(bag), name='first')
+    ros.spin_until(lambda: partial_path(bag).is_dir(), message='the first claim')
+    commands = []
+    listener = ros.node(Node, 'listener')
+    listener.create_subscription(Float64, 'valve_voltage', commands.append, 100)
+    ros.spin_until(lambda: listener.count_publishers('valve_voltage') >= 1,
+                   message='the first recorder')
+    publishers = listener.count_publishers('valve_voltage')
     second = ros.start('ident_recorder', recorder_parameters(bag), name='second')
-    ros.spin_for(2.0)                      # both up and waiting for the first measurement
+    assert second.wait(timeout=60) == 2
+    assert listener.count_publishers('valve_voltage') <= publishers
+    assert first.wait(timeout=120) == 0, first.log_path.read_text()
+    logs = first.log_path.read_text() + second.log_path.read_text()
+    assert 'a bag is never overwritten' in second.log_path.read_text()
+    assert 'Traceback' not in logs and 'FATAL' not in logs
+    data = identification_data(bag)
+    assert data.u.size == 600 and data.timing.bridged == data.timing.duplicates == 0
+    _, topics = read_bag(bag)
+    assert len(topics['muscle_pressure']) == len(topics['muscle_state']) == 600
+
+
+def test_two_recorders_started_together_leave_one_bag_and_one_exit_2(ros, tmp_path):
+    bag = tmp_path / 'together'
+    first = ros.start('ident_recorder', recorder_parameters(bag), name='first')
+    second = ros.start('ident_recorder', recorder_parameters(bag), name='second')
+    ros.spin_for(2.0)
     ros.start('simulator', {'publish_clock': True})
     statuses = sorted((first.wait(timeout=120), second.wait(timeout=120)))
     logs = first.log_path.read_text() + second.log_path.read_text()
     assert statuses == [0, 2], logs
     assert 'a bag is never overwritten' in logs and 'Traceback' not in logs
     assert len(read_bag(bag)[1]['muscle_state']) == 600
+
+
+@pytest.mark.parametrize('where', ['under_a_file', 'read_only'])
+def test_an_output_that_cannot_be_written_is_one_line_exit_2(ros, tmp_path, where):
+    import os
+    if where == 'under_a_file':
+        (tmp_path / 'file').write_text('')
+        output = tmp_path / 'file' / 'bag'
+    else:
+        (tmp_path / 'ro').mkdir()
+        os.chmod(tmp_path / 'ro', 0o555)
+        output = tmp_path / 'ro' / 'bag'
+        if os.access(tmp_path / 'ro', os.W_OK):          # root writes anyway: a bind mount
+            made = subprocess.run(['mount', '--bind', '-o', 'ro', str(tmp_path / 'ro'),
+                                   str(tmp_path / 'ro')], capture_output=True, text=True)
+            if made.returncode:
+                pytest.skip(f'no read-only file system here: {made.stderr.strip()}')
+            made = subprocess.run(['mount', '-o', 'remount,bind,ro', str(tmp_path / 'ro')],
+                                  capture_output=True, text=True)
+    try:
+        recorder = ros.start('ident_recorder', recorder_parameters(output))
+        assert recorder.wait(timeout=60) == 2
+        text = recorder.log_path.read_text()
+        assert f'cannot write {output}' in text, text
+        assert 'Traceback' not in text and 'FATAL' not in text
+        assert len(text.strip().splitlines()) == 1, text
+    finally:
+        if where == 'read_only':
+            subprocess.run(['umount', '-l', str(tmp_path / 'ro')], capture_output=True)
+            os.chmod(tmp_path / 'ro', 0o755)
 
 
 def test_a_seed_the_records_register_cannot_take_is_one_line(ros, tmp_path):

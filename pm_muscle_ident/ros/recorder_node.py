@@ -98,6 +98,9 @@ class RecorderNode(Node):
             raise ConfigurationError(str(error)) from error
         self._config = values
         self._conditions, self._bags = self._plan(values)
+        # The first bag's path is claimed before anything is commanded: a second recorder
+        # with the same output stops here, without a single valve command.
+        self._claimed = self._claim(0, ConfigurationError) if self._conditions else None
         self._command_pub = self.create_publisher(Float64, topics.VALVE_VOLTAGE,
                                                   topics.COMMAND_QOS)
         # The bag takes serialized messages: recorded as they come, as ros2 bag record does,
@@ -173,6 +176,10 @@ class RecorderNode(Node):
             return
         self._state = 'configuring'
         self._count = 0
+        if self._claimed is None:
+            self._claimed = self._claim(self._index)
+            if self._claimed is None:
+                return
         load, supply = self._conditions[self._index]
         if not self._config['set_simulator']:
             self._start_settling()
@@ -225,18 +232,35 @@ class RecorderNode(Node):
         if self._count >= self._experiment.settle_samples:
             self._start_recording()
 
+    def _claim(self, index, error=None):
+        """Return the writer of bag ``index``, its path claimed (atomically); None on failure.
+
+        A path another recorder claimed meanwhile, or one that cannot be written (under a
+        file, on a read-only disk), fails the node with status 2, or raises ``error``.
+        """
+        condition = self._experiment.condition(*self._conditions[index])
+        bag = self._bags[index]
+        try:
+            bag.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as failure:          # a file in the way, a read-only disk
+            reason = f'cannot write {bag}: {failure.strerror or failure}'
+        else:
+            try:
+                return JournalBagWriter(bag, condition, storage=self._config['storage'],
+                                        namespace=self.get_namespace())
+            except FileExistsError as failure:     # another recorder took the path meanwhile
+                reason = str(failure)
+            except OSError as failure:
+                reason = f'cannot write {bag}: {failure.strerror or failure}'
+        if error is not None:
+            raise error(reason)
+        self._fail(reason, EXIT_CONFIGURATION)
+        return None
+
     def _start_recording(self):
         self._close_bag()
-        condition = self._experiment.condition(*self._conditions[self._index])
-        bag = self._bags[self._index]
-        bag.parent.mkdir(parents=True, exist_ok=True)
-        try:
-            writer = JournalBagWriter(bag, condition, storage=self._config['storage'],
-                                      namespace=self.get_namespace())
-        except FileExistsError as error:     # another recorder took the path meanwhile
-            self._fail(str(error), EXIT_CONFIGURATION)
-            return
-        self._record = _Record(writer)
+        self._record = _Record(self._claimed)
+        self._claimed = None
         self._state = 'recording'
         self._count = 0
 
@@ -340,8 +364,14 @@ class RecorderNode(Node):
             return None
 
     def destroy_node(self):
-        """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy."""
+        """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy.
+
+        A bag claimed but not yet recorded is given up: its path is free again.
+        """
         self._close_bag()
+        if self._claimed is not None:
+            self._claimed.abort()
+            self._claimed = None
         return super().destroy_node()
 
 
