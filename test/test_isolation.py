@@ -53,6 +53,42 @@ def test_a_claimed_domain_is_exclusive_until_released(tmp_path, monkeypatch):
     second.release()
 
 
+def test_a_link_planted_among_the_lock_files_changes_nothing_it_points_at(tmp_path,
+                                                                         monkeypatch):
+    # Another local user's link in the shared folder: its domain is skipped, and the file
+    # it points at is neither truncated nor written.
+    folder = tmp_path / 'locks'
+    monkeypatch.setattr(isolation, 'LOCK_DIRECTORY', str(folder))
+    monkeypatch.setattr(isolation, 'DOMAIN_IDS', range(150, 152))
+    folder.mkdir()
+    victim = tmp_path / 'their_notes.txt'
+    victim.write_text('keep me')
+    (folder / '150.lock').symlink_to(victim)
+    claim = isolation.claim_domain_id()
+    assert claim.domain_id == 151
+    with pytest.raises(RuntimeError, match='no free ROS domain ID'):
+        isolation.claim_domain_id()
+    assert victim.read_text() == 'keep me'
+    claim.release()
+    # A link in place of the folder itself is refused, not followed.
+    (tmp_path / 'elsewhere').mkdir()
+    link = tmp_path / 'linked'
+    link.symlink_to(tmp_path / 'elsewhere')
+    monkeypatch.setattr(isolation, 'LOCK_DIRECTORY', str(link))
+    with pytest.raises(RuntimeError, match='not a folder for domain locks'):
+        isolation.claim_domain_id()
+    assert not list((tmp_path / 'elsewhere').iterdir())
+
+
+def test_the_lock_folder_is_made_sticky_and_writable_by_every_user(tmp_path, monkeypatch):
+    folder = tmp_path / 'new'
+    monkeypatch.setattr(isolation, 'LOCK_DIRECTORY', str(folder))
+    with isolation.claim_domain_id():
+        assert folder.stat().st_mode & 0o7777 == 0o1777
+        (lock,) = folder.iterdir()
+        assert lock.stat().st_size == 0
+
+
 def test_a_session_restores_the_environment_it_isolated(monkeypatch):
     from pm_muscle_ident.runtime.session import RosSession
     monkeypatch.setenv('ROS_DOMAIN_ID', '7')

@@ -11,6 +11,7 @@ their own, the processes also get ``fastdds_discovery.xml``, which only makes di
 import fcntl
 import os
 import random
+import stat
 import tempfile
 
 LOCK_DIRECTORY = os.path.join(tempfile.gettempdir(), 'pm_muscle-ros-domains')
@@ -78,19 +79,60 @@ def side_by_side(requested):
 
 
 def claim_domain_id(seed=None, skip=()):
-    """Claim a free domain ID from :data:`DOMAIN_IDS` (less ``skip``); RuntimeError if none is."""
-    os.makedirs(LOCK_DIRECTORY, exist_ok=True)
-    candidates = [d for d in DOMAIN_IDS if d not in set(skip)]
-    random.Random(seed).shuffle(candidates)
-    for domain_id in candidates:
-        lock_file = open(os.path.join(LOCK_DIRECTORY, f'{domain_id}.lock'), 'w')
-        try:
-            fcntl.flock(lock_file, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            lock_file.close()
-            continue
-        return DomainClaim(domain_id, lock_file)
+    """Claim a free domain ID from :data:`DOMAIN_IDS` (less ``skip``); RuntimeError if none is.
+
+    The lock files are shared by every user of the machine (domains are), in a folder of
+    mode 1777 like /tmp's; they are opened read-only, never following a link and never
+    written, so a link planted there by another user changes nothing of theirs: its domain
+    is taken as claimed.
+    """
+    folder = _lock_folder()
+    try:
+        candidates = [d for d in DOMAIN_IDS if d not in set(skip)]
+        random.Random(seed).shuffle(candidates)
+        for domain_id in candidates:
+            try:
+                descriptor = os.open(f'{domain_id}.lock', _LOCK_FLAGS, 0o644, dir_fd=folder)
+            except OSError:             # a link, or a file this user may not read
+                continue
+            lock_file = os.fdopen(descriptor, 'rb')
+            try:
+                fcntl.flock(lock_file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                lock_file.close()
+                continue
+            return DomainClaim(domain_id, lock_file)
+    finally:
+        os.close(folder)
     raise RuntimeError(f'no free ROS domain ID in {DOMAIN_IDS.start}-{DOMAIN_IDS.stop - 1}')
+
+
+_LOCK_FLAGS = os.O_RDONLY | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC
+
+
+def _lock_folder():
+    """Return a descriptor of :data:`LOCK_DIRECTORY`, made if missing; refuse a link to it.
+
+    It must be a directory of this user's or root's, or one with the sticky bit (which keeps
+    other users from replacing the files in it).
+    """
+    try:
+        os.mkdir(LOCK_DIRECTORY, 0o700)
+        os.chmod(LOCK_DIRECTORY, 0o1777)
+    except FileExistsError:
+        pass
+    try:
+        folder = os.open(LOCK_DIRECTORY, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW |
+                         os.O_CLOEXEC)
+    except OSError as error:
+        raise RuntimeError(f'{LOCK_DIRECTORY}: not a folder for domain locks ({error.strerror}'
+                           '): remove it') from None
+    info = os.fstat(folder)
+    if info.st_uid not in (os.getuid(), 0) and not info.st_mode & stat.S_ISVTX:
+        os.close(folder)
+        raise RuntimeError(f'{LOCK_DIRECTORY} belongs to another user and is not sticky: '
+                           'remove it')
+    return folder
 
 
 def isolated_environment(domain_id, base=None):
