@@ -146,3 +146,33 @@ def test_the_table_1_models_file_is_the_paper_s_table_1():
     table = {(m.load_kg, m.supply_pressure_bar): (m.system.num[0][0][-1],
                                                   m.system.den[0][0][-1]) for m in models}
     assert table == paper.TABLE_1
+
+
+def test_design_exits_1_when_a_fits_region_reaches_outside_the_ball(tmp_path):
+    # The same plant twice, its discrete gain known to 1e-6 and to 4e-4: every estimate is
+    # inside the ball, the second's 99 % region is not.
+    import math
+
+    from pm_muscle_ident.files.models_file import Model, save_models_file
+
+    def model(name, gain_variance, b=0.1439, a=0.326, ts=0.01):
+        pole = -math.exp(-a * ts)
+        estimate = {'sample_time_s': ts, 'denominator': (pole,),
+                    'numerator': (b / a * (1.0 + pole),),
+                    'covariance': ((1e-12, 0.0), (0.0, gain_variance))}
+        return Model(name, 4.0, 5.0, control.tf([b], [1.0, a]), estimate=estimate)
+    path = tmp_path / 'm.yaml'
+    save_models_file(path, [model('sure', 1e-12), model('unsure', 1.6e-7)], 'cm', 'a test')
+    result = pm_muscle('design', path, '--nominal', 'sure', '--output', tmp_path / 'k.yaml')
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "not robust to the data: a plant of a fit's 99 % region is outside the ball" in \
+        result.stdout
+    rows = [line.split() for line in result.stdout.splitlines()
+            if line.startswith(('sure ', 'unsure '))]
+    assert [row[3] for row in rows[:2]] == ['yes', 'yes']     # the estimates: inside
+    assert [row[2] for row in rows[2:]] == ['yes', 'NO']      # their regions
+    assert (tmp_path / 'k.yaml').exists()
+    save_models_file(tmp_path / 'sure.yaml', [model('sure', 1e-12), model('also', 1e-12)],
+                     'cm', 'a test')
+    sure = pm_muscle('design', tmp_path / 'sure.yaml', '--output', tmp_path / 'k2.yaml')
+    assert sure.returncode == 0 and 'not robust' not in sure.stdout, sure.stdout

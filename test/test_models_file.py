@@ -81,7 +81,7 @@ def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
     (', delay_s: -0.01', 'delay_s must be a number in'),
     (', delay_s: 11', 'delay_s must be a number in'),
     (', delay_samples: 0', 'delay_samples'),
-    (', delay_s: 0.03, sample_time_s: 0.01', 'delay_s is the transport delay of a continuous'),
+    (', delay_s: 0.03, sample_time_s: 0.01', "the key 'sample_time_s' is given twice"),
     (', delay_samples: 2.5', 'delay_samples'),
     (', residuals: {whiteness_passed: true}', 'residuals must be a mapping of'),
     (', residuals: {whiteness_passed: yes-ish, cross_correlation_passed: true, whiteness_p: 0.4,'
@@ -98,18 +98,56 @@ def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9, 0.1], numerator: [0.1], '
      'covariance: [[1, 0], [0, 1]]}', 'estimate.denominator must have 1 coefficients'),
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
-     '[[1, 0.5], [0, 1]]}', 'covariance must be a symmetric positive semidefinite 2 x 2'),
+     '[[1, 0.5], [0, 1]]}', 'covariance must be a symmetric positive definite 2 x 2'),
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
-     '[[1, 2], [2, 1]]}', 'covariance must be a symmetric positive semidefinite'),
+     '[[1, 2], [2, 1]]}', 'covariance must be a symmetric positive definite'),
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
-     '[[1, 0, 0], [0, 1, 0]]}', 'covariance must be a symmetric positive semidefinite'),
+     '[[1, 0, 0], [0, 1, 0]]}', 'covariance must be a symmetric positive definite'),
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
-     '[[1, x], [0, 1]]}', 'covariance must be a symmetric positive semidefinite'),
+     '[[1, x], [0, 1]]}', 'covariance must be a symmetric positive definite'),
+    # A semidefinite covariance: its region cannot be sampled through a Cholesky factor.
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.99660576], numerator: [0.0014975], '
+     'covariance: [[1, 1], [1, 1]]}', 'estimate.covariance must be a symmetric positive '
+                                      'definite'),
+    # Estimates that are not the model 0.15/(s + 0.34), or not a model at all.
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
+     '[[1, 0], [0, 1]]}', 'estimate.denominator: the estimate is not this model: its poles '
+                          '[-10.5361], the model has [-0.34]'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-0.99660576], numerator: [0.003], '
+     'covariance: [[1, 0], [0, 1]]}', 'estimate.numerator: the estimate is not this model: '
+                                      'its static gain 0.88385, the model has 0.441176'),
+    (', estimate: {sample_time_s: 0.01, denominator: [-1.01], numerator: [0.1], covariance: '
+     '[[1, 0], [0, 1]]}', 'estimate.denominator: the estimate is unstable (a pole at z = 1.01'),
+    (', estimate: {sample_time_s: 0.01, denominator: [0.5], numerator: [0.1], covariance: '
+     '[[1, 0], [0, 1]]}', 'estimate.denominator: the estimate has a pole at z = -0.5, on the '
+                          'negative real axis'),
 ])
 def test_a_bad_identification_entry_is_refused_naming_it(tmp_path, extra, message):
     path = tmp_path / 'bad.yaml'
     path.write_text(HEADER + ENTRY + extra + '}\n')
-    with pytest.raises(ModelsFileError, match=message.replace('(', r'\(').replace('[', r'\[')):
+    with pytest.raises(ModelsFileError) as raised:
+        load_models_file(path)
+    prefix = f'{path}: not valid YAML' if 'given twice' in message else f"{path}: model 'A': "
+    assert str(raised.value).startswith(prefix) and message in str(raised.value)
+
+
+def test_a_delay_of_a_discrete_model_is_refused():
+    from pm_muscle_ident.files.models_file import _identification
+    with pytest.raises(ModelsFileError, match='delay_s is the transport delay of a continuous'):
+        _identification({'delay_s': 0.03}, 'where', 1, 2, 0.01)
+
+
+def test_an_estimate_of_the_model_is_accepted_and_a_key_given_twice_is_not(tmp_path):
+    path = tmp_path / 'm.yaml'
+    path.write_text(HEADER + ENTRY + ', estimate: {sample_time_s: 0.01, denominator: '
+                    '[-0.99660576], numerator: [0.0014975], covariance: [[1e-9, 0], '
+                    '[0, 1e-14]]}}\n')
+    (model,), _, _ = load_models_file(path)
+    assert model.estimate['numerator'] == (0.0014975,)
+    path.write_text(HEADER + ENTRY + ', load_kg: 8}\n')
+    with pytest.raises(ModelsFileError, match=r"not valid YAML: line 5, column 112: the key "
+                                              r"'load_kg' is given twice \(first at line 5, "
+                                              r"column 15\)"):
         load_models_file(path)
 
 

@@ -10,7 +10,26 @@ import yaml
 
 
 class _Loader(yaml.SafeLoader):
-    """YAML 1.1 as PyYAML reads it, but with YAML 1.2's numbers: ``1691e-4`` is a number."""
+    """YAML 1.1 as PyYAML reads it, but with YAML 1.2's numbers: ``1691e-4`` is a number.
+
+    A key given twice in one mapping is an error (PyYAML would keep the last silently).
+    """
+
+    def construct_mapping(self, node, deep=False):
+        """Return the mapping of ``node``; refuse a key that it holds twice."""
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    first = seen.setdefault(key, key_node.start_mark)
+                except TypeError:       # an unhashable key: the constructor says so
+                    continue
+                if first is not key_node.start_mark:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f'the key {key!r} is given twice (first at line '
+                        f'{first.line + 1}, column {first.column + 1})', key_node.start_mark)
+        return super().construct_mapping(node, deep)
 
 
 _Loader.add_implicit_resolver(
@@ -47,10 +66,20 @@ def read_yaml_mapping(path, error):
     except OSError as exc:
         raise error(f'{path}: cannot read: {exc.strerror}') from exc
     except yaml.YAMLError as exc:
-        raise error(f'{path}: not valid YAML: {exc}') from exc
+        raise error(f'{path}: not valid YAML: {_one_line(exc)}') from exc
     if not isinstance(document, dict):
         raise error(f'{path}: expected a mapping of fields')
     return document
+
+
+def _one_line(exc):
+    """Return a YAML error as one line: what is wrong, and where."""
+    problem = getattr(exc, 'problem', None)
+    mark = getattr(exc, 'problem_mark', None)
+    if problem is None:
+        return ' '.join(str(exc).split())
+    where = f'line {mark.line + 1}, column {mark.column + 1}: ' if mark is not None else ''
+    return where + ' '.join(str(problem).split())
 
 
 def file_name_part(value, where, error):

@@ -133,6 +133,7 @@ def load_models_file(path):
         if entry['name'] in names:
             raise ModelsFileError(f'{where}: duplicate name {entry["name"]!r}')
         names.add(entry['name'])
+        where = f'{path}: model {entry["name"]!r}'
         numerator = read_coefficients(entry, 'numerator', where, ModelsFileError,
                                       MAX_COEFFICIENT)
         denominator = read_coefficients(entry, 'denominator', where, ModelsFileError,
@@ -143,6 +144,10 @@ def load_models_file(path):
         if not any(numerator):
             raise ModelsFileError(f'{where}: the numerator is zero: the model has no gain')
         dt = _number(entry, 'sample_time_s', where, low=0.0)
+        identification = _identification(entry, where, len(numerator), len(denominator), dt)
+        if 'estimate' in identification:
+            _check_estimate_is_the_model(identification['estimate'], numerator, denominator,
+                                         dt, where)
         models.append(Model(
             name=entry['name'], load_kg=_number(entry, 'load_kg', where, low=LOAD_RANGE_KG[0],
                                                 high=LOAD_RANGE_KG[1]),
@@ -150,7 +155,7 @@ def load_models_file(path):
                                         low=SUPPLY_RANGE_BAR[0], high=SUPPLY_RANGE_BAR[1]),
             system=control.tf(numerator, denominator, dt or 0),
             fit_percent=_number(entry, 'fit_percent', where, required=False),
-            **_identification(entry, where, len(numerator), len(denominator), dt)))
+            **identification))
     return models, document['output_unit'], document
 
 
@@ -216,11 +221,72 @@ def _estimate(value, where, order):
     if (covariance is None or covariance.shape != (size, size)
             or not np.all(np.isfinite(covariance))
             or not np.allclose(covariance, covariance.T, rtol=1e-6, atol=0.0)
-            or np.min(np.linalg.eigvalsh(covariance)) < -1e-9 * np.max(np.abs(covariance))):
-        raise ModelsFileError(f'{here}.covariance must be a symmetric positive semidefinite '
-                              f'{size} x {size} matrix of numbers')
+            or not _positive_definite(covariance)):
+        raise ModelsFileError(f'{here}.covariance must be a symmetric positive definite '
+                              f'{size} x {size} matrix of numbers (a fit’s covariance, whose '
+                              'Cholesky factor samples its 99 % region)')
     found['covariance'] = tuple(tuple(float(v) for v in row) for row in covariance)
     return found
+
+
+ESTIMATE_TOLERANCE = 1e-3
+"""How closely a model's poles and static gain must be its estimate's (relative): a models
+file written by ``fit`` holds them to round-off, one rounded by hand to four digits within
+this, and an estimate of another model does not."""
+
+
+def _check_estimate_is_the_model(estimate, numerator, denominator, sample_time, where):
+    """Refuse an ``estimate`` that is unstable, has no continuous equivalent, or is not the model.
+
+    Its discrete poles z must lie inside the unit circle and off the negative real axis, and
+    be the model's (at s = ln z / T for a continuous model), with the model's static gain.
+    """
+    here = f'{where}: estimate.denominator'
+    ts = estimate['sample_time_s']
+    poles = np.roots([1.0, *estimate['denominator']])
+    if np.any(np.abs(poles) >= 1.0):
+        raise ModelsFileError(f'{here}: the estimate is unstable (a pole at z = '
+                              f'{_number_text(max(poles, key=abs))}, |z| >= 1)')
+    negative = poles[(np.abs(poles.imag) < 1e-12) & (poles.real <= 0.0)]
+    if negative.size:
+        raise ModelsFileError(f'{here}: the estimate has a pole at z = '
+                              f'{_number_text(negative[0])}, on the negative real axis: it has '
+                              'no continuous equivalent')
+    if sample_time and not math.isclose(sample_time, ts, rel_tol=ESTIMATE_TOLERANCE):
+        raise ModelsFileError(f'{where}: estimate.sample_time_s is {ts:g} s, the model has '
+                              f'{sample_time:g} s')
+    expected = poles if sample_time else np.log(poles.astype(complex)) / ts
+    model_poles = np.roots(denominator)
+    scale = max(1e-12, float(np.max(np.abs(model_poles), initial=0.0)))
+    if len(expected) != len(model_poles) or not np.allclose(
+            np.sort_complex(expected), np.sort_complex(model_poles), rtol=0.0,
+            atol=ESTIMATE_TOLERANCE * scale):
+        raise ModelsFileError(f'{here}: the estimate is not this model: its poles '
+                              f'{_roots_text(expected)}, the model has {_roots_text(model_poles)}')
+    estimate_gain = sum(estimate['numerator']) / (1.0 + sum(estimate['denominator']))
+    model_gain = (sum(numerator) / sum(denominator) if sample_time
+                  else numerator[-1] / denominator[-1])
+    if not math.isclose(estimate_gain, model_gain, rel_tol=ESTIMATE_TOLERANCE):
+        raise ModelsFileError(f'{where}: estimate.numerator: the estimate is not this model: '
+                              f'its static gain {estimate_gain:.6g}, the model has '
+                              f'{model_gain:.6g}')
+
+
+def _number_text(value):
+    value = complex(value)
+    return f'{value.real:.6g}' if abs(value.imag) < 1e-12 else f'{value:.6g}'
+
+
+def _roots_text(roots):
+    return '[' + ', '.join(_number_text(r) for r in np.sort_complex(roots)) + ']'
+
+
+def _positive_definite(matrix):
+    try:
+        np.linalg.cholesky((matrix + matrix.T) / 2.0)
+    except np.linalg.LinAlgError:
+        return False
+    return True
 
 
 def _residuals(value, where):

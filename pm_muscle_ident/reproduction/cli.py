@@ -327,7 +327,7 @@ def _fit_row(item):
 
 
 def _check_output(path):
-    """Refuse, before any work, an output file that exists or whose folder does not."""
+    """Refuse, before any work, an output file that exists or whose folder cannot take it."""
     import os
     if path is None:
         return
@@ -336,6 +336,21 @@ def _check_output(path):
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise UsageError(f'{path}: the folder {folder} does not exist')
+    _check_writable(path, folder)
+
+
+def _check_writable(path, folder):
+    """Refuse a ``folder`` that a file cannot be written in (permissions, a read-only disk).
+
+    A file is made there and removed again: what the permission bits say is not enough (root
+    passes them, a read-only disk does not show in them).
+    """
+    import tempfile
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise UsageError(f'{path}: cannot write in {folder}: {error.strerror}') from None
 
 
 def _check_output_folder(path, must_exist=False):
@@ -352,8 +367,7 @@ def _check_output_folder(path, must_exist=False):
         raise UsageError(f'{path}: {existing} is not a folder')
     if must_exist and existing != folder:
         raise UsageError(f'{path}: no such folder')
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise UsageError(f'{path}: {existing} is not writable')
+    _check_writable(path, existing)
 
 
 def _run_recover(args):
@@ -522,7 +536,10 @@ def _run_design(args):
                          f'ncfsyn on {chosen.name}, W1 = {weight_text}', feedback='positive',
                          input_unit=unit, margins=design.margins)
     print(f'\nwrote {args.output}: run it with  controller --ros-args -p law:={args.output}')
-    return 0 if design.robust else 1
+    if design.robust_to_data is False:
+        print("not robust to the data: a plant of a fit's 99 % region is outside the ball "
+              '(exit status 1)')
+    return 0 if design.robust and design.robust_to_data is not False else 1
 
 
 def _run_step(args):
@@ -536,6 +553,7 @@ def _run_step(args):
             raise UsageError(f'{args.csv} is a folder')
         if not os.path.isdir(folder):
             raise UsageError(f'{args.csv}: the folder {folder} does not exist')
+        _check_writable(args.csv, folder)
     params = plant.PlantParameters(load_kg=args.load_kg,
                                    supply_pressure=units.bar_to_pa(args.supply_bar))
     print(f'valve step 0 -> {args.voltage:g} V at t = {args.step_time:g} s, '
