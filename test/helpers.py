@@ -4,6 +4,7 @@ Bags are written with rosbags' own writer, as another tool would write them: ful
 topic names (under ``namespace``), the condition in the custom data where one is given.
 """
 
+import contextlib
 import os
 import pathlib
 import shutil
@@ -212,3 +213,35 @@ def installed_environment(prefix, claim):
     env['AMENT_PREFIX_PATH'] = os.pathsep.join(
         [str(prefix)] + [p for p in env.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p])
     return env
+
+
+@contextlib.contextmanager
+def read_only_folder(path):
+    """Make the folder ``path`` that nothing can be written in, for the ``with`` block.
+
+    Its mode bits are 555; where they do not stop this user (root), it is bind-mounted
+    read-only over itself.  Skips the test where neither can be had.
+    """
+    import pytest
+    path.mkdir()
+    path.chmod(0o555)
+    mounted = False
+    if os.access(path, os.W_OK):
+        made = subprocess.run(['mount', '--bind', str(path), str(path)], capture_output=True,
+                              text=True)
+        if made.returncode:
+            path.chmod(0o755)
+            pytest.skip(f'no read-only folder here: {made.stderr.strip()}')
+        mounted = True
+        made = subprocess.run(['mount', '-o', 'remount,bind,ro', str(path)],
+                              capture_output=True, text=True)
+        if made.returncode:
+            subprocess.run(['umount', '-l', str(path)], capture_output=True)
+            path.chmod(0o755)
+            pytest.skip(f'no read-only folder here: {made.stderr.strip()}')
+    try:
+        yield path
+    finally:
+        if mounted:
+            subprocess.run(['umount', '-l', str(path)], capture_output=True)
+        path.chmod(0o755)

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from helpers import float64, joint_state, lab_bag, PERIOD_NS, PM_MUSCLE, pm_muscle, write_bag
+from helpers import (float64, joint_state, lab_bag, PERIOD_NS, PM_MUSCLE, pm_muscle,
+                     read_only_folder, REPO, write_bag)
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.files.models_file import load_models_file
 
@@ -351,3 +352,20 @@ def test_a_rigs_own_reference_topic_makes_a_closed_loop_record(tmp_path, ros_dom
     assert done.returncode == 0, done.stderr
     assert 'OE is biased on closed-loop records' in done.stdout
     assert 'the reference as instrument (closed loop)' in done.stdout
+
+
+@pytest.mark.parametrize('command', ['fit', 'design', 'step'])
+def test_an_output_folder_that_cannot_be_written_is_refused_before_any_work(tmp_path,
+                                                                            command):
+    with read_only_folder(tmp_path / 'ro') as folder:
+        target = folder / 'out.yaml'
+        arguments = {'fit': ('fit', tmp_path / 'no_bag', '--output', target),
+                     'design': ('design', REPO / 'config' / 'paper_table1_models.yaml',
+                                '--output', target),
+                     'step': ('step', '--csv', folder / 'step.csv')}[command]
+        result = pm_muscle(*arguments)
+        assert result.returncode == 2, result.stderr
+        (line,) = result.stderr.splitlines()
+        assert f'cannot write in {folder}: Read-only file system' in line or \
+            f'cannot write in {folder}: Permission denied' in line, line
+        assert result.stdout == ''

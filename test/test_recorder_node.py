@@ -1,5 +1,6 @@
 """The ``ident_recorder`` node against the simulator in lockstep: bags, signals, a kill."""
 
+import contextlib
 import re
 import shutil
 import signal
@@ -7,7 +8,7 @@ import subprocess
 
 import pytest
 
-from helpers import pm_muscle
+from helpers import pm_muscle, read_only_folder
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name as bag_name, PrbsExperiment
 from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
@@ -145,32 +146,18 @@ def test_two_recorders_started_together_leave_one_bag_and_one_exit_2(ros, tmp_pa
 
 @pytest.mark.parametrize('where', ['under_a_file', 'read_only'])
 def test_an_output_that_cannot_be_written_is_one_line_exit_2(ros, tmp_path, where):
-    import os
-    if where == 'under_a_file':
-        (tmp_path / 'file').write_text('')
-        output = tmp_path / 'file' / 'bag'
-    else:
-        (tmp_path / 'ro').mkdir()
-        os.chmod(tmp_path / 'ro', 0o555)
-        output = tmp_path / 'ro' / 'bag'
-        if os.access(tmp_path / 'ro', os.W_OK):          # root writes anyway: a bind mount
-            made = subprocess.run(['mount', '--bind', '-o', 'ro', str(tmp_path / 'ro'),
-                                   str(tmp_path / 'ro')], capture_output=True, text=True)
-            if made.returncode:
-                pytest.skip(f'no read-only file system here: {made.stderr.strip()}')
-            made = subprocess.run(['mount', '-o', 'remount,bind,ro', str(tmp_path / 'ro')],
-                                  capture_output=True, text=True)
-    try:
+    with contextlib.ExitStack() as stack:
+        if where == 'under_a_file':
+            (tmp_path / 'file').write_text('')
+            output = tmp_path / 'file' / 'bag'
+        else:
+            output = stack.enter_context(read_only_folder(tmp_path / 'ro')) / 'bag'
         recorder = ros.start('ident_recorder', recorder_parameters(output))
         assert recorder.wait(timeout=60) == 2
         text = recorder.log_path.read_text()
         assert f'cannot write {output}' in text, text
         assert 'Traceback' not in text and 'FATAL' not in text
         assert len(text.strip().splitlines()) == 1, text
-    finally:
-        if where == 'read_only':
-            subprocess.run(['umount', '-l', str(tmp_path / 'ro')], capture_output=True)
-            os.chmod(tmp_path / 'ro', 0o755)
 
 
 def test_a_seed_the_records_register_cannot_take_is_one_line(ros, tmp_path):
