@@ -369,3 +369,21 @@ def test_an_output_folder_that_cannot_be_written_is_refused_before_any_work(tmp_
         assert f'cannot write in {folder}: Read-only file system' in line or \
             f'cannot write in {folder}: Permission denied' in line, line
         assert result.stdout == ''
+
+
+@pytest.mark.parametrize('stored', ['[4, 5]', 'load_kg: [4', '7'])
+def test_a_stored_condition_that_is_not_a_mapping_is_one_line(tmp_path, lab_record, stored):
+    import yaml
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'bag', u[:3000], y[:3000])
+    metadata = bag / 'metadata.yaml'
+    document = yaml.safe_load(metadata.read_text())
+    document['rosbag2_bagfile_information']['custom_data'] = {
+        'pm_muscle/condition': stored}
+    metadata.write_text(yaml.safe_dump(document))
+    result = pm_muscle('fit', bag)
+    assert result.returncode == 2, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert line == (f"pm-muscle fit: {bag}: its condition (pm_muscle/condition in "
+                    "metadata.yaml's custom_data) is not a mapping of load_kg and "
+                    f'supply_pressure_bar: {stored!r}')

@@ -176,3 +176,20 @@ def test_design_exits_1_when_a_fits_region_reaches_outside_the_ball(tmp_path):
                      'cm', 'a test')
     sure = pm_muscle('design', tmp_path / 'sure.yaml', '--output', tmp_path / 'k2.yaml')
     assert sure.returncode == 0 and 'not robust' not in sure.stdout, sure.stdout
+
+
+@pytest.mark.parametrize('command', ['gap', 'design'])
+def test_a_numerator_zero_to_round_off_is_one_line(tmp_path, command):
+    path = tmp_path / 'm.yaml'
+    path.write_text('format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
+                    '  - {name: A, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, '
+                    'numerator: [1e-30], denominator: [1, 0.34]}\n'
+                    '  - {name: B, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, '
+                    'numerator: [0.15], denominator: [1, 0.34]}\n')
+    result = pm_muscle(command, path, *(('--output', tmp_path / 'k.yaml')
+                                        if command == 'design' else ()))
+    assert result.returncode == 2, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert line.endswith(f"{path}: model 'A': the numerator is zero to round-off (at most "
+                         '1e-30 against a denominator coefficient of 1): not a model the '
+                         'computations can take (rescale its units)')

@@ -318,8 +318,17 @@ def bag_topics(path):
     """
     with _reader(path) as reader:
         custom = reader.storage.metadata.custom or {}
-        condition = yaml.safe_load(custom.get(CONDITION_KEY) or '{}') or {}
-        return {c.topic: c.msgtype for c in reader.connections}, condition
+        text = custom.get(CONDITION_KEY) or '{}'
+        topics = {c.topic: c.msgtype for c in reader.connections}
+    try:
+        condition = yaml.safe_load(text) or {}
+    except yaml.YAMLError:
+        condition = None
+    if not isinstance(condition, dict):
+        raise BagError(f'{path}: its condition ({CONDITION_KEY} in metadata.yaml\'s '
+                       f'custom_data) is not a mapping of load_kg and supply_pressure_bar: '
+                       f'{" ".join(str(text).split())[:80]!r}')
+    return topics, condition
 
 
 def resolve_topic(path, available, name, msgtypes, given=None, option=None):

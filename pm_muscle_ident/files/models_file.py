@@ -50,6 +50,9 @@ LOAD_RANGE_KG = (0.0, 1000.0)
 SUPPLY_RANGE_BAR = (0.0, 100.0)
 """The operating conditions a model may carry: the offline tool's ``--load-kg`` and
 ``--supply-bar`` take these, and a bag's recorded condition is held to them."""
+MIN_RELATIVE_COEFFICIENT = 1e-12
+"""The smallest numerator a model may have beside its denominator: below it the state-space
+computations of gap and design take the model for none (a LAPACK error at 1e-16)."""
 MAX_COEFFICIENT = 1e12
 """The largest magnitude of a model's coefficient: beyond it the gap computations overflow,
 and no plant in V to m, cm or mm over seconds needs it."""
@@ -143,6 +146,11 @@ def load_models_file(path):
                                   'leading denominator coefficient')
         if not any(numerator):
             raise ModelsFileError(f'{where}: the numerator is zero: the model has no gain')
+        if max(map(abs, numerator)) < MIN_RELATIVE_COEFFICIENT * max(map(abs, denominator)):
+            raise ModelsFileError(f'{where}: the numerator is zero to round-off (at most '
+                                  f'{max(map(abs, numerator)):g} against a denominator '
+                                  f'coefficient of {max(map(abs, denominator)):g}): not a '
+                                  'model the computations can take (rescale its units)')
         dt = _number(entry, 'sample_time_s', where, low=0.0)
         identification = _identification(entry, where, len(numerator), len(denominator), dt)
         if 'estimate' in identification:
