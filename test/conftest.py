@@ -38,6 +38,22 @@ def ros(ros_domain, tmp_path):
         harness.close()
 
 
+@pytest.fixture
+def small_disk(tmp_path):
+    """Mount a 256 KiB file system (tmpfs) of the test's own; skip where none can be."""
+    import subprocess
+    mount = tmp_path / 'disk'
+    mount.mkdir()
+    made = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(mount)],
+                          capture_output=True, text=True)
+    if made.returncode != 0:
+        pytest.skip(f'cannot mount a small file system here: {made.stderr.strip()}')
+    try:
+        yield mount
+    finally:
+        subprocess.run(['umount', '-l', str(mount)], capture_output=True)
+
+
 @pytest.fixture(scope='session')
 def colcon_prefix(tmp_path_factory):
     """Build the package with colcon once for the run; return the install prefix."""

@@ -57,6 +57,7 @@ runs:
     (('name: mine', 'name: .hidden'), 'cannot name a file'),
     (('name: mine', 'name: ..'), 'cannot name a file'),
     (('label: a', 'label: "///"'), 'one has no letter or digit'),
+    (('label: a', 'label: "..."'), 'one has no letter or digit'),      # not the bag pid_ppp
 ])
 def test_bad_case_files_are_refused_with_the_reason(tmp_path, change, message):
     assert load_case(str(write_case(tmp_path, GOOD))).runs[0].label == 'a'

@@ -108,3 +108,15 @@ def test_an_existing_bag_is_never_overwritten(tmp_path, ros_domain):
     (tmp_path / 'case1' / 'pid_20mm').mkdir(parents=True)
     result = cli(ros_domain, 'case1', '--law', 'pid', '--samples', 100, '--output', tmp_path)
     assert result.returncode == 2 and 'never overwritten' in result.stderr
+
+
+def test_a_disk_that_fills_under_an_experiment_removes_the_unfinished_bag(small_disk,
+                                                                           ros_domain):
+    result = cli(ros_domain, 'case1', '--law', 'pid', '--samples', 20000, '--output',
+                 small_disk)
+    assert result.returncode == 1, result.stderr
+    (line,) = [text for text in result.stderr.splitlines() if 'cannot write' in text]
+    assert 'No space left on device; the unfinished bag is removed' in line, result.stderr
+    assert 'recover' not in result.stderr and 'Traceback' not in result.stderr
+    left = [path.name for path in small_disk.rglob('*') if path.is_dir()]
+    assert not [name for name in left if name.startswith('pid_')], left

@@ -432,12 +432,19 @@ def test_a_managed_controller_starts_disarmed_and_vents_when_deactivated(ros):
     assert len(observer.commands) == vented             # and nothing after it
 
 
-def test_bad_start_up_law_exits_with_a_clear_error(ros_domain):
-    command = processes.node_command('controller', {'law': 'nonsense'})
+@pytest.mark.parametrize('parameters, message', [
+    ({'law': 'nonsense'}, "law must be 'hinf', 'pid' or a controller file"),
+    # Options of the law not chosen: refused at start-up as at run time.
+    ({'law': 'hinf', 'pid.anti_windup': 'clamp'}, 'anti_windup must be one of'),
+    ({'law': 'pid', 'lti.anti_windup': 'magic'}, "anti_windup must be 'observer' or 'none'"),
+    ({'law': 'pid', 'lti.method': 'foh'}, "method must be 'tustin' or 'zoh'"),
+])
+def test_bad_start_up_law_exits_with_a_clear_error(ros_domain, parameters, message):
+    command = processes.node_command('controller', parameters)
     result = subprocess.run(command, env=ros_domain.environment(), capture_output=True,
                             text=True, timeout=60)
-    assert result.returncode == 2
-    assert "law must be 'hinf', 'pid' or a controller file" in result.stderr
+    assert result.returncode == 2, result.stderr
+    assert message in result.stderr and 'Traceback' not in result.stderr
 
 
 @pytest.mark.parametrize('law', ['hinf', 'pid'])

@@ -257,21 +257,6 @@ def test_sigkill_mid_recording_then_recover_restores_the_journal(ros, tmp_path):
     assert last_published - last_recorded <= 1_050_000_000
 
 
-@pytest.fixture
-def small_disk(tmp_path):
-    """Mount a 256 KiB file system (tmpfs) of the test's own; skip where none can be."""
-    mount = tmp_path / 'disk'
-    mount.mkdir()
-    made = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(mount)],
-                          capture_output=True, text=True)
-    if made.returncode != 0:
-        pytest.skip(f'cannot mount a small file system here: {made.stderr.strip()}')
-    try:
-        yield mount
-    finally:
-        subprocess.run(['umount', '-l', str(mount)], capture_output=True)
-
-
 def test_a_full_disk_stops_the_recorder_in_one_line_and_loses_nothing_recorded(
         ros, tmp_path, small_disk):
     ros.start('simulator', SIM)

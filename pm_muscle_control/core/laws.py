@@ -69,10 +69,7 @@ class LtiLaw:
         """Discretize ``controller`` and prepare its anti-windup observer."""
         self.sample_time = check_number('sample_time', sample_time, 1e-6, 10.0)
         tf = siso.from_lti(controller, 'the controller')
-        if method not in ('tustin', 'zoh'):
-            raise ValueError(f"method must be 'tustin' or 'zoh', got {method!r}")
-        if anti_windup not in ('observer', 'none'):
-            raise ValueError(f"anti_windup must be 'observer' or 'none', got {anti_windup!r}")
+        _check_lti_options(method, anti_windup)
         self.A, self.B, self.C, self.D = siso.realize(siso.cancel_common_roots(tf),
                                                       self.sample_time, method)
         self.limits = _check_limits(limits)
@@ -275,18 +272,28 @@ LAW_NAMES = ('hinf', 'pid')
 """The preset laws :func:`make_law` knows by name."""
 
 
+def _check_lti_options(method, anti_windup):
+    """Refuse an LTI law's discretization or anti-windup that is not one it offers."""
+    if method not in ('tustin', 'zoh'):
+        raise ValueError(f"method must be 'tustin' or 'zoh', got {method!r}")
+    if anti_windup not in ('observer', 'none'):
+        raise ValueError(f"anti_windup must be 'observer' or 'none', got {anti_windup!r}")
+
+
 def make_law(law, sample_time, limits=VALVE_LIMITS, lti_method='tustin',
              lti_anti_windup='observer', pid=None):
     """Return a fresh law: ``'hinf'`` (eq. 14), ``'pid'`` or an LTI controller (V/m, error-driven).
 
     ``limits``, ``lti_method`` and ``lti_anti_windup`` set an LTI law (the H∞ preset or a
     controller); ``pid`` maps :class:`Pid`'s keyword arguments (``kp``, ``ki``, ``kd``, ...)
-    and defaults to the paper's PID.  The one factory of the nodes, the sweep and the tools.
+    and defaults to the paper's PID.  The options of the law not chosen are checked too, so
+    that a bad one is refused when it is given, not when a later switch of law uses it.
+    The one factory of the nodes, the sweep and the tools.
     """
+    pid_law = Pid(sample_time=sample_time, limits=limits, **pid) if pid is not None else None
+    _check_lti_options(lti_method, lti_anti_windup)
     if isinstance(law, str) and law == 'pid':
-        if pid is None:
-            return paper_pid(sample_time, limits=limits)
-        return Pid(sample_time=sample_time, limits=limits, **pid)
+        return pid_law if pid_law is not None else paper_pid(sample_time, limits=limits)
     if isinstance(law, str):
         if law != 'hinf':
             raise ValueError(f'law must be one of {LAW_NAMES} or a controller, got {law!r}')

@@ -88,7 +88,7 @@ class BagWriteError(RuntimeError):
         """
         recording = pathlib.Path(recording or path)
         self.path, self.kept = pathlib.Path(path), kept
-        reason = error.strerror or str(error)
+        self.reason = reason = error.strerror or str(error)
         super().__init__(
             f'cannot write {path}: {reason}; the journal {partial_path(recording)} keeps '
             f'{kept} messages: pm-muscle recover {recording} --output DIR writes them as '
@@ -187,7 +187,10 @@ class JournalBagWriter:
     def abort(self):
         """Close the journal and discard it: the recording is not wanted."""
         if not self._journal.closed:
-            self._journal.close()
+            try:
+                self._journal.close()
+            except OSError:         # what it still buffered cannot be written: not wanted
+                pass
         shutil.rmtree(self._folder, ignore_errors=True)
 
     def close(self):

@@ -123,7 +123,7 @@ def load_case(name_or_path):
     # The labels name the bags, as slugs: they must stay distinct as slugs.
     slugs = [slug(run.label) for run in runs]
     repeated = sorted({run.label for run, name in zip(runs, slugs) if slugs.count(name) > 1})
-    if repeated or not all(slugs):
+    if repeated or not all(any(c.isalnum() for c in run.label) for run in runs):
         raise CaseError(f'{path}: run labels must be unique and name files (they name the '
                         f'bags, as {", ".join(map(repr, slugs))}): '
                         + (f'{", ".join(map(repr, repeated))} repeated' if repeated else

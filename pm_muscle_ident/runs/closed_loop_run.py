@@ -21,7 +21,7 @@ import pathlib
 import shutil
 import time
 
-from pm_muscle_ident.files.bags import JournalBagWriter, partial_path
+from pm_muscle_ident.files.bags import BagWriteError, JournalBagWriter, partial_path
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 from pm_muscle_ident.runtime.session import RosSession
 
@@ -86,10 +86,15 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
     try:
         _record(case, run, law, writer, pathlib.Path(log_dir), bag.name, wall_timeout,
                 processes)
+        writer.close()
+    except BagWriteError as error:
+        # A run is redone whole, never recovered: the unfinished bag goes, journal and all.
+        writer.abort()
+        raise ClosedLoopRunError(f'cannot write {bag}: {error.reason}; the unfinished bag is '
+                                 'removed') from None
     except BaseException:
         writer.abort()
         raise
-    writer.close()
     os.replace(writer.path, bag)
     return time.monotonic() - started
 
