@@ -41,3 +41,18 @@ def test_bad_controller_files_name_the_problem(tmp_path, text, message):
         load_controller_file(path)
     with pytest.raises(ControllerFileError, match='cannot read'):
         load_controller_file(tmp_path / 'missing.yaml')
+
+
+def test_a_coefficient_left_at_round_off_is_written_as_zero_and_warns_of_nothing(tmp_path):
+    # The report's reduced controller: an integrator whose s^0 coefficient came out 3.6e-15.
+    from pm_muscle_control.files.controller_file import controller_warnings, read_controller_file
+    path = tmp_path / 'k.yaml'
+    reduced = control.tf([0.0767, -110.58, -136.70], [1.0, 6.086, 3.552713678800501e-15])
+    save_controller_file(path, reduced, 'reduced')
+    controller, document = read_controller_file(str(path))
+    assert document['denominator'] == [1.0, 6.086, 0.0]
+    assert document['numerator'] == [0.0767, -110.58, -136.70]
+    assert controller_warnings(controller) == []
+    # A small coefficient that is not round-off stays.
+    save_controller_file(tmp_path / 'small.yaml', control.tf([1.0], [1.0, 6.0, 1e-9]), 'small')
+    assert read_controller_file(str(tmp_path / 'small.yaml'))[1]['denominator'][2] == 1e-9

@@ -131,12 +131,24 @@ def save_controller_file(path, controller, name, feedback='negative', input_unit
         'input_unit': input_unit,
         'output_unit': 'V',
         'sample_time_s': float(tf.dt) if control.isdtime(tf, strict=True) else 0.0,
-        'numerator': [float(c) for c in tf.num[0][0]],
-        'denominator': [float(c) for c in tf.den[0][0]],
+        'numerator': _without_round_off(tf.num[0][0]),
+        'denominator': _without_round_off(tf.den[0][0]),
         'margins': {k: float(v) for k, v in (margins or {}).items()},
     }
     with open(path, 'w') as handle:
         yaml.safe_dump(document, handle, sort_keys=False)
+
+
+def _without_round_off(coefficients):
+    """Return ``coefficients`` as floats, those under 1/CONDITION_LIMIT of the largest as 0.
+
+    The conversion of a reduced state-space controller leaves an integrator's zero
+    coefficient at round-off (3.6e-15 beside 6.1): a law's double arithmetic cannot use it,
+    and it would read as an ill-conditioned controller.
+    """
+    values = [float(c) for c in coefficients]
+    largest = max(map(abs, values), default=0.0)
+    return [0.0 if abs(v) < largest / CONDITION_LIMIT else v for v in values]
 
 
 def law_from_spec(spec, sample_time, warn=None, **options):
