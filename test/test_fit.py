@@ -183,3 +183,14 @@ def test_a_fit_crosses_a_process_boundary_whole():
     assert np.array_equal(copy.discrete.A, result.discrete.A) and copy.discrete.dt == TS
     assert copy.residuals.summary() == result.residuals.summary()
     assert copy.delay_s == result.delay_s == 0.01
+
+
+def test_a_model_without_a_continuous_equivalent_says_what_fit_can_change():
+    # A negative real pole: MATLAB's d2c would offer Tustin, which fit does not.
+    from pm_muscle_ident.core.errors import FitError
+    from pm_muscle_ident.core.fit import _plant_models
+    with pytest.raises(FitError) as raised:
+        _plant_models('oe', np.array([0.5]), np.array([0.1]), np.array([]), 0.01)
+    message = str(raised.value)
+    assert message == ('no continuous-time equivalent: a negative real pole (z = -0.5) has no '
+                       'real continuous ZOH equivalent; try another order or delay')

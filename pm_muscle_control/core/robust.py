@@ -373,6 +373,18 @@ def gapmetric(P1, P2, tol=1e-3):
     return _general_gaps(_continuous(P1), _continuous(P2), tol)
 
 
+class NoZohEquivalent(ValueError):
+    """A discrete system that has no real continuous ZOH equivalent.
+
+    ``reason`` says why; the message adds that the Tustin inverse may still exist.
+    """
+
+    def __init__(self, reason):
+        """Say ``reason``, and that ``method="tustin"`` may do."""
+        self.reason = reason
+        super().__init__(f'{reason}; try method="tustin"')
+
+
 def d2c(sysd, method='zoh'):
     """Convert a discrete-time system to continuous time, as MATLAB's ``d2c``.
 
@@ -390,12 +402,12 @@ def d2c(sysd, method='zoh'):
     poles = np.linalg.eigvals(A) if n else np.array([])
     if method == 'zoh':
         if poles.size and np.min(np.abs(poles)) < 1e-6:
-            raise ValueError('a pole at or near z = 0 has no continuous ZOH equivalent '
-                             f'(|z| = {np.min(np.abs(poles)):.3g}); try method="tustin"')
+            raise NoZohEquivalent('a pole at or near z = 0 has no continuous ZOH equivalent '
+                                  f'(|z| = {np.min(np.abs(poles)):.3g})')
         negative = poles[(np.abs(poles.imag) < 1e-9 * np.abs(poles)) & (poles.real < 0)]
         if negative.size:
-            raise ValueError(f'a negative real pole (z = {negative[0].real:.6g}) has no real '
-                             'continuous ZOH equivalent; try method="tustin"')
+            raise NoZohEquivalent(f'a negative real pole (z = {negative[0].real:.6g}) has no '
+                                  'real continuous ZOH equivalent')
         if n == 1:
             # logm([[p, b], [0, I]]) = [[ln p, b·ln p/(p − 1)], [0, 0]]: no Schur–Padé needed.
             pole = float(A[0, 0])
@@ -405,7 +417,7 @@ def d2c(sysd, method='zoh'):
         block = np.block([[A, B], [np.zeros((m, n)), np.eye(m)]])
         logarithm = scipy.linalg.logm(block) / dt
         if np.max(np.abs(np.imag(logarithm))) > 1e-8 * max(1.0, np.max(np.abs(logarithm))):
-            raise ValueError('the matrix logarithm is not real: no real ZOH equivalent')
+            raise NoZohEquivalent('the matrix logarithm is not real: no real ZOH equivalent')
         logarithm = np.real(logarithm)
         return control.ss(logarithm[:n, :n], logarithm[:n, n:], C, D)
     if method == 'tustin':

@@ -30,7 +30,7 @@ import control
 import numpy as np
 import scipy.signal
 
-from pm_muscle_control.core.robust import d2c
+from pm_muscle_control.core.robust import d2c, NoZohEquivalent
 from pm_muscle_ident.core.errors import FitError
 from pm_muscle_ident.core.minimize import levenberg_marquardt
 from pm_muscle_ident.core.predictors import (ArmaxErrors, BoxJenkinsErrors,
@@ -496,8 +496,9 @@ def _plant_models(structure, denominator, b, c, ts):
                        'another order or more data')
     try:
         continuous = control.tf(d2c(discrete, 'zoh'))
-    except ValueError as error:
-        raise FitError(f'no continuous-time equivalent: {error}') from error
+    except NoZohEquivalent as error:
+        raise FitError(f'no continuous-time equivalent: {error.reason}; try another order or '
+                       'delay') from error
     return discrete, noise_gain, continuous
 
 
