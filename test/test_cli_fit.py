@@ -181,6 +181,10 @@ def test_fit_chooses_delay_and_order_and_reports_its_uncertainty(tmp_path):
     assert f'b = {b:.4g} (±{b_std:.2g}) cm/(V·s), a = {a:.4g} (±{a_std:.2g}) 1/s' in out
     assert model.residuals['whiteness_passed'] and model.residuals['cross_correlation_passed']
     assert 0.01 < model.residuals['whiteness_p'] <= 1.0
+    # The noise model C = 1 − 0.5 q⁻¹ with its σ, as MATLAB's present lists it.
+    (c,), (c_std,) = model.noise['c'], model.noise['c_std']
+    assert 0.0 < c_std < 0.05 and abs(c + 0.5) < 2.58 * c_std
+    assert f'C(z) = 1 − {-c:.4g} (±{c_std:.2g}) z^-1' in out
     figure = figures / 'delayed_fit.png'
     assert f'wrote {figure}' in out and figure.read_bytes()[:4] == b'\x89PNG'
 

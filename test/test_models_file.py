@@ -27,7 +27,8 @@ def identified(delay_s=0.03):
     return Model('G2', 4.0, 5.0, control.tf([0.1464], [1.0, 0.3376]), 87.5, structure='bj',
                  numerator_std=(0.0012,), denominator_std=(0.0, 0.0031), delay_samples=4,
                  delay_s=delay_s, residuals=dict(RESIDUALS), records=3, closed_loop=True,
-                 estimate=dict(ESTIMATE))
+                 estimate=dict(ESTIMATE), noise={'c': (-0.41,), 'c_std': (0.02,),
+                                                 'd': (-0.97,), 'd_std': (0.004,)})
 
 
 def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
@@ -37,7 +38,7 @@ def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
     expected = identified()
     for key in ('name', 'load_kg', 'supply_pressure_bar', 'fit_percent', 'structure',
                 'numerator_std', 'denominator_std', 'delay_samples', 'delay_s', 'residuals',
-                'records', 'closed_loop', 'estimate'):
+                'records', 'closed_loop', 'estimate', 'noise'):
         assert getattr(model, key) == getattr(expected, key), key
     assert unit == 'cm'
     region = model.region_estimate
@@ -105,6 +106,10 @@ def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
      '[[1, 0, 0], [0, 1, 0]]}', 'covariance must be a symmetric positive definite'),
     (', estimate: {sample_time_s: 0.01, denominator: [-0.9], numerator: [0.1], covariance: '
      '[[1, x], [0, 1]]}', 'covariance must be a symmetric positive definite'),
+    (', noise: {c: [-0.4]}', 'noise must be a mapping of c and c_std'),
+    (', noise: {c: [-0.4], c_std: [0.1], d: [-0.9]}', 'noise must be a mapping of c and c_std'),
+    (', noise: {c: [-0.4, 0.1], c_std: [0.1, 0.1]}', 'noise.c must have 1 coefficients'),
+    (', noise: {c: [-0.4], c_std: [-0.1]}', 'noise.c_std must have 1 standard deviations'),
     # A semidefinite covariance: its region cannot be sampled through a Cholesky factor.
     (', estimate: {sample_time_s: 0.01, denominator: [-0.99660576], numerator: [0.0014975], '
      'covariance: [[1, 1], [1, 1]]}', 'estimate.covariance must be a symmetric positive '

@@ -82,6 +82,10 @@ class FitResult:
         The estimation samples N and the model's polynomial coefficients d.
     covariance:
         The covariance of the plant's parameters (the denominator's, then b's).
+    noise_std:
+        The σ of the noise model's coefficients, as MATLAB's ``present`` lists them: C's
+        (ARMAX; of θ before C's roots are reflected into the unit circle, if they were),
+        then D's (BJ); empty for ARX and OE.
     residuals:
         The :class:`~pm_muscle_ident.core.residuals.ResidualAnalysis` of the held-out data.
     records:
@@ -116,6 +120,7 @@ class FitResult:
     residuals: object = None
     records: int = 1
     feedback: bool = False
+    noise_std: tuple = ()
 
     def __reduce__(self):
         """Pickle the discrete model by its matrices: python-control's StateSpace does not pickle.
@@ -452,7 +457,11 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
                                                                       max_evaluations)
     denominator_index, numerator_index, coefficients = _plant_parameters(structure, n)
     plant_index = np.r_[denominator_index, numerator_index]
-    covariance = _covariance(jacobian(), errors)[np.ix_(plant_index, plant_index)]
+    full_covariance = _covariance(jacobian(), errors)
+    covariance = full_covariance[np.ix_(plant_index, plant_index)]
+    # The noise model's C (ARMAX, BJ) and D (BJ) follow the plant's parameters in θ.
+    noise_count = {'armax': n, 'bj': 2 * n}.get(structure, 0)
+    noise_std = np.sqrt(np.diag(full_covariance)[2 * n:2 * n + noise_count])
     denominator, b = theta[denominator_index], theta[numerator_index]
     record_thetas, offsets = _record_parameters(structure, theta, n, len(us))
     a = f = c = d = ()
@@ -473,7 +482,7 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
                        structure=structure, delay=nk, f=_floats(f), d=_floats(d),
                        loss=float(errors @ errors) / samples, samples=samples,
                        parameters=coefficients, covariance=covariance, records=len(us),
-                       feedback=bool(feedback))
+                       feedback=bool(feedback), noise_std=_floats(noise_std))
     points = [(u_offset, y_offset + offset)
               for u_offset, y_offset, offset in zip(u_offsets, y_offsets, offsets)]
     fit, residuals = _held_out(result, record_thetas, points, us, ys, splits)

@@ -328,7 +328,7 @@ def bag_topics(path):
     except yaml.YAMLError:
         condition = None
     if not isinstance(condition, dict):
-        raise BagError(f'{path}: its condition ({CONDITION_KEY} in metadata.yaml\'s '
+        raise BagError(f"{path}: its condition ({CONDITION_KEY} in metadata.yaml's "
                        f'custom_data) is not a mapping of load_kg and supply_pressure_bar: '
                        f'{" ".join(str(text).split())[:80]!r}')
     return topics, condition

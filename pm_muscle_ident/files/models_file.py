@@ -87,6 +87,7 @@ class Model:
     records: int = 1
     closed_loop: bool = False
     estimate: dict = None
+    noise: dict = None
 
     @property
     def region_estimate(self):
@@ -203,6 +204,30 @@ def _identification(entry, where, numerator_size, denominator_size, sample_time)
         found['closed_loop'] = entry['closed_loop']
     if 'estimate' in entry:
         found['estimate'] = _estimate(entry['estimate'], where, denominator_size - 1)
+    if 'noise' in entry:
+        found['noise'] = _noise(entry['noise'], where, denominator_size - 1)
+    return found
+
+
+NOISE_KEYS = ('c', 'c_std', 'd', 'd_std')
+"""The noise model of a fit: C(q) and D(q) after their leading 1, each with its σ."""
+
+
+def _noise(value, where, order):
+    """Return a model's ``noise`` mapping, checked: C and D of order n with their σ."""
+    if not isinstance(value, dict) or not set(value) <= set(NOISE_KEYS) or \
+            not {'c', 'c_std'} <= set(value) or ('d' in value) != ('d_std' in value):
+        raise ModelsFileError(f'{where}: noise must be a mapping of c and c_std, and d and '
+                              'd_std for a Box-Jenkins model')
+    found = {}
+    for key in value:
+        found[key] = tuple(read_coefficients(value, key, f'{where}: noise', ModelsFileError,
+                                             MAX_COEFFICIENT))
+        spread = key.endswith('_std')
+        if len(found[key]) != order or (spread and min(found[key]) < 0.0):
+            what = 'standard deviations (≥ 0)' if spread else 'coefficients'
+            raise ModelsFileError(f'{where}: noise.{key} must have {order} {what}, one per '
+                                  'order of the model')
     return found
 
 
@@ -347,6 +372,9 @@ def save_models_file(path, models, output_unit, source):
                 'denominator': [float(v) for v in model.estimate['denominator']],
                 'numerator': [float(v) for v in model.estimate['numerator']],
                 'covariance': [[float(v) for v in row] for row in model.estimate['covariance']]}
+        if model.noise is not None:
+            entry['noise'] = {key: [float(v) for v in model.noise[key]]
+                              for key in NOISE_KEYS if key in model.noise}
         entries.append(entry)
     document = {'format': FORMAT, 'source': str(source), 'input_unit': 'V',
                 'output_unit': output_unit, 'models': entries}

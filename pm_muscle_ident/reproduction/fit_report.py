@@ -44,6 +44,11 @@ def parameter_lines(item, unit='cm'):
              '  ' + _polynomial_with_std(denominator_name, result.plant_denominator,
                                          spreads[:n], True),
              '  ' + _polynomial_with_std('B', result.b, spreads[n:], False, result.delay)]
+    noise = (('C', result.c), ('D', result.d)) if result.structure == 'bj' else \
+        (('C', result.c),) if result.structure == 'armax' else ()
+    for k, (name, coefficients) in enumerate(noise):
+        lines.append('  ' + _polynomial_with_std(name, coefficients,
+                                                 result.noise_std[k * n:(k + 1) * n], True))
     if item.first_order is not None:
         (b, a), (b_std, a_std) = item.first_order, item.first_order_std
         lines.append(f'  continuous: b = {_with_std(b, b_std)} {unit}/(V·s), '

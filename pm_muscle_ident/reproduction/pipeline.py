@@ -178,7 +178,7 @@ def _fit_records(paths, name, options, sample_time, load_kg, supply_bar, selecti
                   denominator_std=tuple(float(v) for v in denominator_std),
                   delay_samples=result.delay, delay_s=result.delay_s,
                   residuals=result.residuals.summary(), records=result.records,
-                  closed_loop=result.feedback, estimate=estimate)
+                  closed_loop=result.feedback, estimate=estimate, noise=_noise_model(result))
     first_order = first_order_std = None
     if result.order == 1:
         b, a = first_order_coefficients(result.continuous)
@@ -193,6 +193,17 @@ def _fit_records(paths, name, options, sample_time, load_kg, supply_bar, selecti
     return FittedBag(str(where), model, result.order, first_order,
                      paper.TABLE_1.get((load, supply)), records[0].timing, first_order_std,
                      result, delay, orders, tuple(records), checks)
+
+
+def _noise_model(result):
+    """Return the models file's ``noise`` of a fit: C (and D) with their σ; None without."""
+    n = result.order
+    if result.structure == 'armax':
+        return {'c': result.c, 'c_std': result.noise_std[:n]}
+    if result.structure == 'bj':
+        return {'c': result.c, 'c_std': result.noise_std[:n], 'd': result.d,
+                'd_std': result.noise_std[n:]}
+    return None
 
 
 @dataclasses.dataclass(frozen=True)
