@@ -20,13 +20,16 @@ TRUTH = np.array([POLE, GAIN])
 """(f1, b1) of the discrete plant, as FitResult.plant_parameters orders them."""
 
 
-def closed_loop_record(law, seed, samples=6000, noise_std=5e-5):
-    """Return (u [V], y [m], r [m]) of one closed-loop record under ``law`` ('pid', 'hinf')."""
+def closed_loop_record(law, seed, samples=6000, noise_std=5e-5, square=True):
+    """Return (u [V], y [m], r [m]) of one closed-loop record under ``law`` ('pid', 'hinf').
+
+    Without ``square`` the reference is held at 20 mm: only the noise drives the loop.
+    """
     rng = np.random.default_rng(seed)
     controller = make_law(law, TS)
     v = scipy.signal.lfilter([1.0, 0.5], [1.0, -0.9], rng.normal(0.0, noise_std, samples))
     t = np.arange(samples) * TS
-    r = 0.02 + 0.005 * np.sign(np.sin(2.0 * np.pi * t / 20.0 + 1e-9))
+    r = 0.02 + 0.005 * np.sign(np.sin(2.0 * np.pi * t / 20.0 + 1e-9)) * square
     x = 0.0
     u = np.zeros(samples)
     y = np.zeros(samples)

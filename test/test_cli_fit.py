@@ -391,3 +391,24 @@ def test_a_stored_condition_that_is_not_a_mapping_is_one_line(tmp_path, lab_reco
     assert line == (f"pm-muscle fit: {bag}: its condition (pm_muscle/condition in "
                     "metadata.yaml's custom_data) is not a mapping of load_kg and "
                     f'supply_pressure_bar: {stored!r}')
+
+
+def test_a_closed_loop_record_with_a_constant_reference_is_fitted_only_by_bj(tmp_path):
+    # Under the paper's PID with the reference held, ARMAX's b came out +198 % (4σ), exit 0.
+    from closed_loop_truth import B_CM, closed_loop_record
+    u, y, r = closed_loop_record('pid', seed=1, square=False)
+    bag = closed_loop_bag(tmp_path / 'held', u, y, r)
+    for structure in ('armax', 'oe', 'arx'):
+        result = pm_muscle('fit', bag, '--structure', structure)
+        assert result.returncode == 2, result.stdout
+        (line,) = result.stderr.splitlines()
+        assert line == (f'pm-muscle fit: {bag}: a closed-loop record whose reference is '
+                        'constant: only the noise drives the loop, and the direct method is '
+                        'then consistent only with a noise model of its own: fit it with '
+                        f'--structure bj (not {structure}), or record with a moving reference')
+    models = tmp_path / 'm.yaml'
+    result = pm_muscle('fit', bag, '--structure', 'bj', '--output', models)
+    assert result.returncode == 0, result.stderr
+    (model,), _, _ = load_models_file(models)
+    b, b_std = model.system.num[0][0][-1], model.numerator_std[-1]
+    assert abs(b - B_CM) < 2.58 * b_std, (b, b_std)

@@ -154,6 +154,7 @@ def _fit_records(paths, name, options, sample_time, load_kg, supply_bar, selecti
     if len(loops) > 1:
         raise ValueError(f'{where}: --merge fits records of one kind; some are closed-loop '
                          '(they record a reference), some open-loop')
+    _check_excited(where, records, options.structure)
     try:
         result, delay, orders = fit_auto(u if len(paths) > 1 else u[0],
                                          y if len(paths) > 1 else y[0], sample_time,
@@ -193,6 +194,24 @@ def _fit_records(paths, name, options, sample_time, load_kg, supply_bar, selecti
     return FittedBag(str(where), model, result.order, first_order,
                      paper.TABLE_1.get((load, supply)), records[0].timing, first_order_std,
                      result, delay, orders, tuple(records), checks)
+
+
+def _check_excited(where, records, structure):
+    """Refuse closed-loop records whose reference is constant for all structures but BJ.
+
+    Without an external excitation the noise alone drives the loop, the input is a filtered
+    copy of it, and the direct method is consistent only when the noise model is
+    parametrized apart from the plant (BJ); ARMAX's C/A and OE's lack of one bias the
+    plant by several times its σ.
+    """
+    if structure == 'bj' or not all(data.closed_loop for data in records):
+        return
+    references = [data.reference[np.isfinite(data.reference)] for data in records]
+    if all(np.ptp(r) == 0.0 for r in references if r.size) or not any(r.size for r in references):
+        raise ValueError(f'{where}: a closed-loop record whose reference is constant: only the '
+                         'noise drives the loop, and the direct method is then consistent '
+                         f'only with a noise model of its own: fit it with --structure bj '
+                         f'(not {structure}), or record with a moving reference')
 
 
 def _noise_model(result):
