@@ -1,5 +1,6 @@
 """The empirical frequency response (``spa``) and its band, against known truth."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -106,3 +107,61 @@ def test_the_default_window_resolves_the_lowest_frequency_asked_for():
 def test_unusable_records_are_refused(change, message):
     with pytest.raises(ValueError, match=message):
         spa(*change(*open_loop_record(0, 2000)), TS, OMEGA)
+
+
+FAST = 30.0
+"""A plant 30 times Table 1's gain: under the paper's W1 its loop crosses over at 14.6 rad/s
+and the check reaches 146 rad/s, where the hold's lag is large (as the issue's records)."""
+FAST_PLANT = Estimate((TRUTH[0],), (FAST * TRUTH[1],), np.eye(2), TS)
+
+
+def fast_record(seed, samples=12000):
+    rng = np.random.default_rng(seed)
+    u = prbs(samples, clock_period=10, levels=(0.0, 10.0), seed=1 + seed % 7)
+    noise = scipy.signal.lfilter([1.0, 0.5], [1.0, -0.9], rng.normal(0.0, 2e-5, samples))
+    return u, scipy.signal.lfilter([0.0, FAST * TRUTH[1]], [1.0, TRUTH[0]], u) + noise
+
+
+def fast_discrete(omega):
+    """The fast plant's sampled response, b1·z⁻¹/(1 + f1·z⁻¹): what spa estimates."""
+    shift = np.exp(-1j * np.asarray(omega) * TS)
+    return FAST * TRUTH[1] * shift / (1.0 + TRUTH[0] * shift)
+
+
+def fast_loop(omega):
+    return 49.86 / (1j * omega) * 100.0 * FAST_PLANT.response(omega)
+
+
+def test_the_check_flags_the_true_model_in_at_most_1_percent_of_records():
+    # 100 seeded records of a known plant: a 1 % test flags at most 3 of them (P = 0.98 for
+    # a rate of 1 %).  The pointwise 99 % band over the ~50 frequencies checked flags the
+    # truth in about 45 % of them, and held against the continuous response (which spa does
+    # not estimate) in about 60 %.
+    flagged = pointwise = old = 0
+    for seed in range(100):
+        u, y = fast_record(seed)
+        check = check_model(u, y, TS, fast_discrete, fast_loop)
+        low, high = check.checked
+        assert (low, high) == pytest.approx((1.467, 146.7), rel=1e-3)
+        inside = (check.estimate.omega >= low) & (check.estimate.omega <= high)
+        assert check.estimate.level == pytest.approx(1.0 - 0.01 / inside.sum())   # Bonferroni
+        flagged += check.flagged
+        band = dataclasses.replace(check.estimate, level=0.99)
+        pointwise += bool(band.outside(check.model)[inside].any())
+        old += bool(band.outside(FAST_PLANT.response(band.omega))[inside].any())
+    assert flagged <= 3, flagged
+    assert pointwise > 25 and old > pointwise, (pointwise, old)
+
+
+def test_a_fit_of_the_true_plant_passes_and_a_wrong_gain_does_not():
+    # On these noisy records the simultaneous band is about ±60 % of |G| wide: a gain 1.6
+    # times the fit's is refused every time.
+    from pm_muscle_ident.core.fit import fit_pem
+    passed = caught = 0
+    for seed in range(20):
+        u, y = fast_record(seed)
+        result = fit_pem(u, y, TS, structure='bj')
+        passed += not check_model(u, y, TS, result.discrete_response, fast_loop).flagged
+        caught += check_model(u, y, TS, lambda w: 1.6 * result.discrete_response(w),
+                              fast_loop).flagged
+    assert passed >= 19 and caught >= 18, (passed, caught)

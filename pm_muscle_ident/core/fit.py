@@ -142,6 +142,18 @@ class FitResult:
         """The plant's denominator coefficients (A's for ARMAX and ARX, F's for OE and BJ)."""
         return self.f if self.structure in ('oe', 'bj') else self.a
 
+    def discrete_response(self, omega):
+        """Return the plant's response G(e^{jωTs}) at ``omega`` [rad/s], units of y per u.
+
+        The discrete model's own, with its zero-order hold and delay: what an empirical
+        response of the sampled record (``spa``) estimates, not the continuous model's.
+        """
+        shift = np.exp(-1j * np.asarray(omega, dtype=float) * self.sample_time)
+        numerator = sum(b * shift ** (k + self.delay) for k, b in enumerate(self.b))
+        denominator = 1.0 + sum(a * shift ** (k + 1)
+                                for k, a in enumerate(self.plant_denominator))
+        return numerator / denominator
+
     @property
     def plant_parameters(self):
         """The plant's parameters, as :attr:`covariance` orders them: denominator, then b."""

@@ -10,11 +10,17 @@ Ljung's (System Identification, eq. 6.73, with z for u):
     Var Ĝ(ω) ≈ (Σ w(τ)²/N)·Φv(ω)·Φz(ω)/|Φuz(ω)|²,
 
 with Φv the spectrum of the output left unexplained, Φy − 2 Re(Ĝ*·Φyu) + |Ĝ|²Φu.  The band
-of level 99 % is a disc about Ĝ of radius √(χ²₂,₀.₉₉/2·Var Ĝ): its real and imaginary
-errors are each normal with half the variance.  The smoothing also biases Ĝ, by about the
-window's resolution 2π/(M·Ts) times the response's curvature: the band is only good where
-the response changes little over that width, from :attr:`SpectralEstimate.resolved_from` on.
-:func:`check_model` holds a fitted model against the band around a shaped loop's crossover.
+of level p at one frequency is a disc about Ĝ of radius √(χ²₂,p/2·Var Ĝ): its real and
+imaginary errors are each normal with half the variance.  The smoothing also biases Ĝ, by
+about the window's resolution 2π/(M·Ts) times the response's curvature: the band is only
+good where the response changes little over that width, from
+:attr:`SpectralEstimate.resolved_from` on.
+
+:func:`check_model` holds a fitted model's *discrete* response (Ĝ estimates the sampled
+system, hold and all) against the band around a shaped loop's crossover, as one test of
+level 1 %: the band is simultaneous over the m frequencies checked (Bonferroni, each disc of
+level 1 − 0.01/m), so that the true model leaves it in at most 1 % of records.  A pointwise
+99 % band over 60 frequencies would flag the truth in about 4 records of 10.
 """
 
 import dataclasses
@@ -24,7 +30,7 @@ import numpy as np
 import scipy.stats
 
 LEVEL = 0.99
-"""The probability inside the band."""
+"""The probability that the true response lies inside the band at every frequency checked."""
 RESOLUTION_PERIODS = 2.0
 """A frequency is resolved from this many times the window's resolution 2π/(M·Ts) on."""
 
@@ -34,7 +40,9 @@ class SpectralEstimate:
     """The empirical frequency response at ``omega`` [rad/s] and its variance.
 
     ``response`` is Ĝ(jω) (complex, units of y per u), ``variance`` Var Ĝ, ``lags`` M,
-    ``samples`` N, ``sample_time`` Ts and ``instrument`` 'input' or 'reference'.
+    ``samples`` N, ``sample_time`` Ts and ``instrument`` 'input' or 'reference';
+    ``level`` is the probability inside the disc at one frequency (:data:`LEVEL`, or a
+    simultaneous band's per-frequency level).
     """
 
     omega: np.ndarray
@@ -44,11 +52,12 @@ class SpectralEstimate:
     samples: int
     sample_time: float
     instrument: str
+    level: float = LEVEL
 
     @property
     def radius(self):
-        """The radius of the :data:`LEVEL` disc about Ĝ at each frequency."""
-        return np.sqrt(scipy.stats.chi2.ppf(LEVEL, 2) * self.variance / 2.0)
+        """The radius of the :attr:`level` disc about Ĝ at each frequency."""
+        return np.sqrt(scipy.stats.chi2.ppf(self.level, 2) * self.variance / 2.0)
 
     @property
     def resolved_from(self):
@@ -152,12 +161,13 @@ class SpectralCheck:
     """A model held against a record's empirical frequency response.
 
     ``estimate`` is the :class:`SpectralEstimate` between 0.1× and 10× the shaped loop's
-    ``crossover`` [rad/s] (None: the loop never crosses 1, and nothing is checked),
-    ``model`` the model's response at its frequencies, ``checked`` the (low, high) range
-    held against the band (from where the window resolves) and ``outside`` the frequencies
-    of it where the model leaves the band.  A record that gives no estimate (a constant
-    reference: nothing but the noise excites the loop) has ``estimate`` None and the
-    ``reason``.
+    ``crossover`` [rad/s] (None: the loop never crosses 1, and nothing is checked), its
+    band simultaneous over the frequencies checked; ``model`` the model's discrete response
+    at its frequencies, ``checked`` the (low, high) range held against the band (from where
+    the window resolves) and ``outside`` the frequencies of it where the model leaves the
+    band: a 1 % test (:data:`LEVEL`) that the model is the record's.  A record that gives
+    no estimate (a constant reference: nothing but the noise excites the loop) has
+    ``estimate`` None and the ``reason``.
     """
 
     estimate: SpectralEstimate
@@ -173,6 +183,15 @@ class SpectralCheck:
         return bool(self.outside)
 
 
+def simultaneous_level(frequencies, level=LEVEL):
+    """Return the level of each disc of a band simultaneous at ``level`` over ``frequencies``.
+
+    Bonferroni: 1 − (1 − level)/m, so that the chance of any of the m discs missing the
+    truth is at most 1 − level, however the estimates at nearby frequencies correlate.
+    """
+    return 1.0 - (1.0 - level) / max(1, frequencies)
+
+
 CHECK_DECADE = 10.0
 """The check spans the crossover divided and multiplied by this."""
 
@@ -180,8 +199,9 @@ CHECK_DECADE = 10.0
 def check_model(u, y, sample_time, model_of, loop_of, reference=None, points=60):
     """Return the :class:`SpectralCheck` of a model against one record.
 
-    ``model_of`` and ``loop_of`` map ω to the model's response (units of y per u) and to
-    the shaped loop's (W·G, dimensionless); ``reference`` is a closed-loop record's.
+    ``model_of`` and ``loop_of`` map ω to the model's discrete response (units of y per
+    u; :meth:`~pm_muscle_ident.core.fit.FitResult.discrete_response`) and to the shaped
+    loop's (W·G, dimensionless); ``reference`` is a closed-loop record's.
     """
     nyquist = math.pi / sample_time
     grid = np.logspace(-4.0, math.log10(nyquist), 4000)
@@ -198,6 +218,8 @@ def check_model(u, y, sample_time, model_of, loop_of, reference=None, points=60)
         return SpectralCheck(estimate, model, None, None, ())
     low = max(centre / CHECK_DECADE, estimate.resolved_from)
     checked = (omega >= low) & (omega <= high)
+    if checked.any():
+        estimate = dataclasses.replace(estimate, level=simultaneous_level(int(checked.sum())))
     outside = omega[checked & estimate.outside(model)]
     return SpectralCheck(estimate, model, found, (low, high) if checked.any() else None,
                          tuple(float(w) for w in outside))

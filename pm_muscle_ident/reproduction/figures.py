@@ -189,7 +189,7 @@ def _figure_spectral(spectral, path):
         # a band that reaches |G| = 0 is drawn down to 40 dB below the estimate
         low = np.maximum(np.array(entry['magnitude_low']), magnitude / 100.0)
         ax.fill_between(omega, 20 * np.log10(low), 20 * np.log10(entry['magnitude_high']),
-                        color='C1', alpha=0.25, label='spa, 99 % band')
+                        color='C1', alpha=0.25, label='spa, simultaneous 99 % band')
         ax.semilogx(omega, 20 * np.log10(magnitude), 'C1--', lw=1, label='spa')
         ax.semilogx(omega, 20 * np.log10(entry['model_magnitude']), 'C0', label='the fit')
         if entry['checked_rad_s'] is not None:

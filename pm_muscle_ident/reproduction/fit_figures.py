@@ -2,9 +2,9 @@
 
 The top row is the continuous model's Bode plot with the band that holds 99 % of the plants
 drawn from the fit's covariance (:func:`~pm_muscle_ident.core.uncertainty.frequency_band`),
-and each record's empirical response with its 99 % band (:mod:`~pm_muscle_ident.core.spectral`)
-around the shaped loop's crossover, the range checked shaded, red lines where the fit
-leaves the band;
+and each record's empirical response with its simultaneous 99 % band
+(:mod:`~pm_muscle_ident.core.spectral`) around the shaped loop's crossover, the range
+checked shaded, red lines where the fit's discrete response leaves the band;
 the bottom row is ``resid``'s: the residuals' autocorrelation and their cross-correlation
 with the input, against the 99 % band of one lag.
 """
@@ -46,7 +46,7 @@ def _bode(axes, item, omega):
 
 
 def _spectral(axes, check, to_db, colour, label):
-    """Draw a record's empirical response, its 99 % band, and the range checked against it."""
+    """Draw a record's empirical response, its band, and the range checked against it."""
     magnitude_axis, phase_axis = axes
     estimate = check.estimate
     low_m, high_m, low_p, high_p = estimate.band()
@@ -56,10 +56,14 @@ def _spectral(axes, check, to_db, colour, label):
     magnitude_axis.fill_between(omega, to_db(np.maximum(low_m, floor)), to_db(high_m),
                                 color=colour, alpha=0.2)
     magnitude_axis.semilogx(omega, to_db(np.abs(estimate.response)), colour + '--',
-                            label=f'{label} ({estimate.lags} lags) and its 99 % band')
+                            label=f'{label} ({estimate.lags} lags), simultaneous 99 % band')
     phase_axis.fill_between(omega, low_p, high_p, color=colour, alpha=0.2)
     phase_axis.semilogx(omega, np.degrees(np.unwrap(np.angle(estimate.response))),
                         colour + '--')
+    # The fit as spa sees it: sampled, with its hold (what the check compares).
+    magnitude_axis.semilogx(omega, to_db(np.abs(check.model)), colour + ':',
+                            label='the fit, sampled (held against the band)')
+    phase_axis.semilogx(omega, np.degrees(np.unwrap(np.angle(check.model))), colour + ':')
     if check.checked is not None:
         for axis in axes:
             axis.axvspan(*check.checked, color='0.5', alpha=0.08)

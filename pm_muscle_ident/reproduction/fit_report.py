@@ -159,9 +159,9 @@ def spectral_lines(item):
                          f'band (it resolves from {estimate.resolved_from:.3g} rad/s)')
         else:
             low, high = check.checked
-            where = (f'LEAVES the 99 % band at {len(check.outside)} of its frequencies, '
-                     f'{frequency_span(check.outside)}'
-                     if check.flagged else 'stays inside the 99 % band')
+            where = (f'LEAVES the simultaneous 99 % band at {len(check.outside)} of its '
+                     f'frequencies, {frequency_span(check.outside)}'
+                     if check.flagged else 'stays inside the simultaneous 99 % band')
             lines.append(f'  {record}{how}; shaped-loop crossover {check.crossover:.3g} rad/s, '
                          f'checked {low:.3g}–{high:.3g} rad/s: the fit {where}')
     return lines

@@ -112,7 +112,9 @@ def spectral_lines(spectral, what='fit'):
             '`spa`: Blackman–Tukey, Hann lag window, '
             + ('the reference as instrument, Φyr/Φur, which the feedback does not bias'
                if instrument == 'reference' else 'Φyu/Φu')
-            + ') and its 99 % band, from 0.1× to 10× the crossover of the shaped loop '
+            + ') and its 99 % band, simultaneous over the frequencies checked (Bonferroni: a '
+            "1 % test that the fit is the record's), the fit's discrete response, hold and "
+            'all, against it, from 0.1× to 10× the crossover of the shaped loop '
             "W1·G (W1 the paper's 49.86/s), from where the window resolves the response "
             f'(2·2π/(M·Ts)) on: {flagged} of {checked} leave the band.')
     lines = [text, ''] + markdown_table(

@@ -186,7 +186,7 @@ def _fit_records(paths, name, options, sample_time, load_kg, supply_bar, selecti
         first_order = (units.plant_gain_si_to_paper(b), a)
         # b/(s + a) with the denominator monic: σ of b is the numerator's, σ of a the last
         first_order_std = (model.numerator_std[-1], model.denominator_std[-1])
-    model_of = response_of(result.continuous, result.delay_s)
+    model_of = result.discrete_response      # what spa estimates: the sampled plant
     loop_of = response_of(to_paper * result.continuous * control.tf(*options.weight),
                           result.delay_s)
     checks = tuple(check_model(data.u, data.y, sample_time, model_of, loop_of, data.reference)
