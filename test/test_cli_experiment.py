@@ -110,8 +110,8 @@ def test_an_existing_bag_is_never_overwritten(tmp_path, ros_domain):
     assert result.returncode == 2 and 'never overwritten' in result.stderr
 
 
-def test_a_disk_that_fills_under_an_experiment_removes_the_unfinished_bag(small_disk,
-                                                                           ros_domain):
+def test_a_disk_that_fills_under_an_experiment_removes_the_unfinished_bag(
+        small_disk, ros_domain):
     result = cli(ros_domain, 'case1', '--law', 'pid', '--samples', 20000, '--output',
                  small_disk)
     assert result.returncode == 1, result.stderr

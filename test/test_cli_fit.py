@@ -388,7 +388,7 @@ def test_a_stored_condition_that_is_not_a_mapping_is_one_line(tmp_path, lab_reco
     result = pm_muscle('fit', bag)
     assert result.returncode == 2, result.stderr
     (line,) = result.stderr.splitlines()
-    assert line == (f"pm-muscle fit: {bag}: its condition (pm_muscle/condition in "
+    assert line == (f'pm-muscle fit: {bag}: its condition (pm_muscle/condition in '
                     "metadata.yaml's custom_data) is not a mapping of load_kg and "
                     f'supply_pressure_bar: {stored!r}')
 

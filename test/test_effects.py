@@ -1,6 +1,7 @@
 """The rig's effects in the plant core: each switchable, each doing what its model says."""
 
 import dataclasses
+import itertools
 import math
 import threading
 
@@ -8,8 +9,9 @@ import numpy as np
 import pytest
 
 from helpers import hold
-from pm_muscle_sim.model import effects, muscle, units
-from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
+from pm_muscle_sim.model import effects, muscle, units, valve
+from pm_muscle_sim.model.plant import (MAX_LOAD_KG, MAX_SUPPLY_PRESSURE, MIN_LOAD_KG,
+                                       MIN_SUPPLY_PRESSURE, MusclePlant, PlantParameters)
 from pm_muscle_sim.model.valve import pressure_setpoint, ValveParameters
 
 TS = 0.01
@@ -23,9 +25,11 @@ def plant_with(load_kg=4.0, supply_bar=5.0, **sizes):
 
 
 def test_ideal_model_is_the_plant_before_the_effects_bit_for_bit():
-    # Final states of 3 s of random commands, recorded from the plant before the effects were
-    # added (commit 07dcccf): `model: ideal` must keep today's plant exactly.
-    recorded = {
+    # Final states of 3 s of random commands: `model: ideal` keeps the plant exactly as
+    # recorded when the air's expansion became implicit in the pressure step, and within
+    # 1e-4 of the plant before the effects were added (commit 07dcccf), whose explicit step
+    # is the same to first order.
+    before_the_effects = {
         (2.0, 4.5): (0.012817311049646667, 0.004155088213155068, 49890.895793007236,
                      2.2934766584970445),
         (8.0, 5.5): (0.008670025043365172, 0.004863241209191017, 64887.21989762527,
@@ -33,6 +37,16 @@ def test_ideal_model_is_the_plant_before_the_effects_bit_for_bit():
         (4.0, 3.0): (0.0070452163172293174, 0.007061721430089805, 38675.17558843863,
                      1.1087571253198758),
     }
+    recorded = {
+        (2.0, 4.5): (0.012817306861607432, 0.004154927347678122, 49890.76537852004,
+                     2.2934467334493935),
+        (8.0, 5.5): (0.008670162408677474, 0.004862966554500222, 64887.555918533326,
+                     1.3902022345548137),
+        (4.0, 3.0): (0.007045263183600003, 0.007061442004232218, 38675.272444739705,
+                     1.1087562156036497),
+    }
+    for key, expected in recorded.items():
+        assert expected == pytest.approx(before_the_effects[key], rel=1e-4)
     voltages = np.random.default_rng(7).uniform(0, 10, 300)
     for (load, bar), expected in recorded.items():
         plant = MusclePlant(PlantParameters(load_kg=load, supply_pressure=units.bar_to_pa(bar),
@@ -252,3 +266,68 @@ def test_reset_clears_the_effects_state():
     fresh = MusclePlant(PlantParameters(effects=effects.REALISTIC))
     assert plant.state == fresh.state
     assert hold(plant, 6.0, 3.0) == pytest.approx(hold(fresh, 6.0, 3.0), abs=0)
+
+
+def _corner_plant(settings):
+    """Return the realistic PlantParameters with ``settings`` [(group, name, value)]."""
+    grouped = {'valve': {}, 'effects': {}, 'plant': {}}
+    for group, name, value in settings:
+        grouped[group][name] = int(value) if name == 'friction_elements' else value
+    return PlantParameters(valve=dataclasses.replace(valve.ValveParameters(),
+                                                     **grouped['valve']),
+                           effects=dataclasses.replace(effects.REALISTIC,
+                                                       **grouped['effects']),
+                           **grouped['plant'])
+
+
+def _pressures_are_physical(settings):
+    """Integrate 3 s each of fill, vent, fill and half; return None, or what went wrong.
+
+    Physical: finite, above half an atmosphere absolute (the muscle contracts, and so draws
+    its volume out, only while its pressure pulls: a gauge pressure far below 0 is the
+    integrator's, not the air's), and at most the supply plus the valve's dead band and
+    proportional band (within them the regulator has not fully opened its exhaust, and a
+    muscle that extends compresses the air).  A combination the core refuses, with its
+    reason, passes too.
+    """
+    try:
+        params = _corner_plant(settings)
+        core = MusclePlant(params)
+    except ValueError as error:
+        assert str(error), settings
+        return None
+    ceiling = (units.gauge_to_absolute(params.supply_pressure)
+               + params.effects.valve_dead_band + params.valve.proportional_band)
+    for voltage in [10.0] * 300 + [0.0] * 300 + [10.0] * 300 + [5.0] * 300:
+        core.advance(voltage, 0.01)
+        state = core.state
+        absolute = state.pressure + units.ATMOSPHERIC_PRESSURE
+        if not (math.isfinite(state.contraction) and math.isfinite(state.velocity)
+                and 0.5 * units.ATMOSPHERIC_PRESSURE < absolute <= ceiling):
+            return f'{absolute:.6g} Pa absolute (ceiling {ceiling:.6g} Pa)'
+    return None
+
+
+def test_every_corner_of_every_range_integrates_to_physical_pressures():
+    # One parameter at a time and in pairs, at each end of its accepted range: the core either
+    # refuses the combination with its reason or integrates it to physical pressures.  (The
+    # air's expansion was explicit in the pressure step: a millilitre of dead volume growing
+    # 50 ml a millimetre took the pressure to 9.9 kPa absolute with the fill open.)
+    ranges = ([('valve', name, bounds) for name, bounds in valve.RANGES.items()]
+              + [('effects', name, bounds) for name, bounds in effects.RANGES.items()]
+              + [('plant', 'load_kg', (MIN_LOAD_KG, MAX_LOAD_KG)),
+                 ('plant', 'supply_pressure', (MIN_SUPPLY_PRESSURE, MAX_SUPPLY_PRESSURE))])
+    corners = [[(group, name, value)] for group, name, bounds in ranges for value in bounds]
+    corners += [[(g1, n1, v1), (g2, n2, v2)]
+                for (g1, n1, b1), (g2, n2, b2) in itertools.combinations(ranges, 2)
+                for v1 in b1 for v2 in b2]
+    assert len(corners) == 800
+    failures = [(settings, found) for settings in corners
+                if (found := _pressures_are_physical(settings)) is not None]
+    assert not failures, failures[:5]
+    # The combination of the fault-injection report, every one inside its range.
+    assert _pressures_are_physical([
+        ('valve', 'exhaust_conductance', 1e-13), ('valve', 'dead_volume', 1e-6),
+        ('valve', 'volume_per_contraction', 0.05), ('valve', 'polytropic_index', 1.0),
+        ('valve', 'air_temperature', 400.0), ('valve', 'critical_pressure_ratio', 0.0),
+        ('effects', 'valve_hysteresis', 2.0), ('plant', 'load_kg', 0.1)]) is None

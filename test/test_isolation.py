@@ -53,8 +53,8 @@ def test_a_claimed_domain_is_exclusive_until_released(tmp_path, monkeypatch):
     second.release()
 
 
-def test_a_link_planted_among_the_lock_files_changes_nothing_it_points_at(tmp_path,
-                                                                         monkeypatch):
+def test_a_link_planted_among_the_lock_files_changes_nothing_it_points_at(
+        tmp_path, monkeypatch):
     # Another local user's link in the shared folder: its domain is skipped, and the file
     # it points at is neither truncated nor written.
     folder = tmp_path / 'locks'

@@ -150,9 +150,9 @@ def test_an_estimate_of_the_model_is_accepted_and_a_key_given_twice_is_not(tmp_p
     (model,), _, _ = load_models_file(path)
     assert model.estimate['numerator'] == (0.0014975,)
     path.write_text(HEADER + ENTRY + ', load_kg: 8}\n')
-    with pytest.raises(ModelsFileError, match=r"not valid YAML: line 5, column 112: the key "
+    with pytest.raises(ModelsFileError, match=r'not valid YAML: line 5, column 112: the key '
                                               r"'load_kg' is given twice \(first at line 5, "
-                                              r"column 15\)"):
+                                              r'column 15\)'):
         load_models_file(path)
 
 

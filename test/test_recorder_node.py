@@ -4,7 +4,6 @@ import contextlib
 import re
 import shutil
 import signal
-import subprocess
 
 import pytest
 

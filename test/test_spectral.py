@@ -123,7 +123,7 @@ def fast_record(seed, samples=12000):
 
 
 def fast_discrete(omega):
-    """The fast plant's sampled response, b1·z⁻¹/(1 + f1·z⁻¹): what spa estimates."""
+    """Return the fast plant's sampled response, b1·z⁻¹/(1 + f1·z⁻¹): what spa estimates."""
     shift = np.exp(-1j * np.asarray(omega) * TS)
     return FAST * TRUTH[1] * shift / (1.0 + TRUTH[0] * shift)
 

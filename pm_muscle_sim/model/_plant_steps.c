@@ -194,9 +194,21 @@ static PyObject *run_steps(PyObject *self, PyObject *args)
             if (droop != 0.0) {
                 supply_drop = net_flow > 0.0 ? droop * net_flow : 0.0;
             }
-            rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
-                    / (dead_volume + volume_per_contraction * y));
-            const double p_mean = p + half * rate;
+            const double volume = dead_volume + volume_per_contraction * y;
+            const double expansion = expansion_gain * velocity / volume;
+            double p_new, p_mean;
+            if (expansion > 0.0) {
+                /* The air expanding as the muscle contracts, implicit: stable at any step,
+                   and the absolute pressure stays positive however fast the volume grows. */
+                p_new = ((absolute + h * flow_gain * net_flow / volume) / (1.0 + h * expansion)
+                         - atmosphere);
+                rate = (p_new - p) / h;
+                p_mean = 0.5 * (p + p_new);
+            } else {
+                rate = (flow_gain * net_flow - expansion_gain * absolute * velocity) / volume;
+                p_new = p + h * rate;
+                p_mean = p + half * rate;
+            }
             double b;
             if (rate >= 0.0) {
                 b = b_inflate + b_inflate_slope * p_mean;
@@ -263,7 +275,7 @@ static PyObject *run_steps(PyObject *self, PyObject *args)
                     gross = all ? (deflections[0] > 0.0 ? 1.0 : -1.0) : 0.0;
                 }
             }
-            p += h * rate;
+            p = p_new;
             if (p < min_pressure) {
                 p = min_pressure;
             }

@@ -317,9 +317,9 @@ def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve
     """
     # The hot loop of every simulation: constants are hoisted into locals and the model's
     # functions written out, in the same arithmetic as muscle.py and valve.py, which the
-    # tests check; the pressure is advanced by one explicit Euler step whose mean over the
-    # step, p + h·ṗ/2, sets the mechanics' coefficients, consistent with the trapezoidal
-    # rule.
+    # tests check; the pressure is advanced by one Euler step (explicit in the flow, and in
+    # the compression of the air; implicit in its expansion) whose mean over the step sets
+    # the mechanics' coefficients, consistent with the trapezoidal rule.
     (band, dead_band, fill_conductance, exhaust_conductance, density, critical, span,
      laminar, laminar_root, supply, atmosphere, droop, flow_gain, expansion_gain,
      dead_volume, volume_per_contraction, fc_linear, fc_quadratic, k_constant, k_slope,
@@ -385,9 +385,19 @@ def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve
                 net_flow = 0.0
             if droop:
                 supply_drop = droop * net_flow if net_flow > 0.0 else 0.0
-            rate = ((flow_gain * net_flow - expansion_gain * absolute * velocity)
-                    / (dead_volume + volume_per_contraction * y))
-            p_mean = p + half * rate
+            volume = dead_volume + volume_per_contraction * y
+            expansion = expansion_gain * velocity / volume
+            if expansion > 0.0:
+                # The air expanding as the muscle contracts, implicit: stable at any step,
+                # and the absolute pressure stays positive however fast the volume grows.
+                p_new = ((absolute + h * flow_gain * net_flow / volume) / (1.0 + h * expansion)
+                         - atmosphere)
+                rate = (p_new - p) / h
+                p_mean = 0.5 * (p + p_new)
+            else:
+                rate = (flow_gain * net_flow - expansion_gain * absolute * velocity) / volume
+                p_new = p + h * rate
+                p_mean = p + half * rate
             if rate >= 0.0:
                 b = b_inflate + b_inflate_slope * p_mean
             else:
@@ -448,7 +458,7 @@ def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve
                         deflections[i] = d
                     gross = ((1.0 if deflections[0] > 0.0 else -1.0) if all(sliding)
                              else 0.0)
-            p += h * rate
+            p = p_new
             if p < min_pressure:
                 p = min_pressure
     return y, velocity, p, rate, supply_drop, valve_input
