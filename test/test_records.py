@@ -355,9 +355,9 @@ def test_two_sources_on_the_measurement_topic_are_refused_unless_one_is_named(
         identification_data(same)
     # Publishers of other frame ids: named, and either one can be chosen.
     frames = two_source_bag(tmp_path / 'frames', u, y, ('daq', 'echo'))
-    with pytest.raises(BagError, match=r'24000 messages in 12000 periods, from 2 sources '
-                                       r"\(frame_id 'daq' .*12000 messages; frame_id 'echo'"
-                                       r'.*--source FRAME_ID'):
+    with pytest.raises(BagError, match=r'messages from 2 sources in 12000 of its 12000 '
+                                       r"periods \(frame_id 'daq' .*12000 messages; frame_id "
+                                       r"'echo'.*--source FRAME_ID"):
         identification_data(frames)
     assert fitted(frames, source='daq')[:2] == pytest.approx(clean, rel=1e-9)
     with pytest.raises(BagError, match="no source is 'rig'"):

@@ -50,7 +50,7 @@ def read_controller_file(path):
         raise ControllerFileError(f'{path}: missing fields: {", ".join(missing)}')
     if document['feedback'] not in ('negative', 'positive'):
         raise ControllerFileError(f'{path}: feedback must be negative or positive')
-    if document['input_unit'] not in _INPUT_UNITS:
+    if not isinstance(document['input_unit'], str) or document['input_unit'] not in _INPUT_UNITS:
         raise ControllerFileError(f'{path}: input_unit must be one of {sorted(_INPUT_UNITS)}')
     if document['output_unit'] != 'V':
         raise ControllerFileError(f'{path}: output_unit must be V')

@@ -142,11 +142,10 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
 
     ``sources`` maps (frame id, joints) to the indexes of their messages.  A second source
     on the topic (another publisher, another sensor) takes sample slots of the first and
-    gives a wrong record: sources whose messages are more than the periods of the record
-    (``stamps`` [ns] on periods of ``sample_time``) are refused unless ``chosen`` names one
-    by its frame id or one of its joints.  (One DAQ whose joints vary from message to
-    message, one message a period, is one source.)  A ``chosen`` that matches no source is
-    refused too.
+    gives a wrong record: sources with messages in one period (``stamps`` [ns] on periods
+    of ``sample_time``), however few, are refused unless ``chosen`` names one by its frame
+    id or one of its joints.  (One DAQ whose joints vary from message to message, one
+    message a period, is one source.)  A ``chosen`` that matches no source is refused too.
     """
     def label(key):
         frame_id, names = key
@@ -161,13 +160,19 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
                            f'source is {chosen!r} (the sources: {listing})')
         return matches[0], None if len(sources) == 1 else np.sort(sources[matches[0]])
     if len(sources) > 1:
-        periods = (stamps.max() - stamps.min()) / (sample_time * NS_PER_S) + 1
-        if stamps.size > (1 + MAX_DUPLICATE_FRACTION) * periods:
+        period = np.rint((stamps - stamps.min()) / (sample_time * NS_PER_S)).astype(np.int64)
+        owner = np.full(int(period.max()) + 1, -1)
+        shared = np.zeros(owner.size, dtype=bool)
+        for number, where in enumerate(sources.values()):
+            taken = np.unique(period[where])
+            shared[taken[(owner[taken] >= 0) & (owner[taken] != number)]] = True
+            owner[taken] = number
+        if shared.any():
             listing = '; '.join(f'{label(key)}: {len(where)} messages'
                                 for key, where in sorted(sources.items(), key=str))
-            raise BagError(f'{path}: {topic} has {stamps.size} messages in {periods:.0f} '
-                           f'periods, from {len(sources)} sources ({listing}): name the one '
-                           'to fit with --source FRAME_ID or --source JOINT')
+            raise BagError(f'{path}: {topic} has messages from {len(sources)} sources in '
+                           f'{int(shared.sum())} of its {owner.size} periods ({listing}): '
+                           'name the one to fit with --source FRAME_ID or --source JOINT')
     return None, None
 
 
