@@ -7,8 +7,9 @@ arguments.  The property of each: a valid result, or one line naming the problem
 status 2 on the command line); never a traceback, and never a silently different answer:
 the fit of a mutated bag is refused or agrees with the clean bag's within its σ.
 
-The examples are derandomized (the same every run, a fixed budget each) and the database of
-the examples that once failed, ``test/hypothesis-examples``, is replayed first.
+The examples are seeded (the same every run, a fixed budget each) and the database of the
+examples that once failed, ``test/hypothesis-examples``, is replayed first; the failures a
+search found are also explicit ``@example``s.
 """
 
 import contextlib
@@ -16,7 +17,8 @@ import io
 import math
 import os
 
-from hypothesis import example, given, HealthCheck, settings, strategies as st
+from hypothesis import example, given, HealthCheck, seed, settings, strategies as st
+from hypothesis.database import DirectoryBasedExampleDatabase, ReadOnlyDatabase
 import numpy as np
 import pytest
 import yaml
@@ -30,8 +32,15 @@ from pm_muscle_ident.files.records import identification_data
 from pm_muscle_ident.reproduction import cli
 from pm_muscle_ident.reproduction.pipeline import fit_bags
 
-FILES = settings(max_examples=int(os.environ.get("PM_MUSCLE_EXAMPLES", 60)), deadline=None,
-                 derandomize=not os.environ.get("PM_MUSCLE_EXAMPLES"),
+EXAMPLES = REPO / 'test' / 'hypothesis-examples'
+"""The examples that once failed, replayed first by every run (read-only in the suite)."""
+DISCOVERY = os.environ.get('PM_MUSCLE_EXAMPLES')
+"""A larger budget to search with (``PM_MUSCLE_EXAMPLES=600``): its failures are saved."""
+SEED = int(os.environ.get('PM_MUSCLE_SEED', '20261220'))
+"""The seed of the examples generated: the same every run unless it is changed."""
+_DATABASE = DirectoryBasedExampleDatabase(EXAMPLES)
+FILES = settings(max_examples=int(DISCOVERY or 60), deadline=None,
+                 database=_DATABASE if DISCOVERY else ReadOnlyDatabase(_DATABASE),
                  suppress_health_check=[HealthCheck.function_scoped_fixture,
                                         HealthCheck.too_slow])
 SLOW = settings(FILES, max_examples=max(25, FILES.max_examples // 3))
@@ -89,6 +98,7 @@ MODELS = yaml.safe_load((REPO / 'config/paper_table1_models.yaml').read_text())
 CONTROLLER = yaml.safe_load((REPO / 'docs/report/controller_designed.yaml').read_text())
 
 
+@seed(SEED)
 @FILES
 @given(data=st.data())
 def test_a_mutated_case_file_is_a_case_or_one_line(tmp_path, data):
@@ -96,6 +106,7 @@ def test_a_mutated_case_file_is_a_case_or_one_line(tmp_path, data):
                        yaml.safe_dump(_mutated(CASE, data)))
 
 
+@seed(SEED)
 @FILES
 @given(data=st.data())
 @example(data=None)
@@ -105,6 +116,7 @@ def test_a_mutated_models_file_is_models_or_one_line(tmp_path, data):
                        yaml.safe_dump(document))
 
 
+@seed(SEED)
 @FILES
 @given(data=st.data())
 def test_a_mutated_controller_file_is_a_controller_or_one_line(tmp_path, data):
@@ -112,6 +124,7 @@ def test_a_mutated_controller_file_is_a_controller_or_one_line(tmp_path, data):
                        yaml.safe_dump(_mutated(CONTROLLER, data)))
 
 
+@seed(SEED)
 @FILES
 @given(tree=TREES, text=st.text(max_size=200))
 def test_any_yaml_tree_or_text_is_refused_in_one_line(tmp_path, tree, text):
@@ -177,6 +190,7 @@ def _mutated_records(u, y, mutations):
     return records
 
 
+@seed(SEED)
 @SLOW
 @given(mutations=MUTATIONS, storage=st.sampled_from(['mcap', 'sqlite3']),
        cut=st.one_of(st.none(), st.integers(1, 2000)))
@@ -199,6 +213,7 @@ def test_a_mutated_bag_is_refused_or_fits_as_the_clean_one(tmp_path, clean_fit, 
         assert abs(value - reference) <= 3.0 * std, (mutations, item.first_order, clean)
 
 
+@seed(SEED)
 @SLOW
 @given(stamps=st.lists(st.integers(0, 10 ** 12), min_size=0, max_size=300),
        names=st.lists(st.sampled_from(['pm_muscle', 'knee', '']), min_size=1, max_size=3),
@@ -250,6 +265,7 @@ def nodes(tmp_path_factory):
                    Parameter('output', value=str(folder / 'bag'))])]
 
 
+@seed(SEED)
 @SLOW
 @given(data=st.data())
 def test_random_parameter_values_are_taken_or_refused_with_a_reason(nodes, data):
@@ -293,6 +309,7 @@ def inputs(tmp_path_factory, lab_record):
     return lab_bag(folder / 'bag', u[:3000], y[:3000]), REPO / 'config/paper_table1_models.yaml'
 
 
+@seed(SEED)
 @SLOW
 @given(command=st.sampled_from(['fit', 'gap', 'design', 'recover']),
        words=st.lists(WORDS, max_size=6))
