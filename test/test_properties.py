@@ -98,16 +98,16 @@ MODELS = yaml.safe_load((REPO / 'config/paper_table1_models.yaml').read_text())
 CONTROLLER = yaml.safe_load((REPO / 'docs/report/controller_designed.yaml').read_text())
 
 
-@seed(SEED)
 @FILES
+@seed(SEED)      # below the settings, which keep the database
 @given(data=st.data())
 def test_a_mutated_case_file_is_a_case_or_one_line(tmp_path, data):
     _parses_or_refuses(load_case, CaseError, tmp_path / 'case.yaml',
                        yaml.safe_dump(_mutated(CASE, data)))
 
 
-@seed(SEED)
 @FILES
+@seed(SEED)      # below the settings, which keep the database
 @given(data=st.data())
 @example(data=None)
 def test_a_mutated_models_file_is_models_or_one_line(tmp_path, data):
@@ -116,16 +116,16 @@ def test_a_mutated_models_file_is_models_or_one_line(tmp_path, data):
                        yaml.safe_dump(document))
 
 
-@seed(SEED)
 @FILES
+@seed(SEED)      # below the settings, which keep the database
 @given(data=st.data())
 def test_a_mutated_controller_file_is_a_controller_or_one_line(tmp_path, data):
     _parses_or_refuses(read_controller_file, ControllerFileError, tmp_path / 'k.yaml',
                        yaml.safe_dump(_mutated(CONTROLLER, data)))
 
 
-@seed(SEED)
 @FILES
+@seed(SEED)      # below the settings, which keep the database
 @given(tree=TREES, text=st.text(max_size=200))
 def test_any_yaml_tree_or_text_is_refused_in_one_line(tmp_path, tree, text):
     for content in (yaml.safe_dump(tree), text):
@@ -190,11 +190,16 @@ def _mutated_records(u, y, mutations):
     return records
 
 
-@seed(SEED)
 @SLOW
+@seed(SEED)      # below the settings, which keep the database
 @given(mutations=MUTATIONS, storage=st.sampled_from(['mcap', 'sqlite3']),
        cut=st.one_of(st.none(), st.integers(1, 2000)))
-@example(mutations=[('source', 0, 101)], storage='mcap', cut=None)   # 2.5 % of a second source
+# What searches found: 2.5 % of a second source (b 14 % off, exit 0); a sqlite3 file cut
+# short (a row without its message: a TypeError; stamps of pages read as garbage: a 1 TiB
+# allocation).
+@example(mutations=[('source', 0, 101)], storage='mcap', cut=None)
+@example(mutations=[('gap', 1, 1)], storage='sqlite3', cut=354)
+@example(mutations=[('swap', 442, 0)], storage='sqlite3', cut=77)
 def test_a_mutated_bag_is_refused_or_fits_as_the_clean_one(tmp_path, clean_fit, mutations,
                                                            storage, cut):
     u, y, clean, clean_std = clean_fit
@@ -213,8 +218,8 @@ def test_a_mutated_bag_is_refused_or_fits_as_the_clean_one(tmp_path, clean_fit, 
         assert abs(value - reference) <= 3.0 * std, (mutations, item.first_order, clean)
 
 
-@seed(SEED)
 @SLOW
+@seed(SEED)      # below the settings, which keep the database
 @given(stamps=st.lists(st.integers(0, 10 ** 12), min_size=0, max_size=300),
        names=st.lists(st.sampled_from(['pm_muscle', 'knee', '']), min_size=1, max_size=3),
        frame=st.sampled_from(['', 'daq', 'other']))
@@ -265,8 +270,8 @@ def nodes(tmp_path_factory):
                    Parameter('output', value=str(folder / 'bag'))])]
 
 
-@seed(SEED)
 @SLOW
+@seed(SEED)      # below the settings, which keep the database
 @given(data=st.data())
 def test_random_parameter_values_are_taken_or_refused_with_a_reason(nodes, data):
     from rclpy.exceptions import ParameterException
@@ -309,8 +314,8 @@ def inputs(tmp_path_factory, lab_record):
     return lab_bag(folder / 'bag', u[:3000], y[:3000]), REPO / 'config/paper_table1_models.yaml'
 
 
-@seed(SEED)
 @SLOW
+@seed(SEED)      # below the settings, which keep the database
 @given(command=st.sampled_from(['fit', 'gap', 'design', 'recover']),
        words=st.lists(WORDS, max_size=6))
 def test_random_arguments_are_a_result_or_one_line_and_exit_2(tmp_path, inputs, command,

@@ -420,8 +420,11 @@ def _sqlite_rows(path, topics):
         try:
             with contextlib.closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as db:
                 for topic, stamp, data in db.execute(query, names):
+                    if not isinstance(stamp, int) or not isinstance(data, bytes):
+                        raise BagError(f'{path}: cannot read the bag: {file.name}: a {topic} '
+                                       'row without its time or its message (a damaged file)')
                     found[topic][0].append(stamp)
-                    found[topic][1].append(bytes(data))
+                    found[topic][1].append(data)
         except sqlite3.Error as error:
             raise BagError(f'{path}: cannot read the bag: {file.name}: {error}') from None
     return {topic: (np.array(stamps, dtype=np.int64), messages)

@@ -161,18 +161,18 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
         return matches[0], None if len(sources) == 1 else np.sort(sources[matches[0]])
     if len(sources) > 1:
         period = np.rint((stamps - stamps.min()) / (sample_time * NS_PER_S)).astype(np.int64)
-        owner = np.full(int(period.max()) + 1, -1)
-        shared = np.zeros(owner.size, dtype=bool)
+        source = np.empty(stamps.size, dtype=np.int64)
         for number, where in enumerate(sources.values()):
-            taken = np.unique(period[where])
-            shared[taken[(owner[taken] >= 0) & (owner[taken] != number)]] = True
-            owner[taken] = number
-        if shared.any():
+            source[where] = number
+        periods, owners = np.unique(np.unique(np.c_[period, source], axis=0)[:, 0],
+                                    return_counts=True)
+        shared = int(np.sum(owners > 1))
+        if shared:
             listing = '; '.join(f'{label(key)}: {len(where)} messages'
                                 for key, where in sorted(sources.items(), key=str))
             raise BagError(f'{path}: {topic} has messages from {len(sources)} sources in '
-                           f'{int(shared.sum())} of its {owner.size} periods ({listing}): '
-                           'name the one to fit with --source FRAME_ID or --source JOINT')
+                           f'{shared} of its {periods.size} periods ({listing}): name the '
+                           'one to fit with --source FRAME_ID or --source JOINT')
     return None, None
 
 
