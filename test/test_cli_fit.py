@@ -228,8 +228,8 @@ def test_one_bag_given_twice_is_refused_through_a_link_or_another_name(tmp_path,
     for other in (tmp_path / 'link', tmp_path / '.' / 'bag', f'{bag}/'):
         result = pm_muscle('fit', '--merge', bag, other, '--load-kg', 4, '--supply-bar', 5)
         assert result.returncode == 2, result.stderr
-        assert result.stderr.strip() == (f'pm-muscle fit: {other} and {bag} are the same bag '
-                                         f'({bag}): give each record once')
+        assert result.stderr.strip() == (f'pm-muscle fit: {other} and {bag}: the same bag '
+                                         f'twice ({bag}): give each record once')
 
 
 @pytest.mark.parametrize('arguments', [('--w1-den', '0', '1'), ('--w1-num', '1', '0', '0'),

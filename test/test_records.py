@@ -367,3 +367,7 @@ def test_two_sources_on_the_measurement_topic_are_refused_unless_one_is_named(
     with pytest.raises(BagError, match='from 2 sources'):
         identification_data(joints)
     assert fitted(joints, source='pm_muscle')[:2] == pytest.approx(clean, rel=1e-9)
+    # A Float64 position has nothing to name a source by.
+    with pytest.raises(BagError, match='has no frame id or joints to name a source by'):
+        identification_data(lab_bag(tmp_path / 'length', u, y, position='muscle_length'),
+                            source='daq')

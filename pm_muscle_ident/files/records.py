@@ -97,6 +97,9 @@ def _measurements(path, topic, msgtype, serialized, joint, time, source=None,
     """
     received, messages = serialized
     if msgtype == 'std_msgs/msg/Float64':
+        if source is not None:
+            raise BagError(f'{path}: {topic} is a std_msgs/Float64, which has no frame id or '
+                           'joints to name a source by: drop --source')
         # No header: a Float64 is timed by when it was recorded.
         return received, _float64_values(path, topic, messages)
     try:

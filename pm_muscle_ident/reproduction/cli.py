@@ -251,7 +251,6 @@ def _run_fit(args):
         _check_output_folder(args.plot)
     if args.merge and len(args.bags) < 2:
         raise UsageError('--merge fits several bags together: give two or more')
-    _check_distinct_bags(args.bags)
     options = FitOptions(args.structure, args.order, args.delay, args.criterion, _weight(args))
     fitted = fit_bags(args.bags, options, args.sample_time, args.load_kg, args.supply_bar,
                       merge=args.merge, command_topic=args.command_topic,
@@ -283,18 +282,6 @@ def _run_fit(args):
                          f'pm-muscle fit of {sources}')
         print(f'wrote {args.output}')
     return 0
-
-
-def _check_distinct_bags(bags):
-    """Refuse a bag given twice, by another name or through a link: it is one record."""
-    import os
-    seen = {}
-    for bag in bags:
-        real = os.path.realpath(bag)
-        if real in seen:
-            raise UsageError(f'{bag} and {seen[real]} are the same bag ({real}): give each '
-                             'record once')
-        seen[real] = bag
 
 
 def _write_fit_figures(fitted, folder):

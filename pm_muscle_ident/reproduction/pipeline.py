@@ -80,13 +80,17 @@ def model_names(paths):
 
     Two bags of the same name in different folders (``rig1/bag``, ``rig2/bag``) are named by
     as many trailing parts of their paths as tell them apart (``rig1_bag``, ``rig2_bag``).
-    Raises ValueError for the same bag given twice.
+    Raises ValueError for the same bag given twice, by another name or through a link (one
+    record merged with itself would halve its σ by √2).
     """
+    seen = {}
+    for path in paths:
+        real = os.path.realpath(str(path))
+        if real in seen:
+            raise ValueError(f'{path} and {seen[real]}: the same bag twice ({real}): give each '
+                             'record once')
+        seen[real] = path
     parts = [pathlib.Path(os.path.abspath(str(path))).parts for path in paths]
-    if len(set(parts)) != len(parts):
-        twice = next(p for p in paths if parts.count(pathlib.Path(os.path.abspath(
-            str(p))).parts) > 1)
-        raise ValueError(f'{twice}: the same bag twice')
     names = []
     for own in parts:
         depth = 1
