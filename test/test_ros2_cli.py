@@ -189,8 +189,10 @@ def test_the_controllers_lifecycle_parameters_and_topics_through_the_cli(ros2, r
     assert 'successful' in ros2.param('set', '/pm_muscle_controller', 'pid.ki', '500')
     assert 'active [3]' in ros2.lifecycle('get', '/pm_muscle_controller')
     # The reference topic, as a user publishes it: the controller tracks it.
-    ros2('topic', 'pub', '--once', '-w', '1', '/reference', 'std_msgs/msg/Float64',
-         '{data: 0.015}')
+    # Twenty times over two seconds: one message can be lost on a loaded machine when the
+    # publisher exits (its keep-alive is 0.1 s) before the reliable delivery completes.
+    ros2('topic', 'pub', '--times', '20', '--rate', '10', '-w', '1', '/reference',
+         'std_msgs/msg/Float64', '{data: 0.015}')
     tracked = wait_for(ros, probe, 'tracked_reference', count=1)
     ros.spin_until(lambda: tracked[-1].position[0] == 0.015, message='the reference tracked')
     # deactivate vents the valve and stops commanding; activate resumes.

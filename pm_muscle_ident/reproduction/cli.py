@@ -17,7 +17,6 @@ Subcommands:
 Exit status 2 for bad input.
 """
 
-import argparse
 import csv
 import signal
 import sys
@@ -27,11 +26,12 @@ from pm_muscle_control.core.step_response import step_metrics
 from pm_muscle_ident.core.fit import MAX_DELAY, MAX_ORDER, STRUCTURES
 from pm_muscle_ident.core.selection import CRITERIA
 from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
+from pm_muscle_ident.reproduction.arguments import (check_output, check_output_folder,
+                                                    check_writable, EXIT_USAGE, finite,
+                                                    number_or_auto, OneLineParser, UsageError)
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_sim.model import plant, units
-from pm_muscle_sim.model.checks import check_number
 
-EXIT_USAGE = 2
 MAX_DELAY_SAMPLES = 10 ** 6
 """The largest --delay the parser takes; the record then says whether it is long enough."""
 DESCRIPTION = ('The offline tool of pm_muscle: fit models to recorded experiments, gap tables '
@@ -39,36 +39,21 @@ DESCRIPTION = ('The offline tool of pm_muscle: fit models to recorded experiment
                'through the real nodes, and the whole paper reproduced into a report.')
 
 
-class UsageError(ValueError):
-    """Bad input found before any work: one line on stderr, exit status 2."""
-
-
-def _finite(kind, low, high):
-    def parse(text):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'not a number: {text!r}') from None
-        return check_number('the value', value, low, high, integer=kind is int,
-                            error=argparse.ArgumentTypeError)
-    return parse
-
-
 def _add_step(sub):
     step = sub.add_parser('step', help='valve step response of the simulator node')
-    step.add_argument('--voltage', type=_finite(float, 0.0, 10.0), default=10.0,
+    step.add_argument('--voltage', type=finite(float, 0.0, 10.0), default=10.0,
                       help='valve voltage after the step [V] (default 10)')
-    step.add_argument('--load-kg', type=_finite(float, plant.MIN_LOAD_KG, plant.MAX_LOAD_KG),
+    step.add_argument('--load-kg', type=finite(float, plant.MIN_LOAD_KG, plant.MAX_LOAD_KG),
                       default=4.0, help='load [kg] (default 4)')
-    step.add_argument('--supply-bar', type=_finite(
+    step.add_argument('--supply-bar', type=finite(
         float, units.pa_to_bar(plant.MIN_SUPPLY_PRESSURE),
         units.pa_to_bar(plant.MAX_SUPPLY_PRESSURE)), default=5.0,
         help='supply pressure, gauge [bar] (default 5)')
-    step.add_argument('--step-time', type=_finite(float, 0.0, 3600.0), default=1.0,
+    step.add_argument('--step-time', type=finite(float, 0.0, 3600.0), default=1.0,
                       help='simulated time of the step [s] (default 1)')
-    step.add_argument('--duration', type=_finite(float, 1.0, 3600.0), default=20.0,
+    step.add_argument('--duration', type=finite(float, 1.0, 3600.0), default=20.0,
                       help='simulated time recorded [s] (default 20)')
-    step.add_argument('--seed', type=_finite(int, 0, 2 ** 31 - 1), default=0,
+    step.add_argument('--seed', type=finite(int, 0, 2 ** 31 - 1), default=0,
                       help='potentiometer noise seed')
     step.add_argument('--csv', metavar='FILE', help='also write the trajectory to FILE')
     step.set_defaults(run=_run_step)
@@ -79,7 +64,7 @@ def _add_gap(sub):
     gap.add_argument('models', help='models file (pm_muscle_models/1)')
     gap.add_argument('--metric', choices=('gap', 'nugap'), default='gap',
                      help='distance used to choose the nominal plant (default gap)')
-    gap.add_argument('--tol', type=_finite(float, 1e-6, 0.05), default=1e-3,
+    gap.add_argument('--tol', type=finite(float, 1e-6, 0.05), default=1e-3,
                      help='relative tolerance of the gap computations')
     gap.set_defaults(run=_run_gap)
 
@@ -87,34 +72,20 @@ def _add_gap(sub):
 def _add_design(sub):
     design = sub.add_parser('design', help='loop-shaping design on the nominal plant')
     design.add_argument('models', help='models file (pm_muscle_models/1)')
-    design.add_argument('--w1-num', type=_finite(float, -1e9, 1e9), nargs='+', default=[49.86],
+    design.add_argument('--w1-num', type=finite(float, -1e9, 1e9), nargs='+', default=[49.86],
                         help="numerator of W1, in the models' units (default 49.86: the "
                              "paper's 49.86/s)")
-    design.add_argument('--w1-den', type=_finite(float, -1e9, 1e9), nargs='+',
+    design.add_argument('--w1-den', type=finite(float, -1e9, 1e9), nargs='+',
                         default=[1.0, 0.0], help='denominator of W1 (default 1 0)')
     design.add_argument('--nominal', help='name of the nominal plant (default: eq. 11)')
-    design.add_argument('--order', type=_finite(int, 0, 100),
+    design.add_argument('--order', type=finite(int, 0, 100),
                         help='reduce the controller to this order (default: drop the stable '
                              'states below 1 %% of the largest Hankel singular value)')
-    design.add_argument('--tol', type=_finite(float, 1e-6, 0.5), default=1e-3,
+    design.add_argument('--tol', type=finite(float, 1e-6, 0.5), default=1e-3,
                         help='gamma = (1 + tol)·gamma_min (default 1e-3)')
     design.add_argument('--output', required=True, metavar='FILE',
                         help='controller file to write (refuses to overwrite)')
     design.set_defaults(run=_run_design)
-
-
-def _number_or_auto(low, high):
-    integer = _finite(int, low, high)
-
-    def parse(text):
-        if text == 'auto':
-            return text
-        try:
-            return integer(text)
-        except argparse.ArgumentTypeError:
-            raise argparse.ArgumentTypeError(
-                f"must be {low} to {high} or 'auto', got {text!r}") from None
-    return parse
 
 
 def _add_fit(sub):
@@ -124,10 +95,10 @@ def _add_fit(sub):
                      help="armax (default: the paper's), arx, oe (the deterministic part "
                           'alone, by its simulation error) or bj (with an independent noise '
                           'model)')
-    fit.add_argument('--order', type=_number_or_auto(1, MAX_ORDER), default=1,
+    fit.add_argument('--order', type=number_or_auto(1, MAX_ORDER), default=1,
                      help=f'model order 1-{MAX_ORDER}, or auto: the smallest --criterion '
                           '(default 1)')
-    fit.add_argument('--delay', type=_number_or_auto(1, MAX_DELAY_SAMPLES), default=1,
+    fit.add_argument('--delay', type=number_or_auto(1, MAX_DELAY_SAMPLES), default=1,
                      help="input delay nk in samples (1: the zero-order hold's alone, the "
                           'default; at most what the record allows), or auto: the fit of '
                           f'smallest loss, searched over 1-{MAX_DELAY} and wider while its '
@@ -138,16 +109,16 @@ def _add_fit(sub):
                      help='fit one model to all the bags, records of one condition (as '
                           "MATLAB's merge): each keeps its own operating point and initial "
                           'state')
-    fit.add_argument('--w1-num', type=_finite(float, -1e9, 1e9), nargs='+', default=[49.86],
+    fit.add_argument('--w1-num', type=finite(float, -1e9, 1e9), nargs='+', default=[49.86],
                      help='numerator of the loop-shaping weight W1 in V/cm per cm/V, whose '
                           "shaped loop's crossover centres the nonparametric check (default "
                           "49.86: the paper's 49.86/s)")
-    fit.add_argument('--w1-den', type=_finite(float, -1e9, 1e9), nargs='+',
+    fit.add_argument('--w1-den', type=finite(float, -1e9, 1e9), nargs='+',
                      default=[1.0, 0.0], help='denominator of W1 (default 1 0)')
     fit.add_argument('--plot', metavar='DIR',
                      help="write each fit's figure, DIR/<model>_fit.png: Bode with its 99 %% "
                           'band, residual correlations')
-    fit.add_argument('--sample-time', type=_finite(float, 1e-4, 1.0), default=0.01,
+    fit.add_argument('--sample-time', type=finite(float, 1e-4, 1.0), default=0.01,
                      help='sample time of the experiments [s] (default 0.01)')
     fit.add_argument('--command-topic', metavar='TOPIC',
                      help='the valve command (std_msgs/Float64, V); default: valve_voltage '
@@ -163,9 +134,9 @@ def _add_fit(sub):
     fit.add_argument('--time', choices=('header', 'receive'), default='header',
                      help='time the measurements by their header stamps (default) or by '
                           'when the bag received them')
-    fit.add_argument('--load-kg', type=_finite(float, *LOAD_RANGE_KG),
+    fit.add_argument('--load-kg', type=finite(float, *LOAD_RANGE_KG),
                      help='load of the experiments [kg], for bags that record none')
-    fit.add_argument('--supply-bar', type=_finite(float, *SUPPLY_RANGE_BAR),
+    fit.add_argument('--supply-bar', type=finite(float, *SUPPLY_RANGE_BAR),
                      help='supply pressure of the experiments [bar], for bags that record '
                           'none')
     fit.add_argument('--output', metavar='MODELS', help='write a models file (in cm/V); '
@@ -190,7 +161,7 @@ def _add_experiment(sub):
     experiment.add_argument('--law', action='append', metavar='LAW',
                             help='hinf, pid or a controller file; repeat for several '
                                  '(default: hinf and pid)')
-    experiment.add_argument('--samples', type=_finite(int, 10, 10 ** 7),
+    experiment.add_argument('--samples', type=finite(int, 10, 10 ** 7),
                             help="samples per run (default: the case's N)")
     experiment.add_argument('--output', required=True, metavar='DIR',
                             help='folder of the bags (DIR/<case>/<law>_<run>); existing bags '
@@ -210,18 +181,10 @@ def _add_reproduce(sub):
     reproduce.set_defaults(run=_run_reproduce)
 
 
-class _OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line: the reason, and where --help is."""
-
-    def error(self, message):
-        """Print ``message`` and the way to the options on one line; exit with status 2."""
-        self.exit(EXIT_USAGE, f'{self.prog}: {message} (see {self.prog} --help)\n')
-
-
 def build_parser():
     """Return the argument parser of ``pm-muscle``."""
-    parser = _OneLineParser(prog='pm-muscle', description=DESCRIPTION)
-    sub = parser.add_subparsers(dest='command', required=True, parser_class=_OneLineParser)
+    parser = OneLineParser(prog='pm-muscle', description=DESCRIPTION)
+    sub = parser.add_subparsers(dest='command', required=True, parser_class=OneLineParser)
     _add_step(sub)
     _add_gap(sub)
     _add_design(sub)
@@ -246,9 +209,9 @@ def _run_fit(args):
     from pm_muscle_ident.files.models_file import save_models_file
     from pm_muscle_ident.reproduction import fit_report
     from pm_muscle_ident.reproduction.pipeline import fit_bags, FitOptions
-    _check_output(args.output)
+    check_output(args.output)
     if args.plot is not None:
-        _check_output_folder(args.plot)
+        check_output_folder(args.plot)
     if args.merge and len(args.bags) < 2:
         raise UsageError('--merge fits several bags together: give two or more')
     options = FitOptions(args.structure, args.order, args.delay, args.criterion, _weight(args))
@@ -313,56 +276,12 @@ def _fit_row(item):
             f'{model.fit_percent:>8.1f}   {text}')
 
 
-def _check_output(path):
-    """Refuse, before any work, an output file that exists or whose folder cannot take it."""
-    import os
-    if path is None:
-        return
-    if os.path.exists(path):
-        raise UsageError(f'{path} exists; not overwriting it')
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise UsageError(f'{path}: the folder {folder} does not exist')
-    _check_writable(path, folder)
-
-
-def _check_writable(path, folder):
-    """Refuse a ``folder`` that a file cannot be written in (permissions, a read-only disk).
-
-    A file is made there and removed again: what the permission bits say is not enough (root
-    passes them, a read-only disk does not show in them).
-    """
-    import tempfile
-    try:
-        with tempfile.TemporaryFile(dir=folder):
-            pass
-    except OSError as error:
-        raise UsageError(f'{path}: cannot write in {folder}: {error.strerror}') from None
-
-
-def _check_output_folder(path, must_exist=False):
-    """Refuse, before any work, an output folder that cannot be made or written.
-
-    Its nearest existing part must be a writable folder (not a file); with ``must_exist`` the
-    folder itself must exist.
-    """
-    import os
-    import pathlib
-    folder = pathlib.Path(os.path.abspath(path))
-    existing = next(part for part in (folder, *folder.parents) if part.exists())
-    if not existing.is_dir():
-        raise UsageError(f'{path}: {existing} is not a folder')
-    if must_exist and existing != folder:
-        raise UsageError(f'{path}: no such folder')
-    _check_writable(path, existing)
-
-
 def _run_recover(args):
     import os
 
     from pm_muscle_ident.files.bags import describe, recover_bag
     if args.output is not None:
-        _check_output_folder(args.output, must_exist=True)
+        check_output_folder(args.output, must_exist=True)
     count = recover_bag(args.bag, args.output)
     written = args.bag if args.output is None else os.path.join(args.output,
                                                                 os.path.basename(args.bag))
@@ -382,7 +301,7 @@ def _run_experiment(args):
     from pm_muscle_control.files.controller_file import law_from_spec
     from pm_muscle_ident.files.records import closed_loop_data
     from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
-    _check_output_folder(args.output)
+    check_output_folder(args.output)
     case = load_case(args.case)
     if args.samples:
         case = case.shortened(args.samples)
@@ -430,7 +349,7 @@ def _run_reproduce(args):
 
     from pm_muscle_ident.reproduction.reproduce import Reproduction
     started = time.monotonic()
-    _check_output_folder(args.output)
+    check_output_folder(args.output)
     reproduction = Reproduction(args.output, args.profile,
                                 log=lambda text: print(text, flush=True))
     report = reproduction.run()
@@ -482,7 +401,7 @@ def _run_design(args):
 
     from pm_muscle_control.files.controller_file import save_controller_file
     from pm_muscle_ident.reproduction.pipeline import loop_shaping_design
-    _check_output(args.output)
+    check_output(args.output)
     models, unit, _ = _models(args.models)
     names = [m.name for m in models]
     nominal = None
@@ -540,7 +459,7 @@ def _run_step(args):
             raise UsageError(f'{args.csv} is a folder')
         if not os.path.isdir(folder):
             raise UsageError(f'{args.csv}: the folder {folder} does not exist')
-        _check_writable(args.csv, folder)
+        check_writable(args.csv, folder)
     params = plant.PlantParameters(load_kg=args.load_kg,
                                    supply_pressure=units.bar_to_pa(args.supply_bar))
     print(f'valve step 0 -> {args.voltage:g} V at t = {args.step_time:g} s, '
