@@ -9,331 +9,376 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.11882382162716018
+  - 0.11927402939871919
   denominator:
   - 1.0
-  - 0.16377711389592634
-  fit_percent: 71.71304450446503
+  - 0.162187909309703
+  fit_percent: 71.18995288990804
   structure: armax
   numerator_std:
-  - 0.0024100573294147626
+  - 0.002407981095376138
   denominator_std:
   - 0.0
-  - 0.011350489082648086
+  - 0.011308555310288572
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 8.867220482910698e-127
-    cross_correlation_p: 8.17057383186559e-17
-    worst_autocorrelation: 0.18110454762848535
-    worst_cross_correlation: 0.24382551098640165
+    whiteness_p: 2.470918542545363e-129
+    cross_correlation_p: 7.946252063703432e-17
+    worst_autocorrelation: 0.18171047897131554
+    worst_cross_correlation: 0.24242172289805877
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9983635692763282
+    - -0.9983794354420309
     numerator:
-    - 0.0011872657161265344
+    - 0.0011917735764176707
     covariance:
-    - - 1.2841229288906015e-08
-      - 8.092840699260277e-11
-    - - 8.09284069925851e-11
-      - 5.7978650981504e-10
+    - - 1.2746927237067442e-08
+      - 7.373706321481912e-11
+    - - 7.373706321481671e-11
+      - 5.788052235201138e-10
+  noise:
+    c:
+    - -0.4215359223256495
+    c_std:
+    - 0.014002405287152082
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.11829853922416664
+  - 0.11681401533513774
   denominator:
   - 1.0
-  - 0.14863097920727297
-  fit_percent: 68.99509445311047
+  - 0.1477708843942721
+  fit_percent: 69.80363466012132
   structure: armax
   numerator_std:
-  - 0.0025697625624654732
+  - 0.0025794230893751756
   denominator_std:
   - 0.0
-  - 0.011719119152245746
+  - 0.011863021089436184
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 6.518226229324193e-112
-    cross_correlation_p: 1.0800447811706977e-14
-    worst_autocorrelation: 0.18447299501975215
-    worst_cross_correlation: 0.22851459904523677
+    whiteness_p: 7.407177166750817e-110
+    cross_correlation_p: 3.9816707907648856e-15
+    worst_autocorrelation: 0.18423419417870926
+    worst_cross_correlation: 0.2326464839624278
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9985147942192909
+    - -0.9985233824301764
     numerator:
-    - 0.0011821066862525037
+    - 0.0011672774928062843
     covariance:
-    - - 1.3693010699770013e-08
-      - 2.707765845904894e-11
-    - - 2.7077658459011133e-11
-      - 6.593504580314399e-10
+    - - 1.4031596368884369e-08
+      - 2.3033066943429832e-11
+    - - 2.3033066943392173e-11
+      - 6.643283015573067e-10
+  noise:
+    c:
+    - -0.39092898378401847
+    c_std:
+    - 0.014212467353546351
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.11629748488173307
+  - 0.11416858010364096
   denominator:
   - 1.0
-  - 0.12652746672164925
-  fit_percent: 69.79548896056902
+  - 0.1315255955121835
+  fit_percent: 68.1911831329199
   structure: armax
   numerator_std:
-  - 0.0027988375228453098
+  - 0.0027815278665696353
   denominator_std:
   - 0.0
-  - 0.01211928381753867
+  - 0.012181898737356795
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.7361152974817754e-100
-    cross_correlation_p: 5.932449173189e-14
-    worst_autocorrelation: 0.1885490382609583
-    worst_cross_correlation: 0.21736071318686095
+    whiteness_p: 1.1430384206609018e-101
+    cross_correlation_p: 1.814876224141833e-12
+    worst_autocorrelation: 0.17854869067383114
+    worst_cross_correlation: 0.2053985191349004
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9987355254552814
+    - -0.9986856086149067
     numerator:
-    - 0.0011622394177167373
+    - 0.0011409353255705651
     covariance:
-    - - 1.4650583053394875e-08
-      - -5.341692183931576e-11
-    - - -5.341692183932953e-11
-      - 7.824159180439171e-10
+    - - 1.4800880539216328e-08
+      - -2.4357979614294095e-11
+    - - -2.4357979614400417e-11
+      - 7.726959016105508e-10
+  noise:
+    c:
+    - -0.36774543193767545
+    c_std:
+    - 0.014359175141102984
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12603445292109794
+  - 0.12582765730066475
   denominator:
   - 1.0
-  - 0.1606630018489442
-  fit_percent: 73.4209778878886
+  - 0.16177681281923714
+  fit_percent: 72.01425231975671
   structure: armax
   numerator_std:
-  - 0.002534927969239434
+  - 0.002529997608826611
   denominator_std:
   - 0.0
-  - 0.011766557397281455
+  - 0.011762934882454718
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.9697666886909657e-123
-    cross_correlation_p: 2.1933087150230195e-16
-    worst_autocorrelation: 0.1838638409540828
-    worst_cross_correlation: 0.24080053844146587
+    whiteness_p: 2.303192185838238e-126
+    cross_correlation_p: 2.2030533517678392e-15
+    worst_autocorrelation: 0.18213142086073691
+    worst_cross_correlation: 0.23177630957204043
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9983946599206079
+    - -0.9983835397532879
     numerator:
-    - 0.0012593326175289541
+    - 0.001257259321771338
     covariance:
-    - - 1.3800770510862797e-08
-      - 6.880877913111153e-11
-    - - 6.88087791310864e-11
-      - 6.414622942686031e-10
+    - - 1.379196702565851e-08
+      - 7.454965129509104e-11
+    - - 7.454965129512075e-11
+      - 6.389549317161675e-10
+  noise:
+    c:
+    - -0.40180504437757514
+    c_std:
+    - 0.014140785320371023
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12688386362935547
+  - 0.12407955425458822
   denominator:
   - 1.0
-  - 0.1421965942134919
-  fit_percent: 68.01280549163491
+  - 0.14863725129942532
+  fit_percent: 68.85640600379435
   structure: armax
   numerator_std:
-  - 0.0026585250585227493
+  - 0.002674684858327816
   denominator_std:
   - 0.0
-  - 0.011915614274484176
+  - 0.012137278365188731
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.448568372247476e-117
-    cross_correlation_p: 3.129765546052263e-13
-    worst_autocorrelation: 0.18129568021302697
-    worst_cross_correlation: 0.22376018313444665
+    whiteness_p: 1.566009161659776e-120
+    cross_correlation_p: 6.880185306814011e-13
+    worst_autocorrelation: 0.1810456160009556
+    worst_cross_correlation: 0.22325255560146232
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9985790445724062
+    - -0.9985147315915248
     numerator:
-    - 0.0012679369410740552
+    - 0.0012398738570640856
     covariance:
-    - - 1.4157865041667667e-08
-      - -1.0646062623113153e-12
-    - - -1.0646062623113153e-12
-      - 7.057670187290277e-10
+    - - 1.4687625083803741e-08
+      - 2.697939385275787e-11
+    - - 2.697939385284144e-11
+      - 7.142923373996624e-10
+  noise:
+    c:
+    - -0.382924716737877
+    c_std:
+    - 0.014264319652445564
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.12459738136967953
+  - 0.12365991555414842
   denominator:
   - 1.0
-  - 0.12223418340919574
-  fit_percent: 60.06124630844836
+  - 0.12610799713212792
+  fit_percent: 62.34529740590644
   structure: armax
   numerator_std:
-  - 0.0028973713446642274
+  - 0.002902280143060156
   denominator_std:
   - 0.0
-  - 0.01241772569078049
+  - 0.012511343387117213
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 3.9916603867175335e-108
-    cross_correlation_p: 4.86375474934763e-11
-    worst_autocorrelation: 0.18589745571724764
-    worst_cross_correlation: 0.19475989020328077
+    whiteness_p: 1.2251018307903448e-104
+    cross_correlation_p: 1.5493507471774176e-11
+    worst_autocorrelation: 0.17858834462673537
+    worst_cross_correlation: 0.2007845684224289
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9987784049213932
+    - -0.9987397148558771
     numerator:
-    - 0.001245212620915979
+    - 0.0012358197579896558
     covariance:
-    - - 1.5382340173754672e-08
-      - -8.53808489778164e-11
-    - - -8.538084897783793e-11
-      - 8.385511261584062e-10
+    - - 1.5613940774879734e-08
+      - -5.861502879557108e-11
+    - - -5.861502879554098e-11
+      - 8.413280868339938e-10
+  noise:
+    c:
+    - -0.35361466526226
+    c_std:
+    - 0.01444367764476907
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1308635403359276
+  - 0.13167483414942496
   denominator:
   - 1.0
-  - 0.16188174004871553
-  fit_percent: 75.4784943833165
+  - 0.15852034258685457
+  fit_percent: 73.63703560558379
   structure: armax
   numerator_std:
-  - 0.002664871311551437
+  - 0.002666631991083263
   denominator_std:
   - 0.0
-  - 0.012366473136981398
+  - 0.012313629174818274
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 8.076673058749797e-93
-    cross_correlation_p: 4.0007061233230895e-17
-    worst_autocorrelation: 0.18317715559273137
-    worst_cross_correlation: 0.2440094850389511
+    whiteness_p: 2.2750142906116027e-102
+    cross_correlation_p: 6.986248843954586e-17
+    worst_autocorrelation: 0.18357917086386338
+    worst_cross_correlation: 0.23456759473516986
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9983824921776496
+    - -0.9984160523454435
     numerator:
-    - 0.0013075767538088426
+    - 0.0013157052357543454
     covariance:
-    - - 1.5243532812669615e-08
-      - 7.675323816493904e-11
-    - - 7.675323816494717e-11
-      - 7.088983565278023e-10
+    - - 1.5114551027214992e-08
+      - 5.951869595492033e-11
+    - - 5.951869595489415e-11
+      - 7.098814617728123e-10
+  noise:
+    c:
+    - -0.38352284437701933
+    c_std:
+    - 0.014262583149112664
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13378355780571585
+  - 0.13264380828619463
   denominator:
   - 1.0
-  - 0.13925437002784222
-  fit_percent: 68.80419200347929
+  - 0.14154539627519364
+  fit_percent: 74.7612648174783
   structure: armax
   numerator_std:
-  - 0.0027977103973200754
+  - 0.0028034259934252
   denominator_std:
   - 0.0
-  - 0.012497788168835424
+  - 0.012541650137965536
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 5.372345948189547e-101
-    cross_correlation_p: 9.453235012057988e-16
-    worst_autocorrelation: 0.18686750192051577
-    worst_cross_correlation: 0.22356764827293776
+    whiteness_p: 7.714245843275194e-98
+    cross_correlation_p: 7.799558600731009e-20
+    worst_autocorrelation: 0.1849925094510195
+    worst_cross_correlation: 0.25590031170159006
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9986084254387918
+    - -0.9985855473197296
     numerator:
-    - 0.0013369045130371
+    - 0.001325499769606867
     covariance:
-    - - 1.557602984133813e-08
-      - -2.0875214385509663e-11
-    - - -2.087521438560341e-11
-      - 7.816502266854703e-10
+    - - 1.5684833589805112e-08
+      - -1.5975458993097192e-11
+    - - -1.597545899317475e-11
+      - 7.848225096451155e-10
+  noise:
+    c:
+    - -0.3671227752709548
+    c_std:
+    - 0.014363621879255741
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.1315312170328275
+  - 0.13085714739378293
   denominator:
   - 1.0
-  - 0.11954988760070465
-  fit_percent: 69.16375166259724
+  - 0.11918870411803141
+  fit_percent: 69.43217979239739
   structure: armax
   numerator_std:
-  - 0.0030329538817028103
+  - 0.003038147880429492
   denominator_std:
   - 0.0
-  - 0.01303850810384541
+  - 0.013105948062076279
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 6.505292717154636e-107
-    cross_correlation_p: 2.689992092679875e-15
-    worst_autocorrelation: 0.1927440236467923
-    worst_cross_correlation: 0.23575849603863042
+    whiteness_p: 4.0091642574539395e-107
+    cross_correlation_p: 6.167487433812271e-15
+    worst_autocorrelation: 0.19116544328634172
+    worst_cross_correlation: 0.23831638578424091
   closed_loop: true
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.998805215448088
+    - -0.9988088229740651
     numerator:
-    - 0.0013145262564352525
+    - 0.0013077919489793643
     covariance:
-    - - 1.6959670307047748e-08
-      - -1.1914837426873116e-10
-    - - -1.1914837426872477e-10
-      - 9.189314134384837e-10
+    - - 1.713569111975653e-08
+      - -1.2776429814365138e-10
+    - - -1.2776429814366433e-10
+      - 9.220947799915702e-10
+  noise:
+    c:
+    - -0.33609497123052456
+    c_std:
+    - 0.014542932476087176

@@ -8,322 +8,367 @@ models:
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.1288775743122314
+  - 0.12886999469676153
   denominator:
   - 1.0
-  - 0.31333451159457315
-  fit_percent: 73.0687625092014
+  - 0.3133234102450244
+  fit_percent: 73.06872180064536
   structure: armax
   numerator_std:
-  - 0.0011943617569363091
+  - 0.0011949963053523827
   denominator_std:
   - 0.0
-  - 0.008252452547282439
+  - 0.008257274664311129
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 7.335161741368902e-257
-    cross_correlation_p: 5.691486754248249e-131
-    worst_autocorrelation: 0.20963295036709315
-    worst_cross_correlation: 0.30603793911121757
+    whiteness_p: 4.409469775695561e-255
+    cross_correlation_p: 3.623902531619331e-130
+    worst_autocorrelation: 0.20894503113043356
+    worst_cross_correlation: 0.30531125278562
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9968715586867563
+    - -0.9968716693529587
     numerator:
-    - 0.0012867587607161262
+    - 0.0012866831545675537
     covariance:
-    - - 6.767752726996561e-09
-      - 3.2180332840524434e-10
-    - - 3.2180332840524413e-10
-      - 1.417858629120964e-10
+    - - 6.775665680775119e-09
+      - 3.2214937611756157e-10
+    - - 3.221493761175613e-10
+      - 1.419365958991444e-10
+  noise:
+    c:
+    - -0.28819060568253435
+    c_std:
+    - 0.010452782871533808
 - name: G2
   load_kg: 4.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.1329101318162138
+  - 0.1328958667143545
   denominator:
   - 1.0
-  - 0.3203330502692589
-  fit_percent: 71.9338973541441
+  - 0.3203039631859592
+  fit_percent: 71.9300540504326
   structure: armax
   numerator_std:
-  - 0.0012993812627999123
+  - 0.0013005574908359606
   denominator_std:
   - 0.0
-  - 0.00891281336376487
+  - 0.008921537143323987
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 6.493965013052469e-221
-    cross_correlation_p: 2.5790440350036564e-118
-    worst_autocorrelation: 0.1926611976416427
-    worst_cross_correlation: 0.3083303094840575
+    whiteness_p: 4.527904004273846e-220
+    cross_correlation_p: 4.92508226716771e-118
+    worst_autocorrelation: 0.19119100816045684
+    worst_cross_correlation: 0.30784224260519005
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9968017946864434
+    - -0.9968020846270539
     numerator:
-    - 0.0013269748140032009
+    - 0.0013268325840854341
     covariance:
-    - - 7.893093497703849e-09
-      - 3.8478528831358354e-10
-    - - 3.8478528831358426e-10
-      - 1.6778386979188874e-10
+    - - 7.908557034579707e-09
+      - 3.8547944050477904e-10
+    - - 3.854794405047793e-10
+      - 1.6808787852525321e-10
+  noise:
+    c:
+    - -0.22449598702924572
+    c_std:
+    - 0.010636928220360699
 - name: G3
   load_kg: 8.0
   supply_pressure_bar: 4.5
   sample_time_s: 0.0
   numerator:
-  - 0.12202248628717183
+  - 0.1220200146178838
   denominator:
   - 1.0
-  - 0.3261480708239826
-  fit_percent: 58.522526448790515
+  - 0.3261515700024284
+  fit_percent: 58.52338236570746
   structure: armax
   numerator_std:
-  - 0.0016859875213562786
+  - 0.0016851320765339506
   denominator_std:
   - 0.0
-  - 0.012791668723161202
+  - 0.01278599523959837
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 7.783530920200953e-91
-    worst_autocorrelation: 0.22860604994930855
-    worst_cross_correlation: 0.3255784958509236
+    cross_correlation_p: 1.1995267119960026e-90
+    worst_autocorrelation: 0.22818478454992716
+    worst_cross_correlation: 0.3256037260163952
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9967438321424757
+    - -0.996743797264631
     numerator:
-    - 0.0012182371544914442
+    - 0.00121821245675916
     covariance:
-    - - 1.625629310171147e-08
-      - 7.22330965737348e-10
-    - - 7.223309657373492e-10
-      - 2.824416305128142e-10
+    - - 1.6241874868986255e-08
+      - 7.216325393747882e-10
+    - - 7.216325393747885e-10
+      - 2.821550553285691e-10
+  noise:
+    c:
+    - -0.04348167148321185
+    c_std:
+    - 0.010905090340664052
 - name: G4
   load_kg: 2.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.135333946092856
+  - 0.13532964522775076
   denominator:
   - 1.0
-  - 0.3092289369366807
-  fit_percent: 73.02368234455938
+  - 0.3092251504101465
+  fit_percent: 73.02619460160508
   structure: armax
   numerator_std:
-  - 0.001236122279193593
+  - 0.0012351662783362976
   denominator_std:
   - 0.0
-  - 0.00808902014148762
+  - 0.00808316039687021
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 9.277025206959036e-255
-    cross_correlation_p: 1.781675771895745e-130
-    worst_autocorrelation: 0.20649912527178113
-    worst_cross_correlation: 0.29201408943303875
+    whiteness_p: 4.640085440992711e-255
+    cross_correlation_p: 7.976307452651848e-130
+    worst_autocorrelation: 0.20847902109421496
+    worst_cross_correlation: 0.2918245160175101
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9969124868330035
+    - -0.99691252458136
     numerator:
-    - 0.001351249157477295
+    - 0.0013512062408240562
     covariance:
-    - - 6.502882475044205e-09
-      - 3.2356937881779955e-10
-    - - 3.2356937881779903e-10
-      - 1.518868441847519e-10
+    - - 6.493464909217849e-09
+      - 3.230804634530602e-10
+    - - 3.2308046345306006e-10
+      - 1.5165200457341875e-10
+  noise:
+    c:
+    - -0.2723474370196927
+    c_std:
+    - 0.010503125297231809
 - name: G5
   load_kg: 4.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.1399291337491866
+  - 0.13992436546803627
   denominator:
   - 1.0
-  - 0.3155100117032513
-  fit_percent: 72.135669733008
+  - 0.31551670240901436
+  fit_percent: 72.13625785673202
   structure: armax
   numerator_std:
-  - 0.0013344336800249948
+  - 0.0013349638560546594
   denominator_std:
   - 0.0
-  - 0.00863582970635323
+  - 0.008639887588866139
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 1.99220473793807e-225
-    cross_correlation_p: 1.2215446417038629e-119
-    worst_autocorrelation: 0.19706962839575018
-    worst_cross_correlation: 0.29641143211151644
+    whiteness_p: 3.138166559631485e-224
+    cross_correlation_p: 1.539922567482923e-119
+    worst_autocorrelation: 0.19575134256014803
+    worst_cross_correlation: 0.2959583307541495
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9968498719808117
+    - -0.996849805284522
     numerator:
-    - 0.00139708620510797
+    - 0.001397038550728146
     covariance:
-    - - 7.4108437083635206e-09
-      - 3.791850487657324e-10
-    - - 3.791850487657332e-10
-      - 1.7697574032908488e-10
+    - - 7.417808901853629e-09
+      - 3.7950348761064265e-10
+    - - 3.7950348761064296e-10
+      - 1.7711637667931167e-10
+  noise:
+    c:
+    - -0.21295434622583834
+    c_std:
+    - 0.010664942108280773
 - name: G6
   load_kg: 8.0
   supply_pressure_bar: 5.0
   sample_time_s: 0.0
   numerator:
-  - 0.13012611424423629
+  - 0.13013759247174705
   denominator:
   - 1.0
-  - 0.3214691954780365
-  fit_percent: 59.88615096772364
+  - 0.3215071424204056
+  fit_percent: 59.8886463544172
   structure: armax
   numerator_std:
-  - 0.0017118955755557224
+  - 0.0017120518872341115
   denominator_std:
   - 0.0
-  - 0.012099750551493075
+  - 0.012101498522490234
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 1.2956194477464635e-96
-    worst_autocorrelation: 0.22059266566068964
-    worst_cross_correlation: 0.3294661755806224
+    cross_correlation_p: 5.000442195946797e-97
+    worst_autocorrelation: 0.22058951483679873
+    worst_cross_correlation: 0.329949146864408
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9967904696349467
+    - -0.9967900913835134
     numerator:
-    - 0.0012991718050378803
+    - 0.0012992861566280798
     covariance:
-    - - 1.4546569559580587e-08
-      - 6.881374192281345e-10
-    - - 6.881374192281341e-10
-      - 2.9121573925072584e-10
+    - - 1.4550761713557562e-08
+      - 6.882865485894102e-10
+    - - 6.882865485894109e-10
+      - 2.9126870067363047e-10
+  noise:
+    c:
+    - -0.038153264204524806
+    c_std:
+    - 0.010907286712513375
 - name: G7
   load_kg: 2.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14107141167361903
+  - 0.14106949575149802
   denominator:
   - 1.0
-  - 0.3043120860346678
-  fit_percent: 72.91133451228504
+  - 0.3043259838980407
+  fit_percent: 72.91244257556629
   structure: armax
   numerator_std:
-  - 0.0012717111058906095
+  - 0.001271788772892917
   denominator_std:
   - 0.0
-  - 0.007924607842724415
+  - 0.007925470345825797
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 4.1581988326993164e-265
-    cross_correlation_p: 3.5717269218577412e-130
-    worst_autocorrelation: 0.21033645096389478
-    worst_cross_correlation: 0.2779227060789204
+    whiteness_p: 2.321148218824814e-266
+    cross_correlation_p: 2.0290467399971707e-130
+    worst_autocorrelation: 0.20902300412495164
+    worst_cross_correlation: 0.2783458683484465
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9969615047386634
+    - -0.9969613661823252
     numerator:
-    - 0.0014085698056419721
+    - 0.0014085505777135497
     covariance:
-    - - 6.241835783747026e-09
-      - 3.2286778028545985e-10
-    - - 3.228677802854596e-10
-      - 1.607745894190088e-10
+    - - 6.243192827490182e-09
+      - 3.229282660019357e-10
+    - - 3.229282660019363e-10
+      - 1.607941817768795e-10
+  noise:
+    c:
+    - -0.2566445872255702
+    c_std:
+    - 0.01055021034440497
 - name: G8
   load_kg: 4.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.14622237472668323
+  - 0.1462089521333322
   denominator:
   - 1.0
-  - 0.31015984960180476
-  fit_percent: 72.2346913063802
+  - 0.31013636896891317
+  fit_percent: 72.23283228577432
   structure: armax
   numerator_std:
-  - 0.0013656929756936179
+  - 0.0013655176225218432
   denominator_std:
   - 0.0
-  - 0.008390189360217036
+  - 0.008389485420003498
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 1.1072903476148914e-240
-    cross_correlation_p: 1.661332780312855e-120
-    worst_autocorrelation: 0.20057187747240524
-    worst_cross_correlation: 0.2823561513859541
+    whiteness_p: 6.641583457137296e-241
+    cross_correlation_p: 4.4026277793222725e-121
+    worst_autocorrelation: 0.19949549338096287
+    worst_cross_correlation: 0.28238914564896495
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9969032064915994
+    - -0.996903440570809
     numerator:
-    - 0.0014599584743733502
+    - 0.0014598246276817045
     covariance:
-    - - 6.995995332339418e-09
-      - 3.730964033979238e-10
-    - - 3.7309640339792413e-10
-      - 1.8538442896732748e-10
+    - - 6.994824732879858e-09
+      - 3.7300887246750926e-10
+    - - 3.7300887246750967e-10
+      - 1.853369078230136e-10
+  noise:
+    c:
+    - -0.20313736693710657
+    c_std:
+    - 0.01068778286780733
 - name: G9
   load_kg: 8.0
   supply_pressure_bar: 5.5
   sample_time_s: 0.0
   numerator:
-  - 0.13753822921060965
+  - 0.13752824878614922
   denominator:
   - 1.0
-  - 0.31621064483404715
-  fit_percent: 61.088664269990225
+  - 0.3162122900345295
+  fit_percent: 61.08618664989842
   structure: armax
   numerator_std:
-  - 0.0017331576236230845
+  - 0.001733245504599277
   denominator_std:
   - 0.0
-  - 0.0115045563226669
+  - 0.011505800747494964
   delay_samples: 1
   delay_s: 0.0
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 2.8686585044990526e-99
-    worst_autocorrelation: 0.21501372859293533
-    worst_cross_correlation: 0.3276445790206228
+    cross_correlation_p: 6.231264182652246e-100
+    worst_autocorrelation: 0.2151295204405454
+    worst_cross_correlation: 0.3280536589862791
   estimate:
     sample_time_s: 0.01
     denominator:
-    - -0.9968428877448112
+    - -0.9968428713447474
     numerator:
-    - 0.0013732100297435177
+    - 0.0013731103718392882
     covariance:
-    - - 1.3152041738482407e-08
-      - 6.56082684942129e-10
-    - - 6.560826849421297e-10
-      - 2.985258904309076e-10
+    - - 1.3154886719572173e-08
+      - 6.561965679050982e-10
+    - - 6.56196567905098e-10
+      - 2.985561607595717e-10
+  noise:
+    c:
+    - -0.03370813158101705
+    c_std:
+    - 0.010908885933095372

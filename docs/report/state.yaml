@@ -2,42 +2,42 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 26.07
+    wall_s: 9.3
     done: true
-    finished: '2026-12-17T13:39:35+00:00'
+    finished: '2026-12-20T16:58:19+00:00'
   fits:
-    wall_s: 5.69
+    wall_s: 2.29
     done: true
-    finished: '2026-12-17T13:39:40+00:00'
+    finished: '2026-12-20T16:58:21+00:00'
   gaps:
-    wall_s: 0.07
+    wall_s: 0.02
     done: true
-    finished: '2026-12-17T13:39:40+00:00'
+    finished: '2026-12-20T16:58:21+00:00'
   design:
-    wall_s: 4.25
+    wall_s: 1.64
     done: true
-    finished: '2026-12-17T13:39:45+00:00'
+    finished: '2026-12-20T16:58:23+00:00'
   experiments:
-    wall_s: 100.43
+    wall_s: 25.48
     done: true
-    finished: '2026-12-17T13:41:25+00:00'
+    finished: '2026-12-20T16:58:48+00:00'
   closed_loop_identification:
-    wall_s: 39.71
+    wall_s: 9.96
     done: true
-    finished: '2026-12-17T13:42:05+00:00'
+    finished: '2026-12-20T16:58:58+00:00'
   sweep:
-    wall_s: 63.49
+    wall_s: 18.02
     done: true
-    finished: '2026-12-17T13:43:08+00:00'
+    finished: '2026-12-20T16:59:16+00:00'
   ideal:
-    wall_s: 4.26
+    wall_s: 1.11
     done: true
-    finished: '2026-12-17T13:43:12+00:00'
+    finished: '2026-12-20T16:59:18+00:00'
   weights:
-    wall_s: 15.35
+    wall_s: 4.72
     done: true
-    finished: '2026-12-17T13:43:28+00:00'
+    finished: '2026-12-20T16:59:22+00:00'
   report:
-    wall_s: 30.34
+    wall_s: 21.1
     done: true
-    finished: '2026-12-17T15:10:51+00:00'
+    finished: '2026-12-20T17:02:15+00:00'

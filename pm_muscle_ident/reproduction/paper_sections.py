@@ -108,15 +108,15 @@ def spectral_lines(spectral, what='fit'):
                       if outside else 'inside the band')))
     instrument = next((entry['instrument'] for entry in spectral.values()
                        if 'instrument' in entry), 'input')
-    text = (f"Each {what} held against its record's empirical frequency response (MATLAB's "
-            '`spa`: Blackman–Tukey, Hann lag window, '
+    text = (f"Each {what}'s discrete response (its hold and delay its own) held against its "
+            "record's empirical frequency response (MATLAB's `spa`: Blackman–Tukey, Hann lag "
+            'window, '
             + ('the reference as instrument, Φyr/Φur, which the feedback does not bias'
                if instrument == 'reference' else 'Φyu/Φu')
-            + ') and its 99 % band, simultaneous over the frequencies checked (Bonferroni: a '
-            "1 % test that the fit is the record's), the fit's discrete response, hold and "
-            'all, against it, from 0.1× to 10× the crossover of the shaped loop '
-            "W1·G (W1 the paper's 49.86/s), from where the window resolves the response "
-            f'(2·2π/(M·Ts)) on: {flagged} of {checked} leave the band.')
+            + ') and its 99 % band, simultaneous over the m frequencies checked (each disc at '
+            '1 − 0.01/m: one test at the 1 % level), from 0.1× to 10× the crossover of the '
+            "shaped loop W1·G (W1 the paper's 49.86/s), from where the window resolves the "
+            f'response (2·2π/(M·Ts)) on: {flagged} of {checked} leave the band.')
     lines = [text, ''] + markdown_table(
         ('plant', 'crossover [rad/s]', 'checked [rad/s]', 'lags M',
          'frequencies outside', 'verdict'), rows) + ['']
