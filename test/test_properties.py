@@ -38,9 +38,25 @@ DISCOVERY = os.environ.get('PM_MUSCLE_EXAMPLES')
 """A larger budget to search with (``PM_MUSCLE_EXAMPLES=600``): its failures are saved."""
 SEED = int(os.environ.get('PM_MUSCLE_SEED', '20261220'))
 """The seed of the examples generated: the same every run unless it is changed."""
-_DATABASE = DirectoryBasedExampleDatabase(EXAMPLES)
+
+
+class _KeepingDatabase(DirectoryBasedExampleDatabase):
+    """The examples database of a search: it adds what fails and forgets nothing.
+
+    Hypothesis deletes the examples that pass again, which would empty the committed set.
+    """
+
+    def delete(self, key, value):
+        """Keep the example."""
+
+    def move(self, src, dest, value):
+        """Keep the example where it is, and save it where it goes."""
+        self.save(dest, value)
+
+
 FILES = settings(max_examples=int(DISCOVERY or 60), deadline=None,
-                 database=_DATABASE if DISCOVERY else ReadOnlyDatabase(_DATABASE),
+                 database=(_KeepingDatabase(EXAMPLES) if DISCOVERY
+                           else ReadOnlyDatabase(DirectoryBasedExampleDatabase(EXAMPLES))),
                  suppress_health_check=[HealthCheck.function_scoped_fixture,
                                         HealthCheck.too_slow])
 SLOW = settings(FILES, max_examples=max(25, FILES.max_examples // 3))
