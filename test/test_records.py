@@ -371,3 +371,80 @@ def test_two_sources_on_the_measurement_topic_are_refused_unless_one_is_named(
     with pytest.raises(BagError, match='has no frame id or joints to name a source by'):
         identification_data(lab_bag(tmp_path / 'length', u, y, position='muscle_length'),
                             source='daq')
+
+
+def loop_record_bag(path, u, y, reference, namespace='', reference_topic='tracked_reference',
+                    reference_type=None, reference_offset_ns=0):
+    """Write a lab bag with a reference beside the command, each a period's value.
+
+    The reference of period k is ``reference[k]``, stamped ``reference_offset_ns`` after the
+    period's measurement (a JointState as the controller's tracked_reference, or a Float64).
+    """
+    start = 1_700_000_000 * 10 ** 9
+    records = []
+    float_reference = (reference_type or 'sensor_msgs/msg/JointState') == 'std_msgs/msg/Float64'
+    for k, (voltage, contraction, value) in enumerate(zip(u, y, reference)):
+        stamp = start + k * PERIOD_NS
+        records.append((f'{namespace}/muscle_state', stamp, joint_state(stamp, contraction)))
+        records.append((f'{namespace}/{reference_topic}', stamp + reference_offset_ns,
+                        float64(value) if float_reference
+                        else joint_state(stamp + reference_offset_ns, value)))
+        records.append((f'{namespace}/valve_voltage', stamp + 1_000_000, float64(voltage)))
+    types = {f'{namespace}/muscle_state': 'sensor_msgs/msg/JointState',
+             f'{namespace}/valve_voltage': 'std_msgs/msg/Float64',
+             f'{namespace}/{reference_topic}': reference_type or 'sensor_msgs/msg/JointState'}
+    return write_bag(path, records, types=types)
+
+
+def test_the_reference_beside_the_command_makes_a_closed_loop_record(tmp_path, lab_record):
+    u, y, _ = lab_record
+    u, y = u[:400], y[:400]
+    square = np.where(np.arange(400) % 100 < 50, 0.015, 0.025)
+    assert not identification_data(lab_bag(tmp_path / 'open', u, y)).closed_loop
+    for namespace in ('', '/rig1'):
+        data = identification_data(loop_record_bag(tmp_path / f'loop{namespace[1:]}', u, y,
+                                                   square, namespace))
+        assert data.closed_loop and np.array_equal(data.reference, square[:data.u.size])
+    # A rig's own reference topic, a Float64 [m].
+    data = identification_data(loop_record_bag(tmp_path / 'float', u, y, square,
+                                               reference_topic='reference',
+                                               reference_type='std_msgs/msg/Float64'))
+    assert data.closed_loop and np.array_equal(data.reference, square[:data.u.size])
+    # A reference in another namespace than the command's is another rig's: open loop.
+    records = [(topic, stamp, data) for topic, stamp, data in [
+        ('/rig1/muscle_state', 1_700_000_000 * 10 ** 9 + k * PERIOD_NS,
+         joint_state(1_700_000_000 * 10 ** 9 + k * PERIOD_NS, y[k])) for k in range(400)]]
+    records += [('/rig1/valve_voltage', 1_700_000_000 * 10 ** 9 + k * PERIOD_NS + 1_000_000,
+                 float64(u[k])) for k in range(400)]
+    records += [('/tracked_reference', 1_700_000_000 * 10 ** 9 + k * PERIOD_NS,
+                 joint_state(1_700_000_000 * 10 ** 9 + k * PERIOD_NS, square[k]))
+                for k in range(400)]
+    records.sort(key=lambda record: record[1])
+    other = write_bag(tmp_path / 'other', records, types={
+        '/rig1/muscle_state': 'sensor_msgs/msg/JointState',
+        '/rig1/valve_voltage': 'std_msgs/msg/Float64',
+        '/tracked_reference': 'sensor_msgs/msg/JointState'})
+    assert not identification_data(other).closed_loop
+    # tracked_reference of another type than the controller's is not its reference.
+    wrong = loop_record_bag(tmp_path / 'wrong', u, y, square,
+                            reference_type='std_msgs/msg/Float64')
+    assert not identification_data(wrong).closed_loop
+
+
+def test_the_reference_of_a_period_is_the_last_before_its_middle(tmp_path, lab_record):
+    # Each reference arrives 3 ms into its period: before the period's middle, so it is the
+    # period's; at 7 ms it is the next period's, as the valve's commands are held.
+    u, y, _ = lab_record
+    u, y = u[:300], y[:300]
+    values = 0.01 + 1e-4 * np.arange(300)
+    early = identification_data(loop_record_bag(tmp_path / 'early', u, y, values,
+                                                reference_topic='reference',
+                                                reference_type='std_msgs/msg/Float64',
+                                                reference_offset_ns=3_000_000))
+    assert np.array_equal(early.reference, values[:early.u.size])
+    late = identification_data(loop_record_bag(tmp_path / 'late', u, y, values,
+                                               reference_topic='reference',
+                                               reference_type='std_msgs/msg/Float64',
+                                               reference_offset_ns=7_000_000))
+    assert np.isnan(late.reference[0])
+    assert np.array_equal(late.reference[1:], values[:late.u.size - 1])
