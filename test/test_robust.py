@@ -335,3 +335,26 @@ def test_the_batched_frequency_response_is_python_controls(states, outputs, inpu
     scale = np.max(np.abs(expected))
     assert np.allclose(robust._frequency_response(system, omega), expected, rtol=1e-10,
                        atol=1e-12 * scale)
+
+
+def test_the_gap_is_computed_to_the_tolerance_asked_for():
+    # Second-order plants take the general algorithm (bisection to a relative tol): a looser
+    # tolerance moves the gap by at most it, never below the true gap; a tighter one holds
+    # it to its own.  (An ignored tol would leave 1e-6 at the default's 1e-3.)
+    first = control.tf([1.0], [1.0, 1.4, 1.0])
+    second = control.tf([1.3], [1.0, 0.9, 1.2])
+    reference = gapmetric(first, second, tol=1e-9)[0]
+    for tol in (1e-6, 1e-3, 0.05):
+        gap = gapmetric(first, second, tol=tol)[0]
+        assert reference * (1 - 1e-9) <= gap <= reference * (1 + tol) + 1e-12, tol
+    assert abs(gapmetric(first, second, tol=1e-6)[0] - reference) <= 1e-6 * reference
+    assert gapmetric(first, second, tol=0.05)[0] != gapmetric(first, second, tol=1e-6)[0]
+
+
+def test_ncfsyn_sets_gamma_at_its_tolerance_above_gamma_min():
+    # The paper's nominal plant and weight: γ = (1 + tol)·γ_min, for each tol.
+    plant = control.tf([paper.TABLE_1[(4.0, 4.5)][0]], [1.0, paper.TABLE_1[(4.0, 4.5)][1]])
+    weight = control.tf(*paper.W1)
+    gammas = {tol: ncfsyn(plant, weight, tol=tol)[2] for tol in (1e-3, 0.2)}
+    gamma_min = gammas[1e-3] / 1.001
+    assert gammas[0.2] == pytest.approx(1.2 * gamma_min, rel=1e-9)
