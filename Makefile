@@ -4,6 +4,7 @@
 #   make demo       a valve step on the simulator node over ROS topics, summarized
 #   make bench      the benchmarks whose results the README reports
 #   make calibrate  re-check the rig calibration against Table 1 and Tables 3-5 (docs/calibration.md)
+#   make mutation   the mutation runner: does a test fail when one line changes? (MUTANTS=ID...)
 # Each creates the virtual environment .venv from requirements.txt when it is missing, and
 # installs the package into it (editable): .venv/bin/pm-muscle and the node executables.
 
@@ -28,7 +29,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 export PYTHONDONTWRITEBYTECODE := 1
 
-.PHONY: reproduce demo test bench calibrate venv clean
+.PHONY: reproduce demo test bench calibrate mutation venv clean
 
 REPORT ?= pm_muscle_report
 
@@ -46,6 +47,9 @@ bench: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 
 calibrate: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) scripts/calibrate.py
+
+mutation: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+	$(PY) scripts/mutation.py $(MUTANTS)
 
 venv: $(STAMP) $(EDITABLE)
 
