@@ -150,15 +150,12 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
     id or one of its joints.  (One DAQ whose joints vary from message to message, one
     message a period, is one source.)  A ``chosen`` that matches no source is refused too.
     """
-    def label(key):
-        frame_id, names = key
-        return f'frame_id {frame_id!r} with joints {list(names)}'
+    listing = '; '.join(f'frame_id {frame_id!r} with joints {list(names)}: {len(where)} messages'
+                        for (frame_id, names), where in sorted(sources.items(), key=str))
     if chosen is not None:
         matches = [key for key in sources if key[0] == chosen] or \
             [key for key in sources if chosen in key[1]]
         if len(matches) != 1:
-            listing = '; '.join(f'{label(key)}: {len(where)} messages'
-                                for key, where in sorted(sources.items(), key=str))
             raise BagError(f'{path}: {topic}: {"no" if not matches else "more than one"} '
                            f'source is {chosen!r} (the sources: {listing})')
         return matches[0], None if len(sources) == 1 else np.sort(sources[matches[0]])
@@ -171,8 +168,6 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
                                     return_counts=True)
         shared = int(np.sum(owners > 1))
         if shared:
-            listing = '; '.join(f'{label(key)}: {len(where)} messages'
-                                for key, where in sorted(sources.items(), key=str))
             raise BagError(f'{path}: {topic} has messages from {len(sources)} sources in '
                            f'{shared} of its {periods.size} periods ({listing}): name the '
                            'one to fit with --source FRAME_ID or --source JOINT')
@@ -370,11 +365,11 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
     ``command_topic``, ``measurement_topic`` and ``joint``; a measurement topic with several
     sources is refused unless ``source`` names one (a frame id or a joint).  Measurements
     are timed by their header stamps (``time='receive'``: when the bag recorded them),
-    aligned on the grid
-    (:func:`align_on_grid`); u(k) is the last command recorded before the middle of period k,
-    as the valve held it (zero-order hold).  A bag with a controller's ``tracked_reference``
-    (or ``reference``) under the same namespace is a closed-loop record: its reference is read
-    too, held as the commands are.  Raises :class:`BagError` naming the problem.
+    aligned on the grid (:func:`align_on_grid`); u(k) is the last command recorded before
+    the middle of period k, as the valve held it (zero-order hold).  A bag with a
+    controller's ``tracked_reference`` (or ``reference``) under the same namespace is a
+    closed-loop record: its reference is read too, held as the commands are.  Raises
+    :class:`BagError` naming the problem.
     """
     if time not in ('header', 'receive'):
         raise ValueError(f"time must be 'header' or 'receive', got {time!r}")
