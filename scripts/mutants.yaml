@@ -6,7 +6,7 @@ mutants:
     file: pm_muscle_ident/core/residuals.py
     find: "    dof = int(keep.sum())"
     replace: "    dof = int(keep.size)"
-    tests: [test/test_residuals.py, test/test_identification_truth.py]
+    tests: [test/test_residuals.py, test/test_stated_levels.py]
   - id: band-98
     file: pm_muscle_ident/core/uncertainty.py
     find: "BAND_LEVEL = 0.99"
@@ -16,16 +16,16 @@ mutants:
     file: pm_muscle_ident/core/selection.py
     find: "scipy.stats.chi2.ppf(0.99, 1)"
     replace: "scipy.stats.chi2.ppf(0.99, 2)"
-    tests: [test/test_selection.py, test/test_identification_truth.py]
+    tests: [test/test_selection.py, test/test_stated_levels.py]
   - id: covariance-n
     file: pm_muscle_ident/core/fit.py
     find: "/ (samples - count)"
     replace: "/ samples"
-    tests: [test/test_fit.py, test/test_identification_truth.py, test/test_fit_merge.py]
+    tests: [test/test_fit.py, test/test_stated_levels.py]
   - id: lm-predicted-factor
     file: pm_muscle_ident/core/minimize.py
-    find: "predicted = -float(2.0 * gradient @ step + step @ gram @ step)"
-    replace: "predicted = -float(1.0 * gradient @ step + step @ gram @ step)"
+    find: "    return -float(2.0 * gradient @ step + step @ gram @ step)"
+    replace: "    return -float(1.0 * gradient @ step + step @ gram @ step)"
     tests: [test/test_fit.py]
   - id: records-closed-loop-inverted
     file: pm_muscle_ident/files/records.py
@@ -67,6 +67,57 @@ mutants:
     find: "                for value, pid_value in zip(laws[law][label], pid_values):"
     replace: "                for value, pid_value in zip(laws[law][label], pid_values[::-1]):"
     tests: [test/test_paper_sections.py]
+  - id: held-out-misaligned
+    file: pm_muscle_ident/core/fit.py
+    find: "    held_out = errors[split - (u.size - errors.size):]"
+    replace: "    held_out = errors[split:]"
+    tests: [test/test_fit.py]
+  - id: oe-offset-from-initial-state
+    file: pm_muscle_ident/core/fit.py
+    find: "    return thetas, [own_theta[-n - 1] for own_theta in thetas]"
+    replace: "    return thetas, [own_theta[-n] for own_theta in thetas]"
+    tests: [test/test_fit.py]
+  - id: compare-refits-first-state
+    file: pm_muscle_ident/core/fit.py
+    find: "            for i in range(1, states)])"
+    replace: "            for i in range(0, states)])"
+    tests: [test/test_fit.py]
+  # Issue 35's calibration: each stated level and each count of degrees of freedom.
+  - id: residuals-level-2-percent
+    file: pm_muscle_ident/core/residuals.py
+    find: "LEVEL = 0.01"
+    replace: "LEVEL = 0.02"
+    tests: [test/test_stated_levels.py]
+  - id: whiteness-dof-less-two
+    file: pm_muscle_ident/core/residuals.py
+    find: "    whiteness_p = float(scipy.stats.chi2.sf(q, lags))"
+    replace: "    whiteness_p = float(scipy.stats.chi2.sf(q, lags - 2))"
+    tests: [test/test_stated_levels.py]
+  - id: independence-toeplitz-not-centred
+    file: pm_muscle_ident/core/residuals.py
+    find: "    lagged = lagged - lagged.mean(axis=1, keepdims=True)"
+    replace: "    lagged = lagged + 0.0"
+    tests: [test/test_stated_levels.py]
+  - id: region-level-98
+    file: pm_muscle_ident/core/region.py
+    find: "LEVEL = 0.99"
+    replace: "LEVEL = 0.98"
+    tests: [test/test_stated_levels.py, test/test_region.py]
+  - id: spa-level-98
+    file: pm_muscle_ident/core/spectral.py
+    find: "LEVEL = 0.99"
+    replace: "LEVEL = 0.98"
+    tests: [test/test_spectral.py]
+  - id: ball-boundary-covered
+    file: pm_muscle_ident/reproduction/pipeline.py
+    find: "    return bool(shaped_gap < radius and margin > 0.0)"
+    replace: "    return bool(shaped_gap <= radius and margin > 0.0)"
+    tests: [test/test_paper_sections.py]
+  - id: nominal-largest-gap
+    file: pm_muscle_control/core/robust.py
+    find: "    index = int(np.argmin(worst))"
+    replace: "    index = int(np.argmin(worst[::-1]))"
+    tests: [test/test_paper_sections.py, test/test_robust.py]
   # Issue 30's new code.
   - id: scan-sorted-by-log-time
     file: pm_muscle_ident/files/mcap_scan.py

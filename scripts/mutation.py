@@ -81,7 +81,7 @@ def run_mutant(folder, mutant):
                                  'no:cacheprovider', *mutant['tests']], cwd=folder,
                                 env=_environment(folder), capture_output=True, text=True,
                                 timeout=TIMEOUT_S)
-        verdict = 'survived' if result.returncode == 0 else 'killed'
+        verdict = _verdict(result)
     except subprocess.TimeoutExpired:
         verdict = 'killed (the tests hung)'
     finally:
@@ -89,6 +89,18 @@ def run_mutant(folder, mutant):
         if native:
             _build(folder)
     return verdict, time.monotonic() - started
+
+
+def _verdict(result):
+    """Return 'survived', or 'killed by' the first failing test, from a pytest run."""
+    if result.returncode == 0:
+        return 'survived'
+    failed = [line.split()[1] for line in result.stdout.splitlines()
+              if line.startswith(('FAILED ', 'ERROR ')) and len(line.split()) > 1]
+    if result.returncode == 1 and failed:
+        return f'killed by {failed[0].split("/")[-1]}'
+    # Not a failing test: a collection error or an interrupted run is no kill to report.
+    return f'not decided: pytest exited {result.returncode}'
 
 
 def _one_line(text):

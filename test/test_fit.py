@@ -10,6 +10,7 @@ import scipy.optimize
 from pm_muscle_ident.core.fit import (arx_least_squares, first_order_coefficients, fit_pem,
                                       FitError, levenberg_marquardt, nrmse_fit,
                                       simulated_output)
+from pm_muscle_ident.core.minimize import predicted_reduction
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.core.predictors import ArmaxErrors
 
@@ -194,3 +195,50 @@ def test_a_model_without_a_continuous_equivalent_says_what_fit_can_change():
     message = str(raised.value)
     assert message == ('no continuous-time equivalent: a negative real pole (z = -0.5) has no '
                        'real continuous ZOH equivalent; try another order or delay')
+
+
+def test_the_predicted_reduction_is_the_linear_models_exactly():
+    # The Levenberg–Marquardt gain ratio compares the actual reduction with this one: on a
+    # linear ε(θ) the two are the same number.
+    rng = np.random.default_rng(5)
+    jacobian, errors, step = rng.normal(size=(40, 3)), rng.normal(size=40), rng.normal(size=3)
+    expected = errors @ errors - (errors + jacobian @ step) @ (errors + jacobian @ step)
+    assert predicted_reduction(jacobian.T @ errors, jacobian.T @ jacobian, step) == \
+        pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize('structure, order', [('oe', 1), ('oe', 2), ('bj', 1)])
+def test_an_output_error_fit_keeps_its_offset_and_its_held_out_fit(structure, order):
+    # The output offset of OE and BJ is a parameter of its own beside each record's initial
+    # states; read from an initial state instead, the held-out fit collapses (67 % → −65 %
+    # for a lab OE(1)).
+    plant = control.tf(0.01, [1.0, 3.0, 0.5]) if order == 2 else control.tf(0.001464,
+                                                                           [1.0, 0.3376])
+    truth = control.c2d(plant, TS, 'zoh')
+    u, y = synthetic(truth, noise=1e-5)
+    result = fit_pem(u, y + 0.25, TS, order=order, structure=structure)
+    split = int(round(u.size * 0.7))
+    # The truth's own held-out fit, which noise alone limits.
+    clean = np.asarray(control.forced_response(truth, U=u).outputs).ravel()
+    best = nrmse_fit(y[split:] - y[split:].mean(), clean[split:] - clean[split:].mean())
+    assert result.fit_percent >= best - 2.0, (result.fit_percent, best)
+    # The operating point lies on the true static line y = 0.25 + G(1)·u.
+    static = control.dcgain(truth)
+    assert result.y_offset == pytest.approx(0.25 + static * result.u_offset, abs=1e-4)
+
+
+def test_compare_starts_at_the_measured_first_output():
+    # Only the states nothing measures are estimated: the first is the measured output.
+    truth = control.c2d(control.tf(0.01, [1.0, 3.0, 0.5]), TS, 'zoh')
+    u, y = synthetic(truth, noise=1e-4)
+    result = fit_pem(u, y, TS, order=2)
+    simulated = simulated_output(result, u[:3000], measured=y[:3000])
+    assert simulated[0] == pytest.approx(y[0], rel=1e-12)
+
+
+@pytest.mark.parametrize('structure', ['arx', 'armax', 'oe', 'bj'])
+def test_the_held_out_residuals_are_every_held_out_sample(structure):
+    truth = control.c2d(control.tf(0.001464, [1.0, 0.3376]), TS, 'zoh')
+    u, y = synthetic(truth, samples=3000, noise=1e-4)
+    result = fit_pem(u, y, TS, order=1, structure=structure, delay=2)
+    assert result.residuals.samples == 3000 - int(round(3000 * 0.7))

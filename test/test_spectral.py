@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 import scipy.signal
+import scipy.stats
 
 from closed_loop_truth import closed_loop_record, TRUTH, TS
 from pm_muscle_ident.core.prbs import prbs
@@ -133,12 +134,14 @@ def fast_loop(omega):
 
 
 def test_the_check_flags_the_true_model_in_at_most_1_percent_of_records():
-    # 100 seeded records of a known plant: a 1 % test flags at most 3 of them (P = 0.98 for
-    # a rate of 1 %).  The pointwise 99 % band over the ~50 frequencies checked flags the
+    # 200 seeded records of a known plant: a 1 % test flags at most 8 of them (the binomial
+    # limit at a 1e-3 tail; Bonferroni's simultaneous band is conservative, so only the upper
+    # limit holds it).  The pointwise 99 % band over the ~50 frequencies checked flags the
     # truth in about 45 % of them, and held against the continuous response (which spa does
     # not estimate) in about 60 %.
+    records = 200
     flagged = pointwise = old = 0
-    for seed in range(100):
+    for seed in range(records):
         u, y = fast_record(seed)
         check = check_model(u, y, TS, fast_discrete, fast_loop)
         low, high = check.checked
@@ -149,8 +152,8 @@ def test_the_check_flags_the_true_model_in_at_most_1_percent_of_records():
         band = dataclasses.replace(check.estimate, level=0.99)
         pointwise += bool(band.outside(check.model)[inside].any())
         old += bool(band.outside(FAST_PLANT.response(band.omega))[inside].any())
-    assert flagged <= 3, flagged
-    assert pointwise > 25 and old > pointwise, (pointwise, old)
+    assert flagged <= scipy.stats.binom.isf(1e-3, records, 0.01), flagged
+    assert pointwise > records // 4 and old > pointwise, (pointwise, old)
 
 
 def test_a_fit_of_the_true_plant_passes_and_a_wrong_gain_does_not():

@@ -17,6 +17,14 @@ class Minimum:
     evaluations: int
 
 
+def predicted_reduction(gradient, gram, step):
+    """Return |ε|² − |ε + Jδ|², the cost reduction of ``step`` δ that the linear model predicts.
+
+    ``gradient`` is Jᵀε and ``gram`` JᵀJ: |ε + Jδ|² = |ε|² + 2·gᵀδ + δᵀJᵀJδ.
+    """
+    return -float(2.0 * gradient @ step + step @ gram @ step)
+
+
 def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12, ftol=1e-12,
                         gtol=1e-8):
     """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
@@ -59,8 +67,7 @@ def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12,
             step = -np.linalg.solve(scaled_gram + damping * identity, scaled_gradient) / scale
             if np.linalg.norm(scale * step) <= xtol * np.linalg.norm(scale * x):
                 return Minimum(x, errors, evaluations)   # no step left can lower the cost
-            # |ε + Jδ|² = cost + 2·gᵀδ + δᵀJᵀJδ, which the step lowers by this much.
-            predicted = -float(2.0 * gradient @ step + step @ gram @ step)
+            predicted = predicted_reduction(gradient, gram, step)
             trial = x + step
             trial_errors = residuals(trial)
             evaluations += 1

@@ -6,10 +6,11 @@ cross-correlation with the input at lags −M…M (M = 25, as ``resid``), the 99
 ±2.58/√N they are drawn against, and one verdict each from a test over all the lags:
 
 * **whiteness**: the Ljung–Box statistic Q = N(N + 2)·Σ r(k)²/(N − k), χ²(M) for white ε;
-* **independence of the input**: with ε white, the vector c of cross-covariances at the
-  lags is normal with covariance λ·R_u/N (R_u the input's autocovariances at the lags'
-  differences), so ζ = N·cᵀ(λR_u)⁺c is χ² with as many degrees of freedom as R_u has rank
-  (a PRBS held for many samples spans few directions: its pseudo-inverse keeps those).
+* **independence of the input**: with ε white, the cross-covariances at the lags, over the
+  samples where every lag of u is known, are Φᵀε/N (Φ the lagged inputs), normal with
+  covariance λ·ΦᵀΦ/N², so ζ = εᵀΦ(ΦᵀΦ)⁺Φᵀε/λ, the projection of ε on the lagged inputs,
+  is χ² with as many degrees of freedom as Φ has rank (a sine spans two directions, a PRBS
+  every lag).
 
 In closed loop (``feedback``) the input answers the output, so ε(t) is correlated with the
 inputs that follow it (and, the law reading y(t), with u(t)): only the lags 1…M, where u
@@ -114,6 +115,9 @@ def analyse(errors, u, lags=LAGS, feedback=False):
     """
     e = np.asarray(errors, dtype=float)
     u = np.asarray(u, dtype=float)
+    if e.shape != u.shape or e.ndim != 1:
+        raise ValueError(f'the errors and the input must be aligned sample by sample: '
+                         f'{e.shape} and {u.shape}')
     e, u = e - e.mean(), u - u.mean()
     n = e.size
     variance = float(e @ e) / n
@@ -122,13 +126,20 @@ def analyse(errors, u, lags=LAGS, feedback=False):
     whiteness_p = float(scipy.stats.chi2.sf(q, lags))
     shifts = np.arange(1, lags + 1) if feedback else np.arange(-lags, lags + 1)
     cross = _covariances(e, u, shifts)
-    u_auto = _covariances(u, u, range(0, shifts.size))
-    normalized = cross / np.sqrt(variance * u_auto[0])
-    # ζ = N cᵀ (λ R_u)⁺ c, R_u the Toeplitz matrix of the input's autocovariances.
-    values, vectors = scipy.linalg.eigh(scipy.linalg.toeplitz(u_auto))
+    normalized = cross / np.sqrt(variance * float(u @ u) / n)
+    # ζ = N·cᵀ(λR)⁺c with R = ΦᵀΦ/N of the lagged inputs Φ over the samples where every lag
+    # is known: the projection of ε on the lagged inputs, χ²(rank Φ) exactly for white ε.
+    # The Toeplitz matrix of the input's autocovariances stands in for R only in the limit:
+    # for a narrow-band input (a sine) it is of full rank where Φ is of rank 2, and the test
+    # then passes nearly everything.
+    first, last = max(0, int(shifts.max())), n + min(0, int(shifts.min()))
+    lagged = np.lib.stride_tricks.sliding_window_view(u, last - first)[first - shifts]
+    lagged = lagged - lagged.mean(axis=1, keepdims=True)    # ε's mean is no information
+    projections = lagged @ e[first:last]
+    values, vectors = scipy.linalg.eigh(lagged @ lagged.T)
     keep = values > 1e-10 * values.max()
-    projected = vectors[:, keep].T @ cross
-    zeta = n * float(np.sum(projected ** 2 / values[keep])) / variance
+    projected = vectors[:, keep].T @ projections
+    zeta = float(np.sum(projected ** 2 / values[keep])) / variance
     dof = int(keep.sum())
     return ResidualAnalysis(n, auto, normalized, BAND_SIGMAS / np.sqrt(n), whiteness_p,
                             float(scipy.stats.chi2.sf(zeta, dof)), dof,

@@ -308,12 +308,21 @@ def loop_shaping_design(models, weight, nominal=None, order=None, tol=1e-3):
         margin, _ = ncfmargin(model.rational, reduced, +1)
         region = _worst_case(model, models[nominal], weight, reduced, radius)
         checks.append(PlantCheck(model.name, float(plain), float(shaped), float(margin),
-                                 bool(shaped < radius and margin > 0.0), *region))
+                                 inside_ball(shaped, radius, margin), *region))
     margins = {'b_max': float(info.emax), 'gamma': float(gamma),
                'margin_full': float(full_margin),
                'margin_reduced': float(ncfmargin(plant, reduced, +1)[0])}
     return Design(nominal, float(worst), weight, K, reduced, float(gamma), float(info.emax),
                   margins, tuple(checks))
+
+
+def inside_ball(shaped_gap, radius, margin):
+    """Whether a plant is covered: its shaped gap strictly inside 1/γ, its loop stable.
+
+    A plant on the ball's boundary is not covered (the guarantee of b > δ is strict), nor
+    is one with a margin of 0 (a loop on its stability boundary).
+    """
+    return bool(shaped_gap < radius and margin > 0.0)
 
 
 def _worst_case(model, nominal, weight, reduced, radius):
@@ -328,7 +337,7 @@ def _worst_case(model, nominal, weight, reduced, radius):
     num, den = estimate.continuous(worst.theta)
     plant = dataclasses.replace(model, system=control.tf(num, den)).rational
     margin, _ = ncfmargin(plant, reduced, +1)
-    return worst.gap, float(margin), bool(worst.gap < radius and margin > 0.0)
+    return worst.gap, float(margin), inside_ball(worst.gap, radius, margin)
 
 
 def spectral_summary(check):
