@@ -212,8 +212,10 @@ def test_an_output_error_fit_keeps_its_offset_and_its_held_out_fit(structure, or
     # The output offset of OE and BJ is a parameter of its own beside each record's initial
     # states; read from an initial state instead, the held-out fit collapses (67 % → −65 %
     # for a lab OE(1)).
-    plant = control.tf(0.01, [1.0, 3.0, 0.5]) if order == 2 else control.tf(0.001464,
-                                                                           [1.0, 0.3376])
+    if order == 2:
+        plant = control.tf(0.01, [1.0, 3.0, 0.5])
+    else:
+        plant = control.tf(0.001464, [1.0, 0.3376])
     truth = control.c2d(plant, TS, 'zoh')
     u, y = synthetic(truth, noise=1e-5)
     result = fit_pem(u, y + 0.25, TS, order=order, structure=structure)

@@ -39,7 +39,7 @@ def binomial_limits(trials, rate):
 
 
 def assert_uniform(p_values):
-    """The p-values of a correct test are uniform on [0, 1]."""
+    """Assert that the p-values are uniform on [0, 1], as those of a correct test are."""
     assert scipy.stats.kstest(p_values, 'uniform').pvalue > TAIL, np.quantile(
         p_values, [0.01, 0.1, 0.5, 0.9])
 
@@ -95,8 +95,8 @@ def test_the_open_loop_test_would_refuse_closed_loop_innovations():
     e = np.random.default_rng(3).normal(0.0, 1.0, HELD_OUT)
     r = prbs(HELD_OUT, clock_period=20, levels=(0.0, 1.0), seed=2)
     closed = [1.0, POLE + GAIN_OF_LAW * GAIN]
-    y = scipy.signal.lfilter([0.0, GAIN], closed, r) + scipy.signal.lfilter([1.0, POLE],
-                                                                          closed, e)
+    y = (scipy.signal.lfilter([0.0, GAIN], closed, r)
+         + scipy.signal.lfilter([1.0, POLE], closed, e))
     u = r - GAIN_OF_LAW * y
     assert not analyse(e, u).cross_correlation_passed
     assert analyse(e, u, feedback=True).cross_correlation_passed
@@ -217,8 +217,8 @@ def test_the_delays_the_data_cannot_rule_out_hold_the_true_one_in_99_percent():
         rng = np.random.default_rng(30_000 + seed)
         u = rng.normal(size=1200)
         e = rng.normal(0.0, 1.0, 1200)
-        y = scipy.signal.lfilter([0.0] * delay + [0.12], [1.0, -0.5], u) + \
-            scipy.signal.lfilter([1.0], [1.0, -0.5], e)
+        y = (scipy.signal.lfilter([0.0] * delay + [0.12], [1.0, -0.5], u)
+             + scipy.signal.lfilter([1.0], [1.0, -0.5], e))
         estimate = estimate_delay(u, y, TS, structure='arx', max_delay=8)
         missed += delay not in estimate.consistent
         ambiguous += len(estimate.consistent) > 1
