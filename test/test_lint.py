@@ -5,6 +5,8 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
 REPO = pathlib.Path(__file__).resolve().parent.parent
 
 PACKAGES = ('pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident')
@@ -169,3 +171,35 @@ def test_no_module_is_named_by_a_string_path():
                     and node.value in names and node.value.count('.') >= 1:
                 problems.append(f'{name} names {node.value!r}')
     assert not problems, problems
+
+
+HEAVY_MODULES = ('control', 'matplotlib', 'scipy.signal', 'rosbags')
+"""What the command line's help and the nodes' start-up must not wait for."""
+LIGHT_MODULES = {
+    # module: the heavy ones it may import (a node's own work needs yaml, the recorder's bags)
+    'pm_muscle_ident.reproduction.cli': (),
+    'pm_muscle_ident.core.model_choices': (),
+    'pm_muscle_ident.reproduction.arguments': (),
+    'pm_muscle_sim.ros.simulator_node': (),
+    'pm_muscle_control.ros.controller_node': (),
+    'pm_muscle_ident.ros.recorder_node': ('rosbags',),
+    'pm_muscle_sim.model.plant': (),
+    'pm_muscle_control.core.laws': (),
+}
+
+
+@pytest.mark.parametrize('module', sorted(LIGHT_MODULES))
+def test_the_command_line_and_the_nodes_import_the_numerics_on_demand(module):
+    # `pm-muscle --help` in 0.2 s, not the 2.5 s of python-control's import (issue 33).
+    script = (f'import sys\nimport {module}\n'
+              f'print(" ".join(m for m in {HEAVY_MODULES!r} if m in sys.modules))')
+    done = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert set(done.stdout.split()) <= set(LIGHT_MODULES[module])
+
+
+def test_the_command_lines_law_names_are_the_laws():
+    from pm_muscle_control.core.laws import LAW_NAMES
+    from pm_muscle_ident.reproduction.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES
+    assert COMMAND_LINE_LAW_NAMES == LAW_NAMES

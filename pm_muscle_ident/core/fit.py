@@ -33,17 +33,11 @@ import scipy.signal
 from pm_muscle_control.core.robust import d2c, NoZohEquivalent
 from pm_muscle_ident.core.errors import FitError
 from pm_muscle_ident.core.minimize import levenberg_marquardt
+from pm_muscle_ident.core.model_choices import MAX_ORDER, STRUCTURES
 from pm_muscle_ident.core.predictors import (ArmaxErrors, BoxJenkinsErrors,
                                              merged_arx_regressors, MergedErrors)
 from pm_muscle_ident.core.residuals import analyse
 from pm_muscle_sim.model.checks import check_number
-
-MAX_ORDER = 3
-MAX_DELAY = 20
-"""The delays a delay search tries first (1…20); it widens while its best is at the last."""
-"""The longest input delay nk fitted [samples]."""
-STRUCTURES = ('armax', 'arx', 'oe', 'bj')
-"""The model structures, MATLAB's (see the module's docstring)."""
 
 
 @dataclasses.dataclass(frozen=True)

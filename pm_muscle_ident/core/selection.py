@@ -27,13 +27,10 @@ import numpy as np
 import scipy.stats
 
 from pm_muscle_ident.core.fit import (as_records, check_fit_data, fit_pem, FitError,
-                                      linear_parameters, MAX_DELAY, MAX_ORDER,
-                                      merged_arx_regressors, minimize_prediction_errors,
-                                      predictor)
+                                      linear_parameters, merged_arx_regressors,
+                                      minimize_prediction_errors, predictor)
+from pm_muscle_ident.core.model_choices import CRITERIA, MAX_DELAY, MAX_ORDER
 from pm_muscle_ident.core.predictors import start_index
-
-CRITERIA = ('aic', 'bic')
-"""The criteria an order is chosen by (MATLAB ``selstruc``'s 'aic' and 'mdl')."""
 _PROFILE_PASSES = 4
 """The most refits of a delay search: the profile's best delay is refitted until it stays."""
 

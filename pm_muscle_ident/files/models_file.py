@@ -41,15 +41,11 @@ import numpy as np
 import yaml
 
 from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
-from pm_muscle_ident.core.fit import STRUCTURES
+from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, STRUCTURES, SUPPLY_RANGE_BAR
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_models/1'
 OUTPUT_UNITS = ('m', 'cm', 'mm')
-LOAD_RANGE_KG = (0.0, 1000.0)
-SUPPLY_RANGE_BAR = (0.0, 100.0)
-"""The operating conditions a model may carry: the offline tool's ``--load-kg`` and
-``--supply-bar`` take these, and a bag's recorded condition is held to them."""
 MIN_RELATIVE_COEFFICIENT = 1e-12
 """The smallest numerator a model may have beside its denominator: below it the state-space
 computations of gap and design take the model for none (a LAPACK error at 1e-16)."""

@@ -21,16 +21,18 @@ import csv
 import signal
 import sys
 
-from pm_muscle_control.core.laws import LAW_NAMES
-from pm_muscle_control.core.step_response import step_metrics
-from pm_muscle_ident.core.fit import MAX_DELAY, MAX_ORDER, STRUCTURES
-from pm_muscle_ident.core.selection import CRITERIA
-from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
+from pm_muscle_ident.core.model_choices import (CRITERIA, LOAD_RANGE_KG, MAX_DELAY, MAX_ORDER,
+                                                STRUCTURES, SUPPLY_RANGE_BAR)
 from pm_muscle_ident.reproduction.arguments import (check_output, check_output_folder,
                                                     check_writable, EXIT_USAGE, finite,
                                                     number_or_auto, OneLineParser, UsageError)
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_sim.model import plant, units
+
+# The commands import what they compute with when they run: the help, the argument checks
+# and their errors need the standard library alone (test_lint holds it).
+LAW_NAMES = ('hinf', 'pid')
+"""The preset laws (:data:`pm_muscle_control.core.laws.LAW_NAMES`, which a test ties)."""
 
 MAX_DELAY_SAMPLES = 10 ** 6
 """The largest --delay the parser takes; the record then says whether it is long enough."""
@@ -474,6 +476,7 @@ def _run_step(args):
             writer = csv.writer(handle)
             writer.writerow(['time_s', 'contraction_m', 'valve_voltage_v'])
             writer.writerows(zip(run.time, run.contraction, run.voltage))
+    from pm_muscle_control.core.step_response import step_metrics
     metrics = step_metrics(run.time, run.contraction, args.step_time,
                            band=units.mm_to_m(0.5))
     expected = plant.static_contraction(args.voltage, params)

@@ -1,7 +1,5 @@
 """Text of polynomials, transfer functions and Markdown tables, for the tool and the report."""
 
-import control
-
 from pm_muscle_sim.model import units
 
 
@@ -24,6 +22,7 @@ def polynomial(coefficients, digits=4, variable='s'):
 
 def transfer_function(system, digits=4):
     """Return a SISO ``system`` as ``(numerator)/(denominator)`` text."""
+    import control          # on demand: a table of numbers needs none of it
     tf = control.tf(system)
     return (f'({polynomial(list(tf.num[0][0]), digits)})/'
             f'({polynomial(list(tf.den[0][0]), digits)})')

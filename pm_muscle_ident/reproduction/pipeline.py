@@ -15,11 +15,12 @@ import numpy as np
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
 from pm_muscle_ident.core.fit import first_order_coefficients
+from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.core.region import response_of, worst_nu_gap
 from pm_muscle_ident.core.selection import fit_auto
 from pm_muscle_ident.core.spectral import check_model
 from pm_muscle_ident.core.uncertainty import continuous_std
-from pm_muscle_ident.files.models_file import LOAD_RANGE_KG, Model, SUPPLY_RANGE_BAR
+from pm_muscle_ident.files.models_file import Model
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.checks import check_number
