@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -33,11 +33,11 @@ class LoopObserver(Node):
     last 100 lost commands then, which made a switch look like a jump of the valve.
     """
 
-    def __init__(self, **kwargs):
+    def __init__(self, qos=topics.RECORDER_QOS, **kwargs):
         super().__init__('loop_observer', **kwargs)
         self.states, self.commands, self.diagnostics = [], [], {}
-        self.create_subscription(JointState, 'muscle_state', self._on_state, topics.RECORDER_QOS)
-        self.create_subscription(Float64, 'valve_voltage', self._on_command, topics.RECORDER_QOS)
+        self.create_subscription(JointState, 'muscle_state', self._on_state, qos)
+        self.create_subscription(Float64, 'valve_voltage', self._on_command, qos)
         self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
 
     def _on_state(self, msg):
@@ -450,22 +450,43 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain, parameters, messa
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
 def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
     # On the paper's model (the ideal plant): converged within 0.3 mm; on the realistic rig
-    # the friction makes the laws hunt (test_laws.py bounds that on the core).
-    observer = run_loop(ros, 1.0, controller_parameters(
-        law=law, **{'reference.amplitude_m': 0.02}), {'model': 'ideal'})
+    # the friction makes the laws hunt (test_laws.py bounds that on the core).  The plant
+    # waits for every command however busy the machine (a lockstep timeout would advance it
+    # on a stale command, a delay the law was not designed for).  The observer keeps the
+    # last 3000 samples of its queue (30 s of the loop): the loop runs on while the test sets
+    # parameters, and a queue keeping all of them grew on a busy machine until the service
+    # answers behind it took longer than their timeout.
+    bounded = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=3000,
+                         reliability=ReliabilityPolicy.RELIABLE)
+    observer = ros.node(LoopObserver, qos=bounded)
+    ros.start('simulator', dict(LOCKSTEP_SIM, lockstep_subscribers=2, model='ideal',
+                                lockstep_timeout_s=30.0))
+    ros.start('controller', controller_parameters(law=law, **{'reference.amplitude_m': 0.02}))
+    ros.spin_until(lambda: observer.states and observer.states[-1][0] >= 1.0,
+                   timeout=120.0, message='1 s of closed loop')
     for load_kg, supply_bar in paper.CONDITIONS:
         results = ros.set_parameters('pm_muscle_sim', [
             Parameter('load_kg', value=load_kg),
             Parameter('supply_pressure_bar', value=supply_bar)])
         assert all(r.successful for r in results)
-        assert ros.call_trigger('pm_muscle_sim/reset').success
-        assert ros.call_trigger('pm_muscle_controller/reset').success
-        start = observer.states[-1][0]
+        plant_reset = ros.call_trigger('pm_muscle_sim/reset')
+        law_reset = ros.call_trigger('pm_muscle_controller/reset')
+        assert plant_reset.success and law_reset.success
+        # The condition starts at the later of the two resets, whatever the observer still
+        # had queued from the last one (the loop runs on between the two calls).
+        start = max(float(plant_reset.message.rsplit('at stamp ', 1)[1]),
+                    float(law_reset.message.rsplit('at time ', 1)[1]))
         ros.spin_until(lambda: observer.states[-1][0] >= start + 30.0,
                        timeout=120.0, message=f'30 s at {load_kg} kg, {supply_bar} bar')
-        tail = [y for t, y in observer.states if t >= start + 25.0]
-        # Converged to the 20 mm step, no sustained oscillation.
-        assert max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (load_kg, supply_bar)
+        tail = [y for t, y in observer.states if start + 25.0 <= t <= start + 30.0]
+        # Converged to the 20 mm step, no sustained oscillation: about 500 samples, and on a
+        # machine too busy for the observer to keep up (two busy loops beside the test) still
+        # over 20 of them, spread over the 5 s.
+        assert len(tail) >= 20 and max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (
+            load_kg, supply_bar, len(tail))
+    ros.spin_until(lambda: 'pm_muscle_sim: plant' in observer.diagnostics, timeout=30.0,
+                   message="the simulator's diagnostics")
+    assert observer.value('pm_muscle_sim: plant', 'lockstep_timeouts') == '0'
 
 
 @pytest.mark.parametrize('signal_name', ['SIGINT', 'SIGTERM'])

@@ -377,8 +377,12 @@ class ControllerNode(LifecycleNode):
         self._law.reset()
         self._start_ns = None      # the reference generator restarts at the next period
         self._output = 0.0
+        seconds, nanoseconds = divmod(self.get_clock().now().nanoseconds, 1_000_000_000)
         response.success = True
-        response.message = 'law state zeroed, reference restarted'
+        # The time says from when the law ran from its reset state (its clock: /clock in
+        # simulated time).
+        response.message = (f'law state zeroed, reference restarted at time '
+                            f'{seconds}.{nanoseconds:09d}')
         self.get_logger().info(response.message)
         return response
 
