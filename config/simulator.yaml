@@ -38,3 +38,12 @@
       valve_hysteresis: 0.06        # play between command and setpoint [V]
       supply_droop: 10000.0         # inlet pressure drop at full fill flow [Pa]
       transport_delay: 0.001        # command to valve, from the period's start [s]
+    muscle:                         # eqs. (2)-(4) in SI, p gauge [Pa]; the paper's muscle
+      fc_linear: 2.43e-3            # Fc = fc_linear*p + fc_quadratic*p^2 [N/Pa]
+      fc_quadratic: -1.29e-9        # [N/Pa^2]
+      k_constant: 5710.0            # K = k_constant + k_slope*p [N/m]
+      k_slope: 0.0307               # [N/(m*Pa)]
+      b_inflate_constant: 1010.0    # B while inflating = constant + slope*p [N*s/m]
+      b_inflate_slope: 6.91e-3      # [N*s/(m*Pa)]
+      b_deflate_constant: 600.0     # B while deflating [N*s/m]
+      b_deflate_slope: -8.03e-4     # [N*s/(m*Pa)]

@@ -334,3 +334,24 @@ def test_late_ticks_in_real_time_are_counted_and_reported(ros):
     node._publish_diagnostics()
     status = published[-1].status[0]
     assert status.level == DiagnosticStatus.OK and 'late' not in status.message
+
+
+def test_another_muscle_from_its_parameters_and_an_unphysical_change_refused(ros):
+    # A muscle 1.3 times as stiff as the paper's (muscle.k_*), settled where its own
+    # equations say; a run-time change that would leave the deflation damping negative at
+    # the supply pressure is refused with the reason and changes nothing.
+    stiffer = muscle.PAPER.scaled(stiffness=1.3)
+    driver = constant_driver(ros, 5.0)
+    ros.start('simulator', dict(LOCKSTEP, **IDEAL, load_kg=4.0, supply_pressure_bar=5.0,
+                                **{'muscle.k_constant': stiffer.k_constant,
+                                   'muscle.k_slope': stiffer.k_slope}))
+    ros.spin_until(lambda: (driver.last_time or 0) >= 30.0, message='30 s of simulated time')
+    params = plant.PlantParameters(load_kg=4.0, muscle=stiffer)
+    final = sum(y for _, y, _ in driver.samples[-100:]) / 100
+    assert final == pytest.approx(plant.static_contraction(5.0, params), abs=units.mm_to_m(0.05))
+    results = ros.set_parameters('pm_muscle_sim', [Parameter('muscle.b_deflate_slope',
+                                                             value=-0.002)])
+    assert not results[0].successful
+    assert 'the deflation damping B of the muscle is' in results[0].reason
+    assert ros.get_parameters('pm_muscle_sim', ['muscle.b_deflate_slope']) == [
+        muscle.B_DEFLATE_SLOPE]

@@ -19,7 +19,8 @@ changes a 10 s trajectory by a few micrometres (see the tests).
 import dataclasses
 import math
 
-from pm_muscle_sim.model import effects as effects_model, muscle, units, valve as valve_model
+from pm_muscle_sim.model import effects as effects_model, muscle as muscle_model, units
+from pm_muscle_sim.model import valve as valve_model
 from pm_muscle_sim.model.checks import check_number
 
 try:
@@ -64,6 +65,8 @@ class PlantParameters:
     effects:
         The rig's imperfections; :data:`~pm_muscle_sim.model.effects.REALISTIC` by default,
         :data:`~pm_muscle_sim.model.effects.IDEAL` for the paper's model and our valve alone.
+    muscle:
+        The coefficients of eqs. (2)-(4); the paper's by default.
 
     """
 
@@ -72,6 +75,7 @@ class PlantParameters:
     valve: valve_model.ValveParameters = dataclasses.field(
         default_factory=valve_model.ValveParameters)
     effects: effects_model.RigEffects = effects_model.REALISTIC
+    muscle: muscle_model.MuscleCoefficients = muscle_model.PAPER
 
     def __post_init__(self):
         """Reject operating conditions outside the model's range."""
@@ -82,6 +86,9 @@ class PlantParameters:
             raise TypeError('valve must be a ValveParameters')
         if not isinstance(self.effects, effects_model.RigEffects):
             raise TypeError('effects must be a RigEffects')
+        if not isinstance(self.muscle, muscle_model.MuscleCoefficients):
+            raise TypeError('muscle must be a MuscleCoefficients')
+        self.muscle.check_pressure(self.supply_pressure)
 
 
 @dataclasses.dataclass
@@ -177,7 +184,8 @@ def equilibrium_pressure(voltage, params):
 
 def static_contraction(voltage, params):
     """Return the contraction [m] at which the plant settles under a constant ``voltage``."""
-    return muscle.static_contraction(equilibrium_pressure(voltage, params), params.load_kg)
+    return muscle_model.static_contraction(equilibrium_pressure(voltage, params),
+                                           params.load_kg, params.muscle)
 
 
 class MusclePlant:
@@ -468,6 +476,7 @@ def _integration_constants(params):
     """Return the constants of :meth:`MusclePlant._integrate` for ``params``, in its order."""
     v = params.valve
     rig = params.effects
+    m = params.muscle
     critical = v.critical_pressure_ratio
     span = 1.0 - critical
     laminar = valve_model.LAMINAR_PRESSURE_RATIO
@@ -484,9 +493,8 @@ def _integration_constants(params):
             math.sqrt(1.0 - x_laminar * x_laminar), supply, units.ATMOSPHERIC_PRESSURE, droop,
             v.polytropic_index * valve_model.GAS_CONSTANT_AIR * v.air_temperature,
             v.polytropic_index * v.volume_per_contraction, v.dead_volume,
-            v.volume_per_contraction, muscle.FC_LINEAR, muscle.FC_QUADRATIC,
-            muscle.K_CONSTANT, muscle.K_SLOPE, muscle.B_INFLATE_CONSTANT,
-            muscle.B_INFLATE_SLOPE, muscle.B_DEFLATE_CONSTANT, muscle.B_DEFLATE_SLOPE,
+            v.volume_per_contraction, m.fc_linear, m.fc_quadratic, m.k_constant, m.k_slope,
+            m.b_inflate_constant, m.b_inflate_slope, m.b_deflate_constant, m.b_deflate_slope,
             params.load_kg, params.load_kg * units.STANDARD_GRAVITY,
             1.0 - units.ATMOSPHERIC_PRESSURE,   # keeps the absolute pressure positive
             rig.has_friction, rig.friction_force, rig.friction_per_pressure,

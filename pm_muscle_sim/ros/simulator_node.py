@@ -58,6 +58,8 @@ _PLANT_FIELDS = {
 }
 _VALVE_FIELDS = {f'valve.{name}': name for name in valve.ValveParameters.__dataclass_fields__}
 _EFFECT_FIELDS = {f'effects.{name}': name for name in effects.RigEffects.__dataclass_fields__}
+_MUSCLE_FIELDS = {f'muscle.{name}': name
+                  for name in muscle.MuscleCoefficients.__dataclass_fields__}
 _SENSOR_FIELDS = {
     'noise_stddev_m': 'noise_stddev',
     'adc_bits': 'adc_bits',
@@ -78,6 +80,12 @@ def _effect(name, description, unit):
     low, high = effects.RANGES[name]
     return ParameterSpec(f'effects.{name}', default if isinstance(default, int) else
                          float(default), description, low, high, unit, group=CORE)
+
+
+def _muscle(name, description, unit):
+    low, high = muscle.RANGES[name]
+    return ParameterSpec(f'muscle.{name}', float(getattr(muscle.PAPER, name)), description, low,
+                         high, unit, group=CORE)
 
 
 PARAMETERS = (
@@ -116,6 +124,17 @@ PARAMETERS = (
     _effect('supply_droop', "drop of the valve's inlet pressure at its full fill flow", 'Pa'),
     _effect('transport_delay', 'time from the start of a period to the command reaching the '
             'valve', 's'),
+    _muscle('fc_linear', 'contractile force Fc = fc_linear*p + fc_quadratic*p^2 (eq. 2): '
+            'linear coefficient', 'N/Pa'),
+    _muscle('fc_quadratic', 'contractile force (eq. 2): quadratic coefficient', 'N/Pa^2'),
+    _muscle('k_constant', 'stiffness K = k_constant + k_slope*p (eq. 3) at 0 Pa gauge', 'N/m'),
+    _muscle('k_slope', 'stiffness (eq. 3): growth with the gauge pressure', 'N/(m*Pa)'),
+    _muscle('b_inflate_constant', 'damping while inflating (eq. 4) at 0 Pa gauge', 'N*s/m'),
+    _muscle('b_inflate_slope', 'damping while inflating (eq. 4): growth with the pressure',
+            'N*s/(m*Pa)'),
+    _muscle('b_deflate_constant', 'damping while deflating (eq. 4) at 0 Pa gauge', 'N*s/m'),
+    _muscle('b_deflate_slope', 'damping while deflating (eq. 4): growth with the pressure',
+            'N*s/(m*Pa)'),
     ParameterSpec('noise_stddev_m', _DEFAULT_SENSOR.noise_stddev,
                   'standard deviation of the potentiometer noise', 0.0, 0.01, 'm', group=CORE),
     ParameterSpec('adc_bits', _DEFAULT_SENSOR.adc_bits, 'potentiometer ADC resolution, 0 for none',
@@ -156,8 +175,10 @@ def core_parameters(values):
                          f"{values['model']!r}")
     rig = (effects.RigEffects(**{field: values[name] for name, field in _EFFECT_FIELDS.items()})
            if values['model'] == 'realistic' else effects.IDEAL)
+    muscle_params = muscle.MuscleCoefficients(
+        **{field: float(values[name]) for name, field in _MUSCLE_FIELDS.items()})
     plant_params = plant.PlantParameters(
-        valve=valve_params, effects=rig,
+        valve=valve_params, effects=rig, muscle=muscle_params,
         **{field: convert(values[name]) for name, (field, convert) in _PLANT_FIELDS.items()})
     sensor_params = PotentiometerParameters(
         **{field: values[name] for name, field in _SENSOR_FIELDS.items()})
@@ -321,8 +342,11 @@ class SimulatorNode(Node):
 
     def _on_reset(self, request, response):
         self._plant.reset()
+        seconds, nanoseconds = self._sim_stamp_parts()
         response.success = True
-        response.message = 'plant reset to deflated and at rest'
+        # The stamp says which measurements came after it: those stamped later.
+        response.message = (f'plant reset to deflated and at rest at stamp '
+                            f'{seconds}.{nanoseconds:09d}')
         self.get_logger().info(response.message)
         return response
 
@@ -416,7 +440,7 @@ class SimulatorNode(Node):
         state = self._plant.state
         self._state_pub.publish(self._joint.pack(
             seconds, nanoseconds, self._sensor.measure(state.contraction, self._step),
-            state.velocity, muscle.contractile_force(state.pressure)))
+            state.velocity, muscle.contractile_force(state.pressure, self._plant.params.muscle)))
         # Topics nobody listens to are not published: in lockstep every period counts.
         if self._pressure_pub.get_subscription_count():
             self._pressure_pub.publish(self._pressure.pack(
