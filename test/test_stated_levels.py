@@ -20,11 +20,13 @@ import scipy.stats
 from pm_muscle_ident.core.fit import _covariance, fit_pem
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.core.region import Estimate, region_points
-from pm_muscle_ident.core.residuals import analyse, LAGS, LEVEL
+from pm_muscle_ident.core.residuals import analyse, LAGS
 from pm_muscle_ident.core.selection import DelayEstimate, estimate_delay
 
 TS = 0.01
 TAIL = 1e-3
+STATED_LEVEL = 0.01
+"""The residual tests' level as the docs state it (not read from the code it checks)."""
 POLE, GAIN = -0.95, 0.05
 TRUTH = np.array([POLE, GAIN])          # as FitResult.plant_parameters orders them
 FITTED_RECORDS = 400
@@ -50,6 +52,7 @@ INNOVATION_RECORDS = 2000
 HELD_OUT = 3600
 
 
+@functools.cache
 def innovation_analyses(kind):
     """Return the analyses of white innovations beside an input of ``kind``, seeded."""
     analyses = []
@@ -76,7 +79,7 @@ def innovation_analyses(kind):
 @pytest.mark.parametrize('kind', ['prbs', 'sine', 'closed loop'])
 def test_white_innovations_fail_each_test_at_its_1_percent(kind):
     analyses = innovation_analyses(kind)
-    low, high = binomial_limits(INNOVATION_RECORDS, LEVEL)
+    low, high = binomial_limits(INNOVATION_RECORDS, STATED_LEVEL)
     whiteness = np.array([a.whiteness_p for a in analyses])
     independence = np.array([a.cross_correlation_p for a in analyses])
     assert low <= sum(not a.whiteness_passed for a in analyses) <= high
@@ -88,6 +91,15 @@ def test_white_innovations_fail_each_test_at_its_1_percent(kind):
     dof = {a.cross_correlation_dof for a in analyses}
     assert dof == {2} if kind == 'sine' else dof == {LAGS if kind == 'closed loop'
                                                      else 2 * LAGS + 1}
+
+
+@pytest.mark.parametrize('verdict', ['whiteness_passed', 'cross_correlation_passed'])
+def test_over_every_record_of_innovations_each_test_fails_1_not_2_percent(verdict):
+    # 6000 records: 1 % gives 38–86 rejections (2·10⁻³), a level of 2 % about 120.
+    analyses = [a for kind in ('prbs', 'sine', 'closed loop') for a in innovation_analyses(kind)]
+    low, high = binomial_limits(len(analyses), STATED_LEVEL)
+    assert low <= sum(not getattr(a, verdict) for a in analyses) <= high
+    assert high < scipy.stats.binom.ppf(TAIL, len(analyses), 2.0 * STATED_LEVEL)
 
 
 def test_the_open_loop_test_would_refuse_closed_loop_innovations():
@@ -139,7 +151,7 @@ STRUCTURES = ['armax', 'oe', 'bj', 'closed loop']
 @pytest.mark.parametrize('structure', STRUCTURES)
 def test_a_fit_of_the_true_structure_fails_its_residual_tests_at_1_percent(structure):
     residuals = [result.residuals for result in fitted(structure)]
-    _, high = binomial_limits(FITTED_RECORDS, LEVEL)
+    _, high = binomial_limits(FITTED_RECORDS, STATED_LEVEL)
     # On held-out data the fitted parameters remove no degree of freedom, but their errors
     # add a little colour: BJ's p-values lean to 0 (a median of 0.41), still within the
     # level's limits.
