@@ -39,8 +39,13 @@ reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(VENV)/bin/pm-muscle step
 
+# The test files run on TEST_JOBS workers (pytest-xdist), each file whole on one of them: every
+# ROS process claims its own domain, so files on different workers never see each other.
+# TEST_JOBS=0 runs them in this process, one after another.
+TEST_JOBS ?= 2
+
 test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
-	$(PY) -m pytest -ra $(PYTEST_ARGS)
+	$(PY) -m pytest -ra -n $(TEST_JOBS) --dist loadfile $(PYTEST_ARGS)
 
 bench: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) benchmarks/run_all.py
