@@ -93,7 +93,10 @@ class Ros2:
         """Stop what was started (SIGINT to each group, as Ctrl-C) and the domain's daemon."""
         try:
             for process in self._started:
-                assert stop_process(process) in process.clean, process.log_path.read_text()
+                # SIGINT's shutdown takes a verb like `ros2 topic pub` over 10 s when the
+                # other test worker loads both cores: 30 s before SIGTERM.
+                assert stop_process(process, timeout=30.0) in process.clean, \
+                    process.log_path.read_text()
         finally:
             self('daemon', 'stop', check=False)
 
