@@ -43,6 +43,9 @@ demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 # ROS process claims its own domain, so files on different workers never see each other.
 # TEST_JOBS=0 runs them in this process, one after another.
 TEST_JOBS ?= 2
+# One BLAS thread per worker: two workers' OpenBLAS threads spinning against each other on two
+# cores made the linear algebra of the statistics tests twice as slow.
+test: export OPENBLAS_NUM_THREADS := 1
 
 test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
 	$(PY) -m pytest -ra -n $(TEST_JOBS) --dist loadfile $(PYTEST_ARGS)
