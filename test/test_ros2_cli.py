@@ -92,9 +92,11 @@ class Ros2:
     def close(self):
         """Stop what was started (SIGINT to each group, as Ctrl-C) and the domain's daemon."""
         try:
-            for process in self._started:
-                # SIGINT's shutdown takes a verb like `ros2 topic pub` over 10 s when the
-                # other test worker loads both cores: 30 s before SIGTERM.
+            # The last started first, as a launch stops its processes: a `ros2 topic pub`
+            # stopped after the simulator it publishes to did not end on SIGINT within 30 s
+            # on the clean-clone runs under -n 2 (its reliable writer's last samples without
+            # their reader).
+            for process in reversed(self._started):
                 assert stop_process(process, timeout=30.0) in process.clean, \
                     process.log_path.read_text()
         finally:
