@@ -39,10 +39,11 @@ reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(VENV)/bin/pm-muscle step
 
-# The test files run on TEST_JOBS workers (pytest-xdist), each file whole on one of them: every
-# ROS process claims its own domain, so files on different workers never see each other.
-# TEST_JOBS=0 runs them in this process, one after another.
-TEST_JOBS ?= 2
+# TEST_JOBS=2 runs the test files on two workers (pytest-xdist), each file whole on one of them:
+# every ROS process claims its own domain, so files on different workers never see each other.
+# Not yet the default: a few topic tests of the controller and a ros2 verb's shutdown still
+# fail when the other worker loads both cores (docs/tests.md).  0: one after another.
+TEST_JOBS ?= 0
 # One BLAS thread per worker: two workers' OpenBLAS threads spinning against each other on two
 # cores made the linear algebra of the statistics tests twice as slow.
 test: export OPENBLAS_NUM_THREADS := 1
