@@ -39,17 +39,9 @@ reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(VENV)/bin/pm-muscle step
 
-# TEST_JOBS=2 runs the test files on two workers (pytest-xdist), each file whole on one of them:
-# every ROS process claims its own domain, so files on different workers never see each other.
-# Not yet the default: a few topic tests of the controller and a ros2 verb's shutdown still
-# fail when the other worker loads both cores (docs/tests.md).  0: one after another.
-TEST_JOBS ?= 0
-# One BLAS thread per worker: two workers' OpenBLAS threads spinning against each other on two
-# cores made the linear algebra of the statistics tests twice as slow.
-test: export OPENBLAS_NUM_THREADS := 1
 
 test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
-	$(PY) -m pytest -ra -n $(TEST_JOBS) --dist loadfile $(PYTEST_ARGS)
+	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
 bench: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
 	$(PY) benchmarks/run_all.py

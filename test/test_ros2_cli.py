@@ -92,11 +92,8 @@ class Ros2:
     def close(self):
         """Stop what was started (SIGINT to each group, as Ctrl-C) and the domain's daemon."""
         try:
-            # The last started first, as a launch stops its processes: a `ros2 topic pub`
-            # stopped after the simulator it publishes to did not end on SIGINT within 30 s
-            # on the clean-clone runs under -n 2 (its reliable writer's last samples without
-            # their reader).
-            for process in reversed(self._started):
+            # 30 s before SIGTERM: a loaded machine can take a ros2 verb's shutdown past 10 s.
+            for process in self._started:
                 assert stop_process(process, timeout=30.0) in process.clean, \
                     process.log_path.read_text()
         finally:
