@@ -20,11 +20,12 @@ import bench_identification  # noqa: E402
 import bench_lockstep_loop  # noqa: E402
 import bench_plant_core  # noqa: E402
 import bench_startup  # noqa: E402
+import bench_twin  # noqa: E402
 
 BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
               'control': bench_control, 'controller_dds': bench_controller_dds,
               'fit': bench_fit, 'identification': bench_identification,
-              'campaign': bench_campaign, 'startup': bench_startup}
+              'campaign': bench_campaign, 'startup': bench_startup, 'twin': bench_twin}
 
 
 def machine():

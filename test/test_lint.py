@@ -180,6 +180,7 @@ LIGHT_MODULES = {
     'pm_muscle_ident.reproduction.cli': (),
     'pm_muscle_ident.core.model_choices': (),
     'pm_muscle_ident.reproduction.arguments': (),
+    'pm_muscle_ident.reproduction.twin_command': (),
     'pm_muscle_sim.ros.simulator_node': (),
     'pm_muscle_control.ros.controller_node': (),
     'pm_muscle_ident.ros.recorder_node': ('rosbags',),

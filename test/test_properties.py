@@ -1,11 +1,12 @@
 """Property-based tests of every parser of outside input (hypothesis).
 
-The case, models and controller files (mutated valid files and random YAML trees), the bag
-reader (random stamps, gaps, duplicates, second sources and cuts, as MCAP and sqlite3), the
-parameter callbacks of the three nodes (random values and types) and the ``pm-muscle``
-arguments.  The property of each: a valid result, or one line naming the problem (exit
-status 2 on the command line); never a traceback, and never a silently different answer:
-the fit of a mutated bag is refused or agrees with the clean bag's within its σ.
+The case, models, controller and simulator parameters files (mutated valid files and random
+YAML trees), the bag reader (random stamps, gaps, duplicates, second sources and cuts, as
+MCAP and sqlite3), the parameter callbacks of the three nodes (random values and types) and
+the ``pm-muscle`` arguments.  The property of each: a valid result, or one line naming the
+problem (exit status 2 on the command line); never a traceback, and never a silently
+different answer: the fit of a mutated bag is refused or agrees with the clean bag's within
+its σ.
 
 The examples are seeded (the same every run, a fixed budget each) and the database of the
 examples that once failed, ``test/hypothesis-examples``, is replayed first; the failures a
@@ -29,6 +30,7 @@ from pm_muscle_ident.files.bags import BagError
 from pm_muscle_ident.files.case_file import CaseError, load_case
 from pm_muscle_ident.files.models_file import load_models_file, ModelsFileError
 from pm_muscle_ident.files.records import identification_data
+from pm_muscle_ident.files.twin_file import read_rig, TwinFileError
 from pm_muscle_ident.reproduction import cli
 from pm_muscle_ident.reproduction.pipeline import fit_bags
 
@@ -112,6 +114,7 @@ def _parses_or_refuses(load, error_type, path, text):
 CASE = yaml.safe_load((REPO / 'pm_muscle_ident/files/cases/case2_square.yaml').read_text())
 MODELS = yaml.safe_load((REPO / 'config/paper_table1_models.yaml').read_text())
 CONTROLLER = yaml.safe_load((REPO / 'docs/report/controller_designed.yaml').read_text())
+RIG = yaml.safe_load((REPO / 'config/simulator.yaml').read_text())
 
 
 @FILES
@@ -142,11 +145,22 @@ def test_a_mutated_controller_file_is_a_controller_or_one_line(tmp_path, data):
 
 @FILES
 @seed(SEED)      # below the settings, which keep the database
+@given(data=st.data())
+@example(data=None)
+def test_a_mutated_simulator_parameters_file_is_a_rig_or_one_line(tmp_path, data):
+    # what ``pm-muscle design --verify-on`` and ``twin --base`` read
+    document = RIG if data is None else _mutated(RIG, data)
+    _parses_or_refuses(read_rig, TwinFileError, tmp_path / 'rig.yaml', yaml.safe_dump(document))
+
+
+@FILES
+@seed(SEED)      # below the settings, which keep the database
 @given(tree=TREES, text=st.text(max_size=200))
 def test_any_yaml_tree_or_text_is_refused_in_one_line(tmp_path, tree, text):
     for content in (yaml.safe_dump(tree), text):
         for load, error_type in ((load_case, CaseError), (load_models_file, ModelsFileError),
-                                 (read_controller_file, ControllerFileError)):
+                                 (read_controller_file, ControllerFileError),
+                                 (read_rig, TwinFileError)):
             _parses_or_refuses(load, error_type, tmp_path / 'file.yaml', content)
 
 

@@ -93,3 +93,22 @@ def check_output_folder(path, must_exist=False):
     if must_exist and existing != folder:
         raise UsageError(f'{path}: no such folder')
     check_writable(path, existing)
+
+
+def add_bag_selection(parser):
+    """Add the options that say where in a bag the command and the measurement are."""
+    parser.add_argument('--command-topic', metavar='TOPIC',
+                        help='the valve command (std_msgs/Float64, V); default: valve_voltage '
+                             'under any namespace')
+    parser.add_argument('--measurement-topic', metavar='TOPIC',
+                        help='the contraction (sensor_msgs/JointState, or std_msgs/Float64 in '
+                             'm); default: muscle_state or muscle_length under any namespace')
+    parser.add_argument('--joint', metavar='NAME',
+                        help='the JointState joint to read (default pm_muscle, or the only '
+                             'one)')
+    parser.add_argument('--source', metavar='NAME',
+                        help='the source to read when the measurement topic carries several: '
+                             'its header frame_id, or one of its joints')
+    parser.add_argument('--time', choices=('header', 'receive'), default='header',
+                        help='time the measurements by their header stamps (default) or by '
+                             'when the bag received them')

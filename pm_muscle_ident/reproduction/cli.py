@@ -23,9 +23,11 @@ import sys
 
 from pm_muscle_ident.core.model_choices import (CRITERIA, LOAD_RANGE_KG, MAX_DELAY, MAX_ORDER,
                                                 STRUCTURES, SUPPLY_RANGE_BAR)
-from pm_muscle_ident.reproduction.arguments import (check_output, check_output_folder,
-                                                    check_writable, EXIT_USAGE, finite,
-                                                    number_or_auto, OneLineParser, UsageError)
+from pm_muscle_ident.reproduction import twin_command
+from pm_muscle_ident.reproduction.arguments import (add_bag_selection, check_output,
+                                                    check_output_folder, check_writable,
+                                                    EXIT_USAGE, finite, number_or_auto,
+                                                    OneLineParser, UsageError)
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_sim.model import plant, units
 
@@ -87,6 +89,13 @@ def _add_design(sub):
                         help='gamma = (1 + tol)·gamma_min (default 1e-3)')
     design.add_argument('--output', required=True, metavar='FILE',
                         help='controller file to write (refuses to overwrite)')
+    design.add_argument('--verify-on', metavar='RIG.yaml',
+                        help="run the robustness map's test for the designed law and the "
+                             "paper's on this rig (a twin from pm-muscle twin, or any "
+                             'simulator parameters file): where each will hunt')
+    design.add_argument('--verify-at', action='append', default=[], metavar='LOAD:SUPPLY',
+                        help='a condition for --verify-on [kg:bar]; repeat (default: the '
+                             "robustness map's grid)")
     design.set_defaults(run=_run_design)
 
 
@@ -122,20 +131,7 @@ def _add_fit(sub):
                           'band, residual correlations')
     fit.add_argument('--sample-time', type=finite(float, 1e-4, 1.0), default=0.01,
                      help='sample time of the experiments [s] (default 0.01)')
-    fit.add_argument('--command-topic', metavar='TOPIC',
-                     help='the valve command (std_msgs/Float64, V); default: valve_voltage '
-                          'under any namespace')
-    fit.add_argument('--measurement-topic', metavar='TOPIC',
-                     help='the contraction (sensor_msgs/JointState, or std_msgs/Float64 in '
-                          'm); default: muscle_state or muscle_length under any namespace')
-    fit.add_argument('--joint', metavar='NAME',
-                     help='the JointState joint to read (default pm_muscle, or the only one)')
-    fit.add_argument('--source', metavar='NAME',
-                     help='the source to read when the measurement topic carries several: '
-                          'its header frame_id, or one of its joints')
-    fit.add_argument('--time', choices=('header', 'receive'), default='header',
-                     help='time the measurements by their header stamps (default) or by '
-                          'when the bag received them')
+    add_bag_selection(fit)
     fit.add_argument('--load-kg', type=finite(float, *LOAD_RANGE_KG),
                      help='load of the experiments [kg], for bags that record none')
     fit.add_argument('--supply-bar', type=finite(float, *SUPPLY_RANGE_BAR),
@@ -191,6 +187,7 @@ def build_parser():
     _add_gap(sub)
     _add_design(sub)
     _add_fit(sub)
+    twin_command.add_parser(sub)
     _add_recover(sub)
     _add_experiment(sub)
     _add_reproduce(sub)
@@ -412,6 +409,7 @@ def _run_design(args):
             raise UsageError(f'no model named {args.nominal!r} (have {", ".join(names)})')
         nominal = names.index(args.nominal)
     weight = control.tf(*_weight(args))
+    rig, conditions = twin_command.verification(args)
     design = loop_shaping_design(models, weight, nominal, args.order, args.tol)
     _print_delay_note(models)
     chosen = models[design.nominal]
@@ -444,6 +442,8 @@ def _run_design(args):
                          f'ncfsyn on {chosen.name}, W1 = {weight_text}', feedback='positive',
                          input_unit=unit, margins=design.margins)
     print(f'\nwrote {args.output}: run it with  controller --ros-args -p law:={args.output}')
+    if rig is not None:
+        twin_command.verify_on(args.verify_on, rig, conditions, args.output)
     if design.robust_to_data is False:
         print("not robust to the data: a plant of a fit's 99 % region is outside the ball "
               '(exit status 1)')

@@ -16,9 +16,10 @@ from pm_muscle_control.core.laws import paper_hinf_controller
 from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
-from pm_muscle_ident.reproduction import figures, paper_sections, sweep_sections
+from pm_muscle_ident.reproduction import figures, paper_sections, sweep_sections, twin_sections
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
 from pm_muscle_ident.reproduction.sweep import RobustnessMap
+from pm_muscle_ident.reproduction.twin_checks import TwinComparison
 from pm_muscle_sim.model import effects as effects_model, units
 
 
@@ -101,7 +102,8 @@ def _files_section():
         '`closed_loop_models.yaml` and `closed_loop_spectral.yaml` (the same from the H∞ '
         "law's closed-loop runs), `gaps.yaml`, `design.yaml`, "
         '`controller_designed.yaml` (load it with `controller --ros-args -p law:=<file>`), '
-        "`rms.yaml`, `sweep.yaml`, `ideal.yaml` (the ideal model's replays), `weights.yaml` "
+        '`rms.yaml`, `sweep.yaml`, `twin.yaml` and `twin_rig.yaml` (the twin and its '
+        "parameters file), `ideal.yaml` (the ideal model's replays), `weights.yaml` "
         'and `controller_w1_*.yaml` (the design with other weights), `bags/` (every '
         "experiment), `logs/` (the nodes' logs), "
         '`state.yaml` (stages and wall times).']
@@ -122,6 +124,7 @@ def write_report(reproduction, log, prefix):
     gaps = yaml.safe_load((folder / 'gaps.yaml').read_text())
     design = yaml.safe_load((folder / 'design.yaml').read_text())
     sweep = RobustnessMap.load(folder / 'sweep.yaml')
+    twin = TwinComparison.load(str(folder / 'twin.yaml'))
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     weights = yaml.safe_load((folder / 'weights.yaml').read_text())
     spectral = yaml.safe_load((folder / 'spectral.yaml').read_text())
@@ -150,6 +153,7 @@ def write_report(reproduction, log, prefix):
              + paper_sections.targets_section(models, cases, rms, data,
                                               _law_systems(reproduction))
              + paper_sections.weights_section(weights, cases, rms)
-             + sweep_sections.sweep_section(sweep) + _files_section())
+             + sweep_sections.sweep_section(sweep) + twin_sections.twin_section(twin, sweep)
+             + _files_section())
     (folder / 'report.md').write_text('\n'.join(lines) + '\n', encoding='utf-8')
     log(f'{prefix} wrote {folder / "report.md"}')

@@ -21,12 +21,17 @@ Stages, each writing its artefacts into the folder before the next starts:
    (plant core, in parallel), with the local model at every point and its ν-gap to the
    nominal plant (and the worst over the local model's 99 % region) against each law's
    stability margin, ``sweep.yaml``;
-8. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
+8. ``twin``: a twin of the rig (``pm-muscle twin``) fitted to the nine PRBS bags alone, from
+   the paper's muscle and our valve without any effect; held against the closed-loop
+   identification bags beside the Table 1 fits; the robustness map's test run on it at the
+   map's grid and at the nine conditions, beside the rig's, ``twin.yaml`` and
+   ``twin_rig.yaml`` (its parameters file);
+9. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
    without the rig's effects), for the report's comparison, ``ideal.yaml``;
-9. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
+10. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
    b_max and their settled RMS in Cases 1-3 on the realistic model (core), ``weights.yaml``
    and a controller file per weight;
-10. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
+11. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
 
 The simulator is the realistic model (:data:`~pm_muscle_sim.model.effects.REALISTIC`)
 everywhere but in the ``ideal`` stage.
@@ -59,7 +64,7 @@ from pm_muscle_sim.model.valve import ValveParameters
 
 FORMAT = 'pm_muscle_reproduce/1'
 STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments',
-          'closed_loop_identification', 'sweep', 'ideal', 'weights', 'report')
+          'closed_loop_identification', 'sweep', 'twin', 'ideal', 'weights', 'report')
 WEIGHT_FACTORS = {'slower': 0.5, 'paper': 1.0, 'faster': 2.0}
 """The weights of the ``weights`` stage: W1 = factor × 49.86/s."""
 LAWS = ('hinf', 'designed', 'pid')
@@ -392,6 +397,55 @@ class Reproduction:
             specs, result, (*at, probe), (nominal_name, models[nominal_index].system),
             self._loop_controllers(), test, log=lambda text: self.log(f'{prefix} {text}'))
         _replace(self.folder / 'sweep.yaml', robustness.save)
+
+    def _stage_twin(self, prefix):
+        from pm_muscle_ident.core import twin, twin_fit
+        from pm_muscle_ident.files.twin_file import bag_record, write_parameters
+        from pm_muscle_ident.reproduction import twin_checks
+        from pm_muscle_sim.model.plant import Rig
+
+        def records(paths):
+            return [bag_record(str(path), pipeline.bag_condition, paper.SAMPLE_TIME_S, None,
+                               None).record for path in paths]
+        estimation = records(self.identification_folder / campaign_bag_name(*c)
+                             for c in CAMPAIGN)
+        case = self.identification_case()
+        validation = records(self.closed_loop_bag(case, 'hinf', run) for run in case.runs)
+        base = Rig(effects=effects_model.IDEAL)
+        fit = twin_fit.fit_twin(estimation, base, twin.TwinOptions(),
+                                log=lambda text: self.log(f'{prefix} {text}'))
+        self.log(f'{prefix} fitted in {fit.seconds:.1f} s, {fit.evaluations} replays; not '
+                 f'identifiable: {", ".join(fit.dropped) or "none"}')
+        checks = [twin_checks.estimation_check(fit.rig, r) for r in estimation]
+        checks += [twin_checks.validation_check(fit.rig, r, estimation) for r in validation]
+        specs = {law: self.law_parameter(law) for law in self.laws}
+        test = sweep_core.SweepTest(samples=self.profile.sweep_samples)
+        grid = sweep_core.sweep(specs, self.profile.sweep_loads_kg,
+                                self.profile.sweep_supplies_bar, test, pool=self.pool(),
+                                effects=fit.rig, refine=False, local_models=False)
+        conditions = list(CAMPAIGN)
+        on_twin = twin_checks.run_points(specs, conditions, fit.rig, test, pool=self.pool())
+        on_rig = twin_checks.run_points(specs, conditions, effects_model.REALISTIC, test,
+                                        pool=self.pool())
+        truth = Rig()
+        comparison = twin_checks.TwinComparison(
+            base="the paper's muscle and our valve, no effect (model: ideal)", fit=fit,
+            truth={name: twin.base_value(truth, name) for name in twin.PARAMETERS},
+            checks=tuple(checks),
+            twin_map={law: [[str(v) for v in row] for row in grid.status[law]]
+                      for law in self.laws},
+            conditions=tuple((float(load), float(bar)) for load, bar in conditions),
+            rig_hunting={law: [p.hunting for p in on_rig[law]] for law in self.laws},
+            twin_hunting={law: [p.hunting for p in on_twin[law]] for law in self.laws},
+            rig_status={law: [p.status for p in on_rig[law]] for law in self.laws},
+            twin_status={law: [p.status for p in on_twin[law]] for law in self.laws})
+        _replace(self.folder / 'twin.yaml', lambda path: comparison.save(str(path)))
+        rig_file = self.folder / 'twin_rig.yaml'
+        if rig_file.exists():
+            rig_file.unlink()      # a rerun of an interrupted stage
+        write_parameters(str(rig_file), fit, [
+            'pm-muscle reproduce: a twin of the simulated rig from the nine PRBS bags in '
+            + str(self.identification_folder.relative_to(self.folder))])
 
     def _loop_controllers(self):
         """Return {law: (controller in V/cm, feedback sign)} for the stability margins."""

@@ -58,7 +58,7 @@ from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.core.region import Estimate
 from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins, worst_local_gaps
 from pm_muscle_sim.model import effects as effects_model, paper, units, valve
-from pm_muscle_sim.model.plant import PlantParameters
+from pm_muscle_sim.model.plant import as_rig
 from pm_muscle_sim.model.sensor import PotentiometerParameters
 
 LOADS_KG = (1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0)
@@ -88,8 +88,8 @@ class SweepTest:
 
 
 def _params(load_kg, supply_bar, effects):
-    return PlantParameters(load_kg=load_kg, supply_pressure=units.bar_to_pa(supply_bar),
-                           effects=effects)
+    """Return the plant at a condition: ``effects`` are the default rig's, or a whole Rig."""
+    return as_rig(effects).at(load_kg, units.bar_to_pa(supply_bar))
 
 
 class PointResult(typing.NamedTuple):
@@ -269,10 +269,12 @@ def _neighbour_midpoints(status, loads, supplies):
 
 def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
           processes=None, progress=None, effects=effects_model.REALISTIC, refine=True,
-          pool=None, nominal=None, weight=paper.W1):
+          pool=None, nominal=None, weight=paper.W1, local_models=True):
     """Run every controller of ``specs`` (name → spec) at every grid point, in parallel.
 
-    Also identifies the local model at every point (with ``nominal``, G0 as (numerator,
+    ``effects`` are the default rig's effects, or a whole
+    :class:`~pm_muscle_sim.model.plant.Rig` (a twin).  With ``local_models`` it also
+    identifies the local model at every point (with ``nominal``, G0 as (numerator,
     denominator) in cm/V, its worst ν-gaps to G0 over its 99 % region, shaped by ``weight``
     too) and, with ``refine``, runs the midpoints next to the unstable region.  ``progress``
     is called with (points done, points known).  The points run on ``pool`` (an open
@@ -290,8 +292,9 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     jobs = [('run', name, i, j, spec, load, bar, test, effects)
             for name, spec in specs.items()
             for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
-    jobs += [('model', None, i, j, (nominal, weight), load, bar, None, effects)
-             for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
+    if local_models:
+        jobs += [('model', None, i, j, (nominal, weight), load, bar, None, effects)
+                 for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
     with (contextlib.nullcontext(pool) if pool is not None else
           multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1)) as pool:

@@ -91,6 +91,34 @@ class PlantParameters:
         self.muscle.check_pressure(self.supply_pressure)
 
 
+@dataclasses.dataclass(frozen=True)
+class Rig:
+    """The physical parameters of one rig, which no operating condition changes (SI).
+
+    What :class:`PlantParameters` holds beside the load and the supply: a twin of a rig
+    (``pm-muscle twin``) is one, and :meth:`at` puts it at a condition.
+    """
+
+    valve: valve_model.ValveParameters = dataclasses.field(
+        default_factory=valve_model.ValveParameters)
+    effects: effects_model.RigEffects = effects_model.REALISTIC
+    muscle: muscle_model.MuscleCoefficients = muscle_model.PAPER
+
+    def at(self, load_kg: float, supply_pressure: float) -> 'PlantParameters':
+        """Return the plant parameters of this rig at a load [kg] and supply [Pa gauge]."""
+        return PlantParameters(load_kg=load_kg, supply_pressure=supply_pressure,
+                               valve=self.valve, effects=self.effects, muscle=self.muscle)
+
+
+def as_rig(rig_or_effects: 'Rig | effects_model.RigEffects') -> Rig:
+    """Return a :class:`Rig`: ``rig_or_effects`` itself, or the default rig with those effects."""
+    if isinstance(rig_or_effects, Rig):
+        return rig_or_effects
+    if isinstance(rig_or_effects, effects_model.RigEffects):
+        return Rig(effects=rig_or_effects)
+    raise TypeError(f'a Rig or RigEffects was expected, got {type(rig_or_effects).__name__}')
+
+
 @dataclasses.dataclass
 class PlantState:
     """Instantaneous state of the plant (SI).
