@@ -92,6 +92,7 @@ def test_a_twin_of_bags_written_as_ros2_bag_record_writes_them(tmp_path):
     assert twin.effects.valve_dead_band == pytest.approx(REALISTIC.valve_dead_band, rel=0.1)
     assert twin.muscle.k_constant == pytest.approx(muscle_model.PAPER.k_constant, rel=0.05)
     assert 'open loop' in result.stdout and 'held-out' in result.stdout
+    assert 'correlate' in result.stdout
 
 
 @pytest.fixture(scope='module')

@@ -26,9 +26,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 2.470918542545363e-129
-    cross_correlation_p: 7.946252063703432e-17
+    cross_correlation_p: 2.2572994362993923e-18
     worst_autocorrelation: 0.18171047897131554
-    worst_cross_correlation: 0.24242172289805877
+    worst_cross_correlation: 0.24242172289805888
   closed_loop: true
   estimate:
     sample_time_s: 0.01
@@ -68,7 +68,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 7.407177166750817e-110
-    cross_correlation_p: 3.9816707907648856e-15
+    cross_correlation_p: 3.366225963434057e-20
     worst_autocorrelation: 0.18423419417870926
     worst_cross_correlation: 0.2326464839624278
   closed_loop: true
@@ -110,7 +110,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 1.1430384206609018e-101
-    cross_correlation_p: 1.814876224141833e-12
+    cross_correlation_p: 1.934361056145297e-15
     worst_autocorrelation: 0.17854869067383114
     worst_cross_correlation: 0.2053985191349004
   closed_loop: true
@@ -152,7 +152,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 2.303192185838238e-126
-    cross_correlation_p: 2.2030533517678392e-15
+    cross_correlation_p: 5.087396102770385e-12
     worst_autocorrelation: 0.18213142086073691
     worst_cross_correlation: 0.23177630957204043
   closed_loop: true
@@ -194,9 +194,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 1.566009161659776e-120
-    cross_correlation_p: 6.880185306814011e-13
+    cross_correlation_p: 4.678721947236285e-13
     worst_autocorrelation: 0.1810456160009556
-    worst_cross_correlation: 0.22325255560146232
+    worst_cross_correlation: 0.22325255560146234
   closed_loop: true
   estimate:
     sample_time_s: 0.01
@@ -236,7 +236,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 1.2251018307903448e-104
-    cross_correlation_p: 1.5493507471774176e-11
+    cross_correlation_p: 5.594822948838901e-15
     worst_autocorrelation: 0.17858834462673537
     worst_cross_correlation: 0.2007845684224289
   closed_loop: true
@@ -278,7 +278,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 2.2750142906116027e-102
-    cross_correlation_p: 6.986248843954586e-17
+    cross_correlation_p: 5.620350823151936e-19
     worst_autocorrelation: 0.18357917086386338
     worst_cross_correlation: 0.23456759473516986
   closed_loop: true
@@ -320,9 +320,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 7.714245843275194e-98
-    cross_correlation_p: 7.799558600731009e-20
+    cross_correlation_p: 7.740768724294329e-19
     worst_autocorrelation: 0.1849925094510195
-    worst_cross_correlation: 0.25590031170159006
+    worst_cross_correlation: 0.25590031170159
   closed_loop: true
   estimate:
     sample_time_s: 0.01
@@ -362,9 +362,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 4.0091642574539395e-107
-    cross_correlation_p: 6.167487433812271e-15
+    cross_correlation_p: 6.268096528616418e-16
     worst_autocorrelation: 0.19116544328634172
-    worst_cross_correlation: 0.23831638578424091
+    worst_cross_correlation: 0.23831638578424097
   closed_loop: true
   estimate:
     sample_time_s: 0.01

@@ -25,9 +25,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 4.409469775695561e-255
-    cross_correlation_p: 3.623902531619331e-130
+    cross_correlation_p: 1.0936684802504301e-129
     worst_autocorrelation: 0.20894503113043356
-    worst_cross_correlation: 0.30531125278562
+    worst_cross_correlation: 0.30531125278561977
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -66,9 +66,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 4.527904004273846e-220
-    cross_correlation_p: 4.92508226716771e-118
+    cross_correlation_p: 9.466464778563216e-118
     worst_autocorrelation: 0.19119100816045684
-    worst_cross_correlation: 0.30784224260519005
+    worst_cross_correlation: 0.3078422426051899
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -107,9 +107,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 1.1995267119960026e-90
+    cross_correlation_p: 9.053853471286633e-91
     worst_autocorrelation: 0.22818478454992716
-    worst_cross_correlation: 0.3256037260163952
+    worst_cross_correlation: 0.3256037260163949
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -148,9 +148,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 4.640085440992711e-255
-    cross_correlation_p: 7.976307452651848e-130
+    cross_correlation_p: 3.409164557899243e-129
     worst_autocorrelation: 0.20847902109421496
-    worst_cross_correlation: 0.2918245160175101
+    worst_cross_correlation: 0.2918245160175099
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -189,9 +189,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 3.138166559631485e-224
-    cross_correlation_p: 1.539922567482923e-119
+    cross_correlation_p: 5.19791544880106e-119
     worst_autocorrelation: 0.19575134256014803
-    worst_cross_correlation: 0.2959583307541495
+    worst_cross_correlation: 0.2959583307541493
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -230,9 +230,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 5.000442195946797e-97
+    cross_correlation_p: 6.722019732972756e-97
     worst_autocorrelation: 0.22058951483679873
-    worst_cross_correlation: 0.329949146864408
+    worst_cross_correlation: 0.3299491468644078
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -271,9 +271,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 2.321148218824814e-266
-    cross_correlation_p: 2.0290467399971707e-130
+    cross_correlation_p: 1.3446945135490437e-129
     worst_autocorrelation: 0.20902300412495164
-    worst_cross_correlation: 0.2783458683484465
+    worst_cross_correlation: 0.2783458683484463
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -312,9 +312,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 6.641583457137296e-241
-    cross_correlation_p: 4.4026277793222725e-121
+    cross_correlation_p: 1.7710072976861935e-120
     worst_autocorrelation: 0.19949549338096287
-    worst_cross_correlation: 0.28238914564896495
+    worst_cross_correlation: 0.2823891456489648
   estimate:
     sample_time_s: 0.01
     denominator:
@@ -353,9 +353,9 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 6.231264182652246e-100
+    cross_correlation_p: 9.27794651313304e-100
     worst_autocorrelation: 0.2151295204405454
-    worst_cross_correlation: 0.3280536589862791
+    worst_cross_correlation: 0.32805365898627886
   estimate:
     sample_time_s: 0.01
     denominator:

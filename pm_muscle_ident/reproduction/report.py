@@ -20,7 +20,7 @@ from pm_muscle_ident.reproduction import figures, paper_sections, sweep_sections
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
 from pm_muscle_ident.reproduction.sweep import RobustnessMap
 from pm_muscle_ident.reproduction.twin_checks import TwinComparison
-from pm_muscle_sim.model import effects as effects_model, units
+from pm_muscle_sim.model import effects as effects_model, paper, units
 
 
 def collect_rms(reproduction, pool=None):
@@ -117,6 +117,22 @@ def _law_systems(reproduction):
     return systems
 
 
+def _twin_figure(reproduction, twin, path, condition=(4.0, 5.0)):
+    """Draw the twin and the Table 1 fit on the closed-loop identification run at a condition."""
+    from pm_muscle_ident.core.experiment import campaign_bag_name
+    from pm_muscle_ident.files.twin_file import bag_record
+    from pm_muscle_ident.reproduction.pipeline import bag_condition
+    from pm_muscle_ident.reproduction.twin_checks import twin_figure
+    case = reproduction.identification_case()
+    run = next(r for r in case.runs if (r.load_kg, r.supply_pressure_bar) == condition)
+    bags = (reproduction.identification_folder / campaign_bag_name(*condition),
+            reproduction.closed_loop_bag(case, 'hinf', run))
+    estimation, validation = (bag_record(str(bag), bag_condition, paper.SAMPLE_TIME_S,
+                                         None, None).record for bag in bags)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    twin_figure(twin.fit.rig, validation, [estimation], str(path))
+
+
 def write_report(reproduction, log, prefix):
     """Write ``report.md``, ``rms.yaml`` and ``figures/`` in the reproduction's folder."""
     folder = reproduction.folder
@@ -125,6 +141,7 @@ def write_report(reproduction, log, prefix):
     design = yaml.safe_load((folder / 'design.yaml').read_text())
     sweep = RobustnessMap.load(folder / 'sweep.yaml')
     twin = TwinComparison.load(str(folder / 'twin.yaml'))
+    _twin_figure(reproduction, twin, folder / 'figures' / 'twin.png')
     ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
     weights = yaml.safe_load((folder / 'weights.yaml').read_text())
     spectral = yaml.safe_load((folder / 'spectral.yaml').read_text())

@@ -158,7 +158,7 @@ def twin_figure(rig: Rig, record: TwinRecord, estimation: typing.Sequence[TwinRe
     if linear is not None:
         top.plot(t, units.m_to_mm(linear), 'C0--', lw=1.0, label='first-order linear fit')
     top.set_ylabel('contraction [mm]')
-    top.set_title(f'{_short(record.name, 60)}: {record.load_kg:g} kg, '
+    top.set_title(f'{os.path.basename(record.name.rstrip("/"))}: {record.load_kg:g} kg, '
                   f'{units.pa_to_bar(record.supply_pressure):g} bar'
                   + (f' ({note})' if note else ''))
     top.legend(loc='upper right')
@@ -205,6 +205,21 @@ def parameter_table(fit: TwinFit) -> list[str]:
         lines.append(f'{estimate.name:<24}{estimate.base:>12.4g}{estimate.value:>12.4g}'
                      f'{sigma:>11}  {estimate.unit:<10}{verdict}')
     return lines
+
+
+def correlation_lines(fit: TwinFit, threshold: float = 0.8) -> list[str]:
+    """Return the pairs of free parameters whose estimates correlate by ``threshold`` or more."""
+    names = fit.correlation_names
+    pairs = []
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            value = float(fit.correlation[i, j])
+            if math.isfinite(value) and abs(value) >= threshold:
+                pairs.append((abs(value), f'{names[i]} and {names[j]}: {value:+.3f}'))
+    if not pairs:
+        return [f'no two free parameters correlate by {threshold:g} or more']
+    return [f'correlated by {threshold:g} or more (the data trade them against each other):'] + \
+        [f'  {text}' for _, text in sorted(pairs, reverse=True)]
 
 
 def check_table(checks: typing.Sequence[RecordCheck]) -> list[str]:

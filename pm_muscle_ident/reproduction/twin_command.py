@@ -157,6 +157,7 @@ def run(args):
           f'({fit.evaluations / seconds:.0f}/s), {fit.rounds} round(s); RMS simulation error '
           f'{fit.rms_error * 1e3:.4f} mm over {fit.samples} samples')
     print('\n'.join(twin_checks.parameter_table(fit)))
+    print('\n'.join(twin_checks.correlation_lines(fit)))
     if fit.dropped:
         print(f'not identifiable from these bags, held (an effect that 0 is within the 99 % '
               f'interval of at 0, any other at its default) and fitted again without them: '

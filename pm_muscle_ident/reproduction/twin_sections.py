@@ -25,7 +25,8 @@ def twin_section(comparison: TwinComparison, sweep: RobustnessMap) -> list[str]:
     lines = heading('A twin of the rig from its bags') + [
         "`pm-muscle twin` fitted the simulator's physical parameters to the nine PRBS bags "
         f'alone (the first 70 % of each), from {comparison.base}: a simulation-error fit on '
-        f'the plant core, {fit.starts} starts, {fit.rounds} round(s), '
+        f'the plant core from {fit.starts} start{"s" if fit.starts > 1 else ""} and three '
+        f'along the friction\'s valley, {fit.rounds} round{"s" if fit.rounds > 1 else ""}, '
         f'{fit.evaluations} record replays in {fit.seconds:.1f} s '
         f'({fit.evaluations / fit.seconds:.0f} replays/s), RMS simulation error '
         f"{fit.rms_error * 1e3:.4f} mm over {fit.samples} samples (the potentiometer's noise "
@@ -34,13 +35,15 @@ def twin_section(comparison: TwinComparison, sweep: RobustnessMap) -> list[str]:
         'estimate is held against them.', '']
     lines += _parameter_table(comparison) + ['']
     lines += _checks_lines(comparison.checks) + ['']
+    lines += ["![The twin and the Table 1 fit on the H∞ law's closed-loop run at 4 kg, 5 bar]"
+              '(figures/twin.png)', '']
     lines += _map_lines(comparison, sweep) + ['']
     lines += _hunting_lines(comparison) + ['']
     return lines
 
 
 def _parameter_table(comparison: TwinComparison) -> list[str]:
-    rows, recovered, identifiable = [], 0, 0
+    rows, recovered, identifiable, missed = [], 0, 0, []
     for estimate in comparison.fit.parameters:
         if estimate.status == 'base':
             continue
@@ -51,6 +54,8 @@ def _parameter_table(comparison: TwinComparison) -> list[str]:
         if estimate.identifiable:
             identifiable += 1
             recovered += bool(inside or close)
+            if not (inside or close):
+                missed.append(estimate.name)
         interval = (f'{estimate.low:.4g} – {estimate.high:.4g}'
                     if math.isfinite(estimate.low) and math.isfinite(estimate.high) else '—')
         sigma = f' ± {estimate.sigma:.2g}' if math.isfinite(estimate.sigma) else ''
@@ -61,15 +66,18 @@ def _parameter_table(comparison: TwinComparison) -> list[str]:
                      '—' if inside is None else ('yes' if inside else 'no'),
                      'yes' if close else 'no', verdict))
     text = (f'{recovered} of the {identifiable} identifiable parameters are within '
-            f'{RECOVERY_TOLERANCE:.0%} of their truth or hold it in their 99 % interval. A '
+            f'{RECOVERY_TOLERANCE * 100:g} % of their truth or hold it in their 99 % interval'
+            + (f' (not: {", ".join(missed)})' if missed else '') + '. A '
             f'parameter whose 99 % interval spans more than ×{MAX_SPAN:g}, or an effect whose '
             'interval includes 0, is not identifiable from these bags: an effect is then '
             'held at 0, any other at its start, and the fit is redone without it. σ is the '
             'sandwich estimate of correlated simulation errors (batch means over their '
-            "correlation time), so the intervals hold what the records' correlation allows.")
+            'correlation time), a local one: a parameter the records barely see (the '
+            "valve's hysteresis under a PRBS that drives the valve end to end) can miss its "
+            'truth by more than its interval says.')
     return [text, ''] + markdown_table(
         ('parameter', 'unit', 'start', 'twin ± σ', 'truth', '99 % interval',
-         'truth inside', f'within {RECOVERY_TOLERANCE:.0%}', 'identifiable'), rows)
+         'truth inside', f'within {RECOVERY_TOLERANCE * 100:g} %', 'identifiable'), rows)
 
 
 def _checks_lines(checks: tuple[RecordCheck, ...]) -> list[str]:
