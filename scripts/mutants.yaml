@@ -1,6 +1,6 @@
 # The mutants of scripts/mutation.py (make mutation): each a file, a piece of one of its lines
 # (found exactly once), its replacement, and the test files that should fail.  The first
-# group are those of issue 35's audit; the second the new code of issue 30.
+# group are those of issue 35's audit; the second the new code of issue 30; the last the twin.
 mutants:
   - id: residuals-dof-lags
     file: pm_muscle_ident/core/residuals.py
@@ -184,3 +184,34 @@ mutants:
     find: "_LOCK_FLAGS = os.O_RDONLY | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC"
     replace: "_LOCK_FLAGS = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC"
     tests: [test/test_isolation.py]
+  # The twin (issue 31).
+  - id: twin-initial-state-first-command
+    file: pm_muscle_ident/core/twin.py
+    find: "    command = float(np.min(record.u) if on_stop else record.u[0])"
+    replace: "    command = float(record.u[0])"
+    tests: [test/test_twin.py]
+  - id: twin-sandwich-white
+    file: pm_muscle_ident/core/twin_fit.py
+    find: "        length = _correlation_length(e)"
+    replace: "        length = 1"
+    tests: [test/test_twin.py]
+  - id: twin-effect-held-at-default
+    file: pm_muscle_ident/core/twin_fit.py
+    find: "held[name] = (0.0 if zero else base_value(evaluator.base, name), reason,"
+    replace: "held[name] = (base_value(evaluator.base, name), reason,"
+    tests: [test/test_twin.py]
+  - id: twin-interval-95
+    file: pm_muscle_ident/core/twin_fit.py
+    find: "Z_99 = 2.5758293035489004"
+    replace: "Z_99 = 1.959963984540054"
+    tests: [test/test_twin.py]
+  - id: twin-file-model-ideal
+    file: pm_muscle_ident/files/twin_file.py
+    find: "{'ros__parameters': {'model': 'realistic', **groups}}"
+    replace: "{'ros__parameters': {'model': 'ideal', **groups}}"
+    tests: [test/test_cli_twin.py]
+  - id: twin-validation-own-fit-dropped
+    file: pm_muscle_ident/reproduction/twin_checks.py
+    find: "    if linear is None and note == NO_ESTIMATION_RECORD:"
+    replace: "    if False:"
+    tests: [test/test_cli_twin.py]
