@@ -68,17 +68,11 @@ class Ros2:
         log = open(self.folder / f'{name}.log', 'wb')
         process = subprocess.Popen([ROS2, *map(str, args)], env=self.env, stdout=log,
                                    stderr=subprocess.STDOUT, cwd=self.folder,
-                                   start_new_session=True)
+                                   start_new_session=True, preexec_fn=_sigint_as_at_a_terminal)
         log.close()
         process.log_path = self.folder / f'{name}.log'
         # A node ends cleanly (0) on SIGINT; ros2cli gives an interrupted verb SIGINT's 2.
-        # `ros2 topic pub`, in a whole run of the suite since 2026-12-20 (not alone, not its
-        # file alone), stops publishing on SIGINT but ends only on the SIGTERM that follows,
-        # which ros2cli reports as 15: a shutdown of ros2cli's, not yet explained, that the
-        # package's nodes (`ros2 run`, held to 0) do not share.
-        process.clean = ((0,) if args[0] == 'run' else
-                         (0, signal.SIGINT, signal.SIGTERM) if args[:2] == ('topic', 'pub')
-                         else (0, signal.SIGINT))
+        process.clean = (0,) if args[0] == 'run' else (0, signal.SIGINT)
         self._started.append(process)
         return process
 
@@ -104,6 +98,13 @@ class Ros2:
                     process.log_path.read_text()
         finally:
             self('daemon', 'stop', check=False)
+
+
+def _sigint_as_at_a_terminal():
+    # A suite started in the background of a script inherits SIGINT ignored (POSIX shells
+    # ignore it in asynchronous commands), and Python then leaves it ignored: `ros2 topic pub`
+    # stopped publishing on the stop's SIGINT but never ended. Each process gets Ctrl-C's.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @pytest.fixture(scope='module', autouse=True)

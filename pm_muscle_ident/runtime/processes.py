@@ -43,6 +43,9 @@ _PR_SET_PDEATHSIG = 1
 
 def _terminate_with_parent():
     # A node started for a run must not outlive it, even if the run is killed with SIGKILL.
+    # SIGINT stops it as Ctrl-C does even when the run was started in the background of a
+    # script, whose shell leaves SIGINT ignored, an inheritance that would make it deaf.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
     try:
         ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
     except (OSError, AttributeError):
