@@ -186,3 +186,25 @@ def test_a_refused_combination_is_an_error_of_every_sample_not_a_crash():
     assert errors.shape == (199,) and np.all(errors == twin.INVALID_ERROR_M)
     plant = MusclePlant(Rig().at(4.0, 5e5), state=PlantState())
     assert plant.state.contraction == 0.0
+
+
+def test_a_twin_fits_a_closed_loop_record_beside_a_prbs_one():
+    # A run of the paper's PID holding a square wave: the replay takes its commands as a
+    # PRBS's, so the two kinds of record fit together.
+    from pm_muscle_control.core.closed_loop import simulate_loop
+    from pm_muscle_control.core.reference import ReferenceGenerator
+    from pm_muscle_control.files.controller_file import law_from_spec
+    truth = twin.rig_with(Rig(), {'valve_dead_band': 9000.0, 'stiffness_gain': 1.2})
+    params = truth.at(4.0, units.bar_to_pa(5.0))
+    run = simulate_loop(law_from_spec('pid', 0.01), ReferenceGenerator('square', 0.005, 0.02,
+                                                                        20.0, 0.0),
+                        4000, params, sensor=PotentiometerParameters(seed=3))
+    closed = twin.TwinRecord('closed', run.voltage, run.contraction, 4.0, params.supply_pressure,
+                             0.01)
+    (prbs,) = records_of(truth, 40.0, [(4.0, 5.0)])
+    fit = twin_fit.fit_twin([prbs, closed], Rig(), twin.TwinOptions(
+        free=('valve_dead_band', 'stiffness_gain', 'friction_force')), processes=1)
+    assert fit.estimate('valve_dead_band').value == pytest.approx(9000.0, rel=0.1)
+    assert fit.estimate('stiffness_gain').value == pytest.approx(1.2, rel=0.05)
+    check = twin_checks.estimation_check(fit.rig, closed)
+    assert check.twin_fit_percent > 95.0
