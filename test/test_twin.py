@@ -196,9 +196,9 @@ def test_a_twin_fits_a_closed_loop_record_beside_a_prbs_one():
     from pm_muscle_control.files.controller_file import law_from_spec
     truth = twin.rig_with(Rig(), {'valve_dead_band': 9000.0, 'stiffness_gain': 1.2})
     params = truth.at(4.0, units.bar_to_pa(5.0))
-    run = simulate_loop(law_from_spec('pid', 0.01), ReferenceGenerator('square', 0.005, 0.02,
-                                                                        20.0, 0.0),
-                        4000, params, sensor=PotentiometerParameters(seed=3))
+    reference = ReferenceGenerator('square', 0.005, 0.02, 20.0, 0.0)
+    run = simulate_loop(law_from_spec('pid', 0.01), reference, 4000, params,
+                        sensor=PotentiometerParameters(seed=3))
     closed = twin.TwinRecord('closed', run.voltage, run.contraction, 4.0, params.supply_pressure,
                              0.01)
     (prbs,) = records_of(truth, 40.0, [(4.0, 5.0)])
