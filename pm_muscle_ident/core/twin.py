@@ -211,8 +211,8 @@ def initial_state(record: TwinRecord, params: PlantParameters) -> PlantState:
     coefficients = params.muscle
 
     def held(pressure: float) -> float:
-        force = muscle_model.contractile_force(pressure, coefficients) - weight
-        return force / muscle_model.stiffness(pressure, coefficients) - contraction
+        return muscle_model.static_contraction(pressure, params.load_kg,
+                                               coefficients) - contraction
 
     if on_stop:
         pressure = setpoint
@@ -220,11 +220,9 @@ def initial_state(record: TwinRecord, params: PlantParameters) -> PlantState:
             lift = scipy.optimize.brentq(
                 lambda p: muscle_model.contractile_force(p, coefficients) - weight, 0.0, supply)
             pressure = min(setpoint, lift)
-    elif held(0.0) >= 0.0:
-        pressure = 0.0
-    elif held(supply) <= 0.0:
+    elif held(supply) <= 0.0:       # more than the supply can hold: the supply's pressure
         pressure = supply
-    else:
+    else:                           # held(0) = −contraction < 0: a root between
         pressure = float(scipy.optimize.brentq(held, 0.0, supply))
     return PlantState(contraction=contraction, pressure=float(pressure), valve_command=command,
                       valve_input=command)

@@ -305,8 +305,8 @@ def _rounds(evaluator: _Evaluator, records: list[TwinRecord], options: TwinOptio
         if rounds == 1:
             starts += [_random_start(space, starts[0], rng) for _ in range(options.starts - 1)]
         x_best = _search(evaluator, space, starts, options, log, rounds).x
-        valley = _friction_valley(space, x_best, evaluator.base)
-        if rounds == 1 and valley:
+        valley = _friction_valley(space, x_best, evaluator.base) if rounds == 1 else []
+        if valley:
             ratios = ', '.join(f'{r:g}' for r in SLIDING_RATIO_PROFILE)
             log(f"round 1: the friction's sliding ratio profiled at {ratios}, the sliding "
                 'force kept')
@@ -377,6 +377,15 @@ def _estimates(base: Rig, options: TwinOptions,
     return tuple(estimates)
 
 
+def _least_squares(residuals: typing.Callable[[np.ndarray], np.ndarray],
+                   jacobian: typing.Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
+                   low: np.ndarray, high: np.ndarray, iterations: int) -> typing.Any:
+    """Return scipy's bounded trust-region least squares from ``x0``, as every search runs it."""
+    return scipy.optimize.least_squares(residuals, x0, jac=jacobian, bounds=(low, high),
+                                        method='trf', x_scale='jac', ftol=1e-4, xtol=1e-4,
+                                        gtol=1e-6, max_nfev=iterations)
+
+
 def _search(evaluator: _Evaluator, space: _Space, starts: list[np.ndarray],
             options: TwinOptions, log: typing.Callable[[str], None],
             round_number: int) -> typing.Any:
@@ -387,11 +396,9 @@ def _search(evaluator: _Evaluator, space: _Space, starts: list[np.ndarray],
     within ``options.max_iterations``.
     """
     def solve(x0: np.ndarray, iterations: int) -> typing.Any:
-        return scipy.optimize.least_squares(
-            lambda x: evaluator.residuals(space, x), x0,
-            jac=lambda x: evaluator.jacobian(space, x), bounds=(space.low, space.high),
-            method='trf', x_scale='jac', ftol=1e-4, xtol=1e-4, gtol=1e-6,
-            max_nfev=iterations)
+        return _least_squares(lambda x: evaluator.residuals(space, x),
+                              lambda x: evaluator.jacobian(space, x), x0, space.low,
+                              space.high, iterations)
 
     def rms_mm(solution: typing.Any) -> float:
         return math.sqrt(2.0 * solution.cost / solution.fun.size) * 1e3
@@ -446,11 +453,10 @@ def _on_delay_grid(evaluator: _Evaluator, space: _Space, x: np.ndarray, step_s: 
             point = held.copy()
             point[others] = z
             return point
-        solution = scipy.optimize.least_squares(
-            lambda z: evaluator.residuals(space, full(z)), held[others],
-            jac=lambda z: evaluator.jacobian(space, full(z))[:, others],
-            bounds=(space.low[others], space.high[others]), method='trf', x_scale='jac',
-            ftol=1e-4, xtol=1e-4, gtol=1e-6, max_nfev=SCREEN_ITERATIONS)
+        solution = _least_squares(lambda z: evaluator.residuals(space, full(z)),
+                                  lambda z: evaluator.jacobian(space, full(z))[:, others],
+                                  held[others], space.low[others], space.high[others],
+                                  SCREEN_ITERATIONS)
         if 2.0 * solution.cost < best_cost:
             best_x, best_cost = full(solution.x), 2.0 * solution.cost
     return best_x

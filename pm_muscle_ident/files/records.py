@@ -10,11 +10,13 @@ import math
 import numpy as np
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask
+from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
                                         read_bag, read_serialized, resolve_topic,
                                         TRACKED_REFERENCE, typestore, VALVE_VOLTAGE)
 from pm_muscle_sim.interface import cdr
 from pm_muscle_sim.interface.stamps import cdr_byte_order, NS_PER_S, stamp_ns
+from pm_muscle_sim.model.checks import check_number
 
 
 MAX_MISSING_FRACTION = 0.05
@@ -354,6 +356,26 @@ def _steps_back(times_ns, tolerance):
         return np.zeros(0, dtype=np.int64), times_ns
     latest = np.maximum.accumulate(times_ns)
     return np.flatnonzero(latest[:-1] - times_ns[1:] > tolerance), latest
+
+
+def bag_condition(path, condition, load_kg=None, supply_bar=None):
+    """Return (load kg, supply bar) of a bag: given, else its recorded condition.
+
+    Raises ValueError naming the bag if neither says, or if the recorded one is not a number
+    in the range ``--load-kg`` and ``--supply-bar`` take, so that a models file never holds
+    a condition that ``gap`` and ``design`` refuse.
+    """
+    load = condition.get('load_kg') if load_kg is None else load_kg
+    supply = condition.get('supply_pressure_bar') if supply_bar is None else supply_bar
+    if load is None or supply is None:
+        raise ValueError(f'{path}: the bag records no operating condition; give it with '
+                         '--load-kg and --supply-bar')
+    checked = []
+    for what, value, (low, high) in (('load_kg', load, LOAD_RANGE_KG),
+                                     ('supply_pressure_bar', supply, SUPPLY_RANGE_BAR)):
+        checked.append(check_number(f"{path}: the bag's condition {what}", value, low, high,
+                                    error=ValueError))
+    return tuple(checked)
 
 
 def identification_data(path, sample_time=0.01, command_topic=None, measurement_topic=None,

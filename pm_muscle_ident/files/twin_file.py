@@ -20,7 +20,7 @@ import yaml
 
 from pm_muscle_control.files.yaml_file import read_yaml_mapping
 from pm_muscle_ident.core.twin import TwinFit, TwinRecord
-from pm_muscle_ident.files.records import identification_data
+from pm_muscle_ident.files.records import bag_condition, identification_data
 from pm_muscle_sim.model import effects as effects_model, muscle as muscle_model, units
 from pm_muscle_sim.model import valve as valve_model
 from pm_muscle_sim.model.plant import Rig
@@ -48,13 +48,12 @@ class BagRecord:
     closed_loop: bool
 
 
-def bag_record(path: str, condition_of: typing.Callable[..., tuple[float, float]],
-               sample_time: float, load_kg: float | None, supply_bar: float | None,
-               **selection: typing.Any) -> BagRecord:
+def bag_record(path: str, sample_time: float, load_kg: float | None = None,
+               supply_bar: float | None = None, **selection: typing.Any) -> BagRecord:
     """Read one bag as a :class:`~pm_muscle_ident.core.twin.TwinRecord`.
 
-    ``condition_of`` is :func:`~pm_muscle_ident.reproduction.pipeline.bag_condition` (the
-    bag's condition, or the one given); ``selection`` goes to
+    Its condition is the bag's, or ``load_kg`` and ``supply_bar``
+    (:func:`~pm_muscle_ident.files.records.bag_condition`); ``selection`` goes to
     :func:`~pm_muscle_ident.files.records.identification_data`.  A recorded sample time
     other than ``sample_time`` is refused.  Raises BagError or ValueError naming the bag.
     """
@@ -65,7 +64,7 @@ def bag_record(path: str, condition_of: typing.Callable[..., tuple[float, float]
         raise ValueError(f'{path}: recorded with a sample time of {recorded:g} s, not '
                          f'{sample_time:g} s (give --sample-time {recorded:g}, and only bags '
                          'of one sample time)')
-    load, supply = condition_of(path, data.condition, load_kg, supply_bar)
+    load, supply = bag_condition(path, data.condition, load_kg, supply_bar)
     record = TwinRecord(name=str(path), u=data.u, y=data.y, load_kg=load,
                         supply_pressure=units.bar_to_pa(supply), sample_time=sample_time)
     return BagRecord(str(path), record, data.timing.summary(), data.closed_loop)

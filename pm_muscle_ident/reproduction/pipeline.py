@@ -15,15 +15,13 @@ import numpy as np
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
 from pm_muscle_ident.core.fit import first_order_coefficients
-from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.core.region import response_of, worst_nu_gap
 from pm_muscle_ident.core.selection import fit_auto
 from pm_muscle_ident.core.spectral import check_model
 from pm_muscle_ident.core.uncertainty import continuous_std
 from pm_muscle_ident.files.models_file import Model
-from pm_muscle_ident.files.records import identification_data
+from pm_muscle_ident.files.records import bag_condition, identification_data
 from pm_muscle_sim.model import paper, units
-from pm_muscle_sim.model.checks import check_number
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,26 +52,6 @@ class FittedBag:
     orders: tuple = ()
     records: tuple = ()
     spectral: tuple = ()
-
-
-def bag_condition(path, condition, load_kg=None, supply_bar=None):
-    """Return (load kg, supply bar) of a bag: given, else its recorded condition.
-
-    Raises ValueError naming the bag if neither says, or if the recorded one is not a number
-    in the range ``--load-kg`` and ``--supply-bar`` take, so that a models file never holds
-    a condition that ``gap`` and ``design`` refuse.
-    """
-    load = condition.get('load_kg') if load_kg is None else load_kg
-    supply = condition.get('supply_pressure_bar') if supply_bar is None else supply_bar
-    if load is None or supply is None:
-        raise ValueError(f'{path}: the bag records no operating condition; give it with '
-                         '--load-kg and --supply-bar')
-    checked = []
-    for what, value, (low, high) in (('load_kg', load, LOAD_RANGE_KG),
-                                     ('supply_pressure_bar', supply, SUPPLY_RANGE_BAR)):
-        checked.append(check_number(f"{path}: the bag's condition {what}", value, low, high,
-                                    error=ValueError))
-    return tuple(checked)
 
 
 def model_names(paths):

@@ -121,14 +121,13 @@ def _twin_figure(reproduction, twin, path, condition=(4.0, 5.0)):
     """Draw the twin and the Table 1 fit on the closed-loop identification run at a condition."""
     from pm_muscle_ident.core.experiment import campaign_bag_name
     from pm_muscle_ident.files.twin_file import bag_record
-    from pm_muscle_ident.reproduction.pipeline import bag_condition
     from pm_muscle_ident.reproduction.twin_checks import twin_figure
     case = reproduction.identification_case()
     run = next(r for r in case.runs if (r.load_kg, r.supply_pressure_bar) == condition)
     bags = (reproduction.identification_folder / campaign_bag_name(*condition),
             reproduction.closed_loop_bag(case, 'hinf', run))
-    estimation, validation = (bag_record(str(bag), bag_condition, paper.SAMPLE_TIME_S,
-                                         None, None).record for bag in bags)
+    estimation, validation = (bag_record(str(bag), paper.SAMPLE_TIME_S).record
+                              for bag in bags)
     path.parent.mkdir(parents=True, exist_ok=True)
     twin_figure(twin.fit.rig, validation, [estimation], str(path))
 

@@ -405,8 +405,7 @@ class Reproduction:
         from pm_muscle_sim.model.plant import Rig
 
         def records(paths):
-            return [bag_record(str(path), pipeline.bag_condition, paper.SAMPLE_TIME_S, None,
-                               None).record for path in paths]
+            return [bag_record(str(path), paper.SAMPLE_TIME_S).record for path in paths]
         estimation = records(self.identification_folder / campaign_bag_name(*c)
                              for c in CAMPAIGN)
         case = self.identification_case()

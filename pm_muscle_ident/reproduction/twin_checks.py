@@ -130,7 +130,6 @@ def validation_check(rig: Rig, record: TwinRecord,
     record's own first-order fit of its first 70 % — a linear model that has seen part of
     the record — and both are compared on its last 30 % (part ``held-out``).
     """
-    simulated = simulate(rig, record)
     linear, note = linear_simulation(record, estimation)
     if linear is None and note == NO_ESTIMATION_RECORD:
         own = estimation_check(rig, record)
@@ -138,6 +137,7 @@ def validation_check(rig: Rig, record: TwinRecord,
             "no estimation record at its condition: the linear model is the record's own "
             'fit of its first 70 %') if math.isfinite(own.linear_fit_percent)
             else own.linear_note)
+    simulated = simulate(rig, record)
     return RecordCheck(record.name, record.load_kg, units.pa_to_bar(record.supply_pressure),
                        'whole', int(record.y.size), nrmse_fit(record.y, simulated),
                        math.nan if linear is None else nrmse_fit(record.y, linear),

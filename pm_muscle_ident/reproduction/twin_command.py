@@ -119,7 +119,7 @@ def run(args):
     from pm_muscle_ident.core.twin_fit import check_options, fit_twin
     from pm_muscle_ident.files.twin_file import bag_record, check_distinct, read_rig
     from pm_muscle_ident.reproduction import twin_checks
-    from pm_muscle_ident.reproduction.pipeline import bag_condition, model_names
+    from pm_muscle_ident.reproduction.pipeline import model_names
     from pm_muscle_sim.model.plant import Rig
     check_output(args.output)
     if args.plot is not None:
@@ -133,7 +133,7 @@ def run(args):
 
     def read(path, role):
         try:
-            return bag_record(path, bag_condition, args.sample_time, args.load_kg,
+            return bag_record(path, args.sample_time, args.load_kg,
                               args.supply_bar, **selection)
         except ValueError as error:
             text = str(error)
