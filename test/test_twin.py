@@ -12,7 +12,7 @@ from pm_muscle_ident.core.errors import FitError
 from pm_muscle_ident.core.experiment import CAMPAIGN, PrbsExperiment
 from pm_muscle_ident.reproduction import twin_checks
 from pm_muscle_sim.model import effects as effects_model, muscle as muscle_model, units
-from pm_muscle_sim.model.plant import MusclePlant, PlantState, Rig
+from pm_muscle_sim.model.plant import MusclePlant, Rig
 from pm_muscle_sim.model.sensor import PotentiometerParameters
 
 REALISTIC = effects_model.REALISTIC
@@ -184,8 +184,13 @@ def test_a_refused_combination_is_an_error_of_every_sample_not_a_crash():
     (record,) = records_of(Rig(), 10.0, [(4.0, 5.0)])
     errors = twin.simulation_errors(None, record, 200)
     assert errors.shape == (199,) and np.all(errors == twin.INVALID_ERROR_M)
-    plant = MusclePlant(Rig().at(4.0, 5e5), state=PlantState())
-    assert plant.state.contraction == 0.0
+    # a rig inside every parameter's range whose valve the plant cannot integrate
+    too_fast = twin.rig_with(Rig(), {'fill_conductance': 1e-7, 'exhaust_conductance': 1e-7,
+                                     'dead_volume': 1e-6})
+    with pytest.raises(ValueError, match='too fast to integrate'):
+        MusclePlant(too_fast.at(4.0, 5e5))
+    errors = twin.simulation_errors(too_fast, record, 200)
+    assert np.all(errors == twin.INVALID_ERROR_M)
 
 
 def test_a_twin_fits_a_closed_loop_record_beside_a_prbs_one():
