@@ -94,6 +94,9 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
                                  'removed') from None
     except BaseException:
         writer.abort()
+        # An interruption inside close() can leave the bag written but not yet renamed: it
+        # is discarded with the journal, and a resumed run records it again.
+        shutil.rmtree(recording, ignore_errors=True)
         raise
     os.replace(writer.path, bag)
     return time.monotonic() - started
