@@ -18,6 +18,7 @@
     lockstep_subscribers: 0         # muscle_state subscriptions to wait for before the first
                                     # measurement in lockstep (read-only)
     frame_id: pm_muscle
+    max_external_force_n: 500.0     # largest external_force applied [N]; a larger is clamped
     valve:                          # valve and volume model, shared by all conditions
       characteristic_exponent: 2.0  # setpoint p_set = p_supply*(u/10)^k [-]
       proportional_band: 6.022e+4     # pressure error that opens an orifice fully [Pa]

@@ -1,6 +1,7 @@
 # The mutants of scripts/mutation.py (make mutation): each a file, a piece of one of its lines
 # (found exactly once), its replacement, and the test files that should fail.  The first
-# group are those of issue 35's audit; the second the new code of issue 30; the last the twin.
+# group are those of issue 35's audit; then the new code of issue 30, the twin and the
+# external disturbances.
 mutants:
   - id: residuals-dof-lags
     file: pm_muscle_ident/core/residuals.py
@@ -215,3 +216,29 @@ mutants:
     find: "    if linear is None and note == NO_ESTIMATION_RECORD:"
     replace: "    if False:"
     tests: [test/test_cli_twin.py]
+  # The external disturbances (issue 32).
+  - id: force-sign-flipped
+    file: pm_muscle_sim/model/plant.py
+    find: "params.load_kg * units.STANDARD_GRAVITY + external_force,"
+    replace: "params.load_kg * units.STANDARD_GRAVITY - external_force,"
+    tests: [test/test_disturbances.py]
+  - id: change-a-period-late
+    file: pm_muscle_control/core/closed_loop.py
+    find: "        for change in pending.get(k, ()):"
+    replace: "        for change in pending.get(k - 1, ()):"
+    tests: [test/test_disturbances.py, test/test_cli_experiment.py]
+  - id: pulse-not-restored
+    file: pm_muscle_sim/model/disturbances.py
+    find: "                force = before"
+    replace: "                force = item.force_n"
+    tests: [test/test_disturbances.py]
+  - id: recovery-from-the-last-outside
+    file: pm_muscle_control/core/closed_loop.py
+    find: "            recovery = float(outside[-1] + 2) * ts"
+    replace: "            recovery = float(outside[-1] + 1) * ts"
+    tests: [test/test_disturbances.py, test/test_disturbance_sections.py]
+  - id: nan-force-used
+    file: pm_muscle_sim/ros/simulator_node.py
+    find: "            problem = None if math.isfinite(force) else f'a non-finite external force ({force})'"
+    replace: "            problem = None"
+    tests: [test/test_simulator_node.py]

@@ -98,6 +98,28 @@ def write_bag(path, records, condition=None, namespace='', storage='mcap', types
     return path
 
 
+def disturbed_bag(path, bump_m, samples=600, force_at=200, load_at=400, namespace='/rig1'):
+    """Write a closed-loop bag as rosbag2 records one: held at 20 mm, a force, a load step.
+
+    The measurement moves by ``bump_m`` for 50 periods after the force acts; topics are
+    fully qualified in ``namespace``.
+    """
+    records = []
+    for k in range(samples):
+        stamp = k * PERIOD_NS
+        y = 0.02 - (bump_m if force_at < k <= force_at + 50 else 0.0) \
+            - (0.5 * bump_m if load_at < k <= load_at + 20 else 0.0)
+        records += [('muscle_state', stamp, joint_state(stamp, y)),
+                    ('tracked_reference', stamp, joint_state(stamp, 0.02)),
+                    ('valve_voltage', stamp, float64(6.0))]
+    records += [('external_force', 0, float64(0.0)), ('load_mass', 0, float64(4.0)),
+                ('external_force', force_at * PERIOD_NS, float64(20.0)),
+                ('load_mass', load_at * PERIOD_NS, float64(6.0))]
+    types = {'external_force': 'std_msgs/msg/Float64', 'load_mass': 'std_msgs/msg/Float64'}
+    return write_bag(path, records, {'load_kg': 4.0, 'supply_pressure_bar': 5.0},
+                     namespace=namespace, types=types)
+
+
 def lab_bag(path, u, y, namespace='', storage='mcap', jitter_ns=0, drop=(), position='state',
             extra=False, command='valve_voltage', seed=0, header_shift_ns=None,
             compressed=False):

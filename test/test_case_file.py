@@ -58,6 +58,23 @@ runs:
     (('name: mine', 'name: ..'), 'cannot name a file'),
     (('label: a', 'label: "///"'), 'one has no letter or digit'),
     (('label: a', 'label: "..."'), 'one has no letter or digit'),      # not the bag pid_ppp
+    # Disturbances: a typo, a time outside the run, a value out of range, one line each.
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbance: []'), r'runs\[0\]: unknown key'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: {at_s: 1}'), 'must be a list'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 6.0, force_n: 20}]'),
+     r'disturbances\[0\] \(force 20 N at 6 s\): at_s must be inside the run'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2, force_n: 20, '
+      'duration_s: 3}]'), 'the pulse must end before the run does'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2, force_n: .nan}]'),
+     r'disturbances\[0\]\.force_n must be a number'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2, force_n: 900}]'),
+     r'force_n must be a number in \[-500, 500\]'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2, load_kg: 0}]'),
+     'load_kg must be a number in'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 3, load_kg: 6}, '
+      '{at_s: 2, force_n: 5}]'), 'in time order'),
+    (('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2, forces_n: 5}]'),
+     'unknown key'),
 ])
 def test_bad_case_files_are_refused_with_the_reason(tmp_path, change, message):
     assert load_case(str(write_case(tmp_path, GOOD))).runs[0].label == 'a'
@@ -86,3 +103,25 @@ def test_run_labels_that_name_the_same_bag_are_refused(tmp_path):
     with pytest.raises(CaseError, match="'4.5 bar' repeated|'4p5 bar' repeated"):
         load_case(str(write_case(tmp_path, twice)))
     assert load_case('case3').runs[1].label == '4.5 bar'       # a dot is fine on its own
+
+
+def test_disturbances_are_read_and_keep_their_place_in_a_shorter_run(tmp_path):
+    text = GOOD.replace('load_kg: 4.0', 'load_kg: 4.0\n    disturbances: [{at_s: 2.0, '
+                        'force_n: 20, duration_s: 1.0}, {at_s: 4.0, load_kg: 6}]')
+    case = load_case(str(write_case(tmp_path, text)))
+    first, second = case.runs[0].disturbances
+    assert (first.at_s, first.force_n, first.duration_s, first.load_kg) == (2.0, 20.0, 1.0, None)
+    assert (second.at_s, second.load_kg) == (4.0, 6.0)
+    half = case.shortened(250)
+    assert [d.at_s for d in half.runs[0].disturbances] == [1.0, 2.0]
+    assert half.runs[0].disturbances[0].duration_s == 0.5
+
+
+def test_case4_holds_20_mm_at_the_nine_conditions_against_a_force_and_a_load():
+    case = load_case('case4')
+    assert len(case.runs) == 9 and case.duration_s == pytest.approx(60.0)
+    for run in case.runs:
+        assert run.reference['offset_m'] + run.reference['amplitude_m'] == 0.02
+        force, load = run.disturbances
+        assert (force.force_n, force.duration_s) == (20.0, 10.0)
+        assert load.load_kg == pytest.approx(run.load_kg + 2.0)

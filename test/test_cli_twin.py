@@ -5,7 +5,7 @@ import pytest
 from rclpy.node import Node
 import yaml
 
-from helpers import float64, joint_state, lab_bag, pm_muscle, REPO, write_bag
+from helpers import disturbed_bag, float64, joint_state, lab_bag, pm_muscle, REPO, write_bag
 from pm_muscle_ident.core.calibration import simulate_experiment
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.core.prbs import prbs
@@ -110,6 +110,7 @@ def prbs_bags(tmp_path_factory):
     made['flat'] = recorder_bag(folder / 'flat', np.full(2000, 5.0), np.full(2000, 0.01),
                                 {'load_kg': 4.0, 'supply_pressure_bar': 5.0})
     u = prbs(1000, clock_period=50, levels=(0.0, 10.0), seed=3)
+    made['disturbed'] = disturbed_bag(folder / 'disturbed', 0.002)
     made['slow'] = recorder_bag(folder / 'slow', u, np.linspace(0.0, 0.02, 1000),
                                 {'load_kg': 2.0, 'supply_pressure_bar': 4.5}, sample_time=0.02)
     return made
@@ -128,6 +129,8 @@ def prbs_bags(tmp_path_factory):
     ((2.0, '--fix', 'friction_force=three'), "'three' is not a number"),
     ((2.0, '--fix', 'friction_sliding_ratio=0'), 'the fixed values'),
     ((2.0, 2.0), 'the same bag twice'),
+    ((2.0, 'disturbed'), 'records an external force (up to 20 N): a measured disturbance, '
+     'which a twin'),
 ])
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, prbs_bags, arguments,
                                                          message):

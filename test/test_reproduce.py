@@ -124,12 +124,14 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     check_the_uncertainty_table(reproduction, report)
     for heading in ('## Identification (Table 1)', '## Gap metric', '## Loop-shaping design',
                     '## Closed-loop experiments', '## Robustness beyond the paper',
-                    '## Stages', '## The simulated rig', '## The weight W1'):
+                    '## Stages', '## The simulated rig', '## The weight W1',
+                    '## External disturbances (Case 4, beyond the paper)'):
         assert heading in report
     for name in (m.name for m in models):
         assert f'| {name} |' in report
     # figures written
-    for figure in ('bode', 'gaps', 'case1', 'case2', 'case3', 'sweep', 'guarantee'):
+    check_the_disturbance_section(reproduction, report)
+    for figure in ('bode', 'gaps', 'case1', 'case2', 'case3', 'sweep', 'guarantee', 'case4'):
         path = folder / 'figures' / f'{figure}.png'
         assert path.read_bytes()[:8] == PNG, figure
         assert f'figures/{figure}.png' in report
@@ -139,6 +141,23 @@ def test_reproduce_runs_every_stage_resumes_and_checks_its_artefacts(tmp_path, r
     output = third.communicate(timeout=300)[0]
     assert third.returncode == 0, output
     assert output.count('done earlier') == len(STAGES) - 1
+
+
+def check_the_disturbance_section(reproduction, report):
+    """Case 4: through the nodes, every change recorded, its responses in the report."""
+    from pm_muscle_ident.reproduction.disturbance_sections import DisturbanceStudy
+    case = reproduction.disturbance_case()
+    study = DisturbanceStudy.from_document(
+        yaml.safe_load((reproduction.folder / 'disturbances.yaml').read_text()))
+    assert {law for law, _ in study.ideal} == set(LAWS)
+    assert {item.law for item in study.peaks} == set(LAWS) and len(study.peaks) == 27
+    for law in LAWS:
+        for run in case.runs:
+            data = closed_loop_data(reproduction.closed_loop_bag(case, law, run), case.samples)
+            assert [c.label for c in data.changes] == [
+                'force 20 N', 'force released', f'load {run.load_kg + 2:g} kg']
+            assert len(study.ideal[(law, run.label)]) == 3
+    assert 'Ms = ‖S‖∞' in report
 
 
 def check_the_tally_and_the_targets(reproduction, report):

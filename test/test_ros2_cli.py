@@ -256,6 +256,30 @@ def test_ros2_topic_pub_drives_the_simulators_valve(ros2, ros):
     assert publisher.poll() is None
 
 
+def test_ros2_topic_pub_pulls_a_held_muscle_and_the_controller_brings_it_back(ros2, ros):
+    ros2.start('run', 'pm_muscle', 'simulator', name='simulator')
+    ros2.start('run', 'pm_muscle', 'controller', '--ros-args', '-p', 'reference.mode:=step',
+               '-p', 'reference.amplitude_m:=0.02', name='controller')
+    states = wait_for(ros, ros.node(Node, 'probe'), 'muscle_state')
+
+    def held(count=100, within=0.3e-3):
+        tail = [m.position[0] for m in states[-count:]]
+        return len(tail) == count and abs(sum(tail) / count - 0.02) < within
+    ros.spin_until(held, timeout=60.0, message='the muscle held at 20 mm')
+    pulled = len(states)
+    # The force holds after the publisher has gone: the last valid value acts until the next.
+    ros2.start('topic', 'pub', '--times', '5', '--rate', '10', '-w', '1', '/external_force',
+               'std_msgs/msg/Float64', '{data: 60.0}', name='force')
+    ros.spin_until(lambda: min((m.position[0] for m in states[pulled:]), default=1.0)
+                   < 0.02 - 1.2e-3,
+                   timeout=30.0, message='the muscle pulled down by the force')
+    ros.spin_until(held, timeout=60.0, message='the controller bringing it back to 20 mm')
+    echoed = ros2('topic', 'echo', '--no-daemon', '--once', '--filter',
+                  'any(s.name.endswith(": plant") for s in m.status)', '/diagnostics',
+                  'diagnostic_msgs/msg/DiagnosticArray').stdout
+    assert "key: external_force_n\n    value: '60.0'" in echoed, echoed
+
+
 def test_ros2_param_dump_feeds_params_file(ros2, ros, tmp_path):
     first = ros2.start('run', 'pm_muscle', 'simulator', '--ros-args', '-p', 'load_kg:=7',
                        '-p', 'effects.valve_dead_band:=2000', name='first')

@@ -120,3 +120,29 @@ def test_the_composed_nodes_log_to_the_file_and_the_console_comes_back(tmp_path,
     assert 'simulating the realistic model, 3 kg' in log and 'inside' in log
     assert 'outside' not in log
     assert console.read_text() == 'outside\n'
+
+
+def test_disturbances_through_node_processes_are_recorded_to_the_period(tmp_path, ros_domain):
+    # In processes of their own the force and the load change reach the simulator over the
+    # network: the bag says from which period each acted, and the core's loop with those
+    # changes is the nodes' loop, sample by sample.
+    from pm_muscle_control.core.closed_loop import simulate_loop
+    from pm_muscle_control.core.laws import make_law
+    from pm_muscle_ident.files.records import closed_loop_data
+    from pm_muscle_sim.model import disturbances
+    from pm_muscle_sim.model.sensor import PotentiometerParameters
+    case = load_case('case4').shortened(900, 1)
+    run = case.runs[0]
+    bag = tmp_path / 'disturbed'
+    run_closed_loop(case, run, 'pid', 'pid', bag, tmp_path / 'logs', processes=True)
+    data = closed_loop_data(bag, case.samples)
+    scheduled = disturbances.changes(run.disturbances, case.sample_time_s)
+    assert [c.label for c in data.changes] == [c.label for c in scheduled]
+    assert all(r.period >= s.period for r, s in zip(data.changes, scheduled))
+    params = PlantParameters(load_kg=run.load_kg,
+                             supply_pressure=units.bar_to_pa(run.supply_pressure_bar))
+    core = simulate_loop(make_law('pid', case.sample_time_s), run.reference_generator(),
+                         case.samples, params, case.sample_time_s,
+                         sensor=PotentiometerParameters(), changes=data.changes)
+    assert np.allclose(data.contraction, core.contraction, atol=1e-9)
+    assert data.condition['disturbances'] == [item.to_document() for item in run.disturbances]

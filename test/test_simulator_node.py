@@ -13,6 +13,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64
 
 from pm_muscle_ident.ros.valve_driver import ValveDriver
 from pm_muscle_ident.runtime import processes
@@ -355,3 +356,38 @@ def test_another_muscle_from_its_parameters_and_an_unphysical_change_refused(ros
     assert 'the deflation damping B of the muscle is' in results[0].reason
     assert ros.get_parameters('pm_muscle_sim', ['muscle.b_deflate_slope']) == [
         muscle.B_DEFLATE_SLOPE]
+
+
+def test_an_external_force_deflects_by_f_over_k_and_a_bad_one_is_never_used(ros):
+    # Friction and noise off: the node's static deflection under F is F/K(p) at the
+    # muscle's pressure.  Then NaN and infinity are ignored and counted, and a force beyond
+    # max_external_force_n acts as that limit.
+    probe = ros.node(Node, 'force_probe')
+    force_pub = probe.create_publisher(Float64, 'external_force', 10)
+    schedule = {3000: 20.0, 3001: math.nan, 3002: math.inf, 6000: 900.0}
+
+    def command(t, y):
+        value = schedule.get(round(t * 100))
+        if value is not None:
+            force_pub.publish(Float64(data=value))
+        return 6.0
+    driver = ros.node(ValveDriver, command)
+    listener = ros.node(Listener)
+    ros.start('simulator', dict(LOCKSTEP, **IDEAL, noise_stddev_m=0.0, adc_bits=0,
+                                max_external_force_n=100.0))
+    ros.spin_until(lambda: (driver.last_time or 0) >= 90.0, message='90 s of simulated time')
+    y = {round(t * 100): yi for t, yi, _ in driver.samples}
+    pressure = listener.pressures[-1].fluid_pressure - units.ATMOSPHERIC_PRESSURE
+    stiffness = muscle.stiffness(pressure)
+    assert y[2999] - y[5999] == pytest.approx(20.0 / stiffness, rel=0.02)
+    assert y[2999] - y[8999] == pytest.approx(100.0 / stiffness, rel=0.02)
+    n = len(listener.diagnostics)
+    ros.spin_until(lambda: len(listener.diagnostics) > n, message='fresh diagnostics')
+    assert float(listener.diagnostic('external_force_n')) == 100.0
+    assert int(listener.diagnostic('invalid_external_forces')) == 2
+    assert int(listener.diagnostic('clamped_external_forces')) == 1
+    assert listener.diagnostics[-1].status[0].level == b'\x01'   # WARN: forces ignored
+    # The reset clears the force with the state, and says so at once.
+    assert ros.call_trigger('pm_muscle_sim/reset').success
+    ros.spin_until(lambda: float(listener.diagnostic('external_force_n')) == 0.0,
+                   message='the force cleared')

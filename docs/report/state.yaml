@@ -2,46 +2,50 @@ format: pm_muscle_reproduce/1
 profile: full
 stages:
   identification:
-    wall_s: 8.75
+    wall_s: 9.94
     done: true
-    finished: '2026-12-20T22:17:39+00:00'
+    finished: '2026-12-21T00:35:27+00:00'
   fits:
-    wall_s: 3.09
+    wall_s: 3.29
     done: true
-    finished: '2026-12-20T22:17:42+00:00'
+    finished: '2026-12-21T00:35:31+00:00'
   gaps:
     wall_s: 0.04
     done: true
-    finished: '2026-12-20T22:17:42+00:00'
+    finished: '2026-12-21T00:35:31+00:00'
   design:
-    wall_s: 1.53
+    wall_s: 1.73
     done: true
-    finished: '2026-12-20T22:17:44+00:00'
+    finished: '2026-12-21T00:35:32+00:00'
   experiments:
-    wall_s: 28.85
+    wall_s: 26.44
     done: true
-    finished: '2026-12-20T22:18:12+00:00'
+    finished: '2026-12-21T00:35:59+00:00'
+  disturbances:
+    wall_s: 22.67
+    done: true
+    finished: '2026-12-21T00:36:22+00:00'
   closed_loop_identification:
-    wall_s: 7.62
+    wall_s: 9.34
     done: true
-    finished: '2026-12-20T22:18:20+00:00'
+    finished: '2026-12-21T00:36:31+00:00'
   sweep:
-    wall_s: 29.8
+    wall_s: 26.34
     done: true
-    finished: '2026-12-20T22:18:50+00:00'
+    finished: '2026-12-21T00:36:57+00:00'
   twin:
-    wall_s: 61.28
+    wall_s: 94.16
     done: true
-    finished: '2026-12-20T22:19:51+00:00'
+    finished: '2026-12-21T00:38:31+00:00'
   ideal:
-    wall_s: 1.71
+    wall_s: 1.65
     done: true
-    finished: '2026-12-20T22:19:53+00:00'
+    finished: '2026-12-21T00:38:33+00:00'
   weights:
-    wall_s: 5.47
+    wall_s: 4.43
     done: true
-    finished: '2026-12-20T22:19:58+00:00'
+    finished: '2026-12-21T00:38:37+00:00'
   report:
-    wall_s: 16.9
+    wall_s: 24.23
     done: true
-    finished: '2026-12-20T22:22:22+00:00'
+    finished: '2026-12-21T00:41:42+00:00'

@@ -8,11 +8,16 @@ same loop through the real nodes.
 
 import dataclasses
 import math
+from typing import Sequence
 
 import numpy as np
 
+from pm_muscle_sim.model import disturbances as disturbance_model
 from pm_muscle_sim.model.plant import MusclePlant
 from pm_muscle_sim.model.sensor import Potentiometer
+
+RECOVERY_BAND_M = 0.5e-3
+"""The band a disturbance's recovery time is measured into: ±0.5 mm of the reference."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -28,17 +33,23 @@ class LoopRecord:
     voltage: np.ndarray
 
 
-def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, sensor=None):
+def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, sensor=None,
+                  changes: Sequence[disturbance_model.Change] = ()):
     """Run ``law`` against the plant for ``samples`` periods; return a :class:`LoopRecord`.
 
     ``reference`` maps the time [s] to the reference [m]; ``sensor`` (a
     :class:`~pm_muscle_sim.model.sensor.PotentiometerParameters`) adds the potentiometer's noise
-    and quantization to what the law sees, else it sees the true contraction.
+    and quantization to what the law sees, else it sees the true contraction.  ``changes``
+    (:class:`~pm_muscle_sim.model.disturbances.Change`) are made at the start of their
+    periods, after that period's measurement, as the simulator node makes them.
     """
     if samples < 2:
         raise ValueError(f'samples must be at least 2, got {samples!r}')
     plant = MusclePlant(plant_params)
     potentiometer = Potentiometer(sensor) if sensor is not None else None
+    pending = {}
+    for change in changes:
+        pending.setdefault(change.period, []).append(change)
     t = np.arange(samples) * sample_time
     r, y, u = np.empty(samples), np.empty(samples), np.empty(samples)
     for k in range(samples):
@@ -46,6 +57,8 @@ def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, senso
         y[k] = potentiometer.measure(true, k) if potentiometer is not None else true
         r[k] = reference(t[k])
         u[k] = law.update(r[k], y[k])
+        for change in pending.get(k, ()):
+            disturbance_model.apply(plant, change)
         plant.advance(u[k], sample_time)
     return LoopRecord(t, r, y, u)
 
@@ -122,3 +135,54 @@ def settling_times(reference, contraction, sample_time, band):
         else:
             times.append((outside[-1] + 1) * sample_time)
     return np.array(times)
+
+
+@dataclasses.dataclass(frozen=True)
+class DisturbanceResponse:
+    """How a loop answered one disturbance (SI).
+
+    ``peak_deviation`` is the largest |y − r| [m] from the disturbance to the next one (or the
+    record's end), ``recovery_s`` how long after it |y − r| enters ±``band`` for good within
+    that window (0 if it never leaves, NaN if it is not back by the window's end), ``iae``
+    the integral of |y − r| over the window [m·s].
+    """
+
+    label: str
+    at_s: float
+    peak_deviation: float
+    recovery_s: float
+    iae: float
+    window_s: float
+
+
+def disturbance_responses(time: np.ndarray, reference: np.ndarray, contraction: np.ndarray,
+                          events: Sequence[tuple], band: float = RECOVERY_BAND_M) -> tuple:
+    """Return a :class:`DisturbanceResponse` for each of ``events``, (label, time [s]) pairs.
+
+    ``time``, ``reference`` and ``contraction`` are sampled together on a regular grid; the
+    sample at an event's time is the last before it acts (a change acts from the start of its
+    period), so each window starts at the sample after it.
+    """
+    t = np.asarray(time, dtype=float)
+    error = np.abs(np.asarray(contraction, dtype=float) - np.asarray(reference, dtype=float))
+    if t.ndim != 1 or t.size < 2 or error.shape != t.shape:
+        raise ValueError('time, reference and contraction must be 1-D arrays of one length')
+    ts = float(np.median(np.diff(t)))
+    starts = [int(np.searchsorted(t, at - 0.5 * ts)) for _, at in events]
+    if any(b < a for a, b in zip(starts, starts[1:])):
+        raise ValueError('the events must be in time order')
+    responses = []
+    for (label, at), start, end in zip(events, starts, starts[1:] + [t.size - 1]):
+        window = error[start + 1:end + 1]       # the samples the change can move
+        if window.size < 1 or not np.all(np.isfinite(window)):
+            raise ValueError(f'{label} at {at:g} s: no finite samples after it')
+        outside = np.flatnonzero(~(window < band))
+        if outside.size == 0:
+            recovery = 0.0
+        elif outside[-1] == window.size - 1:
+            recovery = math.nan
+        else:
+            recovery = float(outside[-1] + 2) * ts   # the first sample back, after t_k
+        responses.append(DisturbanceResponse(label, float(at), float(window.max()), recovery,
+                                             float(window.sum()) * ts, window.size * ts))
+    return tuple(responses)

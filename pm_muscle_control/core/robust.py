@@ -6,6 +6,7 @@ MIMO:
 
 * :func:`ncfsyn` — H∞ normalized-coprime-factor loop-shaping synthesis (positive feedback);
 * :func:`ncfmargin` — the normalized coprime stability margin b(P, C);
+* :func:`loopsens` — the loop's sensitivity S and complementary sensitivity T, and their peaks;
 * :func:`gapmetric` — the gap and the ν-gap between two plants;
 * :func:`d2c` — discrete to continuous time (inverse zero-order hold, or Tustin);
 * :func:`select_nominal` — the plant that minimizes the largest gap to a set (paper eq. 11);
@@ -167,6 +168,41 @@ def ncfmargin(P, C, sign=-1):
         return 0.0, math.nan
     norm, frequency = hinfnorm(loop)
     return 1.0 / norm, frequency
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopSensitivities:
+    """The sensitivities of a feedback loop, as MATLAB's ``loopsens`` gives them (output side).
+
+    ``sensitivity`` S = (I − sign·P·C)⁻¹ maps an output disturbance to the output,
+    ``complementary`` T = I − S the reference to the output; ``peak_sensitivity`` is
+    Ms = ‖S‖∞ and ``peak_complementary`` Mt = ‖T‖∞, both inf when the loop is unstable.
+    """
+
+    sensitivity: control.StateSpace
+    complementary: control.StateSpace
+    stable: bool
+    peak_sensitivity: float
+    peak_complementary: float
+
+
+def loopsens(P, C, sign: int = -1) -> LoopSensitivities:
+    """Return the :class:`LoopSensitivities` of ``P`` under ``C`` (``sign`` as :func:`ncfmargin`).
+
+    SISO or square MIMO, continuous or discrete, as ``P`` and ``C`` are.
+    """
+    if sign not in (-1, 1):
+        raise ValueError(f'sign must be -1 (negative feedback) or +1, got {sign!r}')
+    P = as_statespace(P, 'P')
+    C = as_statespace(C, 'C')
+    check_same_domain(P, C)
+    outputs = P.noutputs
+    loop = feedback_four_block(P, C, sign)
+    S = loop[:outputs, :outputs]
+    T = control.ss([], [], [], np.eye(outputs), P.dt) - S
+    stable = is_stable(loop)
+    peaks = (hinfnorm(S)[0], hinfnorm(T)[0]) if stable else (math.inf, math.inf)
+    return LoopSensitivities(S, T, stable, *peaks)
 
 
 def _directed_gap(P1, P2, tol):

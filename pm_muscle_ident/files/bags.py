@@ -38,7 +38,8 @@ import yaml
 
 from pm_muscle_ident.files import mcap_scan
 from pm_muscle_sim.interface.names import (  # noqa: F401  (the bags' topics, here too)
-    JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
+    EXTERNAL_FORCE, JOINT_NAME, LOAD_MASS, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE,
+    VALVE_VOLTAGE)
 from pm_muscle_sim.interface.stamps import NS_PER_S
 
 
@@ -62,6 +63,13 @@ TOPICS = {
     TRACKED_REFERENCE: 'sensor_msgs/msg/JointState',
 }
 """The package's topics and their types, as its nodes publish and its bags record them."""
+DISTURBANCE_TOPICS = {
+    EXTERNAL_FORCE: 'std_msgs/msg/Float64',
+    LOAD_MASS: 'std_msgs/msg/Float64',
+}
+"""What a closed-loop run with disturbances records beside :data:`TOPICS`: the external force
+[N] and the load [kg], each stamped with the period it acts from."""
+ALL_TOPICS = {**TOPICS, **DISTURBANCE_TOPICS}
 CONDITION_KEY = 'pm_muscle/condition'
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 FLUSH_SECONDS = 1.0
@@ -106,7 +114,8 @@ def _qos(reliable, depth):
 
 # The QoS the package's publishers offer (pm_muscle_sim.ros.topics), recorded in metadata.yaml.
 OFFERED_QOS = {VALVE_VOLTAGE: _qos(True, 10), MUSCLE_STATE: _qos(True, 5),
-               MUSCLE_PRESSURE: _qos(True, 5), TRACKED_REFERENCE: _qos(True, 10)}
+               MUSCLE_PRESSURE: _qos(True, 5), TRACKED_REFERENCE: _qos(True, 10),
+               EXTERNAL_FORCE: _qos(True, 10), LOAD_MASS: _qos(True, 10)}
 
 
 def partial_path(path):
@@ -142,8 +151,11 @@ class JournalBagWriter:
     """
 
     def __init__(self, path, condition, storage='mcap', namespace='/',
-                 flush_seconds=FLUSH_SECONDS):
-        """Prepare ``path``; ``condition`` is a mapping stored in the bag's custom data."""
+                 flush_seconds=FLUSH_SECONDS, disturbances=False):
+        """Prepare ``path``; ``condition`` is a mapping stored in the bag's custom data.
+
+        ``disturbances`` adds the :data:`DISTURBANCE_TOPICS` to the bag's topics.
+        """
         self.path = pathlib.Path(path)
         if storage not in STORAGES:
             raise ValueError(f'storage must be one of {sorted(STORAGES)}, got {storage!r}')
@@ -151,13 +163,14 @@ class JournalBagWriter:
             if existing.exists():
                 raise FileExistsError(f'{existing} exists: a bag is never overwritten')
         self.storage = storage
-        self.topics = {name: qualified(namespace, name) for name in TOPICS}
-        self._numbers = {name: number for number, name in enumerate(TOPICS)}
+        names = ALL_TOPICS if disturbances else TOPICS
+        self.topics = {name: qualified(namespace, name) for name in names}
+        self._numbers = {name: number for number, name in enumerate(names)}
         self._flush_ns = int(flush_seconds * NS_PER_S)
         self._folder = partial_path(self.path)
         self._folder.mkdir(parents=True)
         index = {'storage': storage, 'condition': yaml.safe_dump(dict(condition), sort_keys=True),
-                 'topics': [self.topics[name] for name in TOPICS]}
+                 'topics': [self.topics[name] for name in names]}
         (self._folder / _JOURNAL_INDEX).write_text(yaml.safe_dump(index, sort_keys=False))
         # A buffer far larger than a second of record: what reaches the disk, and so what a
         # kill leaves, is what the flushes below hand over, every recorded second.
@@ -268,7 +281,8 @@ def _write_bag(path, index, records):
         connections = [
             writer.add_connection(topic, msgtype, typestore=typestore(),
                                   offered_qos_profiles=[OFFERED_QOS[name]])
-            for topic, (name, msgtype) in zip(index['topics'], TOPICS.items())]
+            # The journal names the first of ALL_TOPICS it records, in their order.
+            for topic, (name, msgtype) in zip(index['topics'], ALL_TOPICS.items())]
         # In the journal's order, the order they came: a stamp source that stepped back
         # stays visible in the bag (a reader sorting by stamp would hide it).
         for number, stamp, payload in records:
@@ -366,6 +380,8 @@ def resolve_topic(path, available, name, msgtypes, given=None, option=None):
 def read_topics(path, topics):
     """Return {bag topic: [(timestamp_ns, message)]} for the bag topics ``topics``."""
     wanted = {topic: [] for topic in topics if topic is not None}
+    if not wanted:          # rosbags reads every connection when given none
+        return wanted
     with _reader(path) as reader:
         connections = [c for c in reader.connections if c.topic in wanted]
         for connection, timestamp, data in reader.messages(connections=connections):
@@ -434,13 +450,13 @@ def _sqlite_rows(path, topics):
 def read_bag(path):
     """Return (condition mapping, {topic: [(timestamp_ns, message)]}) of an experiment bag.
 
-    The topics are the package's (:data:`TOPICS`, by their relative names), found under any
+    The topics are the package's (:data:`ALL_TOPICS`, by their relative names), found under any
     namespace; one that the bag lacks has no messages.  Raises :class:`BagError` for a missing
     or unreadable bag, or a topic of another type.
     """
     available, condition = bag_topics(path)
     found = {name: resolve_topic(path, available, name, (msgtype,))
-             for name, msgtype in TOPICS.items()}
+             for name, msgtype in ALL_TOPICS.items()}
     messages = read_topics(path, found.values())
     return condition, {name: messages.get(topic, []) for name, topic in found.items()}
 

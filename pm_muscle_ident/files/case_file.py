@@ -2,7 +2,9 @@
 
 A case file (format ``pm_muscle_case/1``, YAML) defines one of the paper's cases: the number
 of samples N, the settling window and, per operating point, the load, the supply pressure, the
-reference wave (the controller node's ``reference.*`` parameters) and the paper's RMS figures.
+reference wave (the controller node's ``reference.*`` parameters), the paper's RMS figures and
+the run's external disturbances (``disturbances:``, force steps and pulses and load steps:
+:mod:`pm_muscle_sim.model.disturbances`).
 The package ships the paper's three cases (:data:`BUILTIN_CASES`) and the closed-loop
 identification runs (:data:`SHIPPED_CASES`); a user can write others.
 """
@@ -14,16 +16,21 @@ import pathlib
 
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.files.yaml_file import file_name_part, read_yaml_mapping
+from pm_muscle_sim.model import disturbances as disturbance_model
 from pm_muscle_sim.model.checks import check_number
 
 FORMAT = 'pm_muscle_case/1'
 BUILTIN_CASES = {'case1': 'case1_steps.yaml', 'case2': 'case2_square.yaml',
                  'case3': 'case3_sine.yaml'}
-SHIPPED_CASES = {**BUILTIN_CASES,
+DISTURBANCE_CASE = 'case4'
+SHIPPED_CASES = {**BUILTIN_CASES, DISTURBANCE_CASE: 'case4_disturbance.yaml',
                  'closed_loop_identification': 'closed_loop_identification.yaml'}
-"""The case files the package ships: the paper's three, and the closed-loop identification
-runs of ``pm-muscle reproduce`` (the nine conditions under one law)."""
+"""The case files the package ships: the paper's three, Case 4 (external disturbances at the
+nine conditions, beyond the paper) and the closed-loop identification runs of ``pm-muscle
+reproduce`` (the nine conditions under one law)."""
 _REFERENCE_KEYS = ('mode', 'offset_m', 'amplitude_m', 'period_s', 'start_s')
+_RUN_KEYS = ('label', 'load_kg', 'supply_pressure_bar', 'reference', 'paper_rms_mm',
+             'disturbances')
 
 
 class CaseError(ValueError):
@@ -39,6 +46,8 @@ class Run:
     supply_pressure_bar: float
     reference: dict
     paper_rms_mm: dict
+    disturbances: tuple = ()
+    """The run's :class:`~pm_muscle_sim.model.disturbances.Disturbance` items, in time order."""
 
     def reference_generator(self):
         """Return the :class:`ReferenceGenerator` of this run's reference."""
@@ -70,10 +79,30 @@ class Case:
     runs: tuple
     path: str
 
+    @property
+    def duration_s(self):
+        """The length of each run [s]: N periods."""
+        return self.samples * self.sample_time_s
+
     def shortened(self, samples, runs=None):
-        """Return this case with ``samples`` per run and only the first ``runs`` runs."""
-        return dataclasses.replace(self, samples=samples,
-                                   runs=self.runs[:runs] if runs else self.runs,
+        """Return this case with ``samples`` per run and only the first ``runs`` runs.
+
+        The disturbances keep their place in the shorter run: their times and durations are
+        scaled by the ratio of the lengths.
+        """
+        scale = samples / self.samples
+        kept = []
+        for run in self.runs[:runs] if runs else self.runs:
+            scaled = tuple(dataclasses.replace(
+                item, at_s=item.at_s * scale,
+                duration_s=None if item.duration_s is None else item.duration_s * scale)
+                for item in run.disturbances)
+            disturbance_model.check_schedule(scaled, samples * self.sample_time_s,
+                                             self.sample_time_s,
+                                             f'{self.path}: {run.label} shortened to {samples} '
+                                             'samples: disturbances', error=CaseError)
+            kept.append(dataclasses.replace(run, disturbances=scaled))
+        return dataclasses.replace(self, samples=samples, runs=tuple(kept),
                                    settle_s=min(self.settle_s, 0.5 * samples
                                                 * self.sample_time_s))
 
@@ -118,7 +147,7 @@ def load_case(name_or_path):
     settle = _number(path, 'settle_s', document['settle_s'], 0.0, samples * ts)
     if not isinstance(document['runs'], list) or not document['runs']:
         raise CaseError(f'{path}: runs must be a non-empty list')
-    runs = tuple(_load_run(path, index, item)
+    runs = tuple(_load_run(path, index, item, samples * ts, ts)
                  for index, item in enumerate(document['runs']))
     # The labels name the bags, as slugs: they must stay distinct as slugs.
     slugs = [slug(run.label) for run in runs]
@@ -134,10 +163,22 @@ def load_case(name_or_path):
                 settle_s=settle, runs=runs, path=path)
 
 
-def _load_run(path, index, item):
+def _load_run(path, index, item, duration_s, sample_time):
     where = f'runs[{index}]'
     if not isinstance(item, dict):
         raise CaseError(f'{path}: {where} must be a mapping')
+    unknown = sorted(set(map(str, item)) - set(_RUN_KEYS))
+    if unknown:
+        raise CaseError(f'{path}: {where}: unknown key(s) {", ".join(unknown)} (known: '
+                        f'{", ".join(_RUN_KEYS)})')
+    listed = item.get('disturbances', [])
+    if not isinstance(listed, list):
+        raise CaseError(f'{path}: {where}.disturbances must be a list')
+    schedule = tuple(disturbance_model.parse_disturbance(
+        entry, f'{path}: {where}.disturbances[{number}]', error=CaseError)
+        for number, entry in enumerate(listed))
+    disturbance_model.check_schedule(schedule, duration_s, sample_time,
+                                     f'{path}: {where}.disturbances', error=CaseError)
     reference = item.get('reference')
     if not isinstance(reference, dict) or set(reference) != set(_REFERENCE_KEYS):
         raise CaseError(f'{path}: {where}.reference must have exactly the keys '
@@ -165,4 +206,5 @@ def _load_run(path, index, item):
                                     item.get('supply_pressure_bar'), 1.0, 7.0),
         reference=dict(reference),
         paper_rms_mm={str(k): _number(path, f'{where}.paper_rms_mm.{k}', v, 0.0, 1e3)
-                      for k, v in paper_rms.items()})
+                      for k, v in paper_rms.items()},
+        disturbances=schedule)

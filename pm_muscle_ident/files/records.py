@@ -6,14 +6,17 @@
 
 import dataclasses
 import math
+from typing import Optional
 
 import numpy as np
 
-from pm_muscle_control.core.closed_loop import rms_error, settled_mask
+from pm_muscle_control.core.closed_loop import (disturbance_responses, RECOVERY_BAND_M,
+                                                rms_error, settled_mask)
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
 from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
                                         read_bag, read_serialized, resolve_topic,
                                         TRACKED_REFERENCE, typestore, VALVE_VOLTAGE)
+from pm_muscle_ident.files.recorded_disturbances import acting_in_periods
 from pm_muscle_sim.interface import cdr
 from pm_muscle_sim.interface.stamps import cdr_byte_order, NS_PER_S, stamp_ns
 from pm_muscle_sim.model.checks import check_number
@@ -470,6 +473,10 @@ class ClosedLoopData:
 
     Time from the run's start [s], reference r_k and measured contraction y_k [m], valve
     command u_k [V], muscle pressure [Pa] (NaN where not recorded), and the bag's condition.
+    A run with disturbances also has the external force [N] and the load [kg] that acted in
+    each period k (from t_k to t_k+1; NaN where the bag records none) and ``changes``, the
+    periods at which either changed, as
+    :class:`~pm_muscle_sim.model.disturbances.Change` items.
     """
 
     time: np.ndarray
@@ -478,6 +485,26 @@ class ClosedLoopData:
     voltage: np.ndarray
     pressure: np.ndarray
     condition: dict
+    force: Optional[np.ndarray] = None
+    load: Optional[np.ndarray] = None
+    changes: tuple = ()
+
+    @property
+    def events(self) -> list:
+        """Return (label, time [s]) of each recorded change: where a response is measured."""
+        ts = float(np.median(np.diff(self.time)))
+        return [(change.label, change.period * ts) for change in self.changes]
+
+    def responses(self, band: float = RECOVERY_BAND_M) -> tuple:
+        """Return the loop's response to each recorded change (none: ``()``).
+
+        :class:`~pm_muscle_control.core.closed_loop.DisturbanceResponse` items, each measured
+        from the period its change acted from.
+        """
+        if not self.changes:
+            return ()
+        return disturbance_responses(self.time, self.reference, self.contraction, self.events,
+                                     band)
 
     def rms(self, settle_time=None):
         """Return eq. (15) [m] over the whole run, or only ``settle_time`` after each jump."""
@@ -528,4 +555,5 @@ def closed_loop_data(path, samples=None):
     if not (np.all(np.isfinite(r[:-1])) and np.all(np.isfinite(y)) and
             np.all(np.isfinite(u[:-1]))):
         raise BagError(f'{path}: NaN or infinite samples')
-    return ClosedLoopData((stamps - start) / NS_PER_S, r, y, u, p, condition)
+    acting = acting_in_periods(path, topics, stamps)
+    return ClosedLoopData((stamps - start) / NS_PER_S, r, y, u, p, condition, *acting)

@@ -20,6 +20,7 @@ import yaml
 
 from pm_muscle_control.files.yaml_file import read_yaml_mapping
 from pm_muscle_ident.core.twin import TwinFit, TwinRecord
+from pm_muscle_ident.files.recorded_disturbances import measured_disturbances
 from pm_muscle_ident.files.records import bag_condition, identification_data
 from pm_muscle_sim.model import effects as effects_model, muscle as muscle_model, units
 from pm_muscle_sim.model import valve as valve_model
@@ -58,6 +59,14 @@ def bag_record(path: str, sample_time: float, load_kg: float | None = None,
     other than ``sample_time`` is refused.  Raises BagError or ValueError naming the bag.
     """
     data = identification_data(path, sample_time, **selection)
+    disturbed = measured_disturbances(path)
+    if disturbed:
+        # The twin replays the valve voltage alone: a force it does not know would be fitted
+        # as wrong physics.
+        raise ValueError(disturbed[0].replace(
+            'not an input of the fit; its response is part of the residuals',
+            "which a twin's replay has no input for: fit the twin to records without "
+            'disturbances'))
     recorded = data.condition.get('sample_time_s')
     if isinstance(recorded, (int, float)) and not math.isclose(recorded, sample_time,
                                                                rel_tol=1e-6):

@@ -164,6 +164,9 @@ def _add_experiment(sub):
     experiment.add_argument('--output', required=True, metavar='DIR',
                             help='folder of the bags (DIR/<case>/<law>_<run>); existing bags '
                                  'are never overwritten')
+    experiment.add_argument('--models', metavar='MODELS',
+                            help="a models file (pm-muscle fit's): print each law's Ms = "
+                                 '||S||inf and ||T||inf on each of its models')
     experiment.set_defaults(run=_run_experiment)
 
 
@@ -206,6 +209,7 @@ def _run_fit(args):
     import os
 
     from pm_muscle_ident.files.models_file import save_models_file
+    from pm_muscle_ident.files.recorded_disturbances import measured_disturbances
     from pm_muscle_ident.reproduction import fit_report
     from pm_muscle_ident.reproduction.pipeline import fit_bags, FitOptions
     check_output(args.output)
@@ -221,6 +225,9 @@ def _run_fit(args):
     print(f'{"bag":<28}{"load":>6}{"supply":>8}{"fit %":>8}   model [cm/V]')
     for item in fitted:
         print(_fit_row(item))
+    for bag in args.bags:
+        for line in measured_disturbances(bag):
+            print(f'note: {line}')
     for item in fitted:
         if len(item.records) > 1:
             print(f'\n{item.model.name}: {len(item.records)} records merged')
@@ -311,6 +318,7 @@ def _run_experiment(args):
     labels = [_law_label(law) for law in laws]
     if len(set(labels)) != len(labels):
         raise UsageError('two laws with the same name')
+    models = _models(args.models)[0] if args.models else None
     folder = os.path.join(args.output, case.name)
     bags = {(law, run.label): os.path.join(folder, run_bag_name(_law_label(law), run))
             for law in laws for run in case.runs}
@@ -319,7 +327,7 @@ def _run_experiment(args):
         raise UsageError(f'{taken[0]} exists; bags are never overwritten')
     print(f'{case.title}: {len(case.runs)} run(s) x {len(laws)} law(s), N = {case.samples}',
           flush=True)
-    rows = []
+    rows, responses = [], []
     for law in laws:
         for run in case.runs:
             bag = bags[(law, run.label)]
@@ -330,9 +338,46 @@ def _run_experiment(args):
             paper_rms = run.paper_rms(law)
             rows.append((_law_label(law), run.label, units.m_to_mm(record.rms()),
                          units.m_to_mm(record.rms(case.settle_s)), paper_rms))
+            responses += [(_law_label(law), run.label, item) for item in record.responses()]
             print(f'  {_law_label(law)} {run.label}: {wall:.1f} s -> {bag}', flush=True)
     _print_rms(case, rows)
+    if responses:
+        _print_responses(responses)
+    if models:
+        _print_sensitivity_peaks(dict(zip(labels, laws)), models)
     return 0
+
+
+def _print_sensitivity_peaks(laws, models):
+    import os
+
+    from pm_muscle_ident.reproduction.disturbance_sections import sensitivity_peaks
+    from pm_muscle_ident.reproduction.pipeline import error_driven_controller
+    loops = {label: error_driven_controller(law if law in LAW_NAMES else os.path.abspath(law))
+             for label, law in laws.items()}
+    skipped = [label for label, loop in loops.items() if loop is None]
+    peaks = sensitivity_peaks(models, {label: (loop, -1) for label, loop in loops.items()
+                                       if loop is not None})
+    print('\nSensitivity peaks on each model (Ms = ||S||inf, Mt = ||T||inf; inf: unstable)')
+    print(f'{"law":<12}' + ''.join(f'{m.name:>16}' for m in models))
+    for label in dict.fromkeys(item.law for item in peaks):
+        cells = [f'{item.ms:.2f} / {item.mt:.2f}' for item in peaks if item.law == label]
+        print(f'{label:<12}' + ''.join(f'{cell:>16}' for cell in cells))
+    for label in skipped:
+        print(f'{label:<12}a discrete controller file: not computed')
+
+
+def _print_responses(rows):
+    from pm_muscle_control.core.closed_loop import RECOVERY_BAND_M
+    print(f'\nDisturbances, as the bags record them (recovery into '
+          f'±{units.m_to_mm(RECOVERY_BAND_M):g} mm; IAE until the next)')
+    print(f'{"law":<12}{"run":<14}{"disturbance":<20}{"at [s]":>8}{"peak [mm]":>11}'
+          f'{"recovery [s]":>14}{"IAE [mm s]":>12}')
+    for label, run_label, item in rows:
+        recovery = 'never' if item.recovery_s != item.recovery_s else f'{item.recovery_s:.2f}'
+        print(f'{label:<12}{run_label:<14}{item.label:<20}{item.at_s:>8.2f}'
+              f'{units.m_to_mm(item.peak_deviation):>11.3f}{recovery:>14}'
+              f'{units.m_to_mm(item.iae):>12.3f}')
 
 
 def _print_rms(case, rows):

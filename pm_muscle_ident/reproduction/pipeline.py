@@ -319,6 +319,27 @@ def _worst_case(model, nominal, weight, reduced, radius):
     return worst.gap, float(margin), inside_ball(worst.gap, radius, margin)
 
 
+def error_driven_controller(spec: str):
+    """Return the law ``spec`` names (``hinf``, ``pid`` or a controller file) in V/cm.
+
+    Error-driven (u = C·(r − y): negative feedback) and continuous, as the models of a models
+    file in cm/V take it; None for a discrete controller file.  Raises ValueError (a
+    ControllerFileError) for a bad file.
+    """
+    from pm_muscle_control.core.laws import paper_hinf_controller, paper_pid_transfer_function
+    from pm_muscle_control.files.controller_file import read_controller_file
+    if spec == 'pid':
+        return paper_pid_transfer_function()
+    if spec == 'hinf':
+        controller = paper_hinf_controller()
+    else:
+        (numerator, denominator, dt), _ = read_controller_file(spec)
+        if dt:
+            return None
+        controller = control.tf(numerator, denominator)
+    return controller * units.M_PER_CM       # V/m to V/cm
+
+
 def spectral_summary(check):
     """Return a :class:`~pm_muscle_ident.core.spectral.SpectralCheck` as YAML-ready data.
 

@@ -16,7 +16,8 @@ from pm_muscle_control.core.laws import paper_hinf_controller
 from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
-from pm_muscle_ident.reproduction import figures, paper_sections, sweep_sections, twin_sections
+from pm_muscle_ident.reproduction import (disturbance_sections, figures, paper_sections,
+                                          sweep_sections, twin_sections)
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
 from pm_muscle_ident.reproduction.sweep import RobustnessMap
 from pm_muscle_ident.reproduction.twin_checks import TwinComparison
@@ -40,6 +41,17 @@ def collect_rms(reproduction, pool=None):
         results.setdefault(case.name, {}).setdefault(law, {})[run.label] = (
             units.m_to_mm(record.rms()), units.m_to_mm(record.rms(case.settle_s)))
     return results, data
+
+
+def collect_disturbances(reproduction, pool=None):
+    """Return Case 4 and {(law, run label): its record} read from the bags."""
+    case = reproduction.disturbance_case()
+    keys = [(law, run.label) for law in reproduction.laws for run in case.runs]
+    jobs = [(reproduction.closed_loop_bag(case, law, run), case.samples)
+            for law in reproduction.laws for run in case.runs]
+    records = (pool.map(_read_closed_loop, jobs) if pool is not None
+               else map(_read_closed_loop, jobs))
+    return case, dict(zip(keys, records))
 
 
 def _read_closed_loop(job):
@@ -146,6 +158,8 @@ def write_report(reproduction, log, prefix):
     spectral = yaml.safe_load((folder / 'spectral.yaml').read_text())
     closed, _, _ = load_models_file(reproduction.closed_loop_models_path)
     closed_spectral = yaml.safe_load((folder / 'closed_loop_spectral.yaml').read_text())
+    study = disturbance_sections.DisturbanceStudy.from_document(
+        yaml.safe_load((folder / 'disturbances.yaml').read_text()))
     log(f'{prefix} RMS from the bags ...')
     rms, data = collect_rms(reproduction, reproduction.pool())
     (folder / 'rms.yaml').write_text(yaml.safe_dump(
@@ -156,6 +170,9 @@ def write_report(reproduction, log, prefix):
     cases = reproduction.cases()
     figures.write_figures(folder / 'figures', cases, reproduction.laws, models, gaps, sweep,
                           data, spectral)
+    disturbance_case, disturbed = collect_disturbances(reproduction, reproduction.pool())
+    disturbance_sections.disturbance_figure(disturbance_case, reproduction.laws, disturbed,
+                                            str(folder / 'figures' / disturbance_sections.FIGURE))
     profile = reproduction.profile
     lines = (_header_section(profile) + _stages_section(reproduction.state['stages'])
              + _model_section() + paper_sections.identification_section(profile, models, ideal)
@@ -169,6 +186,8 @@ def write_report(reproduction, log, prefix):
              + paper_sections.targets_section(models, cases, rms, data,
                                               _law_systems(reproduction))
              + paper_sections.weights_section(weights, cases, rms)
+             + disturbance_sections.disturbance_section(disturbance_case, reproduction.laws,
+                                                        disturbed, study)
              + sweep_sections.sweep_section(sweep) + twin_sections.twin_section(twin, sweep)
              + _files_section())
     (folder / 'report.md').write_text('\n'.join(lines) + '\n', encoding='utf-8')

@@ -13,25 +13,29 @@ Stages, each writing its artefacts into the folder before the next starts:
 5. ``experiments``: Cases 1-3 with the paper's H∞ law, the designed controller and the PID,
    through the simulator and controller nodes (composed into the run's process), one bag per
    run under ``bags/<case>``;
-6. ``closed_loop_identification``: the paper's H∞ law at the nine conditions through the
+6. ``disturbances``: Case 4 (``case4``, beyond the paper: the muscle held at 20 mm against a
+   force pulse and a load step) with the three laws through the nodes, one bag per run under
+   ``bags/case4``; the same runs on the ideal model (plant core) and each law's sensitivity
+   peaks Ms and ‖T‖∞ on each fitted model, ``disturbances.yaml``;
+7. ``closed_loop_identification``: the paper's H∞ law at the nine conditions through the
    nodes (the case ``closed_loop_identification``), one bag per run under
    ``bags/closed_loop_identification``, fitted as ``pm-muscle fit`` fits them (the direct
    prediction-error method) into ``closed_loop_models.yaml``;
-7. ``sweep``: the robustness map over loads and supply pressures on the realistic model
+8. ``sweep``: the robustness map over loads and supply pressures on the realistic model
    (plant core, in parallel), with the local model at every point and its ν-gap to the
    nominal plant (and the worst over the local model's 99 % region) against each law's
    stability margin, ``sweep.yaml``;
-8. ``twin``: a twin of the rig (``pm-muscle twin``) fitted to the nine PRBS bags alone, from
+9. ``twin``: a twin of the rig (``pm-muscle twin``) fitted to the nine PRBS bags alone, from
    the paper's muscle and our valve without any effect; held against the closed-loop
    identification bags beside the Table 1 fits; the robustness map's test run on it at the
    map's grid and at the nine conditions, beside the rig's, ``twin.yaml`` and
    ``twin_rig.yaml`` (its parameters file);
-9. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
+10. ``ideal``: Table 1's experiments and Cases 1-3 replayed on the ideal model (the plant core
    without the rig's effects), for the report's comparison, ``ideal.yaml``;
-10. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
+11. ``weights``: the loop-shaping design with a slower and a faster W1 beside the paper's, their
    b_max and their settled RMS in Cases 1-3 on the realistic model (core), ``weights.yaml``
    and a controller file per weight;
-11. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
+12. ``report``: ``report.md`` and its figures, from the files above (the RMS from the bags).
 
 The simulator is the realistic model (:data:`~pm_muscle_sim.model.effects.REALISTIC`)
 everywhere but in the ``ideal`` stage.
@@ -56,14 +60,15 @@ from pm_muscle_control.core.robust import gap_matrices, nominal_of
 from pm_muscle_control.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
-from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case, run_bag_name
+from pm_muscle_ident.files.case_file import (BUILTIN_CASES, DISTURBANCE_CASE, load_case,
+                                             run_bag_name)
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
 from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
 FORMAT = 'pm_muscle_reproduce/1'
-STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments',
+STAGES = ('identification', 'fits', 'gaps', 'design', 'experiments', 'disturbances',
           'closed_loop_identification', 'sweep', 'twin', 'ideal', 'weights', 'report')
 WEIGHT_FACTORS = {'slower': 0.5, 'paper': 1.0, 'faster': 2.0}
 """The weights of the ``weights`` stage: W1 = factor × 49.86/s."""
@@ -325,6 +330,40 @@ class Reproduction:
                                           self.folder / 'logs')
         run_side_by_side(run_closed_loop, pending,
                          finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
+
+    def disturbance_case(self):
+        """Return Case 4, shortened as the profile says (its disturbances keep their place)."""
+        case = load_case(DISTURBANCE_CASE)
+        if self.profile.case_samples or self.profile.case_runs:
+            case = case.shortened(self.profile.case_samples or case.samples,
+                                  self.profile.case_runs)
+        return case
+
+    def _stage_disturbances(self, prefix):
+        from pm_muscle_ident.reproduction import disturbance_sections
+        from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
+        from pm_muscle_ident.runs.side_by_side import run_side_by_side
+        case = self.disturbance_case()
+        pending = {}
+        for number, (law, run) in enumerate(
+                ((law, run) for law in self.laws for run in case.runs), start=1):
+            bag = self.closed_loop_bag(case, law, run)
+            where = f'{prefix} {number}/{len(case.runs) * len(self.laws)} {law} {run.label}'
+            if bag.exists():
+                self.log(f'{where}: recorded earlier')
+            else:
+                pending[where] = (case, run, law, self.law_parameter(law), bag,
+                                  self.folder / 'logs')
+        run_side_by_side(run_closed_loop, pending,
+                         finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
+        jobs = [(case, run, law, self._core_law(law)) for law in self.laws
+                for run in case.runs]
+        ideal = {(law, label): responses for law, label, responses in
+                 self.pool().map(disturbance_sections.ideal_responses_job, jobs)}
+        peaks = disturbance_sections.sensitivity_peaks(self._models(), self._loop_controllers())
+        study = disturbance_sections.DisturbanceStudy(case.name, ideal, peaks)
+        _replace(self.folder / 'disturbances.yaml', lambda path: path.write_text(
+            yaml.safe_dump(study.to_document(), sort_keys=False, allow_unicode=True)))
 
     def identification_case(self):
         """Return the closed-loop identification case, shortened as the profile says."""

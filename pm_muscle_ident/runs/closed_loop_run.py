@@ -14,6 +14,10 @@ message); ``processes=True`` starts them as ``ros2 run`` would, each in its own 
 Either way the loop is in lockstep, so the bag holds the same messages (a test).  A run in
 which the controller's watchdog vented the valve is refused: in lockstep that extra command
 would have stepped the simulator.
+
+A run with disturbances has the recorder apply them (on ``external_force`` and through the
+simulator's ``load_kg``) and record what acted, to the period (see
+:mod:`~pm_muscle_ident.ros.closed_loop_recorder`).
 """
 
 import os
@@ -24,6 +28,7 @@ import time
 from pm_muscle_ident.files.bags import BagWriteError, JournalBagWriter, partial_path
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_sim.model import disturbances as disturbance_model
 
 STARTUP_TIMEOUT_S = 60.0
 """Wall time the controller has to come up."""
@@ -41,10 +46,13 @@ def recording_path(bag):
 
 def run_condition(case, run, law_label, law):
     """Return what the bag of one closed-loop run records about it."""
-    return {'case': case.name, 'run': run.label, 'law': law_label, 'controller': str(law),
-            'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
-            'reference': run.reference, 'samples': case.samples,
-            'sample_time_s': case.sample_time_s, 'settle_s': case.settle_s}
+    condition = {'case': case.name, 'run': run.label, 'law': law_label, 'controller': str(law),
+                 'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
+                 'reference': run.reference, 'samples': case.samples,
+                 'sample_time_s': case.sample_time_s, 'settle_s': case.settle_s}
+    if run.disturbances:    # as scheduled; the external_force and load_mass topics: as acted
+        condition['disturbances'] = [item.to_document() for item in run.disturbances]
+    return condition
 
 
 def node_parameters(case, run, law):
@@ -82,7 +90,7 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
         shutil.rmtree(leftover, ignore_errors=True)
     started = time.monotonic()
     writer = JournalBagWriter(recording, run_condition(case, run, law_label, law),
-                              storage=storage)
+                              storage=storage, disturbances=bool(run.disturbances))
     try:
         _record(case, run, law, writer, pathlib.Path(log_dir), bag.name, wall_timeout,
                 processes)
@@ -107,7 +115,9 @@ def _record(case, run, law, writer, log_dir, name, wall_timeout, processes):
     controller_parameters, simulator_parameters = node_parameters(case, run, law)
     with RosSession(log_dir, events=True, error=ClosedLoopRunError) as session:
         period_ns = int(round(case.sample_time_s * 1e9))
-        recorder = session.add_node(ClosedLoopRecorder, writer, case.samples, period_ns)
+        recorder = session.add_node(
+            ClosedLoopRecorder, writer, case.samples, period_ns,
+            disturbance_model.changes(run.disturbances, case.sample_time_s), run.load_kg)
         # The controller first: the recorder must know its publishers before the simulator,
         # which holds its first measurement for the controller and the recorder
         # (lockstep_subscribers), starts the loop, or the first command could be missed.

@@ -128,11 +128,14 @@ def damping(pressure: float, inflating: bool,
 
 
 def static_contraction(pressure: float, load_kg: float,
-                       coefficients: MuscleCoefficients = PAPER) -> float:
+                       coefficients: MuscleCoefficients = PAPER,
+                       external_force: float = 0.0) -> float:
     """Return the static contraction [m] at gauge pressure [Pa] under a load [kg].
 
-    This is the equilibrium of (1), (Fc − M g)/K, held at the end stop y = 0 where the muscle
-    cannot extend further.
+    This is the equilibrium of (1), (Fc − M g − F)/K, held at the end stop y = 0 where the
+    muscle cannot extend further; F [N] is an external force along the muscle's axis,
+    positive extending it.
     """
-    force = contractile_force(pressure, coefficients) - load_kg * units.STANDARD_GRAVITY
+    force = (contractile_force(pressure, coefficients) - load_kg * units.STANDARD_GRAVITY
+             - external_force)
     return max(0.0, force / stiffness(pressure, coefficients))

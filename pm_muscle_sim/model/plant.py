@@ -210,10 +210,14 @@ def equilibrium_pressure(voltage, params):
     return valve_model.pressure_setpoint(voltage, params.supply_pressure, params.valve)
 
 
-def static_contraction(voltage, params):
-    """Return the contraction [m] at which the plant settles under a constant ``voltage``."""
+def static_contraction(voltage, params, external_force=0.0):
+    """Return the contraction [m] at which the plant settles under a constant ``voltage``.
+
+    ``external_force`` [N] pulls along the muscle's axis, positive extending it (as
+    :attr:`MusclePlant.external_force`).
+    """
     return muscle_model.static_contraction(equilibrium_pressure(voltage, params),
-                                           params.load_kg, params.muscle)
+                                           params.load_kg, params.muscle, external_force)
 
 
 class MusclePlant:
@@ -231,6 +235,7 @@ class MusclePlant:
     core:
         One of :data:`CORES`; :data:`DEFAULT_CORE` by default.
 
+    An external force (:attr:`external_force`, 0 N at creation) acts beside the load's weight.
     """
 
     def __init__(self, params=None, internal_rate_hz=MIN_INTERNAL_RATE_HZ, state=None,
@@ -246,6 +251,7 @@ class MusclePlant:
         self.core = core
         self._run_steps = _compiled_run_steps if core == 'compiled' else _python_run_steps
         self._internal_rate_hz = float(internal_rate_hz)
+        self._external_force = 0.0
         self.params = params if params is not None else PlantParameters()
         self.state = state if state is not None else PlantState()
 
@@ -270,8 +276,24 @@ class MusclePlant:
             raise TypeError('params must be a PlantParameters')
         rate = integration_rate_hz(params, self._internal_rate_hz)
         self._params, self._integration_rate_hz = params, rate
-        self._constants = _integration_constants(params)
+        self._constants = _integration_constants(params, self._external_force)
         self._duration = self._steps = self._h = None     # the last duration's split
+
+    @property
+    def external_force(self) -> float:
+        """The external force on the muscle [N], along its axis, positive extending it.
+
+        It adds to the load's weight M·g in eq. (1) (the mass stays the load's) and acts from
+        the next :meth:`advance` until it is set again; a non-finite one is an error.
+        """
+        return self._external_force
+
+    @external_force.setter
+    def external_force(self, force: float) -> None:
+        force = float(check_number('external force', force))
+        if force != self._external_force:
+            self._external_force = force
+            self._constants = _integration_constants(self._params, force)
 
     def reset(self, state=None):
         """Return to ``state`` (deflated and at rest by default)."""
@@ -500,8 +522,12 @@ def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve
     return y, velocity, p, rate, supply_drop, valve_input
 
 
-def _integration_constants(params):
-    """Return the constants of :meth:`MusclePlant._integrate` for ``params``, in its order."""
+def _integration_constants(params, external_force=0.0):
+    """Return the constants of :meth:`MusclePlant._integrate` for ``params``, in its order.
+
+    The external force [N, extending] joins the load's weight, which is all the steps see of
+    either.
+    """
     v = params.valve
     rig = params.effects
     m = params.muscle
@@ -523,7 +549,7 @@ def _integration_constants(params):
             v.polytropic_index * v.volume_per_contraction, v.dead_volume,
             v.volume_per_contraction, m.fc_linear, m.fc_quadratic, m.k_constant, m.k_slope,
             m.b_inflate_constant, m.b_inflate_slope, m.b_deflate_constant, m.b_deflate_slope,
-            params.load_kg, params.load_kg * units.STANDARD_GRAVITY,
+            params.load_kg, params.load_kg * units.STANDARD_GRAVITY + external_force,
             1.0 - units.ATMOSPHERIC_PRESSURE,   # keeps the absolute pressure positive
             rig.has_friction, rig.friction_force, rig.friction_per_pressure,
             rig.friction_sliding_ratio, 1.0 / elements, params.supply_pressure,

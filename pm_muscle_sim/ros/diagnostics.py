@@ -18,6 +18,10 @@ CONTROL = 'control'
 
 LOCKSTEP_TIMEOUTS = 'lockstep_timeouts'
 """Simulator: periods advanced in lockstep without a command (after the first one)."""
+LOAD_KG = 'load_kg'
+"""Simulator: the load [kg] from the status's stamp on (exact: ``repr`` of the double)."""
+EXTERNAL_FORCE_N = 'external_force_n'
+"""Simulator: the external force [N, extending] from the status's stamp on (``repr``)."""
 WATCHDOG_TRIPS = 'watchdog_trips'
 """Controller: times its watchdog vented the valve for want of measurements."""
 LOOP_JITTER_P99 = 'loop_jitter_p99_s'

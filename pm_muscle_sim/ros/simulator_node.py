@@ -1,9 +1,11 @@
 """The ``simulator`` executable: node ``pm_muscle_sim``, the nonlinear plant on ROS topics.
 
-Subscribes ``valve_voltage`` (std_msgs/Float64, V); publishes ``muscle_state``
-(sensor_msgs/JointState, m and m/s), ``muscle_pressure`` (sensor_msgs/FluidPressure, absolute
-Pa), ``/diagnostics`` at 1 Hz and, with ``publish_clock:=true``, ``/clock``; the pressure and
-the clock only while something subscribes them (in lockstep every period counts).
+Subscribes ``valve_voltage`` (std_msgs/Float64, V) and ``external_force`` (std_msgs/Float64,
+N along the muscle's axis, positive extending it: it adds to the load's weight); publishes
+``muscle_state`` (sensor_msgs/JointState, m and m/s), ``muscle_pressure``
+(sensor_msgs/FluidPressure, absolute Pa), ``/diagnostics`` at 1 Hz and, with
+``publish_clock:=true``, ``/clock``; the pressure and the clock only while something
+subscribes them (in lockstep every period counts).
 
 Time runs in one of three modes:
 
@@ -20,6 +22,12 @@ Time runs in one of three modes:
   wait for a controller and are counted apart).  The first measurement waits until
   ``lockstep_subscribers`` subscriptions of ``muscle_state`` have matched, so that a
   controller and a recorder started with the simulator both receive the run from its start.
+
+An external force, a load or any other plant parameter that changes acts from the start of
+the next period the plant advances: in lockstep, what arrives before period k's command acts
+from period k on (the period that starts at the last measurement's stamp).  Each change is
+announced at once on ``/diagnostics``, stamped with the start of the period it acts from, so
+that a recorder knows it to the period.
 """
 
 import math
@@ -36,7 +44,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from pm_muscle_sim.model import effects, muscle, plant, units, valve
+from pm_muscle_sim.model import disturbances, effects, muscle, plant, units, valve
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 from pm_muscle_sim.ros import diagnostics, topics
 from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
@@ -156,6 +164,9 @@ PARAMETERS = (
     ParameterSpec('lockstep_subscribers', 0, 'in lockstep, muscle_state subscriptions to wait for '
                   'before the first measurement', 0, 100, read_only=True),
     ParameterSpec('frame_id', 'pm_muscle', 'frame_id of the published headers', read_only=True),
+    ParameterSpec('max_external_force_n', disturbances.MAX_EXTERNAL_FORCE_N, 'largest '
+                  'external_force applied: a larger one is clamped to it and counted', 0.0,
+                  1.0e4, 'N'),
 )
 """The simulator's parameters, declared from this table; group ``core`` sets the plant."""
 
@@ -204,6 +215,11 @@ class SimulatorNode(Node):
         self._step = 0                 # control periods simulated so far
         self._invalid_commands = 0
         self._clamped_commands = 0
+        self._max_force = values['max_external_force_n']
+        self._forces = 0
+        self._invalid_forces = 0
+        self._clamped_forces = 0
+        self._factor = 0.0             # the real-time factor of the last diagnostics period
         self._commands = 0
         self._lockstep_timeouts = 0
         self._startup_timeouts = 0
@@ -255,6 +271,8 @@ class SimulatorNode(Node):
         # Taken as bytes and read without rclpy's conversion (serialized.py): in lockstep the
         # loop waits for every one.
         self.create_subscription(Float64, topics.VALVE_VOLTAGE, self._on_valve_voltage,
+                                 topics.COMMAND_QOS, raw=True)
+        self.create_subscription(Float64, topics.EXTERNAL_FORCE, self._on_external_force,
                                  topics.COMMAND_QOS, raw=True)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
@@ -312,8 +330,12 @@ class SimulatorNode(Node):
             self._sensor.params = sensor_params
             self.get_logger().info('parameters changed: ' + ', '.join(
                 f'{p.name}={p.value}' for p in params))
+            self._announce()
         if 'lockstep_timeout_s' in names:
             self._lockstep_timeout = self.get_parameter('lockstep_timeout_s').value
+        if 'max_external_force_n' in names:
+            # The force in effect stays until the next message, which the new limit clamps.
+            self._max_force = self.get_parameter('max_external_force_n').value
 
     # Commands -----------------------------------------------------------------------------
 
@@ -340,8 +362,34 @@ class SimulatorNode(Node):
         if self._lockstep and not self._awaiting_subscribers:
             self._advance(1)
 
+    def _on_external_force(self, data):
+        try:
+            force = read_float64(data)
+            problem = None if math.isfinite(force) else f'a non-finite external force ({force})'
+        except ValueError as error:
+            problem = f'an unreadable external_force ({error})'
+        self._forces += 1
+        if problem is not None:
+            self._invalid_forces += 1
+            self.get_logger().warning(
+                f'ignoring {problem}; holding {self._plant.external_force:g} N '
+                f'({self._invalid_forces} ignored so far)', throttle_duration_sec=1.0)
+            return
+        clamped = min(max(force, -self._max_force), self._max_force)
+        if clamped != force:
+            self._clamped_forces += 1
+            self.get_logger().warning(
+                f'external force {force:g} N beyond ±{self._max_force:g} N '
+                '(max_external_force_n), clamped', throttle_duration_sec=1.0)
+        if clamped != self._plant.external_force:
+            self._plant.external_force = clamped
+            self._announce()
+
     def _on_reset(self, request, response):
         self._plant.reset()
+        if self._plant.external_force:
+            self._plant.external_force = 0.0
+            self._announce()
         seconds, nanoseconds = self._sim_stamp_parts()
         response.success = True
         # The stamp says which measurements came after it: those stamped later.
@@ -455,12 +503,22 @@ class SimulatorNode(Node):
     def _publish_diagnostics(self):
         now = self._steady_seconds()
         wall = now - self._diag_wall
-        factor = (self._step - self._diag_step) * self._period / wall if wall > 0 else 0.0
+        self._factor = (self._step - self._diag_step) * self._period / wall if wall > 0 else 0.0
         self._diag_wall, self._diag_step = now, self._step
+        self._send_diagnostics(wall)
+        self._late_reported, self._longest_gap = self._late_periods, 0.0
+
+    def _announce(self):
+        """Publish the diagnostics now: a change, stamped with the period it acts from."""
+        self._send_diagnostics(self._steady_seconds() - self._diag_wall)
+
+    def _send_diagnostics(self, wall):
         state, params = self._plant.state, self._plant.params
         problems = []
         if self._invalid_commands:
             problems.append(f'{self._invalid_commands} non-finite commands ignored')
+        if self._invalid_forces:
+            problems.append(f'{self._invalid_forces} non-finite external forces ignored')
         if self._lockstep_timeouts:
             problems.append(f'{self._lockstep_timeouts} lockstep timeouts')
         if self._behind_periods:
@@ -472,11 +530,12 @@ class SimulatorNode(Node):
         values = {
             'mode': 'lockstep' if self._lockstep else 'real time',
             'sim_time_s': f'{self._step * self._period:.3f}',
-            'real_time_factor': f'{factor:.2f}',
+            'real_time_factor': f'{self._factor:.2f}',
             'model': self.get_parameter('model').value,
             'core': self._plant.core,
             'integration_rate_hz': f'{self._plant.integration_rate_hz:g}',
-            'load_kg': f'{params.load_kg:g}',
+            diagnostics.LOAD_KG: repr(params.load_kg),
+            diagnostics.EXTERNAL_FORCE_N: repr(self._plant.external_force),
             'supply_pressure_bar': f'{units.pa_to_bar(params.supply_pressure):g}',
             'valve_voltage_v': f'{self._voltage:.4f}',
             'contraction_m': f'{state.contraction:.6f}',
@@ -485,13 +544,15 @@ class SimulatorNode(Node):
             'commands': str(self._commands),
             'invalid_commands': str(self._invalid_commands),
             'clamped_commands': str(self._clamped_commands),
+            'external_forces': str(self._forces),
+            'invalid_external_forces': str(self._invalid_forces),
+            'clamped_external_forces': str(self._clamped_forces),
             diagnostics.LOCKSTEP_TIMEOUTS: str(self._lockstep_timeouts),
             'startup_timeouts': str(self._startup_timeouts),
             'behind_periods': str(self._behind_periods),
             'late_periods': str(self._late_periods),
             'longest_gap_s': f'{self._longest_gap:.4f}',
         }
-        self._late_reported, self._longest_gap = self._late_periods, 0.0
         level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
         self._diagnostics_pub.publish(diagnostics.status_array(
             self, diagnostics.PLANT, level, '; '.join(problems) or 'simulating', values,

@@ -19,7 +19,7 @@ from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data,
                        ReliabilityPolicy)
 
 from pm_muscle_sim.interface.names import (  # noqa: F401  (the contract's names, here too)
-    JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
+    EXTERNAL_FORCE, JOINT_NAME, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE, VALVE_VOLTAGE)
 
 REFERENCE = 'reference'
 DIAGNOSTICS = '/diagnostics'
