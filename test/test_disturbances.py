@@ -51,6 +51,12 @@ def test_a_force_is_a_weight_without_its_mass_and_a_bad_one_is_refused():
     assert pulled.external_force == pytest.approx(2.0 * units.STANDARD_GRAVITY)
 
 
+def test_a_load_step_inside_a_pulse_is_its_own_change():
+    schedule = [Disturbance(5.0, force_n=20.0, duration_s=5.0), Disturbance(7.0, load_kg=6.0)]
+    disturbances.check_schedule(schedule, 30.0, 0.01, 'runs[0].disturbances')
+    assert [c.period for c in disturbances.changes(schedule, 0.01)] == [500, 700, 1000]
+
+
 def test_a_pulse_becomes_two_changes_that_restore_the_force():
     schedule = [Disturbance(5.0, force_n=20.0), Disturbance(10.0, force_n=-5.0,
                                                             duration_s=2.5),
@@ -69,6 +75,8 @@ def test_a_pulse_becomes_two_changes_that_restore_the_force():
     ([Disturbance(10.0, load_kg=6.0), Disturbance(10.001, force_n=2.0)], 'one per period'),
     ([Disturbance(5.0, force_n=2.0, duration_s=5.0), Disturbance(8.0, force_n=3.0)],
      'previous force pulse'),
+    ([Disturbance(5.0, force_n=2.0, duration_s=5.0), Disturbance(10.0, load_kg=6.0)],
+     'one change a period'),
 ])
 def test_schedules_that_do_not_fit_the_run_are_refused(schedule, message):
     with pytest.raises(ValueError, match=message):

@@ -33,6 +33,7 @@ from pm_muscle_ident.files.records import identification_data
 from pm_muscle_ident.files.twin_file import read_rig, TwinFileError
 from pm_muscle_ident.reproduction import cli
 from pm_muscle_ident.reproduction.pipeline import fit_bags
+from pm_muscle_sim.model import disturbances
 
 EXAMPLES = REPO / 'test' / 'hypothesis-examples'
 """The examples that once failed, replayed first by every run (read-only in the suite)."""
@@ -112,6 +113,8 @@ def _parses_or_refuses(load, error_type, path, text):
 
 
 CASE = yaml.safe_load((REPO / 'pm_muscle_ident/files/cases/case2_square.yaml').read_text())
+DISTURBED = yaml.safe_load(
+    (REPO / 'pm_muscle_ident/files/cases/case4_disturbance.yaml').read_text())
 MODELS = yaml.safe_load((REPO / 'config/paper_table1_models.yaml').read_text())
 CONTROLLER = yaml.safe_load((REPO / 'docs/report/controller_designed.yaml').read_text())
 RIG = yaml.safe_load((REPO / 'config/simulator.yaml').read_text())
@@ -123,6 +126,26 @@ RIG = yaml.safe_load((REPO / 'config/simulator.yaml').read_text())
 def test_a_mutated_case_file_is_a_case_or_one_line(tmp_path, data):
     _parses_or_refuses(load_case, CaseError, tmp_path / 'case.yaml',
                        yaml.safe_dump(_mutated(CASE, data)))
+
+
+@FILES
+@seed(SEED)      # below the settings, which keep the database
+@given(data=st.data())
+def test_a_mutated_disturbance_case_is_a_schedule_inside_its_runs_or_one_line(tmp_path, data):
+    path = tmp_path / 'case.yaml'
+    path.write_text(yaml.safe_dump(_mutated(DISTURBED, data)))
+    try:
+        case = load_case(str(path))
+    except CaseError as error:
+        _one_line(error)
+        return
+    # What loads is a schedule the runs can carry out: every change inside the run, after
+    # its first period, in order, one per period.
+    for run in case.runs:
+        periods = [c.period for c in disturbances.changes(run.disturbances,
+                                                          case.sample_time_s)]
+        assert periods == sorted(periods) and len(set(periods)) == len(periods)
+        assert all(1 <= period < case.samples for period in periods)
 
 
 @FILES

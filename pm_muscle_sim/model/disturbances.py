@@ -104,11 +104,13 @@ def check_schedule(disturbances: Sequence[Disturbance], duration_s: float, sampl
                    where: str, error: type = ValueError) -> None:
     """Raise ``error`` unless the disturbances fit in a run of ``duration_s`` [s], in order.
 
-    Each starts inside the run, after the first period (so the run starts undisturbed) and on
-    a distinct period; a pulse ends inside the run and before the next force entry starts.
+    Each starts inside the run, after the first period (so the run starts undisturbed), and
+    after the one before it; a pulse ends inside the run, and no force starts inside one.
+    No two changes (a start, a pulse's end) fall on one period.
     """
-    last_period = -1
+    last_start = -1
     last_force_end = -math.inf
+    taken: dict[int, str] = {}
     for index, item in enumerate(disturbances):
         label = f'{where}[{index}] ({item.describe()})'
         if not sample_time <= item.at_s < duration_s:
@@ -118,14 +120,20 @@ def check_schedule(disturbances: Sequence[Disturbance], duration_s: float, sampl
             raise error(f'{label}: the pulse must end before the run does ({duration_s:g} s)')
         if item.is_force and item.at_s < last_force_end:
             raise error(f'{label}: starts before the previous force pulse ends')
-        period = _period(item.at_s, sample_time)
-        if period <= last_period:
+        start = _period(item.at_s, sample_time)
+        if start <= last_start:
             raise error(f'{label}: the disturbances must be in time order, one per period')
-        last_period = period
+        last_start = start
+        periods = [start]
         if item.is_force:
             last_force_end = item.end_s
             if item.duration_s is not None:
-                last_period = _period(item.end_s, sample_time)
+                periods.append(_period(item.end_s, sample_time))
+        for period in periods:
+            if period in taken:
+                raise error(f'{label}: changes on the period of {taken[period]} '
+                            f'({period * sample_time:g} s): one change a period')
+            taken[period] = item.describe()
 
 
 def changes(disturbances: Iterable[Disturbance], sample_time: float,
