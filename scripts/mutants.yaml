@@ -239,6 +239,6 @@ mutants:
     tests: [test/test_disturbances.py, test/test_disturbance_sections.py]
   - id: nan-force-used
     file: pm_muscle_sim/ros/simulator_node.py
-    find: "            problem = None if math.isfinite(force) else f'a non-finite external force ({force})'"
-    replace: "            problem = None"
+    find: "    return (value, None) if math.isfinite(value) else"
+    replace: "    return (value, None) if True else"
     tests: [test/test_simulator_node.py]

@@ -311,23 +311,24 @@ class Reproduction:
                  lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
 
     def _stage_experiments(self, prefix):
+        cases = self.cases()
+        runs = [(case, law, run) for case in cases for law in self.laws for run in case.runs]
+        self._run_closed_loops([
+            (f'{prefix} {number}/{len(runs)} {case.name} {law} {run.label}', case, law, run)
+            for number, (case, law, run) in enumerate(runs, start=1)])
+
+    def _run_closed_loops(self, items):
+        """Run each (where, case, law, run) not recorded earlier, side by side; log each."""
         from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
         from pm_muscle_ident.runs.side_by_side import run_side_by_side
-        cases = self.cases()
-        total = sum(len(c.runs) for c in cases) * len(self.laws)
         pending = {}
-        number = 0
-        for case in cases:
-            for law in self.laws:
-                for run in case.runs:
-                    number += 1
-                    bag = self.closed_loop_bag(case, law, run)
-                    where = f'{prefix} {number}/{total} {case.name} {law} {run.label}'
-                    if bag.exists():
-                        self.log(f'{where}: recorded earlier')
-                    else:
-                        pending[where] = (case, run, law, self.law_parameter(law), bag,
-                                          self.folder / 'logs')
+        for where, case, law, run in items:
+            bag = self.closed_loop_bag(case, law, run)
+            if bag.exists():
+                self.log(f'{where}: recorded earlier')
+            else:
+                pending[where] = (case, run, law, self.law_parameter(law), bag,
+                                  self.folder / 'logs')
         run_side_by_side(run_closed_loop, pending,
                          finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
 
@@ -341,21 +342,10 @@ class Reproduction:
 
     def _stage_disturbances(self, prefix):
         from pm_muscle_ident.reproduction import disturbance_sections
-        from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
-        from pm_muscle_ident.runs.side_by_side import run_side_by_side
         case = self.disturbance_case()
-        pending = {}
-        for number, (law, run) in enumerate(
-                ((law, run) for law in self.laws for run in case.runs), start=1):
-            bag = self.closed_loop_bag(case, law, run)
-            where = f'{prefix} {number}/{len(case.runs) * len(self.laws)} {law} {run.label}'
-            if bag.exists():
-                self.log(f'{where}: recorded earlier')
-            else:
-                pending[where] = (case, run, law, self.law_parameter(law), bag,
-                                  self.folder / 'logs')
-        run_side_by_side(run_closed_loop, pending,
-                         finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
+        runs = [(law, run) for law in self.laws for run in case.runs]
+        self._run_closed_loops([(f'{prefix} {number}/{len(runs)} {law} {run.label}', case, law,
+                                 run) for number, (law, run) in enumerate(runs, start=1)])
         jobs = [(case, run, law, self._core_law(law)) for law in self.laws
                 for run in case.runs]
         ideal = {(law, label): responses for law, label, responses in
@@ -378,21 +368,10 @@ class Reproduction:
         return self.folder / 'closed_loop_models.yaml'
 
     def _stage_closed_loop_identification(self, prefix):
-        from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
-        from pm_muscle_ident.runs.side_by_side import run_side_by_side
         case = self.identification_case()
-        pending, bags = {}, []
-        for number, run in enumerate(case.runs, start=1):
-            bag = self.closed_loop_bag(case, 'hinf', run)
-            bags.append(bag)
-            where = f'{prefix} {number}/{len(case.runs)} hinf {run.label}'
-            if bag.exists():
-                self.log(f'{where}: recorded earlier')
-            else:
-                pending[where] = (case, run, 'hinf', self.law_parameter('hinf'), bag,
-                                  self.folder / 'logs')
-        run_side_by_side(run_closed_loop, pending,
-                         finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
+        self._run_closed_loops([(f'{prefix} {number}/{len(case.runs)} hinf {run.label}', case,
+                                 'hinf', run) for number, run in enumerate(case.runs, start=1)])
+        bags = [self.closed_loop_bag(case, 'hinf', run) for run in case.runs]
         # a record that gives no model is reported as such, not the end of the run
         outcomes = self.pool().map(_fit_or_error, bags)
         models, fitted, failures = [], [], {}

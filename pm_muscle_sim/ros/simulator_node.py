@@ -340,11 +340,7 @@ class SimulatorNode(Node):
     # Commands -----------------------------------------------------------------------------
 
     def _on_valve_voltage(self, data):
-        try:
-            voltage = read_float64(data)
-            problem = None if math.isfinite(voltage) else f'a non-finite valve voltage ({voltage})'
-        except ValueError as error:
-            problem = f'an unreadable valve_voltage ({error})'
+        voltage, problem = _finite_float64(data, 'valve voltage', topics.VALVE_VOLTAGE)
         self._commands += 1
         if problem is not None:
             self._invalid_commands += 1
@@ -363,11 +359,7 @@ class SimulatorNode(Node):
             self._advance(1)
 
     def _on_external_force(self, data):
-        try:
-            force = read_float64(data)
-            problem = None if math.isfinite(force) else f'a non-finite external force ({force})'
-        except ValueError as error:
-            problem = f'an unreadable external_force ({error})'
+        force, problem = _finite_float64(data, 'external force', topics.EXTERNAL_FORCE)
         self._forces += 1
         if problem is not None:
             self._invalid_forces += 1
@@ -557,6 +549,15 @@ class SimulatorNode(Node):
         self._diagnostics_pub.publish(diagnostics.status_array(
             self, diagnostics.PLANT, level, '; '.join(problems) or 'simulating', values,
             self._sim_stamp()))
+
+
+def _finite_float64(data, what, topic):
+    """Return (the value of a serialized Float64, None) or (None, what is wrong with it)."""
+    try:
+        value = read_float64(data)
+    except ValueError as error:
+        return None, f'an unreadable {topic} ({error})'
+    return (value, None) if math.isfinite(value) else (None, f'a non-finite {what} ({value})')
 
 
 def main(args=None):
