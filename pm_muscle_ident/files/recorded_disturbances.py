@@ -34,16 +34,17 @@ def acting_in_periods(path: str, topics: dict, stamps: np.ndarray) -> tuple:
         index = np.searchsorted(times, stamps, side='right') - 1
         held[name] = np.where(index >= 0, values[np.maximum(index, 0)], math.nan)
     force, load = held[EXTERNAL_FORCE], held[LOAD_MASS]
+    # A value is held from its first message on, so a change is a step between finite values.
+    force_steps = (force[1:] != force[:-1]) & np.isfinite(force[:-1])
+    load_steps = (load[1:] != load[:-1]) & np.isfinite(load[:-1])
     changes = []
-    for k in range(1, stamps.size):
-        new_force = force[k] if force[k] != force[k - 1] and np.isfinite(force[k - 1]) else None
-        new_load = load[k] if load[k] != load[k - 1] and np.isfinite(load[k - 1]) else None
-        if new_force is None and new_load is None:
-            continue
+    for k in np.flatnonzero(force_steps | load_steps) + 1:
+        new_force = force[k] if force_steps[k - 1] else None
+        new_load = load[k] if load_steps[k - 1] else None
         labels = ([] if new_force is None else
                   [f'force {new_force:g} N' if new_force else 'force released'])
         labels += [] if new_load is None else [f'load {new_load:g} kg']
-        changes.append(Change(k, None if new_force is None else float(new_force),
+        changes.append(Change(int(k), None if new_force is None else float(new_force),
                               None if new_load is None else float(new_load), ', '.join(labels)))
     return force, load, tuple(changes)
 
