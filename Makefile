@@ -14,14 +14,19 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 # The package itself, installed editable into the venv: .venv/bin/pm-muscle and the nodes.
 EDITABLE := $(VENV)/.editable
+# The peer the fits are tested and benchmarked against (requirements-peers.txt).
+PEERS := $(VENV)/.peers
 # The ROS 2 command line and launch (ros2 run/launch/param/topic/...), for the tests that drive
 # the installed package as its users do: from a Jazzy install on PATH if there is one, else
 # installed into the venv from ROS2_CLI_SOURCE when that folder exists (else those tests skip).
 ROS2_CLI_SOURCE ?= ../shared/ros2-cli
 ROS2_CLI := $(VENV)/.ros2-cli
-# The compiled plant steps, built in place so that this checkout runs as installed.
-PLANT_STEPS := pm_muscle_sim/model/_plant_steps$(shell $(PYTHON) -c \
+# The compiled plant steps and the fits' linear filter, built in place so that this checkout
+# runs as installed.
+EXT_SUFFIX := $(shell $(PYTHON) -c \
 	'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
+COMPILED_SOURCES := pm_muscle_sim/model/_plant_steps.c pm_muscle_ident/core/_linear_filter.c
+COMPILED := $(COMPILED_SOURCES:.c=$(EXT_SUFFIX))
 
 # No process started from here may multicast DDS discovery on the machine's network; each run
 # also claims a ROS domain ID of its own (pm_muscle_ident/runtime/isolation.py).
@@ -33,28 +38,28 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 REPORT ?= pm_muscle_report
 
-reproduce: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+reproduce: $(STAMP) $(EDITABLE) $(COMPILED)
 	$(VENV)/bin/pm-muscle reproduce --output $(REPORT)
 
-demo: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+demo: $(STAMP) $(EDITABLE) $(COMPILED)
 	$(VENV)/bin/pm-muscle step
 
 
-test: $(STAMP) $(EDITABLE) $(ROS2_CLI) $(PLANT_STEPS)
+test: $(STAMP) $(EDITABLE) $(PEERS) $(ROS2_CLI) $(COMPILED)
 	$(PY) -m pytest -ra $(PYTEST_ARGS)
 
-bench: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+bench: $(STAMP) $(EDITABLE) $(PEERS) $(COMPILED)
 	$(PY) benchmarks/run_all.py
 
-calibrate: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+calibrate: $(STAMP) $(EDITABLE) $(COMPILED)
 	$(PY) scripts/calibrate.py
 
-mutation: $(STAMP) $(EDITABLE) $(PLANT_STEPS)
+mutation: $(STAMP) $(EDITABLE) $(COMPILED)
 	$(PY) scripts/mutation.py $(MUTANTS)
 
 venv: $(STAMP) $(EDITABLE)
 
-$(PLANT_STEPS): pm_muscle_sim/model/_plant_steps.c setup.py $(STAMP)
+$(COMPILED) &: $(COMPILED_SOURCES) setup.py $(STAMP)
 	$(PY) setup.py --quiet build_ext --inplace
 
 $(ROS2_CLI): $(STAMP)
@@ -67,6 +72,10 @@ $(EDITABLE): setup.py setup.cfg $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $@
 
+$(PEERS): requirements-peers.txt $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-peers.txt
+	touch $@
+
 $(STAMP): requirements.txt
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11) and \
 		"pm_muscle needs Python 3.11 (the ROS 2 Jazzy wheels are built for it)")'
@@ -77,4 +86,5 @@ $(STAMP): requirements.txt
 
 clean:
 	rm -rf $(VENV) build install log .pytest_cache pm_muscle_sim/model/_plant_steps*.so \
+		pm_muscle_ident/core/_linear_filter*.so \
 		pm_muscle.egg-info

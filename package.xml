@@ -10,7 +10,8 @@
   <maintainer email="pm_muscle@example.com">pm_muscle developers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- the plant core's steps are a C extension (pm_muscle_sim/model/_plant_steps.c) -->
+  <!-- two C extensions: the plant core's steps (pm_muscle_sim/model/_plant_steps.c) and the
+       fits' filter (pm_muscle_ident/core/_linear_filter.c) -->
   <build_depend>python3-dev</build_depend>
 
   <exec_depend>rclpy</exec_depend>

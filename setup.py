@@ -10,6 +10,11 @@ PACKAGE = 'pm_muscle'
 # multiply-add: the compiled steps must give the Python reference's doubles bit for bit.
 PLANT_STEPS = Extension('pm_muscle_sim.model._plant_steps', ['pm_muscle_sim/model/_plant_steps.c'],
                         extra_compile_args=['-O2', '-ffp-contract=off', '-fno-fast-math'])
+# The fits' recursive filter in C (pm_muscle_ident/core/_linear_filter.c): scipy.signal.lfilter's
+# doubles without its import; no fused multiply-add either.
+LINEAR_FILTER = Extension('pm_muscle_ident.core._linear_filter',
+                          ['pm_muscle_ident/core/_linear_filter.c'],
+                          extra_compile_args=['-O2', '-ffp-contract=off', '-fno-fast-math'])
 
 setup(
     name=PACKAGE,
@@ -25,7 +30,7 @@ setup(
     ],
     package_data={'pm_muscle_ident.files': ['cases/*.yaml'],
                   'pm_muscle_ident.runtime': ['*.xml']},
-    ext_modules=[PLANT_STEPS],
+    ext_modules=[PLANT_STEPS, LINEAR_FILTER],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='pm_muscle developers',

@@ -24,6 +24,7 @@ from bench_fit import record, TS
 import numpy as np
 import scipy.signal
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_ident.core import fit
 from pm_muscle_ident.core.selection import fit_auto
 
@@ -91,7 +92,7 @@ def guarantee_rows(u, y):
     result = fit.fit_pem(u, y, TS)
     to_cm = units.plant_gain_si_to_paper(1.0)
     model_of = response_of(result.continuous)
-    loop_of = response_of(to_cm * result.continuous * control.tf(*paper.W1))
+    loop_of = response_of(result.continuous.scaled(to_cm).times(Rational(*paper.W1)))
     spa_time = median_time(lambda: check_model(u, y, TS, model_of, loop_of))
     estimate = Estimate.of_fit(result, scale=to_cm)
     nominal = response_of(control.tf([0.1464], [1.0, 0.3376]))

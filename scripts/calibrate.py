@@ -25,7 +25,6 @@ import pathlib
 import platform
 import sys
 import time
-import typing
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
@@ -33,8 +32,10 @@ import control  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.optimize  # noqa: E402
 
+from pm_muscle_control.core.rational import Rational  # noqa: E402
 from pm_muscle_ident.core import calibration  # noqa: E402
 from pm_muscle_ident.files.case_file import BUILTIN_CASES, load_case  # noqa: E402
+from pm_muscle_ident.files.models_file import Model  # noqa: E402
 from pm_muscle_ident.reproduction import pipeline  # noqa: E402
 from pm_muscle_sim.model import effects as effects_model, paper, units  # noqa: E402
 from pm_muscle_sim.model.sensor import PotentiometerParameters  # noqa: E402
@@ -76,11 +77,6 @@ UNITS = {'friction_force': 'N', 'friction_per_pressure': 'N/Pa', 'friction_presl
          'valve_hysteresis': 'V', 'supply_droop': 'Pa', 'transport_delay': 's'}
 
 
-class _Fit(typing.NamedTuple):
-    name: str
-    system: object
-
-
 def designed_controller(identified):
     """Return the reproduction's loop-shaping design on the fits, error-driven and in SI.
 
@@ -88,7 +84,7 @@ def designed_controller(identified):
     :func:`~pm_muscle_ident.reproduction.pipeline.loop_shaping_design` with the paper's W1 on
     the min-max nominal, as ``pm-muscle reproduce`` designs it from the bags.
     """
-    fits = [_Fit(paper.PLANT_NAMES[condition], control.tf([b], [1.0, a]))
+    fits = [Model(paper.PLANT_NAMES[condition], *condition, Rational((b,), (1.0, a)))
             for condition, (b, a) in identified.items()]
     design = pipeline.loop_shaping_design(fits, control.tf(*paper.W1))
     # Positive feedback on centimetres (u = K·y) to the error-driven law on metres.

@@ -176,7 +176,7 @@ def test_a_disturbed_run_through_the_nodes_is_the_cores_loop_sample_by_sample(
         assert f'{units.m_to_mm(response.peak_deviation):.3f}' in result.stdout
     # Each law's sensitivity peaks on each model of the file, from the toolkit.
     table, _, _ = load_models_file(models)
-    peaks = loopsens(table[0].rational, paper_hinf_controller() * units.M_PER_CM)
+    peaks = loopsens(table[0].with_pade_delay, paper_hinf_controller() * units.M_PER_CM)
     assert f'{peaks.peak_sensitivity:.2f} / {peaks.peak_complementary:.2f}' in result.stdout
     assert all(f'{m.name:>16}' in result.stdout for m in table)
     # fit takes the bag, and says that the force is not one of its inputs.

@@ -36,8 +36,8 @@ def test_the_cli_fits_a_lab_bag_and_needs_its_condition(tmp_path, lab_record, ro
     (model,), unit, document = load_models_file(models)
     assert (model.load_kg, model.supply_pressure_bar) == (4.0, 5.0)
     assert document['source'] == 'pm-muscle fit of ../bags/lab'
-    b = model.system.num[0][0][-1] / 100.0
-    assert (b, model.system.den[0][0][-1]) == pytest.approx(clean, rel=1e-9)
+    b = model.system.numerator[-1] / 100.0
+    assert (b, model.system.denominator[-1]) == pytest.approx(clean, rel=1e-9)
 
 
 def synthetic_bag(path, voltages, positions, with_state=True):
@@ -61,10 +61,10 @@ def test_fit_of_order_3_recovers_a_known_third_order_plant(tmp_path):
     result = pm_muscle('fit', tmp_path / 'third', '--order', 3, '--output', models)
     assert result.returncode == 0, result.stderr
     model = load_models_file(models)[0][0]                   # in cm/V
-    assert len(model.system.den[0][0]) == 4
-    assert sorted(control.poles(model.system).real) == pytest.approx([-12.5, -10 / 3, -0.5],
-                                                                     rel=0.02)
-    assert control.dcgain(model.system) == pytest.approx(0.4, rel=0.01)
+    assert len(model.system.denominator) == 4
+    poles = control.poles(model.system.lti())
+    assert sorted(poles.real) == pytest.approx([-12.5, -10 / 3, -0.5], rel=0.02)
+    assert control.dcgain(model.system.lti()) == pytest.approx(0.4, rel=0.01)
     assert model.fit_percent > 99.0
 
 
@@ -174,7 +174,7 @@ def test_fit_chooses_delay_and_order_and_reports_its_uncertainty(tmp_path):
     (model,), unit, _ = load_models_file(models)
     assert (model.delay_samples, model.delay_s, model.structure) == (4, 0.03, 'armax')
     # The continuous b and a in cm, each beside its σ, and the truth within 2.58 σ.
-    b, a = model.system.num[0][0][-1], model.system.den[0][0][-1]
+    b, a = model.system.numerator[-1], model.system.denominator[-1]
     b_std, a_std = model.numerator_std[-1], model.denominator_std[-1]
     pole = -math.log(0.9966) / 0.01
     assert abs(a - pole) < 2.58 * a_std and abs(b - 100 * 1.5e-5 * pole / 0.0034) < 2.58 * b_std
@@ -410,5 +410,5 @@ def test_a_closed_loop_record_with_a_constant_reference_is_fitted_only_by_bj(tmp
     result = pm_muscle('fit', bag, '--structure', 'bj', '--output', models)
     assert result.returncode == 0, result.stderr
     (model,), _, _ = load_models_file(models)
-    b, b_std = model.system.num[0][0][-1], model.numerator_std[-1]
+    b, b_std = model.system.numerator[-1], model.numerator_std[-1]
     assert abs(b - B_CM) < 2.58 * b_std, (b, b_std)

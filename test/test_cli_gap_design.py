@@ -8,6 +8,7 @@ import pytest
 
 from helpers import pm_muscle as run_pm_muscle
 from pm_muscle_control.core.laws import paper_hinf_controller
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gap_matrices, ncfmargin, ncfsyn, nominal_of
 from pm_muscle_control.files.controller_file import load_controller_file
 from pm_muscle_ident.files.models_file import (load_models_file, Model, ModelsFileError,
@@ -34,7 +35,7 @@ def test_gap_prints_table_2_and_the_nominal_plant(metric):
     result = pm_muscle('gap', TABLE_1, '--metric', metric)
     assert result.returncode == 0, result.stderr
     printed = printed_matrices(result.stdout)
-    systems = [m.system for m in load_models_file(TABLE_1)[0]]
+    systems = [m.system.lti() for m in load_models_file(TABLE_1)[0]]
     expected = gap_matrices(systems)
     for matrix, reference in zip(printed, expected):
         assert matrix == pytest.approx(reference, abs=5e-5)   # printed to 4 decimals
@@ -56,7 +57,7 @@ def test_design_reproduces_eq_14_and_writes_a_loadable_controller(tmp_path):
     # The loaded (error-driven, V/m) law, back in V/cm, stabilizes every plant of Table 1.
     per_cm = controller * units.M_PER_CM
     for model in load_models_file(TABLE_1)[0]:
-        assert ncfmargin(model.system, per_cm, -1)[0] > 0.0, model.name
+        assert ncfmargin(model.system.lti(), per_cm, -1)[0] > 0.0, model.name
     # Loaded, it is the error-driven SI law of eq. (14) (up to the reduction's feedthrough).
     w = np.logspace(-1, 1, 9)
     ours = control.frequency_response(controller, w).complex.ravel()
@@ -72,7 +73,7 @@ def test_design_with_a_given_nominal_and_order(tmp_path):
     assert result.returncode == 0, result.stderr
     controller, document = load_controller_file(tmp_path / 'k.yaml')
     assert control.ss(controller).nstates == 3 and 'G5' in document['name']
-    systems = {m.name: m.system for m in load_models_file(TABLE_1)[0]}
+    systems = {m.name: m.system.lti() for m in load_models_file(TABLE_1)[0]}
     weight = control.tf(*paper.W1)
     shaped = ncfsyn(systems['G5'], weight)[3]
     assert document['margins']['b_max'] == pytest.approx(shaped.emax, rel=1e-6)
@@ -127,24 +128,24 @@ def test_numbers_in_exponent_notation(tmp_path):
                     '  - {name: G2, load_kg: 4, supply_pressure_bar: 4.5, sample_time_s: 0,'
                     ' numerator: [1464e-4], denominator: [1, 3376e-4]}')
     (model,), _, _ = load_models_file(path)
-    assert model.system.num[0][0][-1] == pytest.approx(0.1464)
+    assert model.system.numerator[-1] == pytest.approx(0.1464)
 
 
 def test_models_file_round_trip(tmp_path):
     models, unit, _ = load_models_file(TABLE_1)
     path = tmp_path / 'copy.yaml'
-    save_models_file(path, models + [Model('extra', 1.0, 3.0, control.tf([1.0], [1.0, 2.0]),
+    save_models_file(path, models + [Model('extra', 1.0, 3.0, Rational((1.0,), (1.0, 2.0)),
                                            fit_percent=88.0)], unit, 'test')
     again, again_unit, document = load_models_file(path)
     assert again_unit == 'cm' and len(again) == 10 and again[-1].fit_percent == 88.0
-    assert np.allclose(again[1].system.num[0][0], [0.1464])
+    assert np.allclose(again[1].system.numerator, [0.1464])
 
 
 def test_the_table_1_models_file_is_the_paper_s_table_1():
     models, unit, _ = load_models_file(TABLE_1)
     assert unit == 'cm'
-    table = {(m.load_kg, m.supply_pressure_bar): (m.system.num[0][0][-1],
-                                                  m.system.den[0][0][-1]) for m in models}
+    table = {(m.load_kg, m.supply_pressure_bar): (m.system.numerator[-1],
+                                                  m.system.denominator[-1]) for m in models}
     assert table == paper.TABLE_1
 
 
@@ -160,7 +161,7 @@ def test_design_exits_1_when_a_fits_region_reaches_outside_the_ball(tmp_path):
         estimate = {'sample_time_s': ts, 'denominator': (pole,),
                     'numerator': (b / a * (1.0 + pole),),
                     'covariance': ((1e-12, 0.0), (0.0, gain_variance))}
-        return Model(name, 4.0, 5.0, control.tf([b], [1.0, a]), estimate=estimate)
+        return Model(name, 4.0, 5.0, Rational((b,), (1.0, a)), estimate=estimate)
     path = tmp_path / 'm.yaml'
     save_models_file(path, [model('sure', 1e-12), model('unsure', 1.6e-7)], 'cm', 'a test')
     result = pm_muscle('design', path, '--nominal', 'sure', '--output', tmp_path / 'k.yaml')

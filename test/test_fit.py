@@ -69,7 +69,7 @@ def test_recovers_a_second_order_system():
     poles = np.sort(np.linalg.eigvals(result.discrete.A).real)
     assert poles == pytest.approx(np.sort(np.linalg.eigvals(control.ss(truth).A).real),
                                   rel=1e-3)
-    dc = control.dcgain(result.continuous)
+    dc = control.dcgain(result.continuous.lti())
     assert dc == pytest.approx(0.02, rel=0.01)
     # The held-out fit estimates the state that the output does not measure (as compare).
     assert result.fit_percent > 99.0
@@ -125,7 +125,7 @@ def test_simulated_output_is_the_state_space_simulation(order):
     u, y = synthetic(control.c2d(plant, TS, 'zoh'), noise=1e-5)
     result = fit_pem(u, y, TS, order=order)
     x0 = np.r_[y[0] - result.y_offset, np.zeros(order - 1)]
-    expected = np.asarray(control.forced_response(result.discrete, U=u - result.u_offset,
+    expected = np.asarray(control.forced_response(result.discrete.lti(), U=u - result.u_offset,
                                                   X0=x0).outputs).ravel() + result.y_offset
     assert simulated_output(result, u, y0=y[0]) == pytest.approx(expected, rel=1e-9, abs=1e-12)
 

@@ -173,11 +173,16 @@ def test_no_module_is_named_by_a_string_path():
     assert not problems, problems
 
 
-HEAVY_MODULES = ('control', 'matplotlib', 'scipy.signal', 'rosbags')
-"""What the command line's help and the nodes' start-up must not wait for."""
+HEAVY_MODULES = ('control', 'matplotlib', 'scipy.signal', 'scipy.stats', 'rosbags')
+"""What the command line's help, ``pm-muscle fit`` and the nodes' start-up must not wait for."""
 LIGHT_MODULES = {
     # module: the heavy ones it may import (a node's own work needs yaml, the recorder's bags)
     'pm_muscle_ident.reproduction.cli': (),
+    # pm-muscle fit: the bag, the fit, its checks and the models file (issue 33)
+    'pm_muscle_ident.reproduction.fitting': ('rosbags',),
+    'pm_muscle_ident.reproduction.fit_report': (),
+    'pm_muscle_ident.files.models_file': (),
+    'pm_muscle_ident.files.recorded_disturbances': ('rosbags',),
     'pm_muscle_ident.core.model_choices': (),
     'pm_muscle_ident.reproduction.arguments': (),
     'pm_muscle_ident.reproduction.twin_command': (),
@@ -191,7 +196,8 @@ LIGHT_MODULES = {
 
 @pytest.mark.parametrize('module', sorted(LIGHT_MODULES))
 def test_the_command_line_and_the_nodes_import_the_numerics_on_demand(module):
-    # `pm-muscle --help` in 0.2 s, not the 2.5 s of python-control's import (issue 33).
+    # `pm-muscle --help` in 0.2 s, not the 2.5 s of python-control's import, and
+    # `pm-muscle fit` of a lab's bag in 0.6 s, not 2 s (issue 33).
     script = (f'import sys\nimport {module}\n'
               f'print(" ".join(m for m in {HEAVY_MODULES!r} if m in sys.modules))')
     done = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,

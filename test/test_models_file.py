@@ -2,11 +2,11 @@
 
 import math
 
-import control
 import numpy as np
 import pytest
 
 from helpers import pm_muscle
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gapmetric
 from pm_muscle_ident.files.models_file import (load_models_file, Model, ModelsFileError,
                                                PADE_ORDER, save_models_file)
@@ -24,7 +24,7 @@ ESTIMATE = {'sample_time_s': 0.01, 'denominator': (-0.99663,), 'numerator': (0.0
 
 
 def identified(delay_s=0.03):
-    return Model('G2', 4.0, 5.0, control.tf([0.1464], [1.0, 0.3376]), 87.5, structure='bj',
+    return Model('G2', 4.0, 5.0, Rational((0.1464,), (1.0, 0.3376)), 87.5, structure='bj',
                  numerator_std=(0.0012,), denominator_std=(0.0, 0.0031), delay_samples=4,
                  delay_s=delay_s, residuals=dict(RESIDUALS), records=3, closed_loop=True,
                  estimate=dict(ESTIMATE), noise={'c': (-0.41,), 'c_std': (0.02,),
@@ -55,12 +55,12 @@ def test_a_file_without_them_is_read_as_before(tmp_path):
         ('', (), 0.0, None)
     assert (model.records, model.closed_loop, model.estimate, model.region_estimate) == \
         (1, False, None, None)
-    assert model.rational is model.system
+    assert Rational.of(model.with_pade_delay) == model.system      # no delay: no Padé
 
 
 def test_a_delay_enters_gap_and_design_as_its_pade_approximation():
     model = identified(delay_s=0.5)
-    rational = model.rational
+    rational = model.with_pade_delay
     assert PADE_ORDER == 2
     # exp(−sT) ≈ (1 − sT/2 + (sT)²/12)/(1 + sT/2 + (sT)²/12), T = 0.5 s: s² − 12 s + 48 over
     # s² + 12 s + 48, monic.
@@ -166,7 +166,7 @@ def test_gap_and_design_say_how_they_take_a_delay(tmp_path):
     gap = pm_muscle('gap', path)
     assert gap.returncode == 0, gap.stderr
     assert note in gap.stdout and 'G2 0.2 s' in gap.stdout
-    expected = gapmetric(delayed.rational, undelayed.system)[0]
+    expected = gapmetric(delayed.with_pade_delay, undelayed.system.lti())[0]
     assert expected > 0.02
     assert gap_value(gap.stdout) == pytest.approx(expected, abs=1e-4)
     design = pm_muscle('design', path, '--nominal', 'G5', '--output', tmp_path / 'k.yaml')

@@ -32,7 +32,7 @@ from pm_muscle_ident.files.models_file import load_models_file, ModelsFileError
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_ident.files.twin_file import read_rig, TwinFileError
 from pm_muscle_ident.reproduction import cli
-from pm_muscle_ident.reproduction.pipeline import fit_bags
+from pm_muscle_ident.reproduction.fitting import fit_bags
 from pm_muscle_sim.model import disturbances
 
 EXAMPLES = REPO / 'test' / 'hypothesis-examples'

@@ -19,7 +19,7 @@ from pm_muscle_ident.files import bags, mcap_scan
 from pm_muscle_ident.files.bags import BagError, JournalBagWriter, read_serialized
 from pm_muscle_ident.files.records import (align_on_grid, check_stamps_in_order,
                                            closed_loop_data, identification_data)
-from pm_muscle_ident.reproduction.pipeline import fit_bags
+from pm_muscle_ident.reproduction.fitting import fit_bags
 
 
 def fitted(path, **options):

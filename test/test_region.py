@@ -8,6 +8,7 @@ import pytest
 import scipy.signal
 import scipy.stats
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gapmetric
 from pm_muscle_ident.core.fit import fit_pem
 from pm_muscle_ident.core.prbs import prbs
@@ -72,7 +73,7 @@ def test_the_design_is_held_against_each_models_region():
         estimate = {'sample_time_s': TS, 'denominator': (pole,),
                     'numerator': (b / a * (1.0 + pole),),
                     'covariance': ((1e-12, 0.0), (0.0, gain_variance))}
-        return Model(name, 4.0, 5.0, control.tf([b], [1.0, a]), estimate=estimate)
+        return Model(name, 4.0, 5.0, Rational((b,), (1.0, a)), estimate=estimate)
     # the same plant twice, its discrete gain 0.00144 known to 1e-6 and to 4e-4: the
     # second's region, all stable, reaches beyond b_max though its estimate is the nominal
     models = [model('sure', 0.1439, 0.326, 1e-12), model('unsure', 0.1439, 0.326, 1.6e-7)]
@@ -83,7 +84,7 @@ def test_the_design_is_held_against_each_models_region():
     assert unsure.worst_shaped_gap > design.b_max and not unsure.worst_inside
     assert unsure.worst_margin > 0.0         # the reduced controller still stabilizes it
     assert design.robust and design.robust_to_data is False
-    plain = Model('plain', 4.0, 5.0, control.tf([0.1439], [1.0, 0.326]))
+    plain = Model('plain', 4.0, 5.0, Rational((0.1439,), (1.0, 0.326)))
     unknown = loop_shaping_design([models[0], plain], control.tf(*paper.W1), nominal=0)
     assert unknown.checks[1].worst_inside is None and unknown.robust_to_data is None
 

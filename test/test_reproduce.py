@@ -193,8 +193,8 @@ def check_the_uncertainty_table(reproduction, report):
         assert (model.structure, model.delay_samples, model.delay_s) == ('armax', 1, 0.0)
         b, b_std = (float(v) for v in cells[1].split(' ± '))
         a, a_std = (float(v) for v in cells[2].split(' ± '))
-        assert b == pytest.approx(model.system.num[0][0][-1], abs=1e-4)
-        assert a == pytest.approx(model.system.den[0][0][-1], abs=1e-4)
+        assert b == pytest.approx(model.system.numerator[-1], abs=1e-4)
+        assert a == pytest.approx(model.system.denominator[-1], abs=1e-4)
         assert (b_std, a_std) == pytest.approx(
             (model.numerator_std[-1], model.denominator_std[-1]), abs=1e-4)
         assert 0.0 < a_std < 0.2 * a and 0.0 < b_std < 0.2 * b     # quick: 30 s records

@@ -60,9 +60,10 @@ def test_the_simulators_parameters_file_states_its_defaults():
             else value == defaults[name], name
 
 
-def test_colcon_compiles_the_plant_steps(colcon_prefix, ros_domain):
+def test_colcon_compiles_the_plant_steps_and_the_filter(colcon_prefix, ros_domain):
     site = site_packages(colcon_prefix)
     assert list((site / 'pm_muscle_sim' / 'model').glob('_plant_steps*.so'))
+    assert list((site / 'pm_muscle_ident' / 'core').glob('_linear_filter*.so'))
     result = subprocess.run(
         [sys.executable, '-c', 'from pm_muscle_sim.model import plant; '
          'print(plant.DEFAULT_CORE, plant.__file__)'],

@@ -2,11 +2,11 @@
 
 import dataclasses
 
-import control
 import numpy as np
 import pytest
 import scipy.signal
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_ident.core.fit import fit_pem
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.core.uncertainty import (BAND_LEVEL, continuous_std, frequency_band,
@@ -28,8 +28,8 @@ def fitted(order=1, noise=0.01, samples=6000):
 def coefficient_spread(result, count=4000):
     """Return the spread of the continuous coefficients of plants drawn from the fit."""
     models = sampled_models(result, count, seed=3)
-    num = np.array([np.ravel(m.num[0][0]) for m in models])
-    den = np.array([np.ravel(m.den[0][0]) for m in models])
+    num = np.array([m.numerator for m in models])
+    den = np.array([m.denominator for m in models])
     return num.std(axis=0), den.std(axis=0)
 
 
@@ -40,9 +40,9 @@ def test_the_continuous_sigma_is_the_spread_of_sampled_plants(order):
     result = fitted(order)
     num_std, den_std = continuous_std(result)
     num_spread, den_spread = coefficient_spread(result)
-    scale = np.ravel(result.continuous.den[0][0])[0]
-    assert num_std.shape == np.ravel(result.continuous.num[0][0]).shape
-    assert den_std.shape == np.ravel(result.continuous.den[0][0]).shape
+    scale = result.continuous.denominator[0]
+    assert num_std.shape == (len(result.continuous.numerator),)
+    assert den_std.shape == (len(result.continuous.denominator),)
     assert den_std[0] == 0.0                  # the monic leading coefficient is exact
     assert np.allclose(num_std / abs(scale), num_spread, rtol=0.06)
     assert np.allclose(den_std[1:] / abs(scale), den_spread[1:], rtol=0.06)
@@ -64,7 +64,7 @@ def test_the_band_holds_the_estimate_and_widens_with_the_uncertainty():
     assert np.all(band['magnitude'] <= band['magnitude_high'])
     assert np.all(band['phase_low'] <= band['phase_deg'] + 1e-9)
     # The delay beyond the hold's sample lags the phase by ω·T at every frequency.
-    response = np.asarray(result.continuous(1j * omega)).ravel()
+    response = np.asarray(result.continuous.response(omega)).ravel()
     plain = np.degrees(np.unwrap(np.angle(response)))
     assert np.allclose(plain - band['phase_deg'], np.degrees(omega * result.delay_s))
     doubled = dataclasses.replace(result, covariance=4.0 * result.covariance)
@@ -78,4 +78,4 @@ def test_a_fit_too_uncertain_to_draw_stable_plants_says_so():
     hopeless = dataclasses.replace(result, covariance=np.diag([100.0, 100.0]))
     with pytest.raises(ValueError, match='too large to draw a band'):
         sampled_models(hopeless, 100)
-    assert isinstance(sampled_models(result, 5)[0], control.TransferFunction)
+    assert isinstance(sampled_models(result, 5)[0], Rational)

@@ -31,6 +31,7 @@ import slycot
 from pm_muscle_control.core.lti import (as_statespace, bilinear_to_continuous,
                                         bilinear_to_discrete, check_same_domain,
                                         feedback_four_block, hinfnorm, is_discrete, is_stable)
+from pm_muscle_control.core.rational import StateSpaceMatrices, zoh_inverse
 from pm_muscle_sim.model.checks import check_number
 
 
@@ -409,18 +410,6 @@ def gapmetric(P1, P2, tol=1e-3):
     return _general_gaps(_continuous(P1), _continuous(P2), tol)
 
 
-class NoZohEquivalent(ValueError):
-    """A discrete system that has no real continuous ZOH equivalent.
-
-    ``reason`` says why; the message adds that the Tustin inverse may still exist.
-    """
-
-    def __init__(self, reason):
-        """Say ``reason``, and that ``method="tustin"`` may do."""
-        self.reason = reason
-        super().__init__(f'{reason}; try method="tustin"')
-
-
 def d2c(sysd, method='zoh'):
     """Convert a discrete-time system to continuous time, as MATLAB's ``d2c``.
 
@@ -433,30 +422,11 @@ def d2c(sysd, method='zoh'):
     if not is_discrete(sysd) or sysd.dt is True:
         raise ValueError('d2c needs a discrete-time system with a known sample time')
     dt = float(sysd.dt)
-    A, B, C, D = sysd.A, sysd.B, sysd.C, sysd.D
-    n, m = B.shape
-    poles = np.linalg.eigvals(A) if n else np.array([])
     if method == 'zoh':
-        if poles.size and np.min(np.abs(poles)) < 1e-6:
-            raise NoZohEquivalent('a pole at or near z = 0 has no continuous ZOH equivalent '
-                                  f'(|z| = {np.min(np.abs(poles)):.3g})')
-        negative = poles[(np.abs(poles.imag) < 1e-9 * np.abs(poles)) & (poles.real < 0)]
-        if negative.size:
-            raise NoZohEquivalent(f'a negative real pole (z = {negative[0].real:.6g}) has no '
-                                  'real continuous ZOH equivalent')
-        if n == 1:
-            # logm([[p, b], [0, I]]) = [[ln p, b·ln p/(p − 1)], [0, 0]]: no Schur–Padé needed.
-            pole = float(A[0, 0])
-            rate = math.log(pole)
-            gain = math.log1p(pole - 1.0) / (pole - 1.0) if pole != 1.0 else 1.0
-            return control.ss([[rate / dt]], B * (gain / dt), C, D, 0)
-        block = np.block([[A, B], [np.zeros((m, n)), np.eye(m)]])
-        logarithm = scipy.linalg.logm(block) / dt
-        if np.max(np.abs(np.imag(logarithm))) > 1e-8 * max(1.0, np.max(np.abs(logarithm))):
-            raise NoZohEquivalent('the matrix logarithm is not real: no real ZOH equivalent')
-        logarithm = np.real(logarithm)
-        return control.ss(logarithm[:n, :n], logarithm[:n, n:], C, D)
+        continuous = zoh_inverse(StateSpaceMatrices(sysd.A, sysd.B, sysd.C, sysd.D, dt))
+        return control.ss(continuous.A, continuous.B, continuous.C, continuous.D, 0)
     if method == 'tustin':
+        poles = np.linalg.eigvals(sysd.A) if sysd.nstates else np.array([])
         if poles.size and np.min(np.abs(poles + 1.0)) < 1e-9:
             raise ValueError('a pole at z = -1 has no Tustin equivalent')
         continuous = bilinear_to_continuous(sysd)

@@ -7,9 +7,10 @@ n, nk = 1: the discrete innovations-form state space of order n that the paper f
 simulation error, which is what a controller design needs) and BJ (y = B/F u + C/D e, an
 independent noise model).  Every fit but ARX starts from least-squares ARX and minimizes the
 one-step prediction errors by Levenberg–Marquardt.  The deterministic part is converted to
-continuous time by the inverse zero-order hold (:func:`pm_muscle_control.core.robust.d2c`),
-the delay beyond the hold's one sample as a transport delay (MATLAB's IODelay).  A constant
-absorbs the operating point, reported as the offsets of u and y.
+continuous time by the inverse zero-order hold
+(:func:`pm_muscle_control.core.rational.zoh_inverse`), the delay beyond the hold's one sample
+as a transport delay (MATLAB's IODelay).  A constant absorbs the operating point, reported as
+the offsets of u and y.
 
 Several records of one system fit one model, as MATLAB's ``pem`` of iddata joined by
 ``merge``: ``u`` and ``y`` are then lists of records.  Each record keeps its own operating
@@ -26,12 +27,12 @@ held-out data is MATLAB ``compare``'s NRMSE of the simulated (not predicted) out
 import dataclasses
 import math
 
-import control
 import numpy as np
-import scipy.signal
 
-from pm_muscle_control.core.robust import d2c, NoZohEquivalent
+from pm_muscle_control.core.rational import (NoZohEquivalent, Rational, StateSpaceMatrices,
+                                             zoh_inverse)
 from pm_muscle_ident.core.errors import FitError
+from pm_muscle_ident.core.linear_filter import lfilter
 from pm_muscle_ident.core.minimize import levenberg_marquardt
 from pm_muscle_ident.core.model_choices import MAX_ORDER, STRUCTURES
 from pm_muscle_ident.core.predictors import (ArmaxErrors, BoxJenkinsErrors,
@@ -53,11 +54,11 @@ class FitResult:
     a, b, c:
         Polynomial coefficients (a1..an, b1..bn, c1..cn).
     discrete:
-        The innovations-form model's deterministic part, a discrete ``StateSpace``.
+        The innovations-form model's deterministic part, discrete state-space matrices.
     noise_gain:
         The innovations gain K.
     continuous:
-        The deterministic part in continuous time, a ``TransferFunction`` (units of y per u).
+        The deterministic part in continuous time, a :class:`Rational` (units of y per u).
     fit_percent:
         NRMSE fit of the simulated output on the held-out data [%] (100 is perfect).
     u_offset, y_offset:
@@ -95,9 +96,9 @@ class FitResult:
     a: tuple
     b: tuple
     c: tuple
-    discrete: control.StateSpace
+    discrete: StateSpaceMatrices
     noise_gain: np.ndarray
-    continuous: control.TransferFunction
+    continuous: Rational
     fit_percent: float
     u_offset: float
     y_offset: float
@@ -115,16 +116,6 @@ class FitResult:
     records: int = 1
     feedback: bool = False
     noise_std: tuple = ()
-
-    def __reduce__(self):
-        """Pickle the discrete model by its matrices: python-control's StateSpace does not pickle.
-
-        (A pool of processes hands fits back pickled.)
-        """
-        fields = {field.name: getattr(self, field.name) for field in dataclasses.fields(self)}
-        model = self.discrete
-        fields['discrete'] = (model.A, model.B, model.C, model.D, model.dt)
-        return _unpickled_fit, (fields,)
 
     @property
     def delay_s(self):
@@ -165,10 +156,6 @@ class FitResult:
         constant = n * (math.log(2.0 * math.pi) + 1.0)
         return (v * (1.0 + d / n) / (1.0 - d / n), n * math.log(v) + 2 * d + constant,
                 n * math.log(v) + constant + d * math.log(n))
-
-
-def _unpickled_fit(fields):
-    return FitResult(**dict(fields, discrete=control.ss(*fields['discrete'])))
 
 
 def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
@@ -257,7 +244,7 @@ def canonical_form(a, b, c, ts):
     K = (np.asarray(c if len(c) else np.zeros(n)) - np.asarray(a)).reshape(n, 1)
     C = np.zeros((1, n))
     C[0, 0] = 1.0
-    return control.ss(A, B, C, np.zeros((1, 1)), ts), K
+    return StateSpaceMatrices(A, B, C, np.zeros((1, 1)), ts), K
 
 
 def nrmse_fit(measured, simulated):
@@ -290,11 +277,11 @@ def simulated_output(result, u, y0=None, measured=None):
         y0 = measured[0]
     if y0 is not None:
         x0[0] = y0 - result.y_offset
-    simulated, _ = scipy.signal.lfilter(numerator, denominator, u, zi=x0)
+    simulated, _ = lfilter(numerator, denominator, u, zi=x0)
     if measured is not None and states > 1:
         zero = np.zeros_like(u)
         free = np.column_stack([
-            scipy.signal.lfilter(numerator, denominator, zero, zi=np.eye(states)[i])[0]
+            lfilter(numerator, denominator, zero, zi=np.eye(states)[i])[0]
             for i in range(1, states)])
         residual = np.asarray(measured, dtype=float) - result.y_offset - simulated
         unmeasured, *_ = np.linalg.lstsq(free, residual, rcond=None)
@@ -510,7 +497,7 @@ def _plant_models(structure, denominator, b, c, ts):
         raise FitError(f'the fitted model is not stable (poles {np.round(poles, 6)}); try '
                        'another order or more data')
     try:
-        continuous = control.tf(d2c(discrete, 'zoh'))
+        continuous = zoh_inverse(discrete).rational()
     except NoZohEquivalent as error:
         raise FitError(f'no continuous-time equivalent: {error.reason}; try another order or '
                        'delay') from error
@@ -554,10 +541,9 @@ def _held_out(result, record_thetas, points, us, ys, splits):
                     feedback=result.feedback))
 
 
-def first_order_coefficients(system):
-    """Return (b, a) of a SISO first-order transfer function b/(s + a) (a fit's ``continuous``)."""
-    num = np.trim_zeros(np.ravel(system.num[0][0]), 'f')
-    den = np.trim_zeros(np.ravel(system.den[0][0]), 'f')
-    if den.size != 2 or num.size != 1:
-        raise ValueError(f'not a first-order model b/(s + a): {system}')
+def first_order_coefficients(system: Rational) -> tuple[float, float]:
+    """Return (b, a) of a first-order transfer function b/(s + a) (a fit's ``continuous``)."""
+    num, den = system.numerator, system.denominator
+    if len(den) != 2 or len(num) != 1:
+        raise ValueError(f'not a first-order model b/(s + a): {num}/{den}')
     return float(num[-1] / den[0]), float(den[-1] / den[0])

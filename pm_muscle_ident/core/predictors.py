@@ -17,7 +17,8 @@ initial state.
 """
 
 import numpy as np
-import scipy.signal
+
+from pm_muscle_ident.core.linear_filter import lfilter
 
 _ONE = np.ones(1)
 
@@ -78,7 +79,7 @@ class ArmaxErrors:
         if not self._nc:
             return signals
         self._denominator[1:] = theta[self._c]
-        return scipy.signal.lfilter(_ONE, self._denominator, signals)
+        return lfilter(_ONE, self._denominator, signals)
 
     def residuals(self, theta):
         """Return ε(θ) (infinite where 1/C is not a stable filter: a failed step)."""
@@ -144,9 +145,9 @@ class BoxJenkinsErrors:
         b, f = theta[self._b], theta[self._f]
         denominator = np.r_[1.0, f]
         # B/F driven by u(t − nk): B's first coefficient acts on u(t − nk), as b1 q⁻ⁿᵏ.
-        forced = scipy.signal.lfilter(b, denominator, self._u)
-        free = np.array([scipy.signal.lfilter(_ONE, denominator, np.zeros(self._y.size),
-                                              zi=np.eye(f.size)[i])[0]
+        forced = lfilter(b, denominator, self._u)
+        free = np.array([lfilter(_ONE, denominator, np.zeros(self._y.size),
+                                 zi=np.eye(f.size)[i])[0]
                          for i in range(f.size)]).reshape(f.size, self._y.size)
         return forced, free, denominator
 
@@ -164,7 +165,7 @@ class BoxJenkinsErrors:
         w = forced + theta[self._states] @ free
         v = self._y - w - theta[self._offset]
         noise = (np.r_[1.0, theta[self._d]], np.r_[1.0, theta[self._c]])
-        self._errors = scipy.signal.lfilter(*noise, v)
+        self._errors = lfilter(*noise, v)
         self._parts = (w, v, free, denominator, noise)
         return self._errors
 
@@ -184,17 +185,17 @@ class BoxJenkinsErrors:
             return out
         # The plant's rows: through D/(C·F).
         plant_filter = (d_poly, np.convolve(c_poly, denominator))
-        rows[self._b] = -scipy.signal.lfilter(*plant_filter, np.vstack(
+        rows[self._b] = -lfilter(*plant_filter, np.vstack(
             [self._u] + [np.r_[np.zeros(i), self._u[:self._u.size - i]]
                          for i in range(1, nb)]))
-        rows[self._f] = scipy.signal.lfilter(*plant_filter, delayed(w, nf))
+        rows[self._f] = lfilter(*plant_filter, delayed(w, nf))
         if self.orders[2]:
-            rows[self._c] = -scipy.signal.lfilter(_ONE, c_poly, delayed(errors, self.orders[2]))
+            rows[self._c] = -lfilter(_ONE, c_poly, delayed(errors, self.orders[2]))
         if self.orders[3]:
-            rows[self._d] = scipy.signal.lfilter(_ONE, c_poly, delayed(v, self.orders[3]))
+            rows[self._d] = lfilter(_ONE, c_poly, delayed(v, self.orders[3]))
         noise_filter = (d_poly, c_poly)
-        rows[self._offset] = -scipy.signal.lfilter(*noise_filter, np.ones(errors.size))
-        rows[self._states] = -scipy.signal.lfilter(*noise_filter, free)
+        rows[self._offset] = -lfilter(*noise_filter, np.ones(errors.size))
+        rows[self._states] = -lfilter(*noise_filter, free)
         return rows.T
 
 

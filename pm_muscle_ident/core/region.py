@@ -16,10 +16,10 @@ exact, not a Padé approximation.
 import dataclasses
 import math
 
-import control
 import numpy as np
-import scipy.stats
 
+from pm_muscle_control.core.rational import Rational
+from pm_muscle_ident.core.chi2 import chi2_ppf
 from pm_muscle_ident.core.uncertainty import _continuous_coefficients
 
 LEVEL = 0.99
@@ -77,10 +77,12 @@ class Estimate:
 
 
 def response_of(system, delay_s=0.0):
-    """Return ω ↦ the response at jω of a SISO transfer function, with a transport delay."""
-    system = control.tf(system)
-    num = np.ravel(system.num[0][0])
-    den = np.ravel(system.den[0][0])
+    """Return ω ↦ the response at jω of a SISO transfer function, with a transport delay.
+
+    ``system`` is a continuous :class:`Rational` or python-control system.
+    """
+    system = Rational.of(system)
+    num, den = system.numerator, system.denominator
 
     def response(omega):
         s = 1j * np.asarray(omega, dtype=float)
@@ -96,7 +98,7 @@ def region_points(estimate, count=96, level=LEVEL, seed=0):
     """
     theta = estimate.parameters
     p = theta.size
-    radius = math.sqrt(scipy.stats.chi2.ppf(level, p))
+    radius = math.sqrt(chi2_ppf(level, p))
     factor = np.linalg.cholesky(estimate.covariance + 1e-30 * np.eye(p))
     if p == 2:
         angles = np.linspace(0.0, 2.0 * np.pi, count, endpoint=False)

@@ -25,7 +25,8 @@ import dataclasses
 
 import numpy as np
 import scipy.linalg
-import scipy.stats
+
+from pm_muscle_ident.core.chi2 import chi2_sf
 
 LAGS = 25
 """M: the autocorrelation's lags 1…M and the cross-correlation's −M…M."""
@@ -123,7 +124,7 @@ def analyse(errors, u, lags=LAGS, feedback=False):
     variance = float(e @ e) / n
     auto = _covariances(e, e, range(1, lags + 1)) / variance
     q = n * (n + 2) * float(np.sum(auto ** 2 / (n - np.arange(1, lags + 1))))
-    whiteness_p = float(scipy.stats.chi2.sf(q, lags))
+    whiteness_p = chi2_sf(q, lags)
     shifts = np.arange(1, lags + 1) if feedback else np.arange(-lags, lags + 1)
     cross = _covariances(e, u, shifts)
     normalized = cross / np.sqrt(variance * float(u @ u) / n)
@@ -142,5 +143,5 @@ def analyse(errors, u, lags=LAGS, feedback=False):
     zeta = float(np.sum(projected ** 2 / values[keep])) / variance
     dof = int(keep.sum())
     return ResidualAnalysis(n, auto, normalized, BAND_SIGMAS / np.sqrt(n), whiteness_p,
-                            float(scipy.stats.chi2.sf(zeta, dof)), dof,
+                            chi2_sf(zeta, dof), dof,
                             tuple(int(k) for k in shifts))

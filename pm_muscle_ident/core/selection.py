@@ -24,8 +24,8 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.stats
 
+from pm_muscle_ident.core.chi2 import chi2_ppf
 from pm_muscle_ident.core.fit import (as_records, check_fit_data, fit_pem, FitError,
                                       linear_parameters, merged_arx_regressors,
                                       minimize_prediction_errors, predictor)
@@ -48,7 +48,7 @@ class DelayEstimate:
     @property
     def bound(self):
         """The largest loss of a delay the data cannot rule out: V_min·(1 + χ²₀.₉₉(1)/N)."""
-        return min(self.losses) * (1.0 + scipy.stats.chi2.ppf(0.99, 1) / self.samples)
+        return min(self.losses) * (1.0 + chi2_ppf(0.99, 1) / self.samples)
 
     @property
     def consistent(self):

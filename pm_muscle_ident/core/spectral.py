@@ -27,7 +27,8 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.stats
+
+from pm_muscle_ident.core.chi2 import chi2_ppf
 
 LEVEL = 0.99
 """The probability that the true response lies inside the band at every frequency checked."""
@@ -57,7 +58,7 @@ class SpectralEstimate:
     @property
     def radius(self):
         """The radius of the :attr:`level` disc about Ĝ at each frequency."""
-        return np.sqrt(scipy.stats.chi2.ppf(self.level, 2) * self.variance / 2.0)
+        return np.sqrt(chi2_ppf(self.level, 2) * self.variance / 2.0)
 
     @property
     def resolved_from(self):

@@ -9,10 +9,9 @@ normal distribution, for bands that do not rest on linearization.
 
 import math
 
-import control
 import numpy as np
 
-from pm_muscle_control.core.robust import d2c
+from pm_muscle_control.core.rational import Rational, zoh_inverse
 from pm_muscle_ident.core.fit import canonical_form
 
 BAND_LEVEL = 0.99
@@ -24,10 +23,10 @@ def _continuous_coefficients(denominator, numerator, ts):
 
     Monic; the numerator without its s^n coefficient (zero: the plant is strictly proper).
     First order in closed form; above, the inverse zero-order hold logm([[Ad, Bd], [0, 1]])/Ts
-    is taken through the
-    eigenvectors where the poles are distinct (a thousandth of d2c's Schur–Padé time: the
-    sampled bands draw hundreds of plants), by :func:`d2c` otherwise.  Raises ValueError for
-    a plant with no continuous equivalent.
+    is taken through the eigenvectors where the poles are distinct (the sampled bands draw
+    hundreds of plants, and the Schur–Padé logarithm is a thousand times slower), by
+    :func:`zoh_inverse` otherwise.  Raises ValueError for a plant with no continuous
+    equivalent.
     """
     if len(denominator) == 1:
         # b/(z + a) is the ZOH of K/(s + p): e^(−p·Ts) = −a, K/p = b/(1 + a)
@@ -51,9 +50,9 @@ def _continuous_coefficients(denominator, numerator, ts):
         den = np.poly(a_c)
         num = (np.poly(a_c - b_c @ discrete.C) - den)[1:]
         return num, den
-    system = control.tf(d2c(discrete, 'zoh'))
-    num = np.ravel(system.num[0][0])
-    den = np.ravel(system.den[0][0])
+    system = zoh_inverse(discrete).rational()
+    num = np.asarray(system.numerator)
+    den = np.asarray(system.denominator)
     num = np.r_[np.zeros(n - num.size), num]
     return num / den[0], den / den[0]
 
@@ -97,11 +96,10 @@ def continuous_std(result):
 
     Arrays shaped as the transfer function's coefficients (descending powers of s).
     """
-    num = np.ravel(result.continuous.num[0][0])
-    den = np.ravel(result.continuous.den[0][0])
+    num, den = result.continuous.numerator, result.continuous.denominator
     scale = den[0]
     num_std, den_std = _continuous_std(result.plant_denominator, result.b, result.covariance,
-                                       result.sample_time, (num.size, den.size))
+                                       result.sample_time, (len(num), len(den)))
     return num_std * abs(scale), den_std * abs(scale)
 
 
@@ -126,13 +124,14 @@ def _sampled_coefficients(result, count, seed):
 
 
 def sampled_models(result, count, seed=0):
-    """Return ``count`` continuous plants (TransferFunctions) drawn from the fit's distribution.
+    """Return ``count`` continuous plants (:class:`Rational`) drawn from the fit's distribution.
 
     The plant's discrete coefficients are drawn from N(θ̂, P) (:attr:`covariance`); draws
     whose poles leave the unit circle or that have no continuous equivalent are drawn again
     (up to ten times ``count`` draws in all); ValueError if too few are left.
     """
-    return [control.tf(num, den) for num, den in _sampled_coefficients(result, count, seed)]
+    return [Rational(tuple(num), tuple(den))
+            for num, den in _sampled_coefficients(result, count, seed)]
 
 
 def frequency_band(result, omega, count=400, seed=0):
@@ -150,8 +149,7 @@ def frequency_band(result, omega, count=400, seed=0):
     def response(num, den):
         values = np.polyval(num, s) / np.polyval(den, s)
         return np.abs(values), np.degrees(np.unwrap(np.angle(values))) - lag
-    magnitude, phase = response(np.ravel(result.continuous.num[0][0]),
-                                np.ravel(result.continuous.den[0][0]))
+    magnitude, phase = response(result.continuous.numerator, result.continuous.denominator)
     samples = [response(num, den) for num, den in _sampled_coefficients(result, count, seed)]
     magnitudes = np.array([m for m, _ in samples])
     phases = np.array([p for _, p in samples])

@@ -36,10 +36,10 @@ loop-shaping weights are chosen in it (the paper's in cm).
 import dataclasses
 import math
 
-import control
 import numpy as np
 import yaml
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, STRUCTURES, SUPPLY_RANGE_BAR
 from pm_muscle_sim.model.checks import check_number
@@ -67,12 +67,16 @@ class ModelsFileError(ValueError):
 
 @dataclasses.dataclass(frozen=True)
 class Model:
-    """One identified plant and the condition it was identified at."""
+    """One identified plant and the condition it was identified at.
+
+    ``system`` is the plant without its transport delay ``delay_s``; :attr:`with_pade_delay`
+    is python-control's system with the delay as a Padé approximation, for gap and design.
+    """
 
     name: str
     load_kg: float
     supply_pressure_bar: float
-    system: control.TransferFunction
+    system: Rational
     fit_percent: float = math.nan
     structure: str = ''
     numerator_std: tuple = ()
@@ -96,11 +100,12 @@ class Model:
                         self.estimate['sample_time_s'], self.delay_s)
 
     @property
-    def rational(self):
-        """The plant with its delay as a Padé approximation of :data:`PADE_ORDER`."""
+    def with_pade_delay(self):
+        """The python-control plant, its delay as a Padé approximation of :data:`PADE_ORDER`."""
+        import control
         if self.delay_s == 0.0:
-            return self.system
-        return self.system * control.tf(*control.pade(self.delay_s, PADE_ORDER))
+            return self.system.lti()
+        return self.system.lti() * control.tf(*control.pade(self.delay_s, PADE_ORDER))
 
 
 def _number(entry, key, where, required=True, **bounds):
@@ -158,7 +163,7 @@ def load_models_file(path):
                                                 high=LOAD_RANGE_KG[1]),
             supply_pressure_bar=_number(entry, 'supply_pressure_bar', where,
                                         low=SUPPLY_RANGE_BAR[0], high=SUPPLY_RANGE_BAR[1]),
-            system=control.tf(numerator, denominator, dt or 0),
+            system=Rational(tuple(numerator), tuple(denominator), dt or 0.0),
             fit_percent=_number(entry, 'fit_percent', where, required=False),
             **identification))
     return models, document['output_unit'], document
@@ -336,13 +341,12 @@ def save_models_file(path, models, output_unit, source):
         raise ValueError(f'output_unit must be one of {OUTPUT_UNITS}')
     entries = []
     for model in models:
-        tf = control.tf(model.system)
         entry = {
             'name': model.name, 'load_kg': float(model.load_kg),
             'supply_pressure_bar': float(model.supply_pressure_bar),
-            'sample_time_s': float(tf.dt) if control.isdtime(tf, strict=True) else 0.0,
-            'numerator': [float(c) for c in tf.num[0][0]],
-            'denominator': [float(c) for c in tf.den[0][0]],
+            'sample_time_s': model.system.dt,
+            'numerator': list(model.system.numerator),
+            'denominator': list(model.system.denominator),
         }
         if math.isfinite(model.fit_percent):
             entry['fit_percent'] = float(model.fit_percent)

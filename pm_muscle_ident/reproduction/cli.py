@@ -211,7 +211,7 @@ def _run_fit(args):
     from pm_muscle_ident.files.models_file import save_models_file
     from pm_muscle_ident.files.recorded_disturbances import measured_disturbances
     from pm_muscle_ident.reproduction import fit_report
-    from pm_muscle_ident.reproduction.pipeline import fit_bags, FitOptions
+    from pm_muscle_ident.reproduction.fitting import fit_bags, FitOptions
     check_output(args.output)
     if args.plot is not None:
         check_output_folder(args.plot)
@@ -422,12 +422,13 @@ def _print_matrix(names, matrix, digits=4):
 
 
 def _run_gap(args):
-    from pm_muscle_control.core.robust import gap_matrices, nominal_of
     models, unit, document = _models(args.models)
     if len(models) < 2:
         raise UsageError('the models file needs at least two models')
+    # python-control only once the file is known good: a refusal takes a blink
+    from pm_muscle_control.core.robust import gap_matrices, nominal_of
     names = [m.name for m in models]
-    gaps, nugaps = gap_matrices([m.rational for m in models], args.tol)
+    gaps, nugaps = gap_matrices([m.with_pade_delay for m in models], args.tol)
     print(f'{document.get("source", args.models)}: {len(models)} models, V -> {unit}')
     _print_delay_note(models)
     print('\ngap')
@@ -441,10 +442,6 @@ def _run_gap(args):
 
 
 def _run_design(args):
-    import control
-
-    from pm_muscle_control.files.controller_file import save_controller_file
-    from pm_muscle_ident.reproduction.pipeline import loop_shaping_design
     check_output(args.output)
     models, unit, _ = _models(args.models)
     names = [m.name for m in models]
@@ -453,8 +450,14 @@ def _run_design(args):
         if args.nominal not in names:
             raise UsageError(f'no model named {args.nominal!r} (have {", ".join(names)})')
         nominal = names.index(args.nominal)
-    weight = control.tf(*_weight(args))
+    weight_coefficients = _weight(args)
     rig, conditions = twin_command.verification(args)
+    # python-control only once every argument is known good: a refusal takes a blink
+    import control
+
+    from pm_muscle_control.files.controller_file import save_controller_file
+    from pm_muscle_ident.reproduction.pipeline import loop_shaping_design
+    weight = control.tf(*weight_coefficients)
     design = loop_shaping_design(models, weight, nominal, args.order, args.tol)
     _print_delay_note(models)
     chosen = models[design.nominal]

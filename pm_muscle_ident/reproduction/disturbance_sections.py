@@ -94,7 +94,7 @@ def ideal_responses_job(item: tuple[Any, Any, str, Any]) -> tuple[str, str, tupl
 def sensitivity_peaks(models: Sequence[Any], controllers: Mapping[str, tuple]) -> tuple:
     """Return the :class:`SensitivityPeaks` of each law (controller, sign) on each model."""
     from pm_muscle_control.core.robust import loopsens
-    return tuple(SensitivityPeaks(law, model.name, *_peaks(loopsens(model.rational, *loop)))
+    return tuple(SensitivityPeaks(law, model.name, *_peaks(loopsens(model.with_pade_delay, *loop)))
                  for law, loop in controllers.items() for model in models)
 
 

@@ -26,7 +26,7 @@ def _figure_bode(models, path):
     fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for index, model in enumerate(models):
         colour = f'C{index}'
-        response = control.frequency_response(model.system, omega)
+        response = control.frequency_response(model.system.lti(), omega)
         ax_mag.semilogx(omega, 20 * np.log10(np.abs(response.complex).ravel()), colour,
                         label=model.name)
         ax_phase.semilogx(omega, np.degrees(np.unwrap(np.angle(response.complex).ravel())),

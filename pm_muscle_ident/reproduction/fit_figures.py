@@ -89,7 +89,7 @@ def _correlations(axes, analysis):
 
 
 def fit_figure(item, path):
-    """Write the figure of a :class:`~pm_muscle_ident.reproduction.pipeline.FittedBag`."""
+    """Write the figure of a :class:`~pm_muscle_ident.reproduction.fitting.FittedBag`."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7))
     nyquist = np.pi / item.result.sample_time

@@ -54,8 +54,7 @@ def parameter_lines(item, unit='cm'):
         lines.append(f'  continuous: b = {_with_std(b, b_std)} {unit}/(V·s), '
                      f'a = {_with_std(a, a_std)} 1/s')
     else:
-        numerator = model.system.num[0][0]
-        denominator = model.system.den[0][0]
+        numerator, denominator = model.system.numerator, model.system.denominator
         lines.append('  continuous numerator [' + unit + '/V]: ' + ', '.join(
             _with_std(v, s) for v, s in zip(numerator, model.numerator_std)))
         lines.append('  continuous denominator: ' + ', '.join(

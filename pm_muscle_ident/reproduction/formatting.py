@@ -1,5 +1,6 @@
 """Text of polynomials, transfer functions and Markdown tables, for the tool and the report."""
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_sim.model import units
 
 
@@ -21,11 +22,10 @@ def polynomial(coefficients, digits=4, variable='s'):
 
 
 def transfer_function(system, digits=4):
-    """Return a SISO ``system`` as ``(numerator)/(denominator)`` text."""
-    import control          # on demand: a table of numbers needs none of it
-    tf = control.tf(system)
-    return (f'({polynomial(list(tf.num[0][0]), digits)})/'
-            f'({polynomial(list(tf.den[0][0]), digits)})')
+    """Return a SISO ``system`` (a Rational or python-control's) as ``(num)/(den)`` text."""
+    system = Rational.of(system)
+    return (f'({polynomial(list(system.numerator), digits)})/'
+            f'({polynomial(list(system.denominator), digits)})')
 
 
 def mm_range(values):

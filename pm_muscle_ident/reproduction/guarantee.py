@@ -11,6 +11,7 @@ import control
 import numpy as np
 import scipy.optimize
 
+from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gapmetric, ncfmargin
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.core.region import response_of, worst_nu_gap
@@ -66,7 +67,7 @@ def nu_gaps(models, nominal, weight=None):
     """
     gaps = np.ones((len(models), len(models[0])))
     if weight is not None:
-        nominal_first_order = first_order_coefficients(control.tf(nominal))
+        nominal_first_order = first_order_coefficients(Rational.of(nominal))
         (gain,), _ = weight
     for i, row in enumerate(models):
         for j, model in enumerate(row):

@@ -151,7 +151,7 @@ def closed_loop_identification_section(closed, models, spectral, case):
     rows = []
     for model in closed:
         b, a = first_order_coefficients(model.system)
-        scale = float(model.system.den[0][0][0])
+        scale = model.system.denominator[0]
         condition = (model.load_kg, model.supply_pressure_bar)
         ref = paper.TABLE_1.get(condition)
         prbs = open_loop.get(condition)
@@ -191,7 +191,7 @@ def _outside_sigma(model, other):
         return False
     b, a = first_order_coefficients(model.system)
     b_other, a_other = first_order_coefficients(other.system)
-    scale = float(model.system.den[0][0][0])
+    scale = model.system.denominator[0]
     return (abs(b - b_other) > 2.58 * model.numerator_std[-1] / scale
             or abs(a - a_other) > 2.58 * model.denominator_std[-1] / scale)
 
@@ -203,7 +203,7 @@ def uncertainty_lines(models):
         if not model.numerator_std or model.residuals is None:
             continue
         b, a = first_order_coefficients(model.system)
-        scale = float(model.system.den[0][0][0])
+        scale = model.system.denominator[0]
         verdicts = model.residuals
         rows.append((model.name, f'{b:.4f} ± {model.numerator_std[-1] / scale:.4f}',
                      f'{a:.4f} ± {model.denominator_std[-1] / scale:.4f}',

@@ -63,7 +63,7 @@ from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExp
 from pm_muscle_ident.files.case_file import (BUILTIN_CASES, DISTURBANCE_CASE, load_case,
                                              run_bag_name)
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
-from pm_muscle_ident.reproduction import pipeline, sweep as sweep_core
+from pm_muscle_ident.reproduction import fitting, pipeline, sweep as sweep_core
 from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -246,8 +246,8 @@ class Reproduction:
                      workers=None)
 
     def _stage_fits(self, prefix):
-        fitted = pipeline.fit_bags([self.identification_folder / campaign_bag_name(*c)
-                                    for c in CAMPAIGN], pool=self.pool())
+        fitted = fitting.fit_bags([self.identification_folder / campaign_bag_name(*c)
+                                   for c in CAMPAIGN], pool=self.pool())
         models = [dataclasses.replace(item.model, name=paper.PLANT_NAMES[c])
                   for item, c in zip(fitted, CAMPAIGN)]
         for model, item in zip(models, fitted):
@@ -260,7 +260,7 @@ class Reproduction:
         self._write_spectral(self.folder / 'spectral.yaml', models, fitted)
 
     def _write_spectral(self, path, models, fitted, failures=None):
-        document = {model.name: pipeline.spectral_summary(item.spectral[0])
+        document = {model.name: fitting.spectral_summary(item.spectral[0])
                     for model, item in zip(models, fitted)}
         document.update({name: {'crossover_rad_s': None, 'checked_rad_s': None,
                                 'reason': 'no model', 'fit_error': error}
@@ -279,7 +279,7 @@ class Reproduction:
 
     def _stage_gaps(self, prefix):
         models = self._models()
-        gaps, nugaps = gap_matrices([m.rational for m in models])
+        gaps, nugaps = gap_matrices([m.with_pade_delay for m in models])
         nominal, worst = nominal_of(gaps)
         self.log(f'{prefix} nominal plant {models[nominal].name}, largest gap '
                  f'{worst:.4f} (paper: {paper.NOMINAL}, {paper.MAX_GAP_OF_NOMINAL})')
@@ -404,15 +404,15 @@ class Reproduction:
                 self.log(f'{prefix} {done}/{total} points')
         test = sweep_core.SweepTest(samples=profile.sweep_samples)
         models, nominal_index, nominal_name = self._models_and_nominal()
-        system = control.tf(models[nominal_index].system)
+        system = models[nominal_index].system
         result = sweep_core.sweep(specs, profile.sweep_loads_kg, profile.sweep_supplies_bar,
                                   test, progress=progress, pool=self.pool(),
-                                  nominal=(tuple(system.num[0][0]), tuple(system.den[0][0])))
+                                  nominal=(system.numerator, system.denominator))
         # The grid raises the loop gain little: the laws' own edge, at the nominal's condition.
         at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
         probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
         robustness = sweep_core.robustness_map(
-            specs, result, (*at, probe), (nominal_name, models[nominal_index].system),
+            specs, result, (*at, probe), (nominal_name, system.lti()),
             self._loop_controllers(), test, log=lambda text: self.log(f'{prefix} {text}'))
         _replace(self.folder / 'sweep.yaml', robustness.save)
 
@@ -532,9 +532,9 @@ class Reproduction:
 
 
 def _fit_or_error(bag):
-    """Return the fit (a :class:`~pm_muscle_ident.reproduction.pipeline.FittedBag`), or why not."""
+    """Return the fit (a :class:`~pm_muscle_ident.reproduction.fitting.FittedBag`), or why not."""
     try:
-        return pipeline.fit_bags([bag])[0]
+        return fitting.fit_bags([bag])[0]
     except ValueError as error:
         return str(error)
 

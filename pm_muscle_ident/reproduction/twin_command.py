@@ -119,7 +119,7 @@ def run(args):
     from pm_muscle_ident.core.twin_fit import check_options, fit_twin
     from pm_muscle_ident.files.twin_file import bag_record, check_distinct, read_rig
     from pm_muscle_ident.reproduction import twin_checks
-    from pm_muscle_ident.reproduction.pipeline import model_names
+    from pm_muscle_ident.reproduction.fitting import model_names
     from pm_muscle_sim.model.plant import Rig
     check_output(args.output)
     if args.plot is not None:
@@ -179,7 +179,7 @@ def _figures(folder, fit, shown, records):
     import os
 
     from pm_muscle_ident.reproduction import twin_checks
-    from pm_muscle_ident.reproduction.pipeline import model_names
+    from pm_muscle_ident.reproduction.fitting import model_names
     os.makedirs(folder, exist_ok=True)
     for name, record in zip(model_names([r.name for r in shown]), shown):
         path = os.path.join(folder, f'twin_{name}.png')
