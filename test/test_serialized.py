@@ -13,7 +13,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
-from pm_muscle_sim.ros.serialized import PatchedMessage, read_float64, read_joint_state
+from pm_muscle_sim.interface import cdr
+from pm_muscle_sim.ros.serialized import (JointStateReader, PatchedMessage, read_float64,
+                                          read_joint_state)
 
 STATE_FIELDS = ('header.stamp.sec', 'header.stamp.nanosec', 'position[0]', 'velocity[0]',
                 'effort[0]')
@@ -130,6 +132,30 @@ def test_joint_states_of_any_shape_are_read_as_rclpy_reads_them():
         reading = read_joint_state(serialize_message(message))
         assert reading == (message.header.stamp.sec, message.header.stamp.nanosec,
                            tuple(message.position))
+
+
+def test_one_reader_reads_a_stream_whose_layout_changes_as_rclpy_reads_it():
+    # A subscriber's reader keeps the last layout: messages of one publisher, then of others
+    # (another frame id, more joints, more positions), a truncated one, and the first again.
+    chooser = random.Random(5)
+    read = JointStateReader()
+    published = PatchedMessage(joint_state(), STATE_FIELDS)
+    for _ in range(200):
+        if chooser.random() < 0.6:
+            data = published.pack(chooser.randint(0, 99), chooser.randint(0, 999_999_999),
+                                  chooser.uniform(0.0, 0.03), 0.0, 0.0)
+        else:
+            data = serialize_message(JointState(
+                name=['j'] * chooser.randrange(1, 3),
+                position=[chooser.uniform(-1, 1) for _ in range(chooser.randrange(1, 3))]))
+        if chooser.random() < 0.1:
+            _, start, count, _ = cdr.joint_state_layout(data)
+            with pytest.raises(ValueError):     # cut before its positions end
+                read(data[:chooser.randrange(4, start + 8 * count)])
+            continue
+        message = deserialize_message(data, JointState)
+        assert read(data) == (message.header.stamp.sec, message.header.stamp.nanosec,
+                              tuple(message.position))
 
 
 def test_big_endian_bytes_are_read_too():

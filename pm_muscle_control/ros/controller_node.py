@@ -46,7 +46,7 @@ from pm_muscle_sim.interface.stamps import NS_PER_S, serialized_stamp_ns
 from pm_muscle_sim.ros import diagnostics, topics
 from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
 from pm_muscle_sim.ros.parameters import check_finite, declare_parameters
-from pm_muscle_sim.ros.serialized import PatchedMessage, read_joint_state
+from pm_muscle_sim.ros.serialized import JointStateReader, PatchedMessage
 
 NODE_NAME = 'pm_muscle_controller'
 MAX_MEASUREMENT_M = 1.0
@@ -181,6 +181,7 @@ class ControllerNode(LifecycleNode):
                                                   topics.RECORDED_PUBLISHER_QOS)
         # Published every period: serialized once, their numbers patched (serialized.py).
         self._command = PatchedMessage(Float64(), ('data',))
+        self._read_state = JointStateReader()
         self._tracked = PatchedMessage(
             JointState(header=Header(frame_id=topics.JOINT_NAME), name=[topics.JOINT_NAME],
                        position=[0.0], velocity=[0.0], effort=[0.0]),
@@ -257,7 +258,7 @@ class ControllerNode(LifecycleNode):
 
     def _on_state(self, data):
         try:
-            reading = read_joint_state(data)
+            reading = self._read_state(data)
             problem = None
         except ValueError as error:
             problem = str(error)

@@ -11,7 +11,7 @@ from std_msgs.msg import Float64
 
 from pm_muscle_sim.interface.stamps import NS_PER_S
 from pm_muscle_sim.ros import topics
-from pm_muscle_sim.ros.serialized import PatchedMessage, read_joint_state
+from pm_muscle_sim.ros.serialized import JointStateReader, PatchedMessage
 
 
 class ValveDriver(Node):
@@ -31,6 +31,7 @@ class ValveDriver(Node):
                                                 topics.COMMAND_QOS)
         # Both ways as bytes (serialized.py): rclpy's conversions cost more than the answer.
         self._message = PatchedMessage(Float64(), ('data',))
+        self._read_state = JointStateReader()
         self.create_subscription(JointState, topics.MUSCLE_STATE, self._on_state,
                                  topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
 
@@ -40,7 +41,7 @@ class ValveDriver(Node):
         return self.samples[-1][0] if self.samples else None
 
     def _on_state(self, data):
-        reading = read_joint_state(data)
+        reading = self._read_state(data)
         t = (reading.sec * NS_PER_S + reading.nanosec) / NS_PER_S
         y = reading.position[0]
         voltage = float(self._command(t, y))

@@ -32,6 +32,37 @@ def joint_state(data, names=False):
     return (sec, nanosec, position, joints) if names else (sec, nanosec, position)
 
 
+class JointStateReader:
+    """:func:`joint_state` for the messages of one publisher, read at a fraction of its cost.
+
+    A publisher's messages share their layout: the bytes from the header's frame id to the
+    positions are the same in each.  The reader keeps the last message's layout and reads a
+    message whose bytes there are the same without parsing its strings again; any other
+    message is parsed, and its layout kept.
+    """
+
+    def __init__(self):
+        """Start with no layout."""
+        self._layout = None
+
+    def __call__(self, data):
+        """Return (sec, nanosec, positions) of ``data``, or None; as :func:`joint_state`."""
+        layout = self._layout
+        if layout is not None:
+            head, middle, start, stamp, positions = layout
+            if (data[:4] == head and data[12:start] == middle
+                    and len(data) >= start + positions.size):
+                return (*stamp.unpack_from(data, 4), positions.unpack_from(data, start))
+        found = joint_state_layout(data, names=False)
+        if found is None:
+            return None
+        order, start, count, _ = found
+        positions = struct.Struct(f'{order}{count}d')
+        self._layout = (bytes(data[:4]), bytes(data[12:start]), start, _STAMP[order],
+                        positions)
+        return (*_STAMP[order].unpack_from(data, 4), positions.unpack_from(data, start))
+
+
 def joint_state_layout(data, names=True):
     """Return (byte order, offset of the positions, their count, joint names) of a JointState.
 

@@ -10,9 +10,9 @@ for byte but for the alignment padding, which rclpy leaves uninitialized too (te
 ``serialize_message``).
 
 The other way, taking a message into Python costs rclpy more than the rest of a control
-period's work (a JointState about 30 us here): a node that needs a few numbers of each
+period's work: a node that needs a few numbers of each
 measurement subscribes with ``raw=True`` and reads them from the bytes
-(:func:`read_joint_state`, :func:`read_float64`, on :mod:`pm_muscle_sim.interface.cdr`).
+(:class:`JointStateReader`, :func:`read_float64`, on :mod:`pm_muscle_sim.interface.cdr`).
 Bytes in an encapsulation other than XCDR1's plain CDR are handed to rclpy's
 deserialization, so nothing an rmw sends is refused that rclpy would take.
 """
@@ -138,18 +138,37 @@ JointStateReading = collections.namedtuple('JointStateReading', 'sec nanosec pos
 """What a controller needs of a sensor_msgs/JointState: its header stamp and positions."""
 
 
-def read_joint_state(data):
-    """Return the :data:`JointStateReading` of a serialized sensor_msgs/JointState.
+class JointStateReader:
+    """Read serialized sensor_msgs/JointState messages of one publisher, as a subscriber does.
 
-    Raises ValueError if ``data`` is not a JointState whose strings and sequences up to its
-    positions fit in it (the velocities and efforts after them are not read).
+    The bytes are read as :class:`pm_muscle_sim.interface.cdr.JointStateReader` reads them
+    (the layout of the last message kept), or deserialized by rclpy if they are not plain CDR.
     """
-    reading = cdr.joint_state(data)
-    if reading is None:
-        message = _deserialize(data, JointState)
-        stamp = message.header.stamp
-        return JointStateReading(stamp.sec, stamp.nanosec, tuple(message.position))
-    return JointStateReading(*reading)
+
+    def __init__(self):
+        """Start with no layout."""
+        self._read = cdr.JointStateReader()
+
+    def __call__(self, data):
+        """Return the :data:`JointStateReading` of ``data``.
+
+        Raises ValueError if ``data`` is not a JointState whose strings and sequences up to its
+        positions fit in it (the velocities and efforts after them are not read).
+        """
+        reading = self._read(data)
+        if reading is None:
+            message = _deserialize(data, JointState)
+            stamp = message.header.stamp
+            return JointStateReading(stamp.sec, stamp.nanosec, tuple(message.position))
+        return JointStateReading(*reading)
+
+
+def read_joint_state(data):
+    """Return the :data:`JointStateReading` of one serialized sensor_msgs/JointState.
+
+    ValueError as :class:`JointStateReader`; a subscriber reads with one of those instead.
+    """
+    return JointStateReader()(data)
 
 
 def read_float64(data):
