@@ -92,12 +92,15 @@ class DiagnosticsProbe(Node):
     value = LoopObserver.value
 
 
-def test_a_measurement_triggered_controller_answers_the_first_measurement(ros):
+@pytest.mark.parametrize('trigger', ['measurement', 'timer'])
+def test_a_controller_answers_a_lockstep_simulators_first_measurement(ros, trigger):
     # Reliably subscribed: a best-effort reader lost the lockstep simulator's first
     # measurement whenever it went out before the reader had matched the writer, and the
-    # loop started only after the simulator's lockstep timeout (a start-up timeout).
+    # loop started only after the simulator's lockstep timeout (a start-up timeout).  On the
+    # timer, the first /clock runs a period: before, its first tick waited for a /clock
+    # that the simulator would publish only after a command, a start-up timeout too.
     probe = ros.node(DiagnosticsProbe)
-    ros.start('controller', controller_parameters(trigger='measurement'))
+    ros.start('controller', controller_parameters(trigger=trigger))
     ros.start('simulator', dict(LOCKSTEP_SIM, lockstep_subscribers=1, lockstep_timeout_s=1.0))
     status = 'pm_muscle_sim: plant'
     ros.spin_until(lambda: status in probe.diagnostics
@@ -110,7 +113,9 @@ def test_a_measurement_triggered_controller_answers_the_first_measurement(ros):
         return [info for info in probe.get_subscriptions_info_by_topic('/muscle_state')
                 if info.node_name == 'pm_muscle_controller']
     ros.spin_until(controller_reader, timeout=30.0, message="the controller's reader in the graph")
-    assert controller_reader()[0].qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    # (on the timer, a measurement is sensor data: the latest one counts)
+    assert controller_reader()[0].qos_profile.reliability == (
+        ReliabilityPolicy.RELIABLE if trigger == 'measurement' else ReliabilityPolicy.BEST_EFFORT)
 
 
 def test_pid_preset_settles_a_10_mm_step_over_topics(ros):
@@ -345,8 +350,10 @@ def test_reset_restarts_the_reference_and_gains_change_at_run_time(ros):
     before = len(observer.commands)
     answer = ros.call_trigger('pm_muscle_controller/reset')
     assert answer.success and 'reference restarted' in answer.message
-    ros.spin_until(lambda: len(observer.commands) > before + 300, message='after the reset')
-    assert 0.0 in observer.commands[before:]
+    ros.spin_until(lambda: 0.0 in observer.commands[before:], message="the reset's 0 V")
+    # Far past the restarted reference's 0.5 s at 0 m, wherever the reset landed.
+    reset_at = before + observer.commands[before:].index(0.0)
+    ros.spin_until(lambda: len(observer.commands) > reset_at + 300, message='after the reset')
     # Zero gains at run time: the law, switched bumplessly, holds its last output and no
     # longer answers the potentiometer's noise, to which the PID reacted every period.
     assert len(set(observer.commands[-30:])) > 10

@@ -72,13 +72,13 @@ class ControllerNode(LifecycleNode):
         if trigger not in ('timer', 'measurement'):
             raise ConfigurationError(f"trigger must be 'timer' or 'measurement', got {trigger!r}")
         self._measurement_triggered = trigger == 'measurement'
-        # Triggered by measurements on simulated time, the periods are counted off /clock
-        # (below) and the node can be spun by the EventsExecutor (run_node): its timers on
-        # simulated time fire out of turn across processes.
-        self.periods_from_clock = (self._measurement_triggered
-                                   and self.get_parameter('use_sim_time').value)
+        # On simulated time the periods are counted off /clock (below), as a timer would end
+        # them, so that the EventsExecutor can spin the node (run_node): its timers on
+        # simulated time fire out of turn across processes (docs/controller.md).
+        self.periods_from_clock = bool(self.get_parameter('use_sim_time').value)
         self._period_ns = int(round(1e9 / rate))
         self._next_period_ns = None
+        self._clock_ns = None           # the /clock that ended the present period
         self._law = self._reference_generator = None
         self._reference_range = (values['reference.min_m'], values['reference.max_m'])
         self._active = False
@@ -322,20 +322,27 @@ class ControllerNode(LifecycleNode):
                                   'reference restarts')
 
     def _on_clock(self, data):
-        # The periods of the node's timer, ended as /clock passes them, in the order the
-        # messages come: each multiple of the period since the first /clock is one tick.
-        # (/clock's Time sits where a header's stamp does.)
+        # The periods of the node's timer, in the order the messages come: the first /clock
+        # (or one back in time) starts a period, and each multiple of the period since then
+        # that /clock passes is the next one.  On the timer the law runs in the first one: a
+        # lockstep simulator waits for a command before it publishes the next /clock.
+        # Triggered by measurements, the first measurement runs it, and the watchdog counts
+        # from the next /clock.  (/clock's Time sits where a header's stamp does.)
         try:
             now = serialized_stamp_ns(data)
         except ValueError:
             return
         if self._next_period_ns is None or now < self._next_period_ns - self._period_ns:
             self._next_period_ns = now + self._period_ns      # the first, or a jump back
+            self._clock_ns = now
+            if not self._measurement_triggered:
+                self._tick()
             return
         if now < self._next_period_ns:
             return
         passed = (now - self._next_period_ns) // self._period_ns + 1
         self._next_period_ns += passed * self._period_ns
+        self._clock_ns = now
         # A jump ahead trips the watchdog, but does not burst one vent per period skipped.
         for _ in range(min(passed, self._watchdog.periods + 1)):
             self._tick()
@@ -365,10 +372,13 @@ class ControllerNode(LifecycleNode):
 
     def _period_time_ns(self):
         # A measurement-triggered period is the measurement's: its reference is r(stamp),
-        # whatever clock the node runs on; a timer period is the node clock's.
+        # whatever clock the node runs on; a timer period is the node clock's (on simulated
+        # time the /clock that ended it, as a timer's callback would read the clock).
         if self._measurement_triggered and self._measurement_stamp is not None:
             sec, nanosec = self._measurement_stamp
             return sec * NS_PER_S + nanosec
+        if self.periods_from_clock and self._clock_ns is not None:
+            return self._clock_ns
         return self.get_clock().now().nanoseconds
 
     def _on_reset(self, request, response):
@@ -436,7 +446,7 @@ class ControllerNode(LifecycleNode):
         if self._law.saturated:
             self._counts['saturated_ticks'] += 1
         sec, nanosec = (self._measurement_stamp if self._measurement_triggered
-                        else self.get_clock().now().seconds_nanoseconds())
+                        else divmod(self._period_time_ns(), NS_PER_S))
         self._publish(output)    # the valve first: the loop waits for it, not for the record
         self._tracked_pub.publish(self._tracked.pack(sec, nanosec, reference))
 
