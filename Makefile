@@ -32,7 +32,10 @@ COMPILED := $(COMPILED_SOURCES:.c=$(EXT_SUFFIX))
 # also claims a ROS domain ID of its own (pm_muscle_ident/runtime/isolation.py).
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
-export PYTHONDONTWRITEBYTECODE := 1
+# Compiled bytecode goes under the venv, not beside the sources: every process the tests start
+# would otherwise compile the package's modules again (0.1-0.3 s each, measured).
+unexport PYTHONDONTWRITEBYTECODE
+export PYTHONPYCACHEPREFIX := $(CURDIR)/$(VENV)/pycache
 
 .PHONY: reproduce demo test bench calibrate mutation venv clean
 

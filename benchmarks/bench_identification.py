@@ -7,9 +7,10 @@
 * The nonparametric check of that fit (``spa`` around the shaped crossover), the worst
   shaped ν-gap over its 99 % region (192 plants), and a merge of four such records, seven
   rounds each.
-* ``pm-muscle fit`` of a 30-minute bag at 100 Hz (180,000 samples: 360,000 messages, MCAP
-  with zstd chunks as ``ros2 bag record`` writes them), end to end in a process of its own:
-  wall time and that process's peak resident memory (its VmHWM), three runs.
+* ``pm-muscle fit`` of a 12,000-sample bag (two minutes at 100 Hz, the paper's record) and of a
+  30-minute bag (180,000 samples: 360,000 messages), MCAP with zstd chunks as ``ros2 bag
+  record`` writes them, end to end in a process of its own: wall time and that process's peak
+  resident memory (its VmHWM), seven and three runs.
 """
 
 import os
@@ -39,14 +40,14 @@ def bare(u, y):
 
 
 def long_bag(folder, samples=180_000):
-    """Write a 30-minute lab bag: a first-order plant with 3 samples of delay, ARMAX noise."""
+    """Write a lab bag of ``samples``: a first-order plant with 3 samples of delay, ARMAX noise."""
     from helpers import lab_bag
     from pm_muscle_ident.core.prbs import prbs
     u = prbs(samples, clock_period=100, levels=(0.0, 10.0), seed=3)
     x = scipy.signal.lfilter([0.0, 0.0, 0.0, 1.5e-5], [1.0, -0.9966], u)
     e = np.random.default_rng(0).normal(0.0, 2e-5, samples)
     y = x + scipy.signal.lfilter([1.0, -0.5], [1.0, -0.9966], e)
-    return lab_bag(pathlib.Path(folder) / 'lab30min', u, y, namespace='/rig1', extra=True,
+    return lab_bag(pathlib.Path(folder) / f'lab{samples}', u, y, namespace='/rig1', extra=True,
                    compressed=True)
 
 
@@ -70,6 +71,14 @@ def fit_process(bag):
                           stderr=subprocess.PIPE, text=True, env=dict(os.environ))
     wall = time.perf_counter() - start
     return wall, int(done.stderr.split()[-1]) / 1024.0
+
+
+def fit_row(what, samples, runs, goal):
+    """Return the table row of ``pm-muscle fit`` runs, (wall s, peak MB) each."""
+    walls = [wall for wall, _ in runs]
+    return (f'`pm-muscle fit` of {what}, end to end (a process)', samples,
+            f'{statistics.median(walls):.2f} s (runs {min(walls):.2f}–{max(walls):.2f})',
+            f'{max(peak for _, peak in runs):.0f} MB', str(len(runs)), goal)
 
 
 def median_time(job, rounds=7):
@@ -135,15 +144,16 @@ def run():
                      f'{statistics.median(runs):.2f} s', '', '3',
                      f'≤ 0.5 s; chose order {result.order}, nk = {result.delay}'))
     with tempfile.TemporaryDirectory() as folder:
+        short = long_bag(folder, samples=12_000)
         start = time.perf_counter()
         bag = long_bag(folder)
         written = time.perf_counter() - start
+        runs = [fit_process(short) for _ in range(7)]
+        rows.append(fit_row('a 12,000-sample bag', '12,000', runs, '≤ 0.8 s'))
         runs = [fit_process(bag) for _ in range(3)]
-    walls = [wall for wall, _ in runs]
-    rows.append(('`pm-muscle fit` of a 30-minute bag, end to end (a process)', '180,000',
-                 f'{statistics.median(walls):.2f} s (runs {min(walls):.2f}–{max(walls):.2f})',
-                 f'{max(peak for _, peak in runs):.0f} MB', '3',
-                 f'≤ 3 s and ≤ 300 MB; the bag took {written:.0f} s to write with rosbags'))
+    rows.append(fit_row('a 30-minute bag', '180,000', runs,
+                        f'≤ 2 s and ≤ 250 MB; the bag took {written:.0f} s to write with '
+                        'rosbags'))
     return ('Fits a lab can trust: their cost, and the goals',
             ('what', 'samples', 'time (median)', 'peak memory', 'runs', 'goal, and beside it'),
             rows)

@@ -18,6 +18,7 @@ import bench_controller_dds  # noqa: E402
 import bench_fit  # noqa: E402
 import bench_identification  # noqa: E402
 import bench_lockstep_loop  # noqa: E402
+import bench_node_startup  # noqa: E402
 import bench_plant_core  # noqa: E402
 import bench_startup  # noqa: E402
 import bench_twin  # noqa: E402
@@ -25,7 +26,8 @@ import bench_twin  # noqa: E402
 BENCHMARKS = {'plant_core': bench_plant_core, 'lockstep_loop': bench_lockstep_loop,
               'control': bench_control, 'controller_dds': bench_controller_dds,
               'fit': bench_fit, 'identification': bench_identification,
-              'campaign': bench_campaign, 'startup': bench_startup, 'twin': bench_twin}
+              'campaign': bench_campaign, 'startup': bench_startup,
+              'node_startup': bench_node_startup, 'twin': bench_twin}
 
 
 def machine():

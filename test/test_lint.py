@@ -206,6 +206,81 @@ def test_the_command_line_and_the_nodes_import_the_numerics_on_demand(module):
     assert set(done.stdout.split()) <= set(LIGHT_MODULES[module])
 
 
+NUMERICS_USERS = {
+    # module: the heavy modules it imports when it is imported (python-control brings
+    # matplotlib, scipy.signal and scipy.stats with it)
+    **dict.fromkeys((
+        'pm_muscle_control.core.lti', 'pm_muscle_control.core.robust',
+        'pm_muscle_ident.core.calibration', 'pm_muscle_ident.reproduction.figures',
+        'pm_muscle_ident.reproduction.fit_figures', 'pm_muscle_ident.reproduction.guarantee',
+        'pm_muscle_ident.reproduction.paper_sections', 'pm_muscle_ident.reproduction.pipeline',
+        'pm_muscle_ident.reproduction.report', 'pm_muscle_ident.reproduction.reproduce',
+        'pm_muscle_ident.reproduction.sweep', 'pm_muscle_ident.reproduction.sweep_sections',
+        'pm_muscle_ident.reproduction.twin_checks',
+        'pm_muscle_ident.reproduction.twin_sections'), ('control', 'rosbags')),
+    # what reads and writes bags, and what starts the nodes (the recorder writes bags)
+    **dict.fromkeys((
+        'pm_muscle_ident.files.bags', 'pm_muscle_ident.files.mcap_scan',
+        'pm_muscle_ident.files.records', 'pm_muscle_ident.files.recorded_disturbances',
+        'pm_muscle_ident.files.twin_file', 'pm_muscle_ident.reproduction.disturbance_sections',
+        'pm_muscle_ident.reproduction.fitting', 'pm_muscle_ident.ros.recorder_node',
+        'pm_muscle_ident.runs.campaign', 'pm_muscle_ident.runs.closed_loop_run',
+        'pm_muscle_ident.runs.valve_step',
+        'pm_muscle_ident.runtime.processes', 'pm_muscle_ident.runtime.session'), ('rosbags',)),
+}
+"""The modules allowed to import :data:`HEAVY_MODULES` at their import; no other may."""
+_BROUGHT_BY = {'control': ('matplotlib', 'scipy.signal', 'scipy.stats')}
+
+
+def _module_level_imports(path):
+    """Return the names the module at ``path`` imports when it is imported (not in functions)."""
+    names = set()
+
+    def visit(statements):
+        for node in statements:
+            if isinstance(node, ast.Import):
+                names.update(alias.name for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                names.update(f'{node.module}.{alias.name}' for alias in node.names)
+                names.add(node.module)
+            elif isinstance(node, (ast.If, ast.Try, ast.With, ast.ClassDef)):
+                for field in ('body', 'orelse', 'finalbody', 'handlers'):
+                    for child in getattr(node, field, ()):
+                        visit(child.body if isinstance(child, ast.ExceptHandler) else [child])
+    visit(ast.parse(path.read_text()).body)
+    return names
+
+
+def test_no_module_imports_the_numerics_before_it_uses_them():
+    # Static and for every module, beside the fresh interpreters above for the entry points:
+    # a module's import, through the package modules it imports, pulls in a heavy module
+    # only where NUMERICS_USERS allows it (issue 33).
+    modules = package_modules()
+    direct = {name: _module_level_imports(path) for name, path in modules.items()}
+    pulled = {}
+
+    def heavy(name, active=()):
+        if name not in pulled:
+            found = {h for h in HEAVY_MODULES for i in direct[name]
+                     if i == h or i.startswith(h + '.')}
+            for imported in direct[name]:
+                for candidate in (imported, imported.rsplit('.', 1)[0]):
+                    if candidate in modules and candidate != name and candidate not in active:
+                        found |= heavy(candidate, active + (name,))
+                        break
+            pulled[name] = found
+        return pulled[name]
+    problems = []
+    for name in modules:
+        allowed = set(NUMERICS_USERS.get(name, ()))
+        allowed |= {b for a in allowed for b in _BROUGHT_BY.get(a, ())}
+        if heavy(name) - allowed:
+            problems.append(f'{name} imports {sorted(heavy(name) - allowed)} when imported')
+        elif name in NUMERICS_USERS and not heavy(name) & set(NUMERICS_USERS[name]):
+            problems.append(f'{name} is listed in NUMERICS_USERS but imports none of them')
+    assert not problems, '\n'.join(problems)
+
+
 def test_the_command_lines_law_names_are_the_laws():
     from pm_muscle_control.core.laws import LAW_NAMES
     from pm_muscle_ident.reproduction.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES

@@ -69,3 +69,29 @@ def test_the_docs_link_only_to_what_exists():
             if not link.startswith('http') and not (page.parent / link).exists():
                 broken.append(f'{page.relative_to(REPO)}: {link}')
     assert not broken, broken
+
+
+def test_the_parameter_tables_of_the_docs_are_the_nodes():
+    # The pages' tables are written from the nodes' ParameterSpec tables: a parameter added,
+    # renamed or given another default, range or description shows here first.
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        'parameter_tables', REPO / 'scripts' / 'parameter_tables.py')
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    for executable, (page, rows) in tables.PAGES.items():
+        text = (REPO / page).read_text()
+        assert tables.rewritten(text, executable, rows) == text, \
+            f'{page}: its parameter table differs from the code; run scripts/parameter_tables.py'
+
+
+def test_the_readme_and_the_docs_link_nothing_outside_the_repository():
+    # A user who clones the repository finds every page a link names (issue 34).
+    outside = []
+    for page in [REPO / 'README.md', *(REPO / 'docs').rglob('*.md')]:
+        for link in re.findall(r'\]\(([^)\s#]+)(?:#[^)]*)?\)', page.read_text()):
+            if link.startswith('http'):
+                continue
+            if REPO not in (page.parent / link).resolve().parents:
+                outside.append(f'{page.relative_to(REPO)}: {link}')
+    assert not outside, outside
