@@ -11,6 +11,11 @@ with either executor, and composed in one process with the EventsExecutor.  One 
 per period makes round trips per second / 100 the ceiling of a 100 Hz lockstep loop; the table
 gives each loop's share of the ceiling of its own layout and executor (the EventsExecutor).
 
+The controller's loop, in the same runs: the simulator and the controller executables in
+lockstep, each in its own process as ``ros2 run`` starts them, the law (the PID) on the timer
+and on each measurement, both on simulated time: simulated seconds over 10 s of wall time,
+read from the simulator's diagnostics once the loop runs.
+
 Start-up, in the same runs: a closed loop as a launch file starts it (the controller and the
 simulator executables, each in its own process) from the start to its first command; and the
 controller's process alone (Python and its imports), beside the same with python-control
@@ -24,6 +29,7 @@ import subprocess
 import sys
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from std_msgs.msg import Float64
 
@@ -32,7 +38,7 @@ from pm_muscle_ident.runs.closed_loop_run import node_parameters
 from pm_muscle_ident.runs.valve_step import run_valve_step
 from pm_muscle_ident.runtime import isolation
 from pm_muscle_ident.runtime.session import RosSession
-from pm_muscle_sim.ros import topics
+from pm_muscle_sim.ros import diagnostics, topics
 
 SECONDS = 60.0
 REPEATS = 3
@@ -84,6 +90,36 @@ class _FirstCommand(Node):
             self.first = time.monotonic()
 
 
+class _SimulatedTime(Node):
+    """Keeps the simulator's last reported simulated time."""
+
+    def __init__(self, **kwargs):
+        super().__init__('bench_simulated_time', start_parameter_services=False, **kwargs)
+        self.seconds = None
+        self.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics, 10)
+
+    def _on_diagnostics(self, msg):
+        plant = diagnostics.find_values(msg, diagnostics.PLANT)
+        if plant is not None:
+            self.seconds = float(plant['sim_time_s'])
+
+
+def controller_loop(trigger, wall_s=10.0):
+    """Return the real-time factor of a lockstep loop of the two executables on ``trigger``."""
+    with RosSession(events=True) as session:
+        probe = session.add_node(_SimulatedTime)
+        session.start('simulator', {'publish_clock': True, 'lockstep': True,
+                                    'lockstep_timeout_s': 30.0, 'lockstep_subscribers': 1,
+                                    'model': 'ideal'})
+        session.start('controller', {'use_sim_time': True, 'law': 'pid', 'trigger': trigger,
+                                     'reference.mode': 'step', 'reference.amplitude_m': 0.02})
+        session.spin_until(lambda: probe.seconds is not None and probe.seconds > 1.0, 60.0,
+                           'the loop running')
+        start, simulated = time.monotonic(), probe.seconds
+        session.spin_for(wall_s)
+        return (probe.seconds - simulated) / (time.monotonic() - start)
+
+
 def closed_loop_startup():
     """Return the wall time [s] from starting the controller and the simulator executables.
 
@@ -121,6 +157,7 @@ def run():
     alone = 'the controller process: Python and its imports'
     previous = 'the same with python-control loaded, as before (previous)'
     startups.update({closed: [], alone: [], previous: []})
+    loops = {'timer': [], 'measurement': []}
     for seed in range(REPEATS):
         for layout, composed in layouts.items():
             result = run_valve_step(10.0, 1.0, SECONDS, simulator_parameters={'seed': seed},
@@ -129,6 +166,8 @@ def run():
             startups[layout].append(result.startup_time)
         for kind, composed in ceilings:     # interleaved, so that all see the same machine
             ceilings[kind, composed].append(ping_pong(kind, composed) / 100.0)
+        for trigger, values in loops.items():
+            values.append(controller_loop(trigger))
         startups[closed].append(closed_loop_startup())
         startups[alone].append(import_time(CONTROLLER_MODULE))
         startups[previous].append(import_time(f'control, {CONTROLLER_MODULE}'))
@@ -139,6 +178,10 @@ def run():
         rows.append((f'lockstep loop (simulator node + driver), {layout}', f'{loop:.1f}',
                      f'{min(factors[layout]):.1f}-{max(factors[layout]):.1f}',
                      f'{loop / ceiling:.2f}', f'{statistics.median(startups[layout]):.2f} s'))
+    for trigger, values in loops.items():
+        rows.append((f'lockstep loop (simulator + controller executables, PID on the {trigger}, '
+                     'simulated time), two processes', f'{statistics.median(values):.1f}',
+                     f'{min(values):.1f}-{max(values):.1f}', '—', '—'))
     names = {'single': 'SingleThreadedExecutor', 'events': 'EventsExecutor'}
     for (kind, composed), values in ceilings.items():
         layout = 'one process' if composed else 'two processes'

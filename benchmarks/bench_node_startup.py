@@ -1,31 +1,33 @@
 """Benchmark: each node executable from its start to its first published message (issue 33).
 
-The benchmark's own process subscribes first; each executable is then started as
-``ros2 run`` starts it (its console script, a process of its own) and timed from the start
-to the first message this process receives from it: the interpreter, the imports, the node's
-set-up and the discovery of its publisher by the subscriber.  The peers, in the same rounds:
-``python -c pass`` (the interpreter alone) and a bare rclpy node that publishes one Float64
-as soon as it exists (the same path with none of the package).  The controller and the
-recorder answer measurements: a simulator runs beside them, started before.
+Each executable's ``main`` runs in a fresh interpreter, as its console script runs it, timed
+from the start to the moment it hands its first message on its output topic to rclpy
+(``muscle_state`` for the simulator, ``valve_voltage`` for the controller and the recorder):
+the interpreter, the imports, the node's set-up and its first period.  Its peers, round-robin
+in the same rounds: ``python -c pass`` and a bare rclpy node that publishes one Float64.  The
+controller and the recorder answer measurements: a simulator runs beside them (the
+recorder's first command answers the simulator's first measurement it receives, so its time
+includes discovering the simulator).  Discovery by a subscriber comes on top for any node (with
+the package's discovery profile, ``runtime/fastdds_discovery.xml``, typically 0.1-0.3 s and,
+when the first announcements are missed, seconds); the lockstep benchmark's start-up rows
+measure a loop's start through it.
 """
 
 import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
-from rclpy.node import Node
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 
 from pm_muscle_ident.runtime import processes
 from pm_muscle_ident.runtime.session import RosSession
 from pm_muscle_sim.ros import topics
 
-REPEATS = 7
+REPEATS = 9
 BARE_PUBLISHER = """
-import time, rclpy
+import sys, time, rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
@@ -33,47 +35,40 @@ rclpy.init()
 node = Node('bench_bare_publisher')
 publisher = node.create_publisher(Float64, 'bare', QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE))
-deadline = time.monotonic() + 30.0
-while time.monotonic() < deadline:
-    publisher.publish(Float64(data=1.0))
-    time.sleep(0.01)
+publisher.publish(Float64(data=1.0))
+with open(sys.argv[1], 'w') as file:
+    file.write(repr(time.monotonic()))
 """
+FIRST_PUBLISH = """
+import os, sys, time
+import rclpy.publisher
+publish = rclpy.publisher.Publisher.publish
 
 
-class _FirstMessages(Node):
-    """Notes the wall time of the first message on each watched topic since :meth:`arm`."""
-
-    def __init__(self, **kwargs):
-        super().__init__('bench_first_messages', start_parameter_services=False, **kwargs)
-        self.first = {}
-        self._armed = set()
-        for topic, message_type in ((topics.MUSCLE_STATE, JointState),
-                                    (topics.VALVE_VOLTAGE, Float64), ('bare', Float64)):
-            self.create_subscription(message_type, topic, self._on(topic),
-                                     topics.RECORDER_QOS, raw=True)
-
-    def arm(self, topic):
-        self.first.pop(topic, None)
-        self._armed.add(topic)
-
-    def _on(self, topic):
-        def note(_):
-            if topic in self._armed and topic not in self.first:
-                self.first[topic] = time.monotonic()
-        return note
+def first_publish(self, message):
+    publish(self, message)
+    if self.topic_name.endswith(sys.argv[2]):
+        with open(sys.argv[1], 'w') as file:
+            file.write(repr(time.monotonic()))
+        os._exit(0)
 
 
-def _first_message(session, watcher, topic, command):
-    """Start ``command``; return the seconds to the first message on ``topic``, then stop it."""
-    watcher.arm(topic)
-    start = time.monotonic()
-    process = subprocess.Popen(command, env=dict(os.environ), stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-    try:
-        session.spin_until(lambda: topic in watcher.first, 60.0, f'the first {topic}')
-        return watcher.first[topic] - start
-    finally:
-        processes.stop_process(process)
+rclpy.publisher.Publisher.publish = first_publish
+module, function = sys.argv[3].split(':')
+main = getattr(__import__(module, fromlist=[function]), function)
+main(sys.argv[4:])
+"""
+ENTRY_POINTS = {'simulator': 'pm_muscle_sim.ros.simulator_node:main',
+                'controller': 'pm_muscle_control.ros.controller_node:main',
+                'ident_recorder': 'pm_muscle_ident.ros.recorder_node:main'}
+
+
+def _start(command, session):
+    # In a process group of its own, as processes.stop_process stops it, with the session's
+    # isolation and discovery profile, as the package starts its nodes.
+    return subprocess.Popen(command, env=session.claim.environment(), stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
 
 
 def _interpreter():
@@ -82,37 +77,53 @@ def _interpreter():
     return time.monotonic() - start
 
 
+def _own(session, folder, executable, topic, ros_args=()):
+    """Return the seconds from starting ``executable`` to its first message on ``topic``."""
+    out = os.path.join(folder, 'first')
+    if os.path.exists(out):
+        os.remove(out)
+    if executable == 'bare':
+        command = [sys.executable, '-c', BARE_PUBLISHER, out]
+    else:
+        command = [sys.executable, '-c', FIRST_PUBLISH, out, topic, ENTRY_POINTS[executable],
+                   '--ros-args', *ros_args]
+    start = time.monotonic()
+    process = _start(command, session)
+    try:
+        process.wait(60)
+    finally:
+        processes.stop_process(process)
+    with open(out) as file:
+        return float(file.read()) - start
+
+
 def run():
     bin_dir = os.path.dirname(sys.executable)
-    times = {'python -c pass (the peer)': [], 'bare rclpy node, first message (the peer)': [],
-             'simulator: first muscle_state': [],
-             'controller: first valve_voltage (a simulator running)': [],
-             'ident_recorder: first valve_voltage (a simulator running)': []}
-    with RosSession(events=True) as session:
-        watcher = session.add_node(_FirstMessages)
-        for _ in range(REPEATS):
-            times['python -c pass (the peer)'].append(_interpreter())
-            times['bare rclpy node, first message (the peer)'].append(_first_message(
-                session, watcher, 'bare', [sys.executable, '-c', BARE_PUBLISHER]))
-            times['simulator: first muscle_state'].append(_first_message(
-                session, watcher, topics.MUSCLE_STATE, [os.path.join(bin_dir, 'simulator')]))
-            simulator = subprocess.Popen([os.path.join(bin_dir, 'simulator')],
-                                         env=dict(os.environ), stdout=subprocess.DEVNULL,
-                                         stderr=subprocess.DEVNULL)
+    own = {name: [] for name in ('bare rclpy node (the peer)', 'simulator', 'controller',
+                                 'ident_recorder')}
+    interpreter = []
+    with RosSession(events=True) as session, tempfile.TemporaryDirectory() as folder:
+        for round_ in range(REPEATS):
+            interpreter.append(_interpreter())
+            own['bare rclpy node (the peer)'].append(_own(session, folder, 'bare', 'bare'))
+            own['simulator'].append(_own(session, folder, 'simulator', topics.MUSCLE_STATE))
+            simulator = _start([os.path.join(bin_dir, 'simulator')], session)
             try:
-                session.spin_until(lambda: topics.MUSCLE_STATE in watcher.first, 60.0,
-                                   'the simulator')
-                for executable in ('controller', 'ident_recorder'):
-                    label = f'{executable}: first valve_voltage (a simulator running)'
-                    times[label].append(_first_message(
-                        session, watcher, topics.VALVE_VOLTAGE,
-                        [os.path.join(bin_dir, executable)]))
+                own['controller'].append(_own(session, folder, 'controller', 'valve_voltage'))
+                bag = os.path.join(folder, f'bag{round_}')
+                own['ident_recorder'].append(_own(session, folder, 'ident_recorder',
+                                                  'valve_voltage', ('-p', f'output:={bag}')))
             finally:
                 processes.stop_process(simulator)
-    peer = statistics.median(times['python -c pass (the peer)'])
-    rows = [(name, f'{statistics.median(values):.3f}', f'{min(values):.3f}–{max(values):.3f}',
-             f'{statistics.median(values) / peer:.1f}×') for name, values in times.items()]
-    return (f'Node executables, start to first published message: medians of {REPEATS} '
+    peer = statistics.median(interpreter)
+
+    def row(label, values):
+        return (label, f'{statistics.median(values):.3f}',
+                f'{min(values):.3f}–{max(values):.3f}',
+                f'{statistics.median(values) / peer:.1f}×')
+    rows = [row('python -c pass (the peer)', interpreter)]
+    rows += [row(f'{name}: to its first message', values) for name, values in own.items()]
+    return (f'Node executables, start to the first published message: medians of {REPEATS} '
             'round-robin runs', ('executable', 'median [s]', 'range [s]',
                                  'beside python -c pass'), rows)
 

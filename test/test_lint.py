@@ -281,6 +281,16 @@ def test_no_module_imports_the_numerics_before_it_uses_them():
     assert not problems, '\n'.join(problems)
 
 
+def test_the_command_lines_help_waits_for_no_numerics_at_all():
+    # pm-muscle --help in a blink: not even numpy (formatting once imported it, 0.15 s).
+    script = ('import sys\nimport pm_muscle_ident.reproduction.cli\n'
+              'print("numpy" in sys.modules)')
+    done = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == 'False'
+
+
 def test_the_command_lines_law_names_are_the_laws():
     from pm_muscle_control.core.laws import LAW_NAMES
     from pm_muscle_ident.reproduction.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES

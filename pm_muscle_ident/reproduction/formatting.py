@@ -1,6 +1,5 @@
 """Text of polynomials, transfer functions and Markdown tables, for the tool and the report."""
 
-from pm_muscle_control.core.rational import Rational
 from pm_muscle_sim.model import units
 
 
@@ -23,6 +22,7 @@ def polynomial(coefficients, digits=4, variable='s'):
 
 def transfer_function(system, digits=4):
     """Return a SISO ``system`` (a Rational or python-control's) as ``(num)/(den)`` text."""
+    from pm_muscle_control.core.rational import Rational   # numpy: not for --help
     system = Rational.of(system)
     return (f'({polynomial(list(system.numerator), digits)})/'
             f'({polynomial(list(system.denominator), digits)})')
