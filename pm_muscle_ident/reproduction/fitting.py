@@ -176,10 +176,8 @@ def fit_job(job: FitJob) -> FittedBag:
         first_order = (units.plant_gain_si_to_paper(b), a)
         # b/(s + a) with the denominator monic: σ of b is the numerator's, σ of a the last
         first_order_std = (model.numerator_std[-1], model.denominator_std[-1])
-    to_paper = units.plant_gain_si_to_paper(1.0)
     model_of = result.discrete_response      # what spa estimates: the sampled plant
-    loop_of = response_of(result.continuous.scaled(to_paper).times(Rational(*options.weight)),
-                          result.delay_s)
+    loop_of = response_of(model.system.times(Rational(*options.weight)), result.delay_s)
     checks = tuple(check_model(data.u, data.y, job.sample_time, model_of, loop_of,
                                data.reference) for data in records)
     return FittedBag(path=where, model=model, order=result.order, first_order=first_order,
