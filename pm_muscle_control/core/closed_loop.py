@@ -8,13 +8,17 @@ same loop through the real nodes.
 
 import dataclasses
 import math
-from typing import Sequence
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_sim.model import disturbances as disturbance_model
-from pm_muscle_sim.model.plant import MusclePlant
-from pm_muscle_sim.model.sensor import Potentiometer
+from pm_muscle_control.core.laws import Law
+from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
+from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
+
+FloatArray = npt.NDArray[np.floating[Any]]
 
 RECOVERY_BAND_M = 0.5e-3
 """The band a disturbance's recovery time is measured into: ±0.5 mm of the reference."""
@@ -27,14 +31,16 @@ class LoopRecord:
     Time [s], reference and contraction [m], valve command [V].
     """
 
-    time: np.ndarray
-    reference: np.ndarray
-    contraction: np.ndarray
-    voltage: np.ndarray
+    time: FloatArray
+    reference: FloatArray
+    contraction: FloatArray
+    voltage: FloatArray
 
 
-def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, sensor=None,
-                  changes: Sequence[disturbance_model.Change] = ()):
+def simulate_loop(law: Law, reference: Callable[[float], float], samples: int,
+                  plant_params: PlantParameters, sample_time: float = 0.01,
+                  sensor: Optional[PotentiometerParameters] = None,
+                  changes: Sequence[disturbance_model.Change] = ()) -> LoopRecord:
     """Run ``law`` against the plant for ``samples`` periods; return a :class:`LoopRecord`.
 
     ``reference`` maps the time [s] to the reference [m]; ``sensor`` (a
@@ -47,7 +53,7 @@ def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, senso
         raise ValueError(f'samples must be at least 2, got {samples!r}')
     plant = MusclePlant(plant_params)
     potentiometer = Potentiometer(sensor) if sensor is not None else None
-    pending = {}
+    pending: dict[int, list[disturbance_model.Change]] = {}
     for change in changes:
         pending.setdefault(change.period, []).append(change)
     t = np.arange(samples) * sample_time
@@ -55,15 +61,16 @@ def simulate_loop(law, reference, samples, plant_params, sample_time=0.01, senso
     for k in range(samples):
         true = plant.state.contraction
         y[k] = potentiometer.measure(true, k) if potentiometer is not None else true
-        r[k] = reference(t[k])
-        u[k] = law.update(r[k], y[k])
+        r[k] = reference(float(t[k]))
+        u[k] = law.update(float(r[k]), float(y[k]))
         for change in pending.get(k, ()):
             disturbance_model.apply(plant, change)
-        plant.advance(u[k], sample_time)
+        plant.advance(float(u[k]), sample_time)
     return LoopRecord(t, r, y, u)
 
 
-def rms_error(reference, contraction, mask=None):
+def rms_error(reference: npt.ArrayLike, contraction: npt.ArrayLike,
+              mask: Optional[npt.ArrayLike] = None) -> float:
     """Return the paper's eq. (15): sqrt(Σ_{i=1}^{N−1} (y_{i+1} − r_i)² / (N − 1)).
 
     ``reference`` and ``contraction`` are sampled together (r_i and y_i at sample i); the
@@ -77,10 +84,10 @@ def rms_error(reference, contraction, mask=None):
         raise ValueError('reference and contraction must be 1-D arrays of the same length >= 2')
     errors = y[1:] - r[:-1]
     if mask is not None:
-        mask = np.asarray(mask, dtype=bool)
-        if mask.shape != errors.shape:
-            raise ValueError(f'mask must have {errors.size} elements, got {mask.size}')
-        errors = errors[mask]
+        kept = np.asarray(mask, dtype=bool)
+        if kept.shape != errors.shape:
+            raise ValueError(f'mask must have {errors.size} elements, got {kept.size}')
+        errors = errors[kept]
         if errors.size == 0:
             raise ValueError('the window keeps no sample')
     if not np.all(np.isfinite(errors)):
@@ -88,7 +95,7 @@ def rms_error(reference, contraction, mask=None):
     return math.sqrt(float(np.mean(errors ** 2)))
 
 
-def jump_indices(reference):
+def jump_indices(reference: npt.ArrayLike) -> npt.NDArray[np.intp]:
     """Return the samples at which the reference jumps (see :func:`settled_mask`)."""
     r = np.asarray(reference, dtype=float)
     changes = np.abs(np.diff(r))
@@ -97,7 +104,8 @@ def jump_indices(reference):
     return np.flatnonzero(changes > threshold) + 1
 
 
-def settled_mask(reference, sample_time, settle_time):
+def settled_mask(reference: npt.ArrayLike, sample_time: float,
+                 settle_time: float) -> npt.NDArray[np.bool_]:
     """Return the pairs of :func:`rms_error` at least ``settle_time`` after a reference jump.
 
     A jump is a change between consecutive references larger than 1 µm and than ten times
@@ -112,7 +120,8 @@ def settled_mask(reference, sample_time, settle_time):
     return since[:-1] >= settle_time - 1e-9
 
 
-def settling_times(reference, contraction, sample_time, band):
+def settling_times(reference: npt.ArrayLike, contraction: npt.ArrayLike, sample_time: float,
+                   band: float) -> FloatArray:
     """Return the settling time [s] after the start and after each reference jump.
 
     The settling time is how long after the jump the error y − r enters the ``band`` [m] for
@@ -125,7 +134,7 @@ def settling_times(reference, contraction, sample_time, band):
         raise ValueError('reference and contraction must be 1-D arrays of the same length')
     starts = [0, *jump_indices(r)]
     ends = starts[1:] + [r.size]
-    times = []
+    times: list[float] = []
     for start, end in zip(starts, ends):
         outside = np.flatnonzero(~(np.abs(y[start:end] - r[start:end]) < band))
         if outside.size == 0:
@@ -155,8 +164,9 @@ class DisturbanceResponse:
     window_s: float
 
 
-def disturbance_responses(time: np.ndarray, reference: np.ndarray, contraction: np.ndarray,
-                          events: Sequence[tuple], band: float = RECOVERY_BAND_M) -> tuple:
+def disturbance_responses(time: npt.ArrayLike, reference: npt.ArrayLike,
+                          contraction: npt.ArrayLike, events: Sequence[tuple[str, float]],
+                          band: float = RECOVERY_BAND_M) -> tuple[DisturbanceResponse, ...]:
     """Return a :class:`DisturbanceResponse` for each of ``events``, (label, time [s]) pairs.
 
     ``time``, ``reference`` and ``contraction`` are sampled together on a regular grid; the
@@ -171,7 +181,7 @@ def disturbance_responses(time: np.ndarray, reference: np.ndarray, contraction: 
     starts = [int(np.searchsorted(t, at - 0.5 * ts)) for _, at in events]
     if any(b < a for a, b in zip(starts, starts[1:])):
         raise ValueError('the events must be in time order')
-    responses = []
+    responses: list[DisturbanceResponse] = []
     for (label, at), start, end in zip(events, starts, starts[1:] + [t.size - 1]):
         window = error[start + 1:end + 1]       # the samples the change can move
         if window.size < 1 or not np.all(np.isfinite(window)):

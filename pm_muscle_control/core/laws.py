@@ -22,19 +22,47 @@ python-control.  The functions that return python-control systems, for the offli
 load it when called.
 """
 
+from __future__ import annotations
+
 import math
+from typing import Any, Iterable, Optional, Protocol, TYPE_CHECKING, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_control.core import siso
 from pm_muscle_sim.model import paper, units
 from pm_muscle_sim.model.checks import check_number
 from pm_muscle_sim.model.valve import MAX_VOLTAGE
 
+if TYPE_CHECKING:
+    import control
+
 VALVE_LIMITS = (0.0, MAX_VOLTAGE)
 
 
-def _check_limits(limits):
+class Law(Protocol):
+    """What a control law offers: :class:`LtiLaw` and :class:`Pid`."""
+
+    sample_time: float
+    saturated: bool
+    output: float
+
+    def update(self, reference: float, measurement: float) -> float:
+        """Return the voltage for this sample and advance the law's state."""
+
+    @property
+    def finite(self) -> bool:
+        """True while the law's state and output are all finite numbers."""
+
+    def reset(self) -> None:
+        """Zero the law's state."""
+
+    def initialize(self, output: float, reference: float, measurement: float) -> None:
+        """Set the state so that the next output is ``output`` (bumpless transfer)."""
+
+
+def _check_limits(limits: Iterable[float]) -> tuple[float, float]:
     low, high = (check_number('output limit', v) for v in limits)
     if not low < high:
         raise ValueError(f'output limits must have min < max, got {limits!r}')
@@ -64,8 +92,9 @@ class LtiLaw:
 
     """
 
-    def __init__(self, controller, sample_time, method='tustin', limits=VALVE_LIMITS,
-                 anti_windup='observer', observer_poles=None):
+    def __init__(self, controller: Any, sample_time: float, method: str = 'tustin',
+                 limits: Iterable[float] = VALVE_LIMITS, anti_windup: str = 'observer',
+                 observer_poles: Optional[npt.ArrayLike] = None) -> None:
         """Discretize ``controller`` and prepare its anti-windup observer."""
         self.sample_time = check_number('sample_time', sample_time, 1e-6, 10.0)
         tf = siso.from_lti(controller, 'the controller')
@@ -80,16 +109,17 @@ class LtiLaw:
         self.saturated = False
         self.output = 0.0
 
-    def _observer_gain(self, poles):
+    def _observer_gain(self, poles: Optional[npt.ArrayLike]) -> siso.FloatArray:
         n = self.A.shape[0]
         if n == 0:
             return np.zeros(0)
-        poles = np.linspace(0.1, 0.3, n) if poles is None else np.asarray(poles, dtype=float)
-        if poles.shape != (n,) or np.any(np.abs(poles) >= 1.0):
+        placed = (np.linspace(0.1, 0.3, n) if poles is None
+                  else np.asarray(poles, dtype=float))
+        if placed.shape != (n,) or np.any(np.abs(placed) >= 1.0):
             raise ValueError(f'observer_poles must be {n} values inside the unit circle')
-        return siso.observer_gain(self.A, self.C, poles)
+        return siso.observer_gain(self.A, self.C, placed)
 
-    def update(self, reference, measurement):
+    def update(self, reference: float, measurement: float) -> float:
         """Return the voltage for this sample and advance the controller's state."""
         error = reference - measurement
         unsaturated = float(self.C @ self.x) + self.D * error
@@ -101,17 +131,17 @@ class LtiLaw:
         return applied
 
     @property
-    def finite(self):
+    def finite(self) -> bool:
         """True while the controller's state and output are all finite numbers."""
         return bool(np.all(np.isfinite(self.x))) and math.isfinite(self.output)
 
-    def reset(self):
+    def reset(self) -> None:
         """Zero the controller's state."""
         self.x = np.zeros_like(self.x)
         self.saturated = False
         self.output = 0.0
 
-    def initialize(self, output, reference, measurement):
+    def initialize(self, output: float, reference: float, measurement: float) -> None:
         """Set the state so that the next output is ``output`` (bumpless transfer).
 
         Among the states that give that output, the one closest to an equilibrium for the
@@ -142,10 +172,12 @@ class Pid:
 
     STRATEGIES = ('none', 'back_calculation', 'conditional_integration')
 
-    def __init__(self, kp, ki, kd, sample_time, derivative_filter_s=0.0,
-                 derivative_on_measurement=False, feedforward=0.0, limits=VALVE_LIMITS,
-                 integral_limits=(-MAX_VOLTAGE, MAX_VOLTAGE), anti_windup='back_calculation',
-                 tracking_time_s=None):
+    def __init__(self, kp: float, ki: float, kd: float, sample_time: float,
+                 derivative_filter_s: float = 0.0, derivative_on_measurement: bool = False,
+                 feedforward: float = 0.0, limits: Iterable[float] = VALVE_LIMITS,
+                 integral_limits: Iterable[float] = (-MAX_VOLTAGE, MAX_VOLTAGE),
+                 anti_windup: str = 'back_calculation',
+                 tracking_time_s: Optional[float] = None) -> None:
         """Create the PID; gains in V/m, V/(m·s) and V·s/m."""
         self.sample_time = check_number('sample_time', sample_time, 1e-6, 10.0)
         self.kp = check_number('kp', kp)
@@ -171,18 +203,18 @@ class Pid:
         self.tracking_time_s = check_number('tracking_time_s', tracking_time_s, 1e-6, 1e6)
         self.reset()
 
-    def reset(self):
+    def reset(self) -> None:
         """Zero the integral and derivative states."""
         self.integral = 0.0
         self.derivative = 0.0
-        self._previous = None
+        self._previous: Optional[float] = None
         self.saturated = False
         self.output = 0.0
 
-    def _derivative_input(self, error, measurement):
+    def _derivative_input(self, error: float, measurement: float) -> float:
         return -measurement if self.derivative_on_measurement else error
 
-    def update(self, reference, measurement):
+    def update(self, reference: float, measurement: float) -> float:
         """Return the voltage for this sample and advance the PID's state."""
         error = reference - measurement
         signal = self._derivative_input(error, measurement)
@@ -209,11 +241,11 @@ class Pid:
         return applied
 
     @property
-    def finite(self):
+    def finite(self) -> bool:
         """True while the PID's state and output are all finite numbers."""
         return all(math.isfinite(v) for v in (self.integral, self.derivative, self.output))
 
-    def initialize(self, output, reference, measurement):
+    def initialize(self, output: float, reference: float, measurement: float) -> None:
         """Set the integral so that the output continues from ``output`` (bumpless)."""
         error = reference - measurement
         self._previous = self._derivative_input(error, measurement)
@@ -223,7 +255,7 @@ class Pid:
         self.output = output
 
 
-def paper_hinf_transfer_function():
+def paper_hinf_transfer_function() -> siso.TransferFunction:
     """Return the paper's H∞ controller, eq. (14), error-driven and in SI (V/m), as ours."""
     numerator, denominator = paper.HINF_CONTROLLER
     # Eq. (14) is for positive feedback, u = K·y: the error-driven law is −K.
@@ -231,24 +263,25 @@ def paper_hinf_transfer_function():
                                   denominator)
 
 
-def paper_hinf_controller():
+def paper_hinf_controller() -> control.TransferFunction:
     """Return the paper's H∞ controller, eq. (14), error-driven, SI, as a python-control tf."""
     import control      # for the offline tools: the law itself does not need it
     numerator, denominator, _ = paper_hinf_transfer_function()
     return control.tf(numerator, denominator)
 
 
-def paper_hinf(sample_time, **options):
+def paper_hinf(sample_time: float, **options: Any) -> LtiLaw:
     """Return the paper's H∞ law, eq. (14), as an :class:`LtiLaw`."""
     return LtiLaw(paper_hinf_transfer_function(), sample_time, **options)
 
 
-def paper_pid_gains():
+def paper_pid_gains() -> tuple[float, float, float]:
     """Return the paper's Ziegler–Nichols PID gains (kp, ki, kd) in SI."""
-    return tuple(units.controller_gain_paper_to_si(g) for g in paper.PID_GAINS)
+    kp, ki, kd = (units.controller_gain_paper_to_si(g) for g in paper.PID_GAINS)
+    return kp, ki, kd
 
 
-def paper_pid(sample_time, derivative_filter_s=0.01, **options):
+def paper_pid(sample_time: float, derivative_filter_s: float = 0.01, **options: Any) -> Pid:
     """Return the paper's PID, (0.216 s² + 21.73 s + 7.326)/s in V/cm, as a :class:`Pid`.
 
     The paper's derivative is improper; it is filtered with ``derivative_filter_s``.
@@ -257,7 +290,7 @@ def paper_pid(sample_time, derivative_filter_s=0.01, **options):
     return Pid(kp, ki, kd, sample_time, derivative_filter_s=derivative_filter_s, **options)
 
 
-def paper_pid_transfer_function(derivative_filter_s=0.01):
+def paper_pid_transfer_function(derivative_filter_s: float = 0.01) -> control.TransferFunction:
     """Return the paper's PID as a continuous transfer function in V/cm, error-driven.
 
     kp + ki/s + kd·s/(τ·s + 1): the law :func:`paper_pid` runs, for the stability margins.
@@ -272,7 +305,7 @@ LAW_NAMES = ('hinf', 'pid')
 """The preset laws :func:`make_law` knows by name."""
 
 
-def _check_lti_options(method, anti_windup):
+def _check_lti_options(method: str, anti_windup: str) -> None:
     """Refuse an LTI law's discretization or anti-windup that is not one it offers."""
     if method not in ('tustin', 'zoh'):
         raise ValueError(f"method must be 'tustin' or 'zoh', got {method!r}")
@@ -280,8 +313,10 @@ def _check_lti_options(method, anti_windup):
         raise ValueError(f"anti_windup must be 'observer' or 'none', got {anti_windup!r}")
 
 
-def make_law(law, sample_time, limits=VALVE_LIMITS, lti_method='tustin',
-             lti_anti_windup='observer', pid=None):
+def make_law(law: Union[str, Any], sample_time: float,
+             limits: Iterable[float] = VALVE_LIMITS, lti_method: str = 'tustin',
+             lti_anti_windup: str = 'observer',
+             pid: Optional[dict[str, Any]] = None) -> Union[LtiLaw, Pid]:
     """Return a fresh law: ``'hinf'`` (eq. 14), ``'pid'`` or an LTI controller (V/m, error-driven).
 
     ``limits``, ``lti_method`` and ``lti_anti_windup`` set an LTI law (the H∞ preset or a

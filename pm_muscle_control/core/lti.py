@@ -6,12 +6,16 @@ function or a non-finite matrix is a ``ValueError`` or ``TypeError`` with a reas
 """
 
 import math
+from typing import Any, Union
 
 import control
 import numpy as np
 
+Lti = Union[control.StateSpace, control.TransferFunction]
+"""What the toolkit takes: a python-control system, continuous or discrete."""
 
-def as_statespace(system, name='system'):
+
+def as_statespace(system: Any, name: str = 'system') -> control.StateSpace:
     """Return ``system`` as a ``StateSpace``, checking that it is a proper, finite LTI system."""
     if isinstance(system, control.TransferFunction):
         for i in range(system.noutputs):
@@ -33,17 +37,17 @@ def as_statespace(system, name='system'):
     return system
 
 
-def is_discrete(system):
+def is_discrete(system: Lti) -> bool:
     """Return True for a discrete-time system (a sample time that is not 0)."""
-    return control.isdtime(system, strict=True)
+    return bool(control.isdtime(system, strict=True))
 
 
-def sample_time(system):
+def sample_time(system: Lti) -> Union[float, bool]:
     """Return the sample time of ``system``: 0 for continuous time, True if unspecified."""
     return system.dt if system.dt is not None else 0
 
 
-def check_same_domain(*systems):
+def check_same_domain(*systems: Lti) -> None:
     """Raise ValueError unless all ``systems`` are continuous, or discrete with one sample time."""
     kinds = {sample_time(s) for s in systems}
     if len(kinds) > 1:
@@ -51,7 +55,7 @@ def check_same_domain(*systems):
                          f'{sorted(map(str, kinds))}')
 
 
-def is_stable(system, margin=0.0):
+def is_stable(system: control.StateSpace, margin: float = 0.0) -> bool:
     """Return True if every pole of ``system`` is stable (with a relative ``margin``)."""
     poles = np.linalg.eigvals(system.A) if system.nstates else np.array([])
     if is_discrete(system):
@@ -60,7 +64,7 @@ def is_stable(system, margin=0.0):
     return bool(np.all(poles.real < -margin * scale))
 
 
-def bilinear_to_continuous(system):
+def bilinear_to_continuous(system: control.StateSpace) -> control.StateSpace:
     """Map a discrete system to continuous time by s = (z − 1)/(z + 1) (the Cayley transform).
 
     The map takes the unit circle onto the imaginary axis (z = e^{jθ} ↦ s = j·tan(θ/2)) and the
@@ -79,7 +83,8 @@ def bilinear_to_continuous(system):
                       D - C @ shifted @ B)
 
 
-def bilinear_to_discrete(system, dt):
+def bilinear_to_discrete(system: control.StateSpace,
+                         dt: Union[float, bool]) -> control.StateSpace:
     """Inverse of :func:`bilinear_to_continuous`: z = (1 + s)/(1 − s), sample time ``dt``."""
     A, B, C, D = system.A, system.B, system.C, system.D
     identity = np.eye(A.shape[0])
@@ -91,7 +96,8 @@ def bilinear_to_discrete(system, dt):
                       D + C @ shifted @ B, dt)
 
 
-def feedback_four_block(plant, controller, sign):
+def feedback_four_block(plant: control.StateSpace, controller: control.StateSpace,
+                        sign: float) -> control.StateSpace:
     """Return the closed loop [I; K](I − sign·G K)⁻¹[I, G] as a ``StateSpace``.
 
     Inputs are (w1, w2): w1 adds to the plant's output y, w2 to its input u; outputs are
@@ -119,7 +125,7 @@ def feedback_four_block(plant, controller, sign):
     return control.ss(A_cl, B_cl, np.vstack([C_y, C_u]), np.vstack([D_y, D_u]), G.dt)
 
 
-def hinfnorm(system):
+def hinfnorm(system: control.StateSpace) -> tuple[float, float]:
     """Return (‖system‖∞, peak frequency [rad/s]) of a stable system; inf if it is unstable."""
     if not is_stable(system):
         return math.inf, math.nan

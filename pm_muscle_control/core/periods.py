@@ -19,6 +19,7 @@ period, and admits the first measurement of each period:
 """
 
 import dataclasses
+from typing import Optional
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,7 +41,7 @@ class Admission:
 class StampedPeriods:
     """Number the control periods of stamped measurements; admit one measurement a period."""
 
-    def __init__(self, period_ns, jump_periods):
+    def __init__(self, period_ns: int, jump_periods: int) -> None:
         """Use periods of ``period_ns`` (positive integer nanoseconds).
 
         A stamp more than ``jump_periods`` periods (a positive integer: the watchdog's) before
@@ -55,11 +56,13 @@ class StampedPeriods:
         self.jump_ns = jump_periods * period_ns
         self.restart()
 
-    def restart(self):
+    def restart(self) -> None:
         """Forget the periods: the next measurement is the first of a new numbering."""
-        self._origin = self._last_period = self._last_stamp = None
+        self._origin: Optional[int] = None
+        self._last_period = 0
+        self._last_stamp: Optional[int] = None
 
-    def admit(self, stamp_ns):
+    def admit(self, stamp_ns: int) -> Admission:
         """Return the :class:`Admission` of a measurement stamped ``stamp_ns`` (integer ns)."""
         jumped = 0
         if self._last_stamp is not None and stamp_ns < self._last_stamp - self.jump_ns:

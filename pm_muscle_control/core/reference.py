@@ -18,7 +18,8 @@ class ReferenceGenerator:
     Before ``start`` every wave holds ``offset``.
     """
 
-    def __init__(self, mode, amplitude, offset, period, start):
+    def __init__(self, mode: str, amplitude: float, offset: float, period: float,
+                 start: float) -> None:
         """Check and keep the wave's parameters."""
         if mode not in MODES[1:]:
             raise ValueError(f'mode must be one of {MODES[1:]}, got {mode!r}')
@@ -29,7 +30,7 @@ class ReferenceGenerator:
         self.start = check_number('start', start)
 
     @property
-    def extremes(self):
+    def extremes(self) -> tuple[float, float]:
         """Return (lowest, highest) reference of the wave [m]."""
         if self.mode == 'step':
             values = (self.offset, self.offset + self.amplitude)
@@ -37,7 +38,7 @@ class ReferenceGenerator:
             values = (self.offset - self.amplitude, self.offset + self.amplitude)
         return min(values), max(values)
 
-    def __call__(self, t):
+    def __call__(self, t: float) -> float:
         """Return the reference at time ``t`` [s]."""
         if t < self.start:
             return self.offset

@@ -21,16 +21,19 @@ norms, normalized coprime factorizations, the margin and the gaps exactly
 
 import dataclasses
 import math
+from typing import Any, Optional, Sequence
 
 import control
 import numpy as np
+import numpy.typing as npt
 import scipy.linalg
 import scipy.optimize
 import slycot
 
 from pm_muscle_control.core.lti import (as_statespace, bilinear_to_continuous,
                                         bilinear_to_discrete, check_same_domain,
-                                        feedback_four_block, hinfnorm, is_discrete, is_stable)
+                                        feedback_four_block, hinfnorm, is_discrete, is_stable,
+                                        Lti)
 from pm_muscle_control.core.rational import StateSpaceMatrices, zoh_inverse
 from pm_muscle_sim.model.checks import check_number
 
@@ -62,11 +65,11 @@ class NcfsynInfo:
     W2: control.StateSpace
 
 
-def _continuous(system):
+def _continuous(system: control.StateSpace) -> control.StateSpace:
     return bilinear_to_continuous(system) if is_discrete(system) else system
 
 
-def _riccati(system):
+def _riccati(system: control.StateSpace) -> tuple[npt.NDArray[Any], ...]:
     """Return the NCF Riccati solutions X (control) and Z (filter), and S, R."""
     A, B, C, D = system.A, system.B, system.C, system.D
     S = np.eye(D.shape[1]) + D.T @ D
@@ -83,7 +86,7 @@ def _riccati(system):
     return X, Z, S, R
 
 
-def _normalized_right_factor(system):
+def _normalized_right_factor(system: control.StateSpace) -> control.StateSpace:
     """Return [M; N], the normalized right coprime factors of a continuous system, stacked."""
     A, B, C, D = system.A, system.B, system.C, system.D
     X, _, S, _ = _riccati(system)
@@ -93,7 +96,7 @@ def _normalized_right_factor(system):
                       np.vstack([S_root_inv, D @ S_root_inv]))
 
 
-def _normalized_left_factor(system):
+def _normalized_left_factor(system: control.StateSpace) -> control.StateSpace:
     """Return [−Ñ, M̃], from the normalized left coprime factors of a continuous system."""
     A, B, C, D = system.A, system.B, system.C, system.D
     _, Z, _, R = _riccati(system)
@@ -103,7 +106,7 @@ def _normalized_left_factor(system):
                       np.hstack([-R_root_inv @ D, R_root_inv]))
 
 
-def _weight(weight, size, name, dt):
+def _weight(weight: Optional[Lti], size: int, name: str, dt: Any) -> control.StateSpace:
     if weight is None:
         return control.ss([], [], [], np.eye(size), dt)
     weight = as_statespace(weight, name)
@@ -112,7 +115,8 @@ def _weight(weight, size, name, dt):
     return weight
 
 
-def ncfsyn(G, W1=None, W2=None, tol=1e-3):
+def ncfsyn(G: Lti, W1: Optional[Lti] = None, W2: Optional[Lti] = None,
+           tol: float = 1e-3) -> tuple[control.StateSpace, control.StateSpace, float, NcfsynInfo]:
     """Glover–McFarlane H∞ loop-shaping synthesis, as MATLAB's ``ncfsyn``.
 
     Shapes the plant, Gs = W2·G·W1, computes the central H∞ controller Ks of its normalized
@@ -152,7 +156,7 @@ def ncfsyn(G, W1=None, W2=None, tol=1e-3):
     return K, CL, gamma, info
 
 
-def ncfmargin(P, C, sign=-1):
+def ncfmargin(P: Lti, C: Lti, sign: int = -1) -> tuple[float, float]:
     """Return ``(margin, freq)``: the normalized coprime stability margin b(P, C).
 
     b(P, C) = 1/‖[I; C](I − sign·P·C)⁻¹[I, P]‖∞, as MATLAB's ``ncfmargin``: ``sign`` −1 (the
@@ -187,7 +191,7 @@ class LoopSensitivities:
     peak_complementary: float
 
 
-def loopsens(P, C, sign: int = -1) -> LoopSensitivities:
+def loopsens(P: Lti, C: Lti, sign: int = -1) -> LoopSensitivities:
     """Return the :class:`LoopSensitivities` of ``P`` under ``C`` (``sign`` as :func:`ncfmargin`).
 
     SISO or square MIMO, continuous or discrete, as ``P`` and ``C`` are.
@@ -206,7 +210,7 @@ def loopsens(P, C, sign: int = -1) -> LoopSensitivities:
     return LoopSensitivities(S, T, stable, *peaks)
 
 
-def _directed_gap(P1, P2, tol):
+def _directed_gap(P1: control.StateSpace, P2: control.StateSpace, tol: float) -> float:
     """Return δ⃗(P1, P2) = inf over stable Q of ‖[M1; N1] − [M2; N2]·Q‖∞ (continuous time).
 
     This two-block model-matching problem is solved as a standard H∞ problem (z = G1·w − G2·u,
@@ -223,7 +227,7 @@ def _directed_gap(P1, P2, tol):
     C = np.vstack([np.hstack([G1.C, -G2.C]), np.zeros((m, n1 + n2))])
     D = np.block([[G1.D, -G2.D], [np.eye(m), np.zeros((m, m))]])
 
-    def achieved(gamma):
+    def achieved(gamma: float) -> float:
         try:
             Ak, Bk, Ck, Dk, _ = slycot.sb10fd(n1 + n2, 2 * m, q + m, m, m, gamma, A, B, C, D)
         except slycot.exceptions.SlycotArithmeticError as error:
@@ -252,7 +256,7 @@ def _directed_gap(P1, P2, tol):
     return min(high, best)
 
 
-def _nugap(P1, P2):
+def _nugap(P1: control.StateSpace, P2: control.StateSpace) -> float:
     """Return Vinnicombe's ν-gap of two continuous systems (1 where the winding test fails).
 
     With [M1; N1] and [M2; N2] the normalized right coprime factors and [−Ñ2, M̃2] the left
@@ -296,13 +300,16 @@ def _nugap(P1, P2):
     return min(best, 1.0)
 
 
-def _chordal(G1, G2_left, omega):
+def _chordal(G1: control.StateSpace, G2_left: control.StateSpace,
+             omega: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     product = np.einsum('ijk,jlk->kil', _frequency_response(G2_left, omega),
                         _frequency_response(G1, omega))
-    return np.linalg.norm(product, ord=2, axis=(1, 2))
+    norms: npt.NDArray[np.float64] = np.linalg.norm(product, ord=2, axis=(1, 2))
+    return norms
 
 
-def _frequency_response(system, omega):
+def _frequency_response(system: control.StateSpace,
+                        omega: npt.NDArray[np.float64]) -> npt.NDArray[np.complex128]:
     """Return C(jωI − A)⁻¹B + D of a continuous state-space system, shape (p, m, len(ω)).
 
     One batched LU solve over the whole grid, where python-control evaluates point by point
@@ -316,7 +323,7 @@ def _frequency_response(system, omega):
     return np.moveaxis(response, 0, 2)
 
 
-def _first_order(system):
+def _first_order(system: control.StateSpace) -> Optional[tuple[float, float]]:
     """Return (b, a) if ``system`` is b/(s + a), continuous, SISO, b ≠ 0; else None."""
     if (is_discrete(system) or system.nstates != 1 or system.ninputs != 1
             or system.noutputs != 1 or system.D[0, 0] != 0.0):
@@ -325,7 +332,7 @@ def _first_order(system):
     return (gain, -float(system.A[0, 0])) if gain != 0.0 else None
 
 
-def _first_order_nugap(b1, a1, b2, a2):
+def _first_order_nugap(b1: float, a1: float, b2: float, a2: float) -> float:
     """Return the ν-gap of b1/(s + a1) and b2/(s + a2) in closed form.
 
     The normalized factors are M = (s + a)/(s + c), N = b/(s + c) with c = sqrt(a² + b²), so
@@ -347,7 +354,8 @@ def _first_order_nugap(b1, a1, b2, a2):
     return min(math.sqrt(peak), 1.0)
 
 
-def _first_order_directed_gap(b1, a1, b2, a2, nugap):
+def _first_order_directed_gap(b1: float, a1: float, b2: float, a2: float,
+                              nugap: float) -> float:
     """Return δ⃗(P1, P2) of P_i = b_i/(s + a_i) from its ν-gap, exactly.
 
     With X = M2~M1 + N2~N1 and κ the chordal distance, ‖[M1; N1] − [M2; N2]Q‖ ≤ γ for some
@@ -363,7 +371,7 @@ def _first_order_directed_gap(b1, a1, b2, a2, nugap):
     c2 = math.sqrt(c2_2)
     residue = abs((a2 - c2) * (c2 + a1) + b1 * b2)
 
-    def slack(gamma):
+    def slack(gamma: float) -> float:
         delta = math.sqrt(max(c1_2 * c2_2 - q / gamma ** 2, 0.0))
         beta = math.sqrt(max(c1_2 + c2_2 - p / gamma ** 2 + 2.0 * delta, 0.0))
         return gamma * (c2_2 + beta * c2 + delta) - residue
@@ -374,17 +382,17 @@ def _first_order_directed_gap(b1, a1, b2, a2, nugap):
         return 1.0
     if slack(nugap) >= 0.0:
         return nugap
-    return scipy.optimize.brentq(slack, nugap, 1.0, xtol=1e-15, rtol=1e-14)
+    return float(scipy.optimize.brentq(slack, nugap, 1.0, xtol=1e-15, rtol=1e-14))
 
 
-def _general_gaps(c1, c2, tol):
+def _general_gaps(c1: control.StateSpace, c2: control.StateSpace, tol: float) -> tuple[float, float]:
     """Return (gap, ν-gap) of two continuous systems by the general algorithms."""
     gap = max(_directed_gap(c1, c2, tol), _directed_gap(c2, c1, tol))
     nugap = _nugap(c1, c2)
     return min(max(gap, nugap), 1.0), nugap   # both to tol: keep 0 <= nugap <= gap <= 1
 
 
-def gapmetric(P1, P2, tol=1e-3):
+def gapmetric(P1: Lti, P2: Lti, tol: float = 1e-3) -> tuple[float, float]:
     """Return ``(gap, nugap)``: the gap and Vinnicombe's ν-gap between two plants.
 
     As MATLAB's ``gapmetric``: the gap is the larger of the two directed gaps between the
@@ -410,7 +418,7 @@ def gapmetric(P1, P2, tol=1e-3):
     return _general_gaps(_continuous(P1), _continuous(P2), tol)
 
 
-def d2c(sysd, method='zoh'):
+def d2c(sysd: Lti, method: str = 'zoh') -> control.StateSpace:
     """Convert a discrete-time system to continuous time, as MATLAB's ``d2c``.
 
     ``method`` is ``'zoh'`` (the inverse of a zero-order hold: A = log(Ad)/Ts through the matrix
@@ -437,26 +445,28 @@ def d2c(sysd, method='zoh'):
     raise ValueError(f"method must be 'zoh' or 'tustin', got {method!r}")
 
 
-def gap_matrices(plants, tol=1e-3):
+def gap_matrices(plants: Sequence[Lti], tol: float = 1e-3) -> tuple[
+        npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Return the symmetric matrices (gap, ν-gap) between every pair of ``plants``."""
-    plants = [as_statespace(p, f'plants[{i}]') for i, p in enumerate(plants)]
-    count = len(plants)
+    systems = [as_statespace(p, f'plants[{i}]') for i, p in enumerate(plants)]
+    count = len(systems)
     gaps, nugaps = np.zeros((count, count)), np.zeros((count, count))
     for i in range(count):
         for j in range(i + 1, count):
-            gaps[i, j], nugaps[i, j] = gapmetric(plants[i], plants[j], tol)
+            gaps[i, j], nugaps[i, j] = gapmetric(systems[i], systems[j], tol)
             gaps[j, i], nugaps[j, i] = gaps[i, j], nugaps[i, j]
     return gaps, nugaps
 
 
-def nominal_of(distances):
+def nominal_of(distances: npt.ArrayLike) -> tuple[int, float]:
     """Return (index, worst) of eq. (11) on a distance matrix: min over i of max over j."""
     worst = np.asarray(distances).max(axis=1)
     index = int(np.argmin(worst))
     return index, float(worst[index])
 
 
-def select_nominal(plants, metric='gap', tol=1e-3):
+def select_nominal(plants: Sequence[Lti], metric: str = 'gap',
+                   tol: float = 1e-3) -> tuple[int, float, npt.NDArray[np.float64]]:
     """Pick the nominal plant of a set by eq. (11) of the paper: min over G0 of max δ(G0, Gi).
 
     Returns ``(index, worst, distances)``: the index of the nominal plant, its largest distance
@@ -490,14 +500,15 @@ class ReductionInfo:
 
     """
 
-    hsv: tuple
+    hsv: tuple[float, ...]
     unstable_order: int
-    margin_full: float = None
-    margin_reduced: float = None
-    margin_lost: float = None
+    margin_full: Optional[float] = None
+    margin_reduced: Optional[float] = None
+    margin_lost: Optional[float] = None
 
 
-def reduce_controller(K, order, plant=None, sign=+1, method='matchdc'):
+def reduce_controller(K: Lti, order: int, plant: Optional[Lti] = None, sign: int = +1,
+                      method: str = 'matchdc') -> tuple[control.StateSpace, ReductionInfo]:
     """Reduce a controller to ``order`` states by balanced reduction of its stable part.
 
     As MATLAB's ``balred``: the poles on or right of the stability boundary (an integrator)
@@ -535,7 +546,7 @@ def reduce_controller(K, order, plant=None, sign=+1, method='matchdc'):
                              margin_reduced=after, margin_lost=full - after)
 
 
-def _stable_part(system, boundary):
+def _stable_part(system: control.StateSpace, boundary: float) -> control.StateSpace:
     """Return the stable part of a continuous system (ordered Schur form, block decoupled)."""
     T, U, count = scipy.linalg.schur(system.A, output='real',
                                      sort=lambda re, im: re < boundary)

@@ -17,21 +17,36 @@ The path of a controller K(s) (or K(z)) to the law's matrices:
 4. :func:`observer_gain` places the poles of the law's anti-windup observer.
 """
 
-import collections
 import math
 import sys
+from typing import Any, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
-TransferFunction = collections.namedtuple('TransferFunction', 'numerator denominator dt')
-"""A SISO transfer function: coefficients in descending powers of s (``dt`` 0) or z (``dt`` > 0),
-the denominator monic, the numerator no longer than it (proper)."""
+FloatArray = npt.NDArray[np.floating[Any]]
+
+
+class TransferFunction(NamedTuple):
+    """A SISO transfer function: coefficients in descending powers of s (``dt`` 0) or z.
+
+    ``dt`` > 0 for z; the denominator monic, the numerator no longer than it (proper).
+    """
+
+    numerator: FloatArray
+    denominator: FloatArray
+    dt: float
+
+
+Matrices = tuple[FloatArray, FloatArray, FloatArray, float]
+"""(A, B, C, D) of a SISO state space: B and C as 1-D arrays, D a number."""
 
 CANCEL_TOLERANCE = 1e-8
 """Relative distance within which a zero and a pole cancel."""
 
 
-def transfer_function(numerator, denominator, dt=0.0, name='controller'):
+def transfer_function(numerator: npt.ArrayLike, denominator: npt.ArrayLike, dt: float = 0.0,
+                      name: str = 'controller') -> TransferFunction:
     """Return the checked :data:`TransferFunction` numerator/denominator, ``dt`` (0: continuous).
 
     Raises ValueError naming ``name`` for non-finite coefficients, a zero denominator, an
@@ -58,7 +73,7 @@ def transfer_function(numerator, denominator, dt=0.0, name='controller'):
     return TransferFunction(numerator / lead, denominator / lead, float(dt))
 
 
-def from_lti(system, name='controller'):
+def from_lti(system: Any, name: str = 'controller') -> TransferFunction:
     """Return a SISO python-control system (transfer function or state space) as ours.
 
     TypeError for anything that is neither ours nor python-control's, ValueError for a
@@ -85,7 +100,8 @@ def from_lti(system, name='controller'):
     return transfer_function(system.num[0][0], system.den[0][0], system.dt or 0.0, name)
 
 
-def cancel_common_roots(tf, tolerance=CANCEL_TOLERANCE):
+def cancel_common_roots(tf: TransferFunction,
+                        tolerance: float = CANCEL_TOLERANCE) -> TransferFunction:
     """Return ``tf`` without the zero-pole pairs closer than ``tolerance`` (relative).
 
     A ratio without such pairs is returned as it is, coefficient for coefficient.
@@ -94,7 +110,7 @@ def cancel_common_roots(tf, tolerance=CANCEL_TOLERANCE):
     if numerator.size < 2 or denominator.size < 2 or not np.any(numerator):
         return tf
     zeros, poles = list(np.roots(numerator)), list(np.roots(denominator))
-    kept_zeros = []
+    kept_zeros: list[complex] = []
     for zero in zeros:
         distances = [abs(zero - pole) for pole in poles]
         nearest = int(np.argmin(distances))
@@ -108,7 +124,8 @@ def cancel_common_roots(tf, tolerance=CANCEL_TOLERANCE):
                             np.atleast_1d(np.real(np.poly(poles))), dt)
 
 
-def discretize(A, B, C, D, sample_time, method='tustin'):
+def discretize(A: FloatArray, B: FloatArray, C: FloatArray, D: float, sample_time: float,
+               method: str = 'tustin') -> Matrices:
     """Return the continuous (A, B, C, D) discretized at ``sample_time`` by ``method``.
 
     In state space, not on the polynomials: a discrete polynomial's coefficients lose the
@@ -135,7 +152,7 @@ def discretize(A, B, C, D, sample_time, method='tustin'):
     raise ValueError(f"method must be 'tustin' or 'zoh', got {method!r}")
 
 
-def realize(tf, sample_time, method='tustin'):
+def realize(tf: TransferFunction, sample_time: float, method: str = 'tustin') -> Matrices:
     """Return the discrete (A, B, C, D) of ``tf`` at ``sample_time`` (discretized if continuous).
 
     ValueError if ``tf`` is discrete at another sample time.
@@ -149,7 +166,7 @@ def realize(tf, sample_time, method='tustin'):
     return matrices
 
 
-def observer_form(tf):
+def observer_form(tf: TransferFunction) -> Matrices:
     """Return (A, B, C, D) of ``tf`` in observer canonical form (C = [1, 0, ..., 0]).
 
     A's first column is minus the denominator's coefficients after the leading 1, with ones
@@ -170,7 +187,8 @@ def observer_form(tf):
     return A, B, C, D
 
 
-def observer_gain(A, C, poles, tolerance=1e-6):
+def observer_gain(A: FloatArray, C: FloatArray, poles: npt.ArrayLike,
+                  tolerance: float = 1e-6) -> FloatArray:
     """Return L that gives A − L·C the ``poles`` (one output: L is unique), by Ackermann.
 
     L = φ(A)·O⁻¹·eₙ, with φ the polynomial of the poles and O the observability matrix.

@@ -1,8 +1,10 @@
 """Figures of a recorded step response (pure; no ROS)."""
 
 import dataclasses
+import math
 
 import numpy as np
+import numpy.typing as npt
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,7 +31,8 @@ class StepMetrics:
     overshoot: float
 
 
-def step_metrics(time, output, step_time, band):
+def step_metrics(time: npt.ArrayLike, output: npt.ArrayLike, step_time: float,
+                 band: float) -> StepMetrics:
     """Return the :class:`StepMetrics` of ``output`` sampled at ``time``, stepped at ``step_time``.
 
     ``band`` is the half-width of the settling band, in the output's unit.
@@ -49,18 +52,18 @@ def step_metrics(time, output, step_time, band):
     change = final - initial
     sign = 1.0 if change >= 0 else -1.0
 
-    def crossing(fraction):
+    def crossing(fraction: float) -> float:
         reached = np.nonzero(sign * (y_after - initial) >= fraction * abs(change))[0]
-        return t_after[reached[0]] if reached.size else np.nan
+        return float(t_after[reached[0]]) if reached.size else math.nan
 
-    rise_time = crossing(0.9) - crossing(0.1) if change else np.nan
+    rise_time = crossing(0.9) - crossing(0.1) if change else math.nan
     outside = np.nonzero(np.abs(y_after - final) > band)[0]
     if outside.size == 0:
         settling_time = 0.0
     elif outside[-1] + 1 < t_after.size:
         settling_time = float(t_after[outside[-1] + 1] - step_time)
     else:
-        settling_time = np.nan
+        settling_time = math.nan
     overshoot = (float(max(0.0, np.max(sign * (y_after - final))) / abs(change))
                  if change else 0.0)
     return StepMetrics(initial, final, float(rise_time), settling_time, overshoot)

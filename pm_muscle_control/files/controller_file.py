@@ -16,12 +16,15 @@ node's) needs numpy alone; :func:`load_controller_file` gives a python-control s
 offline tools.
 """
 
+from typing import Any, Callable, Mapping, Optional
+
 import numpy as np
 import yaml
 
 from pm_muscle_control.core import siso
-from pm_muscle_control.core.laws import LAW_NAMES, make_law
-from pm_muscle_control.files.yaml_file import read_coefficients, read_yaml_mapping
+from pm_muscle_control.core.laws import LAW_NAMES, LtiLaw, make_law, Pid
+from pm_muscle_control.files.yaml_file import (Document, FilePath, read_coefficients,
+                                               read_yaml_mapping)
 from pm_muscle_sim.model import units
 from pm_muscle_sim.model.checks import check_number
 
@@ -35,7 +38,7 @@ class ControllerFileError(ValueError):
     """A controller file that cannot be used, with the reason."""
 
 
-def read_controller_file(path):
+def read_controller_file(path: FilePath) -> tuple[siso.TransferFunction, Document]:
     """Read a controller file; return (the error-driven SI transfer function, the document).
 
     Raises :class:`ControllerFileError` naming the problem for a missing file, invalid YAML, a
@@ -77,7 +80,7 @@ CONDITION_LIMIT = 1e12
 without a warning: beyond twelve decades its double arithmetic loses the smaller ones."""
 
 
-def controller_warnings(controller):
+def controller_warnings(controller: siso.TransferFunction) -> list[str]:
     """Return what is suspicious about a controller (numerator, denominator, dt): lines of text.
 
     An unstable controller (poles in the right half-plane, or outside the unit circle in
@@ -86,7 +89,7 @@ def controller_warnings(controller):
     still run, but drive a valve bang-bang more often than not.
     """
     numerator, denominator, dt = controller
-    found = []
+    found: list[str] = []
     poles = np.roots(denominator) if len(denominator) > 1 else np.array([])
     scale = max(1.0, *np.abs(poles)) if poles.size else 1.0
     if dt:
@@ -105,7 +108,7 @@ def controller_warnings(controller):
     return found
 
 
-def load_controller_file(path):
+def load_controller_file(path: FilePath) -> tuple[Any, Document]:
     """Read a controller file; return (the controller as a python-control tf, the document).
 
     Raises :class:`ControllerFileError` as :func:`read_controller_file`.
@@ -115,8 +118,9 @@ def load_controller_file(path):
     return control.tf(numerator, denominator, dt), document
 
 
-def save_controller_file(path, controller, name, feedback='negative', input_unit='m',
-                         margins=None):
+def save_controller_file(path: FilePath, controller: Any, name: str, feedback: str = 'negative',
+                         input_unit: str = 'm',
+                         margins: Optional[Mapping[str, float]] = None) -> None:
     """Write a SISO python-control ``controller`` (input in ``input_unit``, output in V)."""
     import control      # the offline tools' form; the law needs numpy alone
     if feedback not in ('negative', 'positive') or input_unit not in _INPUT_UNITS:
@@ -139,7 +143,7 @@ def save_controller_file(path, controller, name, feedback='negative', input_unit
         yaml.safe_dump(document, handle, sort_keys=False)
 
 
-def _without_round_off(coefficients):
+def _without_round_off(coefficients: Any) -> list[float]:
     """Return ``coefficients`` as floats, those under 1/CONDITION_LIMIT of the largest as 0.
 
     The conversion of a reduced state-space controller leaves an integrator's zero
@@ -151,7 +155,9 @@ def _without_round_off(coefficients):
     return [0.0 if abs(v) < largest / CONDITION_LIMIT else v for v in values]
 
 
-def law_from_spec(spec, sample_time, warn=None, **options):
+def law_from_spec(spec: object, sample_time: float,
+                  warn: Optional[Callable[[str], None]] = None,
+                  **options: Any) -> LtiLaw | Pid:
     """Return the law that ``spec`` names: ``hinf``, ``pid`` or the path of a controller file.
 
     ``options`` go to :func:`pm_muscle_control.core.laws.make_law`; ``warn``, if given, is
@@ -164,6 +170,7 @@ def law_from_spec(spec, sample_time, warn=None, **options):
     if not spec.endswith(('.yaml', '.yml')):
         raise ValueError(f"law must be 'hinf', 'pid' or a controller file (.yaml), got {spec!r}")
     controller, _ = read_controller_file(spec)
-    for line in controller_warnings(controller) if warn is not None else ():
-        warn(f'{spec}: {line}')
+    if warn is not None:
+        for line in controller_warnings(controller):
+            warn(f'{spec}: {line}')
     return make_law(controller, sample_time, **options)

@@ -4,9 +4,16 @@ The controller, models and case files read through these, each raising its own e
 """
 
 import math
+import os
 import re
+from typing import Any, Mapping, Union
 
 import yaml
+
+FilePath = Union[str, 'os.PathLike[str]']
+"""A file's path, as the readers and writers take it."""
+Document = dict[str, Any]
+"""A YAML mapping as read: the fields of a file, checked by its reader."""
 
 
 class _Loader(yaml.SafeLoader):
@@ -15,10 +22,11 @@ class _Loader(yaml.SafeLoader):
     A key given twice in one mapping is an error (PyYAML would keep the last silently).
     """
 
-    def construct_mapping(self, node, deep=False):
+    def construct_mapping(self, node: yaml.MappingNode,
+                          deep: bool = False) -> dict[Any, Any]:
         """Return the mapping of ``node``; refuse a key that it holds twice."""
         if isinstance(node, yaml.MappingNode):
-            seen = {}
+            seen: dict[Any, yaml.Mark] = {}
             for key_node, _ in node.value:
                 key = self.construct_object(key_node, deep=True)
                 try:
@@ -38,7 +46,8 @@ _Loader.add_implicit_resolver(
     list('-+0123456789.'))
 
 
-def read_coefficients(entry, key, where, error, largest=math.inf):
+def read_coefficients(entry: Mapping[str, Any], key: str, where: object,
+                      error: type[Exception], largest: float = math.inf) -> list[float]:
     """Return ``entry[key]`` as a list of floats, or raise ``error`` naming ``where`` and ``key``.
 
     Used for the polynomial coefficients of the controller and models files; each must be
@@ -55,7 +64,7 @@ def read_coefficients(entry, key, where, error, largest=math.inf):
     return [float(v) for v in values]
 
 
-def read_yaml_mapping(path, error):
+def read_yaml_mapping(path: FilePath, error: type[Exception]) -> Document:
     """Return the mapping in the YAML file ``path``, or raise ``error`` saying what is wrong.
 
     Used for the controller and models files.
@@ -72,7 +81,7 @@ def read_yaml_mapping(path, error):
     return document
 
 
-def _one_line(exc):
+def _one_line(exc: yaml.YAMLError) -> str:
     """Return a YAML error as one line: what is wrong, and where."""
     problem = getattr(exc, 'problem', None)
     mark = getattr(exc, 'problem_mark', None)
@@ -82,7 +91,7 @@ def _one_line(exc):
     return where + ' '.join(str(problem).split())
 
 
-def file_name_part(value, where, error):
+def file_name_part(value: object, where: object, error: type[Exception]) -> str:
     """Return ``value`` if it can name a file or folder of its own, else raise ``error``.
 
     Names read from a file's content (a case's name, a model's, a run's label) end up in

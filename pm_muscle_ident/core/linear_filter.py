@@ -9,15 +9,20 @@ scipy.signal itself.
 
 from __future__ import annotations
 
-from typing import Optional, overload, Union
+from typing import Callable, Optional, overload, Union
 
 import numpy as np
 import numpy.typing as npt
 
-try:
-    from pm_muscle_ident.core._linear_filter import filter_rows
-except ImportError:     # not built: scipy.signal's filter, the same doubles
-    filter_rows = None
+def _compiled_filter() -> Optional[Callable[..., None]]:
+    try:
+        from pm_muscle_ident.core._linear_filter import filter_rows
+    except ImportError:     # not built: scipy.signal's filter, the same doubles
+        return None
+    return filter_rows
+
+
+filter_rows = _compiled_filter()
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -8,15 +8,22 @@ that are not XCDR1 plain CDR, which the caller deserializes instead.
 """
 
 import struct
+from typing import Optional, Union
 
-from pm_muscle_sim.interface.stamps import cdr_byte_order
+from pm_muscle_sim.interface.stamps import Bytes, cdr_byte_order
+
+JointStateNumbers = tuple[int, int, tuple[float, ...]]
+"""(sec, nanosec, positions) of a JointState."""
+Layout = tuple[str, int, int, tuple[str, ...]]
+"""(byte order, offset of the positions, their count, joint names) of a JointState."""
 
 _LENGTH = {order: struct.Struct(order + 'I') for order in '<>'}
 _STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
 _DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
 
 
-def joint_state(data, names=False):
+def joint_state(data: Bytes, names: bool = False) -> Optional[
+        Union[JointStateNumbers, tuple[int, int, tuple[float, ...], tuple[str, ...]]]]:
     """Return (sec, nanosec, positions[, names]) of a serialized sensor_msgs/JointState.
 
     With ``names`` the joint names come last, as a tuple of str.  Returns None for bytes
@@ -41,11 +48,11 @@ class JointStateReader:
     message is parsed, and its layout kept.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         """Start with no layout."""
-        self._layout = None
+        self._layout: Optional[tuple[bytes, bytes, int, struct.Struct, struct.Struct]] = None
 
-    def __call__(self, data):
+    def __call__(self, data: Bytes) -> Optional[JointStateNumbers]:
         """Return (sec, nanosec, positions) of ``data``, or None; as :func:`joint_state`."""
         layout = self._layout
         if layout is not None:
@@ -63,7 +70,7 @@ class JointStateReader:
         return (*_STAMP[order].unpack_from(data, 4), positions.unpack_from(data, start))
 
 
-def joint_state_layout(data, names=True):
+def joint_state_layout(data: Bytes, names: bool = True) -> Optional[Layout]:
     """Return (byte order, offset of the positions, their count, joint names) of a JointState.
 
     The header stamp is at offset 4 (int32 sec, uint32 nanosec).  Messages with the same
@@ -81,7 +88,7 @@ def joint_state_layout(data, names=True):
         if count > len(data) // 4:
             raise ValueError(f'{count} names cannot fit in {len(data)} bytes')
         offset += 4
-        joints = []
+        joints: list[str] = []
         for _ in range(count):
             end, text = _skip_string(data, offset, length)
             if names:
@@ -96,7 +103,7 @@ def joint_state_layout(data, names=True):
     return order, start, count, tuple(joints)
 
 
-def header_frame_id(data):
+def header_frame_id(data: Bytes) -> Optional[str]:
     """Return the frame id of a serialized message that starts with a std_msgs/Header.
 
     None for bytes other than plain CDR; raises ValueError if the string does not fit.
@@ -110,7 +117,7 @@ def header_frame_id(data):
         raise ValueError(f'not a serialized message with a header: {error}') from None
 
 
-def float64(data):
+def float64(data: Bytes) -> Optional[float]:
     """Return the value of a serialized std_msgs/Float64, None for bytes other than plain CDR.
 
     Raises ValueError if ``data`` is too short to hold one.
@@ -119,18 +126,18 @@ def float64(data):
     if order is None:
         return None
     try:
-        return _DOUBLE[order].unpack_from(data, 4)[0]
+        return float(_DOUBLE[order].unpack_from(data, 4)[0])
     except struct.error as error:
         raise ValueError(f'not a serialized Float64: {error}') from None
 
 
-def _aligned(offset, size):
+def _aligned(offset: int, size: int) -> int:
     # CDR aligns every primitive to its size, counted from the end of the 4-byte
     # encapsulation header.
     return offset + (-(offset - 4) % size)
 
 
-def _skip_string(data, offset, length):
+def _skip_string(data: Bytes, offset: int, length: struct.Struct) -> tuple[int, memoryview]:
     """Return the end of the CDR string at ``offset`` and its bytes (without the NUL)."""
     size, = length.unpack_from(data, offset)
     end = offset + 4 + size

@@ -8,9 +8,11 @@ a bad value anywhere reads the same way and a boolean is never taken for a numbe
 """
 
 import math
+from typing import Literal, Optional, overload, Union
 
 
-def _bounds_text(kind, low, high, above):
+def _bounds_text(kind: str, low: Optional[float], high: Optional[float],
+                 above: Optional[float]) -> str:
     if above is not None:
         if high is not None:
             return f'{kind} in ({above:g}, {high:g}]'
@@ -24,8 +26,31 @@ def _bounds_text(kind, low, high, above):
     return f'{kind}' if kind == 'an integer' else 'a finite number'
 
 
-def check_number(name, value, low=None, high=None, *, above=None, integer=False,
-                 error=ValueError):
+@overload
+def check_number(name: str, value: object, low: Optional[float] = None,
+                 high: Optional[float] = None, *, above: Optional[float] = None,
+                 integer: Literal[False] = False, error: type[Exception] = ValueError) -> float:
+    ...
+
+
+@overload
+def check_number(name: str, value: object, low: Optional[float] = None,
+                 high: Optional[float] = None, *, above: Optional[float] = None,
+                 integer: Literal[True], error: type[Exception] = ValueError) -> int:
+    ...
+
+
+@overload
+def check_number(name: str, value: object, low: Optional[float] = None,
+                 high: Optional[float] = None, *, above: Optional[float] = None,
+                 integer: bool, error: type[Exception] = ValueError) -> Union[int, float]:
+    ...
+
+
+def check_number(name: str, value: object, low: Optional[float] = None,
+                 high: Optional[float] = None, *, above: Optional[float] = None,
+                 integer: bool = False,
+                 error: type[Exception] = ValueError) -> Union[int, float]:
     """Return ``value`` as a float (an int with ``integer``) if it is a valid number, else raise.
 
     ``low`` and ``high`` are inclusive bounds, ``above`` an exclusive lower bound; any may be
@@ -34,13 +59,9 @@ def check_number(name, value, low=None, high=None, *, above=None, integer=False,
     ``<name> must be <what>, got <value>``.
     """
     kind = 'an integer' if integer else 'a number'
-    valid = not isinstance(value, bool) and (
-        isinstance(value, int) if integer else isinstance(value, (int, float)))
-    if valid and not integer:
-        valid = math.isfinite(value)
-    if valid:
-        valid = ((low is None or value >= low) and (high is None or value <= high)
-                 and (above is None or value > above))
-    if not valid:
-        raise error(f'{name} must be {_bounds_text(kind, low, high, above)}, got {value!r}')
-    return int(value) if integer else float(value)
+    if (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and (isinstance(value, int) or not integer) and math.isfinite(value)
+            and (low is None or value >= low) and (high is None or value <= high)
+            and (above is None or value > above)):
+        return int(value) if integer else float(value)
+    raise error(f'{name} must be {_bounds_text(kind, low, high, above)}, got {value!r}')

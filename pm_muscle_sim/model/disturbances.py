@@ -47,7 +47,7 @@ class Disturbance:
             return f'force {self.force_n:g} N{span} at {self.at_s:g} s'
         return f'load {self.load_kg:g} kg at {self.at_s:g} s'
 
-    def to_document(self) -> dict:
+    def to_document(self) -> dict[str, float]:
         """Return the case file's mapping of this disturbance."""
         return {key: value for key, value in dataclasses.asdict(self).items()
                 if value is not None}
@@ -137,17 +137,17 @@ def check_schedule(disturbances: Sequence[Disturbance], duration_s: float, sampl
 
 
 def changes(disturbances: Iterable[Disturbance], sample_time: float,
-            initial_force_n: float = 0.0) -> tuple:
+            initial_force_n: float = 0.0) -> tuple[Change, ...]:
     """Return the :class:`Change` items of ``disturbances`` on a grid of ``sample_time`` [s].
 
     Each acts from the period nearest to its time; a pulse adds a second change at its end
     that restores the force before it.  In time order.
     """
-    result = []
+    result: list[Change] = []
     force = initial_force_n
     for item in disturbances:
         period = _period(item.at_s, sample_time)
-        if item.is_force:
+        if item.force_n is not None:
             before, force = force, item.force_n
             result.append(Change(period, force, None, f'force {force:g} N'))
             if item.duration_s is not None:

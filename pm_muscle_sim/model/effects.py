@@ -76,29 +76,29 @@ class RigEffects:
     supply_droop: float = 0.0
     transport_delay: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Reject values that are not finite or outside their physical range."""
         for name, (low, high) in RANGES.items():
             check_number(f'rig effect {name}', getattr(self, name), low, high,
                          integer=name == 'friction_elements')
 
     @property
-    def has_friction(self):
+    def has_friction(self) -> bool:
         """Whether the braid friction is on."""
         return self.friction_force > 0.0 or self.friction_per_pressure > 0.0
 
-    def breakaway_force(self, pressure):
+    def breakaway_force(self, pressure: float) -> float:
         """Return the breakaway force F(p) [N] at gauge pressure ``pressure`` [Pa]."""
         return self.friction_force + self.friction_per_pressure * max(pressure, 0.0)
 
     @property
-    def is_ideal(self):
+    def is_ideal(self) -> bool:
         """Whether every effect is off."""
         return not (self.has_friction or self.valve_dead_band or self.valve_hysteresis
                     or self.supply_droop or self.transport_delay)
 
 
-RANGES = {
+RANGES: dict[str, tuple[float, float]] = {
     'friction_force': (0.0, 1000.0),
     'friction_per_pressure': (0.0, 1e-3),
     'friction_presliding': (1e-7, 0.01),
@@ -128,5 +128,5 @@ REALISTIC = RigEffects(
 """The rig calibrated against Table 1 and Tables 3-5 at once (``make calibrate``,
 docs/calibration.md)."""
 
-MODELS = {'ideal': IDEAL, 'realistic': REALISTIC}
+MODELS: dict[str, RigEffects] = {'ideal': IDEAL, 'realistic': REALISTIC}
 """The named plant models of the simulator node's ``model`` parameter."""

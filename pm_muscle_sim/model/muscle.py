@@ -88,7 +88,7 @@ class MuscleCoefficients:
             self.b_deflate_slope * damping)
 
 
-RANGES = {
+RANGES: dict[str, tuple[float, float]] = {
     'fc_linear': (1e-5, 0.1),             # paper 2.43e-3 N/Pa
     'fc_quadratic': (-1e-6, 1e-6),        # paper −1.29e-9 N/Pa²
     'k_constant': (1.0, 1e7),             # paper 5710 N/m

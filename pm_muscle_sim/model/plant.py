@@ -18,15 +18,25 @@ changes a 10 s trajectory by a few micrometres (see the tests).
 
 import dataclasses
 import math
+from typing import Any, Callable, Optional, Sequence
 
 from pm_muscle_sim.model import effects as effects_model, muscle as muscle_model, units
 from pm_muscle_sim.model import valve as valve_model
 from pm_muscle_sim.model.checks import check_number
 
-try:
-    from pm_muscle_sim.model._plant_steps import run_steps as _compiled_run_steps
-except ImportError:     # not built (a checkout run without its build step)
-    _compiled_run_steps = None
+Steps = tuple[float, float, float, float, float, float]
+"""What the integration steps return: (y, velocity, p, rate, supply_drop, valve_input)."""
+
+
+def _compiled_steps() -> Optional[Callable[..., Steps]]:
+    try:
+        from pm_muscle_sim.model._plant_steps import run_steps
+    except ImportError:     # not built (a checkout run without its build step)
+        return None
+    return run_steps
+
+
+_compiled_run_steps = _compiled_steps()
 
 CORES = ('compiled', 'python')
 """The implementations of the integration steps: the same doubles (tested bit for bit).
@@ -77,7 +87,7 @@ class PlantParameters:
     effects: effects_model.RigEffects = effects_model.REALISTIC
     muscle: muscle_model.MuscleCoefficients = muscle_model.PAPER
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Reject operating conditions outside the model's range."""
         check_number('load_kg', self.load_kg, MIN_LOAD_KG, MAX_LOAD_KG)
         check_number('supply_pressure', self.supply_pressure, MIN_SUPPLY_PRESSURE,
@@ -154,13 +164,13 @@ class PlantState:
     inflating: bool = False
     valve_command: float = 0.0
     valve_input: float = 0.0
-    friction: list = dataclasses.field(default_factory=list)
-    friction_sliding: list = dataclasses.field(default_factory=list)
-    in_transit: list = dataclasses.field(default_factory=list)
+    friction: list[float] = dataclasses.field(default_factory=list)
+    friction_sliding: list[bool] = dataclasses.field(default_factory=list)
+    in_transit: list[list[float]] = dataclasses.field(default_factory=list)
     supply_drop: float = 0.0
 
 
-def pressure_time_constant(params):
+def pressure_time_constant(params: PlantParameters) -> float:
     """Return a lower bound of the pressure's time constants [s] under ``params``.
 
     The pressure takes an explicit Euler step, stable and without overshoot while the step is
@@ -183,7 +193,8 @@ def pressure_time_constant(params):
     return v.dead_volume / (flow_gain * slope)
 
 
-def integration_rate_hz(params, internal_rate_hz=MIN_INTERNAL_RATE_HZ):
+def integration_rate_hz(params: PlantParameters,
+                        internal_rate_hz: float = MIN_INTERNAL_RATE_HZ) -> float:
     """Return the rate [Hz] the plant integrates ``params`` at: ``internal_rate_hz`` or faster.
 
     Faster where the pressure's time constant (:func:`pressure_time_constant`) needs steps
@@ -201,7 +212,7 @@ def integration_rate_hz(params, internal_rate_hz=MIN_INTERNAL_RATE_HZ):
     return max(float(internal_rate_hz), needed)
 
 
-def equilibrium_pressure(voltage, params):
+def equilibrium_pressure(voltage: float, params: PlantParameters) -> float:
     """Return the gauge pressure [Pa] at which the plant settles under a constant ``voltage``.
 
     The regulator closes both orifices at its setpoint, so this is the setpoint: supply
@@ -210,7 +221,8 @@ def equilibrium_pressure(voltage, params):
     return valve_model.pressure_setpoint(voltage, params.supply_pressure, params.valve)
 
 
-def static_contraction(voltage, params, external_force=0.0):
+def static_contraction(voltage: float, params: PlantParameters,
+                       external_force: float = 0.0) -> float:
     """Return the contraction [m] at which the plant settles under a constant ``voltage``.
 
     ``external_force`` [N] pulls along the muscle's axis, positive extending it (as
@@ -238,8 +250,9 @@ class MusclePlant:
     An external force (:attr:`external_force`, 0 N at creation) acts beside the load's weight.
     """
 
-    def __init__(self, params=None, internal_rate_hz=MIN_INTERNAL_RATE_HZ, state=None,
-                 core=None):
+    def __init__(self, params: Optional[PlantParameters] = None,
+                 internal_rate_hz: float = MIN_INTERNAL_RATE_HZ,
+                 state: Optional[PlantState] = None, core: Optional[str] = None) -> None:
         """Create the plant at ``state`` (deflated and at rest by default)."""
         check_number('internal_rate_hz', internal_rate_hz, MIN_INTERNAL_RATE_HZ, 1.0e7)
         core = DEFAULT_CORE if core is None else core
@@ -249,35 +262,38 @@ class MusclePlant:
             raise ValueError('the compiled core is not built (pm_muscle_sim/model/'
                              '_plant_steps.c: build the package, or `make`)')
         self.core = core
-        self._run_steps = _compiled_run_steps if core == 'compiled' else _python_run_steps
+        self._run_steps: Callable[..., Steps] = _python_run_steps
+        if core == 'compiled' and _compiled_run_steps is not None:
+            self._run_steps = _compiled_run_steps
         self._internal_rate_hz = float(internal_rate_hz)
         self._external_force = 0.0
         self.params = params if params is not None else PlantParameters()
         self.state = state if state is not None else PlantState()
 
     @property
-    def internal_rate_hz(self):
+    def internal_rate_hz(self) -> float:
         """The integration rate asked for [Hz] (fixed at creation)."""
         return self._internal_rate_hz
 
     @property
-    def integration_rate_hz(self):
+    def integration_rate_hz(self) -> float:
         """The rate it integrates at [Hz]: faster than asked where the valve needs it."""
         return self._integration_rate_hz
 
     @property
-    def params(self):
+    def params(self) -> PlantParameters:
         """The plant's :class:`PlantParameters`."""
         return self._params
 
     @params.setter
-    def params(self, params):
+    def params(self, params: PlantParameters) -> None:
         if not isinstance(params, PlantParameters):
             raise TypeError('params must be a PlantParameters')
         rate = integration_rate_hz(params, self._internal_rate_hz)
         self._params, self._integration_rate_hz = params, rate
         self._constants = _integration_constants(params, self._external_force)
-        self._duration = self._steps = self._h = None     # the last duration's split
+        self._duration: Optional[float] = None     # the last duration's split
+        self._steps, self._h = 1, 0.0
 
     @property
     def external_force(self) -> float:
@@ -295,15 +311,15 @@ class MusclePlant:
             self._external_force = force
             self._constants = _integration_constants(self._params, force)
 
-    def reset(self, state=None):
+    def reset(self, state: Optional[PlantState] = None) -> None:
         """Return to ``state`` (deflated and at rest by default)."""
         self.state = state if state is not None else PlantState()
 
-    def steps_for(self, duration):
+    def steps_for(self, duration: float) -> int:
         """Return the number of internal steps that :meth:`advance` takes over ``duration``."""
         return max(1, math.ceil(duration * self._integration_rate_hz - 1e-9))
 
-    def advance(self, voltage, duration):
+    def advance(self, voltage: float, duration: float) -> PlantState:
         """Hold the valve at ``voltage`` [V] for ``duration`` [s] and return the new state.
 
         The duration is split into equal steps no longer than 1/:attr:`integration_rate_hz`.  The
@@ -328,7 +344,7 @@ class MusclePlant:
         # Commands in transit reach the valve in order; between arrivals the valve holds.
         transit = s.in_transit
         transit.append([delay, voltage])
-        segments = []
+        segments: list[tuple[float, int]] = []
         remaining = steps
         arrived = 0.5 * h
         command = s.valve_command
@@ -351,7 +367,7 @@ class MusclePlant:
         self._integrate(segments, h)
         return s
 
-    def _integrate(self, segments, h):
+    def _integrate(self, segments: Sequence[tuple[float, int]], h: float) -> None:
         # ``segments`` are (voltage sent to the valve, steps) in order.
         s = self.state
         elements = self._params.effects.friction_elements
@@ -365,8 +381,10 @@ class MusclePlant:
         s.inflating = rate >= 0.0
 
 
-def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve_input,
-                      deflections, sliding):
+def _python_run_steps(constants: tuple[Any, ...], segments: Sequence[tuple[float, int]],
+                      h: float, y: float, velocity: float, p: float, supply_drop: float,
+                      valve_input: float, deflections: list[float],
+                      sliding: list[bool]) -> Steps:
     """Integrate over ``segments`` of (voltage [V], steps): the reference implementation.
 
     Returns (y, velocity, p, rate, supply_drop, valve_input); the friction elements'
@@ -522,7 +540,8 @@ def _python_run_steps(constants, segments, h, y, velocity, p, supply_drop, valve
     return y, velocity, p, rate, supply_drop, valve_input
 
 
-def _integration_constants(params, external_force=0.0):
+def _integration_constants(params: PlantParameters,
+                           external_force: float = 0.0) -> tuple[Any, ...]:
     """Return the constants of :meth:`MusclePlant._integrate` for ``params``, in its order.
 
     The external force [N, extending] joins the load's weight, which is all the steps see of

@@ -5,8 +5,10 @@ before, so that a lockstep simulation gives the same measurements however its st
 """
 
 import dataclasses
+from typing import Optional
 
 import numpy as np
+from numpy.typing import NDArray
 
 from pm_muscle_sim.model.checks import check_number
 
@@ -35,7 +37,7 @@ class PotentiometerParameters:
     adc_range: float = 0.1
     seed: int = 0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Reject non-physical values."""
         check_number('noise_stddev', self.noise_stddev, low=0.0)
         check_number('adc_bits', self.adc_bits, 0, 32, integer=True)
@@ -43,7 +45,7 @@ class PotentiometerParameters:
         check_number('seed', self.seed, low=0, integer=True)
 
     @property
-    def resolution(self):
+    def resolution(self) -> float:
         """One ADC count [m], or 0 without quantization."""
         return self.adc_range / 2 ** self.adc_bits if self.adc_bits else 0.0
 
@@ -51,24 +53,24 @@ class PotentiometerParameters:
 class Potentiometer:
     """Turns the true contraction into the measured one."""
 
-    def __init__(self, params=None):
+    def __init__(self, params: Optional[PotentiometerParameters] = None) -> None:
         """Create the sensor with ``params`` (the defaults of the brief if None)."""
         self.params = params if params is not None else PotentiometerParameters()
 
     @property
-    def params(self):
+    def params(self) -> PotentiometerParameters:
         """The sensor's :class:`PotentiometerParameters`; setting them keeps the sample index."""
         return self._params
 
     @params.setter
-    def params(self, params):
+    def params(self, params: PotentiometerParameters) -> None:
         if not isinstance(params, PotentiometerParameters):
             raise TypeError('params must be a PotentiometerParameters')
         self._params = params
-        self._block_index = None
-        self._block = None
+        self._block_index: Optional[int] = None
+        self._block: NDArray[np.float64] = np.zeros(0)
 
-    def noise(self, sample_index):
+    def noise(self, sample_index: int) -> float:
         """Return the standard-normal noise sample number ``sample_index`` (≥ 0)."""
         block_index, offset = divmod(sample_index, _BLOCK)
         if block_index != self._block_index:
@@ -77,7 +79,7 @@ class Potentiometer:
             self._block_index = block_index
         return float(self._block[offset])
 
-    def measure(self, contraction, sample_index):
+    def measure(self, contraction: float, sample_index: int) -> float:
         """Return the measured contraction [m] for the true one, as sample ``sample_index``.
 
         The reading is clipped to the ADC's range and rounded to its counts.

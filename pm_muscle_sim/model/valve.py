@@ -75,13 +75,13 @@ class ValveParameters:
     polytropic_index: float = 1.2
     air_temperature: float = 293.15
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Reject values that are not finite or outside their physical range."""
         for name, (low, high) in RANGES.items():
             check_number(f'valve parameter {name}', getattr(self, name), low, high)
 
 
-RANGES = {
+RANGES: dict[str, tuple[float, float]] = {
     'characteristic_exponent': (1.0, 4.0),
     'proportional_band': (1e3, 1e6),
     # ISO 6358 C of pneumatic valves: about 1e-10 for a small proportional valve, 1e-8 for
@@ -100,16 +100,18 @@ RANGES = {
 """Each parameter's accepted range (low, high), inclusive: the core's and the node's."""
 
 
-def pressure_setpoint(voltage, supply_pressure, params):
+def pressure_setpoint(voltage: float, supply_pressure: float,
+                      params: ValveParameters) -> float:
     """Return the valve's pressure setpoint [Pa gauge] for a voltage [V].
 
     The voltage saturates at the valve's 0-10 V range, as the real valve's input stage does.
     """
     fraction = min(max(voltage / MAX_VOLTAGE, 0.0), 1.0)
-    return supply_pressure * fraction ** params.characteristic_exponent
+    return supply_pressure * float(fraction ** params.characteristic_exponent)
 
 
-def regulator_openings(setpoint, pressure, params):
+def regulator_openings(setpoint: float, pressure: float,
+                       params: ValveParameters) -> tuple[float, float]:
     """Return the (fill, exhaust) opening fractions for the muscle's gauge ``pressure`` [Pa]."""
     error = (setpoint - pressure) / params.proportional_band
     if error >= 0.0:
@@ -117,7 +119,8 @@ def regulator_openings(setpoint, pressure, params):
     return 0.0, min(-error, 1.0)
 
 
-def orifice_mass_flow(conductance, upstream, downstream, critical_ratio):
+def orifice_mass_flow(conductance: float, upstream: float, downstream: float,
+                      critical_ratio: float) -> float:
     """Return the ISO 6358 mass flow [kg/s] through an orifice from absolute pressures [Pa].
 
     Positive from ``upstream`` to ``downstream``; the flow reverses when the pressures do.
