@@ -60,17 +60,17 @@ def test_the_band_holds_the_estimate_and_widens_with_the_uncertainty():
     result = fitted()
     band = frequency_band(result, omega, count=400)
     assert BAND_LEVEL == 0.99
-    assert np.all(band['magnitude_low'] <= band['magnitude'])
-    assert np.all(band['magnitude'] <= band['magnitude_high'])
-    assert np.all(band['phase_low'] <= band['phase_deg'] + 1e-9)
+    assert np.all(band.magnitude_low <= band.magnitude)
+    assert np.all(band.magnitude <= band.magnitude_high)
+    assert np.all(band.phase_low <= band.phase_deg + 1e-9)
     # The delay beyond the hold's sample lags the phase by ω·T at every frequency.
     response = np.asarray(result.continuous.response(omega)).ravel()
     plain = np.degrees(np.unwrap(np.angle(response)))
-    assert np.allclose(plain - band['phase_deg'], np.degrees(omega * result.delay_s))
+    assert np.allclose(plain - band.phase_deg, np.degrees(omega * result.delay_s))
     doubled = dataclasses.replace(result, covariance=4.0 * result.covariance)
     wide = frequency_band(doubled, omega, count=400)
-    width = band['magnitude_high'] - band['magnitude_low']
-    assert np.allclose((wide['magnitude_high'] - wide['magnitude_low']) / width, 2.0, rtol=0.25)
+    width = band.magnitude_high - band.magnitude_low
+    assert np.allclose((wide.magnitude_high - wide.magnitude_low) / width, 2.0, rtol=0.25)
 
 
 def test_a_fit_too_uncertain_to_draw_stable_plants_says_so():

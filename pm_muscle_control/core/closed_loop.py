@@ -13,8 +13,8 @@ from typing import Any, Callable, Optional, Sequence
 import numpy as np
 import numpy.typing as npt
 
-from pm_muscle_sim.model import disturbances as disturbance_model
 from pm_muscle_control.core.laws import Law
+from pm_muscle_sim.model import disturbances as disturbance_model
 from pm_muscle_sim.model.plant import MusclePlant, PlantParameters
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 

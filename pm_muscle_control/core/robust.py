@@ -385,7 +385,8 @@ def _first_order_directed_gap(b1: float, a1: float, b2: float, a2: float,
     return float(scipy.optimize.brentq(slack, nugap, 1.0, xtol=1e-15, rtol=1e-14))
 
 
-def _general_gaps(c1: control.StateSpace, c2: control.StateSpace, tol: float) -> tuple[float, float]:
+def _general_gaps(c1: control.StateSpace, c2: control.StateSpace,
+                  tol: float) -> tuple[float, float]:
     """Return (gap, ν-gap) of two continuous systems by the general algorithms."""
     gap = max(_directed_gap(c1, c2, tol), _directed_gap(c2, c1, tol))
     nugap = _nugap(c1, c2)

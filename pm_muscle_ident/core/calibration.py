@@ -15,9 +15,11 @@ the recorded experiments are checked.
 
 import dataclasses
 import math
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence
 
 import control
 import numpy as np
+import numpy.typing as npt
 import scipy.optimize
 
 from pm_muscle_control.core.closed_loop import (rms_error, settled_mask, settling_times,
@@ -25,13 +27,26 @@ from pm_muscle_control.core.closed_loop import (rms_error, settled_mask, settlin
 from pm_muscle_control.core.laws import make_law
 from pm_muscle_control.core.robust import select_nominal
 from pm_muscle_ident.core.experiment import CAMPAIGN, PrbsExperiment
-from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem
+from pm_muscle_ident.core.fit import first_order_coefficients, fit_pem, FitResult
+from pm_muscle_ident.core.predictors import Array
 from pm_muscle_sim.model import effects as effects_model, paper, plant as plant_model, units
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 from pm_muscle_sim.model.valve import ValveParameters
 
+Condition = tuple[float, float]
+"""An operating condition: (load kg, supply bar)."""
+Fits = dict[Condition, tuple[float, float]]
+"""{condition: (b [cm/V], a [1/s])}: first-order fits, as Table 1 gives them."""
+RunKey = tuple[str, str, str]
+"""(case, run label, law)."""
+Case = Any
+"""A :class:`~pm_muscle_ident.files.case_file.Case` (a layer above the cores)."""
 
-def simulate_experiment(params, experiment=None, sensor=None):
+
+def simulate_experiment(params: plant_model.PlantParameters,
+                        experiment: Optional[PrbsExperiment] = None,
+                        sensor: Optional[PotentiometerParameters] = None,
+                        ) -> tuple[Array, Array]:
     """Run ``experiment`` on a plant with ``params``; return (u [V], y [m]) per sample.
 
     u[k] is the voltage held from sample k to k + 1, y[k] the measured contraction at sample k,
@@ -52,44 +67,49 @@ def simulate_experiment(params, experiment=None, sensor=None):
     return u, y
 
 
-def identify_fit(params, experiment=None, sensor=None):
+def identify_fit(params: plant_model.PlantParameters,
+                 experiment: Optional[PrbsExperiment] = None,
+                 sensor: Optional[PotentiometerParameters] = None) -> FitResult:
     """Return the first-order :class:`~pm_muscle_ident.core.fit.FitResult` of ``experiment``."""
     experiment = experiment or PrbsExperiment()
     u, y = simulate_experiment(params, experiment, sensor)
     return fit_pem(u, y, experiment.sample_time_s, order=1)
 
 
-def identify(params, experiment=None, sensor=None):
+def identify(params: plant_model.PlantParameters, experiment: Optional[PrbsExperiment] = None,
+             sensor: Optional[PotentiometerParameters] = None) -> tuple[float, float]:
     """Return the first-order fit (b [cm/V], a [1/s]) of ``experiment`` on ``params``."""
     b, a = first_order_coefficients(identify_fit(params, experiment, sensor).continuous)
     return units.plant_gain_si_to_paper(b), a
 
 
-def identify_conditions(valve, conditions=None, experiment=None, sensor=None, pool=None,
-                        effects=effects_model.REALISTIC):
+def identify_conditions(valve: ValveParameters, conditions: Optional[Iterable[Condition]] = None,
+                        experiment: Optional[PrbsExperiment] = None,
+                        sensor: Optional[PotentiometerParameters] = None, pool: Any = None,
+                        effects: effects_model.RigEffects = effects_model.REALISTIC) -> Fits:
     """Return {(load kg, supply bar): (b, a)} of the experiments at ``conditions``.
 
     ``conditions`` defaults to Table 1's nine; ``pool`` (a ``multiprocessing`` pool or any
     object with ``starmap``) runs them in parallel; ``effects`` are the rig's.
     """
-    conditions = list(conditions or CAMPAIGN)
+    chosen = list(conditions or CAMPAIGN)
     jobs = [(plant_model.PlantParameters(load_kg=load, supply_pressure=units.bar_to_pa(bar),
                                          valve=valve, effects=effects), experiment, sensor)
-            for load, bar in conditions]
+            for load, bar in chosen]
     results = pool.starmap(identify, jobs) if pool is not None else [identify(*j) for j in jobs]
-    return dict(zip(conditions, results))
+    return dict(zip(chosen, results))
 
 
-def relative_errors(identified):
+def relative_errors(identified: Fits) -> Fits:
     """Return {(load, supply): (b error, a error)} relative to Table 1."""
-    errors = {}
+    errors: Fits = {}
     for condition, (b, a) in identified.items():
         b_paper, a_paper = paper.TABLE_1[condition]
         errors[condition] = (b / b_paper - 1.0, a / a_paper - 1.0)
     return errors
 
 
-def worst_error(errors):
+def worst_error(errors: Fits) -> float:
     """Return the largest relative error on b or a in ``errors`` (of :func:`relative_errors`)."""
     return max(max(abs(b), abs(a)) for b, a in errors.values())
 
@@ -110,22 +130,28 @@ class CalibrationResult:
     """
 
     valve: ValveParameters
-    identified: dict
+    identified: Fits
     evaluations: int
 
     @property
-    def errors(self):
+    def errors(self) -> Fits:
         """{(load, supply): (b error, a error)} relative to Table 1."""
         return relative_errors(self.identified)
 
     @property
-    def worst_error(self):
+    def worst_error(self) -> float:
         """The largest relative error on b or a over all conditions."""
         return worst_error(self.errors)
 
 
-def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluations=200,
-              power=2, bounds=None, log=None, effects=effects_model.REALISTIC):
+def calibrate(start: ValveParameters, names: Iterable[str],
+              experiment: Optional[PrbsExperiment] = None,
+              sensor: Optional[PotentiometerParameters] = None, pool: Any = None,
+              max_evaluations: int = 200, power: float = 2,
+              bounds: Optional[Mapping[str, tuple[float, float]]] = None,
+              log: Optional[Callable[[int, ValveParameters, float], None]] = None,
+              effects: effects_model.RigEffects = effects_model.REALISTIC,
+              ) -> CalibrationResult:
     """Tune the valve parameters ``names`` from ``start`` so the fits match Table 1.
 
     The search varies the logarithms of the parameters (all positive scalars) to minimize the
@@ -138,23 +164,23 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
     """
     if power < 2:
         raise ValueError(f'power must be at least 2, got {power!r}')
-    names = tuple(names)
-    x0 = np.log([getattr(start, name) for name in names])
+    tuned = tuple(names)
+    x0 = np.log([getattr(start, name) for name in tuned])
     limits = dict(bounds or {})
-    unknown = set(limits) - set(names)
+    unknown = set(limits) - set(tuned)
     if unknown:
         raise ValueError(f'bounds for parameters that are not tuned: {sorted(unknown)}')
-    low = np.log([limits.get(name, (0.0, math.inf))[0] or 1e-300 for name in names])
-    high = np.log([limits.get(name, (0.0, math.inf))[1] for name in names])
+    low = np.log([limits.get(name, (0.0, math.inf))[0] or 1e-300 for name in tuned])
+    high = np.log([limits.get(name, (0.0, math.inf))[1] for name in tuned])
     if np.any(x0 < low) or np.any(x0 > high):
         raise ValueError('the start lies outside the bounds')
     evaluations = [0]
-    cache = {}
+    cache: dict[tuple[float, ...], tuple[ValveParameters, Fits]] = {}
 
-    def campaign(x):
+    def campaign(x: Array) -> tuple[ValveParameters, Fits]:
         key = tuple(np.round(x, 12))
         if key not in cache:
-            valve = dataclasses.replace(start, **dict(zip(names, map(float, np.exp(x)))))
+            valve = dataclasses.replace(start, **dict(zip(tuned, map(float, np.exp(x)))))
             identified = identify_conditions(valve, experiment=experiment, sensor=sensor,
                                              pool=pool, effects=effects)
             cache[key] = (valve, identified)
@@ -163,16 +189,17 @@ def calibrate(start, names, experiment=None, sensor=None, pool=None, max_evaluat
                 log(evaluations[0], valve, worst_error(relative_errors(identified)))
         return cache[key]
 
-    def residuals(x):
+    def residuals(x: Array) -> Array:
         try:
             _, identified = campaign(x)
         except (ValueError, ArithmeticError):
             return np.full(2 * len(paper.TABLE_1), 10.0)
         errors = np.array([e for pair in relative_errors(identified).values() for e in pair])
-        return np.sign(errors) * np.abs(errors) ** (power / 2.0)
+        powered: Array = np.sign(errors) * np.abs(errors) ** (power / 2.0)
+        return powered
 
     # Each iteration costs one campaign plus one per parameter for the finite differences.
-    iterations = max(1, max_evaluations // (len(names) + 1))
+    iterations = max(1, max_evaluations // (len(tuned) + 1))
     solution = scipy.optimize.least_squares(residuals, x0, diff_step=0.05, x_scale=1.0,
                                             max_nfev=iterations, method='trf',
                                             bounds=(low, high))
@@ -193,7 +220,9 @@ class RunResult:
     settling: float
 
 
-def case_rms(case, law, effects=effects_model.REALISTIC, valve=None, sensor=None):
+def case_rms(case: Case, law: Any, effects: effects_model.RigEffects = effects_model.REALISTIC,
+             valve: Optional[ValveParameters] = None,
+             sensor: Optional[PotentiometerParameters] = None) -> dict[str, RunResult]:
     """Return {run label: :class:`RunResult`} of ``law`` on every run of ``case``.
 
     ``law`` is what :func:`~pm_muscle_control.core.laws.make_law` takes (``hinf``, ``pid`` or
@@ -206,7 +235,7 @@ def case_rms(case, law, effects=effects_model.REALISTIC, valve=None, sensor=None
     sensor = sensor or PotentiometerParameters()
     valve = valve or ValveParameters()
     ts = case.sample_time_s
-    results = {}
+    results: dict[str, RunResult] = {}
     for run in case.runs:
         params = plant_model.PlantParameters(
             load_kg=run.load_kg, supply_pressure=units.bar_to_pa(run.supply_pressure_bar),
@@ -221,7 +250,8 @@ def case_rms(case, law, effects=effects_model.REALISTIC, valve=None, sensor=None
     return results
 
 
-def median_settling_time(reference, contraction, ts):
+def median_settling_time(reference: npt.ArrayLike, contraction: npt.ArrayLike,
+                         ts: float) -> float:
     """Return the median time [s] to settle into ±1 mm after the reference's jumps (NaN: never).
 
     NaN also when the loop never settles after one of them.
@@ -270,18 +300,18 @@ class RigEvaluation:
 
     """
 
-    effects: object
-    identified: dict
-    settled: dict
-    paper: dict
-    settling: dict
+    effects: effects_model.RigEffects
+    identified: Fits
+    settled: dict[RunKey, float]
+    paper: dict[RunKey, float]
+    settling: dict[RunKey, float]
 
-    def nominal(self):
+    def nominal(self) -> tuple[str, float]:
         """Return (name, largest gap) of the min–max nominal plant of the fits (eq. 11)."""
         name, worst, _ = self.nominal_and_gaps()
         return name, worst
 
-    def nominal_and_gaps(self):
+    def nominal_and_gaps(self) -> tuple[str, float, dict[str, float]]:
         """Return (nominal name, its largest gap, {plant name: its largest gap to the rest})."""
         names = [paper.PLANT_NAMES[c] for c in self.identified]
         plants = [control.tf([b], [1.0, a]) for b, a in self.identified.values()]
@@ -289,9 +319,9 @@ class RigEvaluation:
         return names[index], float(worst), {name: float(max(row))
                                             for name, row in zip(names, distances)}
 
-    def pid_slower(self):
+    def pid_slower(self) -> dict[tuple[str, str], bool]:
         """{(case, run label): whether the PID settles later than the H∞ law} (steps, squares)."""
-        found = {}
+        found: dict[tuple[str, str], bool] = {}
         for (case, label, law), time in self.settling.items():
             if law == 'hinf' and case in STEP_CASES:
                 pid = self.settling[case, label, 'pid']
@@ -299,21 +329,21 @@ class RigEvaluation:
         return found
 
     @property
-    def table_1_errors(self):
+    def table_1_errors(self) -> Fits:
         """{(load, supply): (b error, a error)} relative to Table 1."""
         return relative_errors(self.identified)
 
     @property
-    def rms_ratios(self):
+    def rms_ratios(self) -> dict[RunKey, float]:
         """{(case, run label, law): settled RMS / the paper's}, for the paper's laws."""
         return {key: self.settled[key] / value for key, value in self.paper.items()}
 
-    def better_than_pid(self, law='hinf'):
+    def better_than_pid(self, law: str = 'hinf') -> dict[tuple[str, str], bool]:
         """{(case, run label): whether ``law``'s settled RMS is below the PID's}."""
         return {(case, label): value < self.settled[case, label, 'pid']
                 for (case, label, name), value in self.settled.items() if name == law}
 
-    def targets(self):
+    def targets(self) -> tuple['TargetResult', ...]:
         """Return the rig's targets as measured: a :class:`TargetResult` each, in report order.
 
         Table 1, eq. (11), the settled RMS of the paper's H∞ law and PID, each H∞ law below
@@ -327,11 +357,11 @@ class RigEvaluation:
                    (DESIGNED, 'the H∞ designed here', 'the designed H∞'))),
                 self._pid_slower_target())
 
-    def misses(self):
+    def misses(self) -> list['Miss']:
         """Return every :class:`Miss` of the targets (empty when every target is met)."""
         return [miss for target in self.targets() for miss in target.misses]
 
-    def _table_1_target(self):
+    def _table_1_target(self) -> 'TargetResult':
         errors = [(condition, paper.PLANT_NAMES[condition], eb, ea)
                   for condition, (eb, ea) in self.table_1_errors.items()]
         misses = tuple(Miss('table_1', (condition, name), f'Table 1 {plant} {name} {error:+.1%}')
@@ -344,9 +374,9 @@ class RigEvaluation:
         return TargetResult('table_1', f'Table 1: b and a within {TABLE_1_TOLERANCE * 100:g} % '
                             'at all nine', 'missed: ' + ', '.join(off) if off else 'met', misses)
 
-    def _nominal_target(self):
+    def _nominal_target(self) -> 'TargetResult':
         name, worst = self.nominal()
-        misses = []
+        misses: list[Miss] = []
         if name != paper.NOMINAL:
             misses.append(Miss('nominal', ('nominal',),
                                f'nominal plant {name}, not {paper.NOMINAL}'))
@@ -358,7 +388,7 @@ class RigEvaluation:
             f'{NOMINAL_GAP_TOLERANCE * 100:g} % of {paper.MAX_GAP_OF_NOMINAL}',
             ('missed: ' if misses else 'met: ') + f'{name}, {worst:.4f}', tuple(misses))
 
-    def _rms_target(self, law, title):
+    def _rms_target(self, law: str, title: str) -> 'TargetResult':
         ratios = {key: ratio for key, ratio in self.rms_ratios.items() if key[2] == law}
         misses = tuple(Miss(f'rms_{law}', key,
                             f"{key[0]} {key[1]} {law} settled RMS ×{ratio:.2f} the paper's")
@@ -370,7 +400,7 @@ class RigEvaluation:
             "the paper's", f'{len(ratios) - len(out)} of {len(ratios)}'
             + (f'; missed: {", ".join(out)}' if out else ''), misses)
 
-    def _below_pid_target(self, law, title, short):
+    def _below_pid_target(self, law: str, title: str, short: str) -> 'TargetResult':
         misses = tuple(Miss(f'below_pid_{law}', (case, label, law),
                             f'{case} {label}: {short} not below the PID')
                        for (case, label), better in self.better_than_pid(law).items()
@@ -380,7 +410,7 @@ class RigEvaluation:
                             f"{title} below the paper's PID (settled) at every point",
                             'missed: ' + ', '.join(worse) if worse else 'met', misses)
 
-    def _pid_slower_target(self):
+    def _pid_slower_target(self) -> 'TargetResult':
         compared = self.pid_slower()
         misses = tuple(Miss('pid_slower', key,
                             f'{key[0]} {key[1]}: the PID does not settle more slowly than H∞')
@@ -411,7 +441,7 @@ class Miss:
     """
 
     target: str
-    where: tuple
+    where: tuple[Any, ...]
     text: str
 
 
@@ -422,24 +452,28 @@ class TargetResult:
     name: str
     target: str
     value: str
-    misses: tuple = ()
+    misses: tuple[Miss, ...] = ()
 
     @property
-    def met(self):
+    def met(self) -> bool:
         """True when the target has no miss."""
         return not self.misses
 
 
-def _seconds(time):
+def _seconds(time: float) -> str:
     return 'never' if math.isnan(time) else f'{time:.1f} s'
 
 
-def _case_job(item):
+def _case_job(item: tuple[Case, str, Any, effects_model.RigEffects, ValveParameters],
+              ) -> tuple[str, str, dict[str, RunResult]]:
     case, law_name, law, effects, valve = item
     return case.name, law_name, case_rms(case, law, effects, valve)
 
 
-def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, designer=None):
+def evaluate_rig(effects: effects_model.RigEffects, cases: Sequence[Case], pool: Any = None,
+                 valve: Optional[ValveParameters] = None,
+                 experiment: Optional[PrbsExperiment] = None,
+                 designer: Optional[Callable[[Fits], Any]] = None) -> RigEvaluation:
     """Replay Table 1's experiments and ``cases``' runs with the paper's laws on ``effects``.
 
     ``cases`` are :class:`~pm_muscle_ident.files.case_file.Case` objects (Tables 3-5: the
@@ -452,14 +486,16 @@ def evaluate_rig(effects, cases, pool=None, valve=None, experiment=None, designe
     """
     valve = valve or ValveParameters()
     identified = identify_conditions(valve, experiment=experiment, pool=pool, effects=effects)
-    laws = {name: name for name in PAPER_LAWS}
+    laws: dict[str, Any] = {name: name for name in PAPER_LAWS}
     if designer is not None:
         laws[DESIGNED] = designer(identified)
     # One job per run, so that the long runs of Cases 2 and 3 spread over the pool.
     jobs = [(dataclasses.replace(case, runs=(run,)), name, law, effects, valve)
             for case in cases for run in case.runs for name, law in laws.items()]
     results = pool.map(_case_job, jobs) if pool is not None else [_case_job(j) for j in jobs]
-    settled, paper_rms, settling = {}, {}, {}
+    settled: dict[RunKey, float] = {}
+    paper_rms: dict[RunKey, float] = {}
+    settling: dict[RunKey, float] = {}
     runs = {(case.name, run.label): run for case in cases for run in case.runs}
     for case_name, law, values in results:
         for label, value in values.items():

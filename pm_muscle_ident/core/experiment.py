@@ -8,6 +8,10 @@ paper's campaign runs it at the nine conditions of Table 1.
 
 import dataclasses
 import math
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_ident.core.prbs import prbs, register_order
 from pm_muscle_sim.model import paper
@@ -46,7 +50,7 @@ class PrbsExperiment:
     settle_s: float = 10.0
     sample_time_s: float = paper.SAMPLE_TIME_S
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Reject settings that do not make an experiment."""
         check_number('low_v', self.low_v, 0.0, 10.0)
         check_number('high_v', self.high_v, 0.0, 10.0)
@@ -66,25 +70,25 @@ class PrbsExperiment:
                              'takes a larger seed)')
 
     @property
-    def _clock_samples(self):
+    def _clock_samples(self) -> int:
         return max(1, int(round(self.clock_period_s / self.sample_time_s)))
 
     @property
-    def samples(self):
+    def samples(self) -> int:
         """Recorded samples."""
         return int(round(self.duration_s / self.sample_time_s))
 
     @property
-    def settle_samples(self):
+    def settle_samples(self) -> int:
         """Samples held at the low level before recording."""
         return int(round(self.settle_s / self.sample_time_s))
 
-    def sequence(self):
+    def sequence(self) -> npt.NDArray[np.float64]:
         """Return the PRBS voltages, one per recorded sample [V]."""
         return prbs(self.samples, clock_period=self._clock_samples,
                     levels=(self.low_v, self.high_v), seed=self.seed)
 
-    def condition(self, load_kg, supply_bar):
+    def condition(self, load_kg: float, supply_bar: float) -> dict[str, Any]:
         """Return what a bag of this experiment at a condition records about it."""
         return {'load_kg': load_kg, 'supply_pressure_bar': supply_bar,
                 'sample_time_s': self.sample_time_s,
@@ -93,6 +97,6 @@ class PrbsExperiment:
                          'seed': self.seed}}
 
 
-def campaign_bag_name(load_kg, supply_bar):
+def campaign_bag_name(load_kg: float, supply_bar: float) -> str:
     """Return the bag name of a campaign's condition: ``prbs_4kg_4p5bar``."""
     return f'prbs_{load_kg:g}kg_{supply_bar:g}bar'.replace('.', 'p')

@@ -26,8 +26,10 @@ held-out data is MATLAB ``compare``'s NRMSE of the simulated (not predicted) out
 
 import dataclasses
 import math
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_control.core.rational import (NoZohEquivalent, Rational, StateSpaceMatrices,
                                              zoh_inverse)
@@ -35,9 +37,10 @@ from pm_muscle_ident.core.errors import FitError
 from pm_muscle_ident.core.linear_filter import lfilter
 from pm_muscle_ident.core.minimize import levenberg_marquardt
 from pm_muscle_ident.core.model_choices import MAX_ORDER, STRUCTURES
-from pm_muscle_ident.core.predictors import (ArmaxErrors, BoxJenkinsErrors,
-                                             merged_arx_regressors, MergedErrors)
-from pm_muscle_ident.core.residuals import analyse
+from pm_muscle_ident.core.predictors import (ArmaxErrors, Array, BoxJenkinsErrors,
+                                             merged_arx_regressors, MergedErrors, Predictor,
+                                             Records, RecordsLike)
+from pm_muscle_ident.core.residuals import analyse, ResidualAnalysis
 from pm_muscle_sim.model.checks import check_number
 
 
@@ -93,11 +96,11 @@ class FitResult:
 
     order: int
     sample_time: float
-    a: tuple
-    b: tuple
-    c: tuple
+    a: tuple[float, ...]
+    b: tuple[float, ...]
+    c: tuple[float, ...]
     discrete: StateSpaceMatrices
-    noise_gain: np.ndarray
+    noise_gain: Optional[Array]
     continuous: Rational
     fit_percent: float
     u_offset: float
@@ -106,28 +109,28 @@ class FitResult:
     iterations: int
     structure: str = 'armax'
     delay: int = 1
-    f: tuple = ()
-    d: tuple = ()
+    f: tuple[float, ...] = ()
+    d: tuple[float, ...] = ()
     loss: float = math.nan
     samples: int = 0
     parameters: int = 0
-    covariance: np.ndarray = None
-    residuals: object = None
+    covariance: Optional[Array] = None
+    residuals: Optional[ResidualAnalysis] = None
     records: int = 1
     feedback: bool = False
-    noise_std: tuple = ()
+    noise_std: tuple[float, ...] = ()
 
     @property
-    def delay_s(self):
+    def delay_s(self) -> float:
         """The transport delay beyond the zero-order hold's sample, (nk − 1)·Ts [s]."""
         return (self.delay - 1) * self.sample_time
 
     @property
-    def plant_denominator(self):
+    def plant_denominator(self) -> tuple[float, ...]:
         """The plant's denominator coefficients (A's for ARMAX and ARX, F's for OE and BJ)."""
         return self.f if self.structure in ('oe', 'bj') else self.a
 
-    def discrete_response(self, omega):
+    def discrete_response(self, omega: npt.ArrayLike) -> npt.NDArray[np.complex128]:
         """Return the plant's response G(e^{jωTs}) at ``omega`` [rad/s], units of y per u.
 
         The discrete model's own, with its zero-order hold and delay: what an empirical
@@ -137,15 +140,16 @@ class FitResult:
         numerator = sum(b * shift ** (k + self.delay) for k, b in enumerate(self.b))
         denominator = 1.0 + sum(a * shift ** (k + 1)
                                 for k, a in enumerate(self.plant_denominator))
-        return numerator / denominator
+        response: npt.NDArray[np.complex128] = np.asarray(numerator / denominator)
+        return response
 
     @property
-    def plant_parameters(self):
+    def plant_parameters(self) -> Array:
         """The plant's parameters, as :attr:`covariance` orders them: denominator, then b."""
-        return np.r_[self.plant_denominator, self.b]
+        return np.asarray(np.r_[self.plant_denominator, self.b])
 
     @property
-    def information_criteria(self):
+    def information_criteria(self) -> tuple[float, float, float]:
         """Return MATLAB's (FPE, AIC, BIC) of the fit.
 
         FPE = V·(1 + d/N)/(1 − d/N), AIC = N·ln V + 2d + N·(ln 2π + 1) and
@@ -158,7 +162,9 @@ class FitResult:
                 n * math.log(v) + constant + d * math.log(n))
 
 
-def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
+def check_fit_data(u: RecordsLike, y: RecordsLike, ts: float, order: int,
+                   validation_fraction: float, structure: str,
+                   delay: int) -> tuple[list[Array], list[Array]]:
     """Return the records of ``u`` and ``y``: lists of float arrays, one per record.
 
     ``u`` and ``y`` are one record's samples, or lists of records (merged); the other
@@ -180,33 +186,33 @@ def check_fit_data(u, y, ts, order, validation_fraction, structure, delay):
     # many for its own constant and initial states, and enough to start its predictor.
     needed = 50 * (3 * order) + delay
     own = 50 * (order + 1) + order + delay
-    for k, (u, y) in enumerate(zip(us, ys)):
+    for k, (record_u, record_y) in enumerate(zip(us, ys)):
         which = f'record {k + 1}: ' if merged else ''
-        if u.ndim != 1 or y.ndim != 1 or u.size != y.size:
-            raise FitError(f'{which}u and y must be 1-D and of equal length, got {u.shape} and '
-                           f'{y.shape}')
-        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(y))):
+        if record_u.ndim != 1 or record_y.ndim != 1 or record_u.size != record_y.size:
+            raise FitError(f'{which}u and y must be 1-D and of equal length, got '
+                           f'{record_u.shape} and {record_y.shape}')
+        if not (np.all(np.isfinite(record_u)) and np.all(np.isfinite(record_y))):
             raise FitError(f'{which}the data contain NaN or infinite samples')
-        if merged and u.size * (1 - validation_fraction) < own:
-            raise FitError(f'{which}too short: {u.size} samples, at least '
+        if merged and record_u.size * (1 - validation_fraction) < own:
+            raise FitError(f'{which}too short: {record_u.size} samples, at least '
                            f'{int(own / (1 - validation_fraction)) + 1} needed in each '
                            f'record of a merge for order {order}')
-    estimation = sum(u.size for u in us) * (1 - validation_fraction)
+    estimation = sum(part.size for part in us) * (1 - validation_fraction)
     needed += 50 * (order + 1) * (len(us) - 1)
     if estimation < needed:
         delayed = f' and a delay of {delay} samples' if delay > 1 else ''
-        size = sum(u.size for u in us)
+        size = sum(part.size for part in us)
         raise FitError(f'too short: {size} samples, at least '
                        f'{int(needed / (1 - validation_fraction)) + 1} needed for order '
                        f'{order}{delayed}' + (f' and {len(us)} records' if merged else ''))
-    if all(np.std(u) <= 1e-12 * max(1.0, np.max(np.abs(u))) for u in us):
+    if all(np.std(part) <= 1e-12 * max(1.0, np.max(np.abs(part))) for part in us):
         raise FitError('the input is constant: it does not excite the system')
-    if all(np.std(y) == 0.0 for y in ys):
+    if all(np.std(part) == 0.0 for part in ys):
         raise FitError('the output is constant: nothing to fit')
     return us, ys
 
 
-def arx_least_squares(u, y, n, nk=1):
+def arx_least_squares(u: Records, y: Records, n: int, nk: int = 1) -> Array:
     """Return θ = (a, b, d) of ARX(n, n, nk) by least squares.
 
     The constant d absorbs the operating point; for a list of records (merged), each has
@@ -216,48 +222,53 @@ def arx_least_squares(u, y, n, nk=1):
     if np.linalg.matrix_rank(regressors) < regressors.shape[1]:
         raise FitError('the input does not excite the system enough for this order '
                        '(the regression is rank deficient)')
-    theta, *_ = np.linalg.lstsq(regressors, target, rcond=None)
+    theta: Array = np.linalg.lstsq(regressors, target, rcond=None)[0]
     return theta
 
 
-def _stabilize(c):
+def _stabilize(c: Array) -> Array:
     """Reflect roots of C(z) outside the unit circle inside: same spectrum, a stable predictor."""
     roots = np.roots(np.r_[1.0, c])
     outside = np.abs(roots) > 1.0
     if not outside.any():
         return c
     roots[outside] = 1.0 / np.conj(roots[outside])
-    return np.real(np.poly(roots))[1:]
+    reflected: Array = np.real(np.poly(roots))[1:]
+    return reflected
 
 
-def canonical_form(a, b, c, ts):
+def canonical_form(a: npt.ArrayLike, b: npt.ArrayLike, c: npt.ArrayLike,
+                   ts: float) -> tuple[StateSpaceMatrices, Array]:
     """Return the observer canonical form of b/a (one sample of delay) and its gain c − a.
 
     ``a``, ``b`` and ``c`` are the coefficients a1…an, b1…bn and c1…cn (``c`` empty: C = 1);
     ``ts`` the sample time [s].
     """
-    n = len(a)
+    a = np.asarray(a, dtype=float)
+    c = np.asarray(c, dtype=float)
+    n = a.size
     A = np.zeros((n, n))
-    A[:, 0] = -np.asarray(a)
+    A[:, 0] = -a
     A[:-1, 1:] = np.eye(n - 1)
     B = np.asarray(b, dtype=float).reshape(n, 1)
-    K = (np.asarray(c if len(c) else np.zeros(n)) - np.asarray(a)).reshape(n, 1)
+    K = ((c if c.size else np.zeros(n)) - a).reshape(n, 1)
     C = np.zeros((1, n))
     C[0, 0] = 1.0
     return StateSpaceMatrices(A, B, C, np.zeros((1, 1)), ts), K
 
 
-def nrmse_fit(measured, simulated):
+def nrmse_fit(measured: npt.ArrayLike, simulated: npt.ArrayLike) -> float:
     """Return MATLAB ``compare``'s fit, 100·(1 − ‖y − ŷ‖/‖y − mean(y)‖) [%]."""
-    measured = np.asarray(measured, dtype=float)
-    simulated = np.asarray(simulated, dtype=float)
-    spread = np.linalg.norm(measured - measured.mean())
+    y = np.asarray(measured, dtype=float)
+    y_hat = np.asarray(simulated, dtype=float)
+    spread = np.linalg.norm(y - y.mean())
     if spread == 0.0:
         raise FitError('the measured output is constant: the fit is undefined')
-    return float(100.0 * (1.0 - np.linalg.norm(measured - simulated) / spread))
+    return float(100.0 * (1.0 - np.linalg.norm(y - y_hat) / spread))
 
 
-def simulated_output(result, u, y0=None, measured=None):
+def simulated_output(result: FitResult, u: npt.ArrayLike, y0: Optional[float] = None,
+                     measured: Optional[npt.ArrayLike] = None) -> Array:
     """Return the model's simulated output for the input ``u`` (offsets added back).
 
     ``y0``, the measured first output, sets the initial state's first component (the
@@ -266,30 +277,32 @@ def simulated_output(result, u, y0=None, measured=None):
     measures, are estimated by least squares on it, as ``compare`` estimates initial
     conditions; left at zero they would start a higher-order model far from the record.
     """
-    u = np.asarray(u, dtype=float) - result.u_offset
+    inputs = np.asarray(u, dtype=float) - result.u_offset
     # B(q)/A(q) with B's first coefficient at q⁻ⁿᵏ; its state is lfilter's (transposed
     # direct form II), the observer canonical form's for nk = 1.
     numerator = np.r_[np.zeros(result.delay), result.b]
     denominator = np.r_[1.0, result.plant_denominator]
     states = max(numerator.size, denominator.size) - 1
     x0 = np.zeros(states)
-    if measured is not None:
-        y0 = measured[0]
+    output = None if measured is None else np.asarray(measured, dtype=float)
+    if output is not None:
+        y0 = float(output[0])
     if y0 is not None:
         x0[0] = y0 - result.y_offset
-    simulated, _ = lfilter(numerator, denominator, u, zi=x0)
-    if measured is not None and states > 1:
-        zero = np.zeros_like(u)
+    simulated, _ = lfilter(numerator, denominator, inputs, zi=x0)
+    if output is not None and states > 1:
+        zero = np.zeros_like(inputs)
         free = np.column_stack([
             lfilter(numerator, denominator, zero, zi=np.eye(states)[i])[0]
             for i in range(1, states)])
-        residual = np.asarray(measured, dtype=float) - result.y_offset - simulated
+        residual = output - result.y_offset - simulated
         unmeasured, *_ = np.linalg.lstsq(free, residual, rcond=None)
         simulated = simulated + free @ unmeasured
     return simulated + result.y_offset
 
 
-def _plant_parameters(structure, n):
+def _plant_parameters(structure: str, n: int) -> tuple[npt.NDArray[np.intp],
+                                                       npt.NDArray[np.intp], int]:
     """Return the indices in θ of the plant's denominator and numerator, and a count.
 
     The count is of the model's polynomial coefficients, the d of the information criteria.
@@ -300,17 +313,17 @@ def _plant_parameters(structure, n):
     return np.r_[n:2 * n], np.r_[0:n], {'oe': 2 * n, 'bj': 4 * n}[structure]
 
 
-def own_parameters(structure, n):
+def own_parameters(structure: str, n: int) -> int:
     """Return how many of θ's last parameters belong to one record: constant, initial states."""
     return 1 if structure in ('arx', 'armax') else n + 1
 
 
-def predictor(structure, ue, ye, n, nk):
+def predictor(structure: str, ue: Records, ye: Records, n: int, nk: int) -> Predictor:
     """Return the one-step predictor of ``structure``, order ``n``, delay ``nk``.
 
     ``ue`` and ``ye`` are one record, or lists of records (a :class:`MergedErrors`).
     """
-    if isinstance(ue, (list, tuple)):
+    if not isinstance(ue, np.ndarray) or not isinstance(ye, np.ndarray):
         if len(ue) == 1:
             return predictor(structure, ue[0], ye[0], n, nk)
         return MergedErrors([predictor(structure, u, y, n, nk) for u, y in zip(ue, ye)],
@@ -321,7 +334,7 @@ def predictor(structure, ue, ye, n, nk):
     return BoxJenkinsErrors(ue, ye, n, n, noise_orders, noise_orders, nk)
 
 
-def linear_parameters(structure, n, records=1):
+def linear_parameters(structure: str, n: int, records: int = 1) -> npt.NDArray[np.intp]:
     """Return the indices of θ that the prediction errors are linear in: B and the offsets.
 
     With the rest of θ held (A or F and the noise model), the errors are affine in these;
@@ -330,14 +343,16 @@ def linear_parameters(structure, n, records=1):
     own = own_parameters(structure, n)
     if structure in ('arx', 'armax'):
         common = {'arx': 2 * n, 'armax': 3 * n}[structure]
-        return np.r_[n:2 * n, common:common + records * own]
+        return np.asarray(np.r_[n:2 * n, common:common + records * own])
     noise_orders = n if structure == 'bj' else 0
     common = 2 * n + 2 * noise_orders
-    return np.r_[0:n, common:common + records * own]
+    return np.asarray(np.r_[0:n, common:common + records * own])
 
 
-def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
-                               warm_start=None):
+def minimize_prediction_errors(structure: str, ue: Records, ye: Records, n: int, nk: int,
+                               max_evaluations: int = 2000,
+                               warm_start: Optional[Array] = None,
+                               ) -> tuple[Array, Array, Callable[[], Array], int]:
     """Return θ fitted to ``ue``, ``ye``, its errors ε, a function of ∂ε/∂θ, the evaluations.
 
     ``ue`` and ``ye`` are the de-meaned estimation data (one record, or lists of records),
@@ -385,12 +400,12 @@ def minimize_prediction_errors(structure, ue, ye, n, nk, max_evaluations=2000,
             solution.evaluations)
 
 
-def as_records(data):
+def as_records(data: Records) -> list[Array]:
     """Return one record's samples, or a list of records, as a list of records."""
-    return list(data) if isinstance(data, (list, tuple)) else [data]
+    return [data] if isinstance(data, np.ndarray) else list(data)
 
 
-def _covariance(jacobian, prediction_errors):
+def _covariance(jacobian: Array, prediction_errors: Array) -> Array:
     """Return the asymptotic covariance λ·(ψᵀψ)⁻¹ of θ, λ = εᵀε/(N − p) (MATLAB's getcov).
 
     ψ = −∂ε/∂θ, the predictor's gradient.
@@ -399,13 +414,15 @@ def _covariance(jacobian, prediction_errors):
     variance = float(prediction_errors @ prediction_errors) / (samples - count)
     information = jacobian.T @ jacobian
     try:
-        return variance * np.linalg.inv(information)
+        covariance: Array = variance * np.linalg.inv(information)
+        return covariance
     except np.linalg.LinAlgError as error:
         raise FitError('the parameters are not identifiable from these data (the '
                        'information matrix is singular); try a lower order') from error
 
 
-def _validation_errors(structure, theta, u, y, n, nk, split):
+def _validation_errors(structure: str, theta: Array, u: Array, y: Array, n: int, nk: int,
+                       split: int) -> tuple[Array, Array]:
     """Return the one-step prediction errors of θ on a record's held-out data, and u beside.
 
     ``u`` and ``y`` are the whole de-meaned record, ``split`` its first held-out sample and
@@ -420,12 +437,13 @@ def _validation_errors(structure, theta, u, y, n, nk, split):
     return held_out, u[split:]
 
 
-def _floats(values):
-    return tuple(float(value) for value in values)
+def _floats(values: npt.ArrayLike) -> tuple[float, ...]:
+    return tuple(float(value) for value in np.ravel(values))
 
 
-def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
-            structure='armax', delay=1, feedback=False):
+def fit_pem(u: RecordsLike, y: RecordsLike, ts: float, order: int = 1,
+            validation_fraction: float = 0.3, max_evaluations: int = 2000,
+            structure: str = 'armax', delay: int = 1, feedback: bool = False) -> FitResult:
     """Fit a polynomial model of ``structure`` and ``order`` to input ``u`` and output ``y``.
 
     ``ts`` is the sample time [s] and ``delay`` the input delay nk [samples].  ``u`` and
@@ -440,11 +458,11 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
     parameters, or a minimization that does not converge.
     """
     us, ys = check_fit_data(u, y, ts, order, validation_fraction, structure, delay)
-    splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
-    u_offsets = [float(u[:split].mean()) for u, split in zip(us, splits)]
-    y_offsets = [float(y[:split].mean()) for y, split in zip(ys, splits)]
-    ue = [u[:split] - offset for u, split, offset in zip(us, splits, u_offsets)]
-    ye = [y[:split] - offset for y, split, offset in zip(ys, splits, y_offsets)]
+    splits = [int(round(part.size * (1.0 - validation_fraction))) for part in us]
+    u_offsets = [float(part[:split].mean()) for part, split in zip(us, splits)]
+    y_offsets = [float(part[:split].mean()) for part, split in zip(ys, splits)]
+    ue = [part[:split] - offset for part, split, offset in zip(us, splits, u_offsets)]
+    ye = [part[:split] - offset for part, split, offset in zip(ys, splits, y_offsets)]
     n, nk = order, delay
     theta, errors, jacobian, evaluations = minimize_prediction_errors(structure, ue, ye, n, nk,
                                                                       max_evaluations)
@@ -457,7 +475,10 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
     noise_std = np.sqrt(np.diag(full_covariance)[2 * n:2 * n + noise_count])
     denominator, b = theta[denominator_index], theta[numerator_index]
     record_thetas, offsets = _record_parameters(structure, theta, n, len(us))
-    a = f = c = d = ()
+    a: Any = ()
+    f: Any = ()
+    c: Any = ()
+    d: Any = ()
     if structure in ('arx', 'armax'):
         a = denominator
         c = _stabilize(theta[2 * n:3 * n]) if structure == 'armax' else ()
@@ -482,14 +503,16 @@ def fit_pem(u, y, ts, order=1, validation_fraction=0.3, max_evaluations=2000,
     return dataclasses.replace(result, fit_percent=fit, residuals=residuals)
 
 
-def _plant_models(structure, denominator, b, c, ts):
+def _plant_models(structure: str, denominator: Array, b: Array, c: npt.ArrayLike,
+                  ts: float) -> tuple[StateSpaceMatrices, Optional[Array], Rational]:
     """Return the discrete model, its innovations gain and the continuous deterministic part.
 
     Raises :class:`FitError` for an unstable model or one with no continuous equivalent.
     """
-    discrete, noise_gain = canonical_form(denominator, b, c, ts)
+    discrete, gain = canonical_form(denominator, b, c, ts)
+    noise_gain: Optional[Array] = gain
     if structure == 'oe':
-        noise_gain = np.zeros_like(noise_gain)      # y = B/F u + e: e enters no state
+        noise_gain = np.zeros_like(gain)      # y = B/F u + e: e enters no state
     elif structure == 'bj':
         noise_gain = None                            # C/D has states of its own
     poles = np.linalg.eigvals(discrete.A)
@@ -504,7 +527,8 @@ def _plant_models(structure, denominator, b, c, ts):
     return discrete, noise_gain, continuous
 
 
-def _record_parameters(structure, theta, n, records):
+def _record_parameters(structure: str, theta: Array, n: int,
+                       records: int) -> tuple[list[Array], list[float]]:
     """Return each record's θ (in its own predictor's order) and its output offset."""
     own = own_parameters(structure, n)
     common = theta.size - own * records
@@ -512,17 +536,22 @@ def _record_parameters(structure, theta, n, records):
               for k in range(records)]
     if structure in ('arx', 'armax'):
         gain = 1.0 + float(np.sum(theta[:n]))
-        return thetas, [own_theta[-1] / gain for own_theta in thetas]
-    return thetas, [own_theta[-n - 1] for own_theta in thetas]
+        return thetas, [float(own_theta[-1]) / gain for own_theta in thetas]
+    return thetas, [float(own_theta[-n - 1]) for own_theta in thetas]
 
 
-def _held_out(result, record_thetas, points, us, ys, splits):
+def _held_out(result: FitResult, record_thetas: Sequence[Array],
+              points: Sequence[tuple[float, float]], us: Sequence[Array], ys: Sequence[Array],
+              splits: Sequence[int]) -> tuple[float, ResidualAnalysis]:
     """Return compare's fit and the residual analysis of the records' held-out data.
 
     ``points`` are each record's operating point (u offset, y offset); the fit is of the
     held-out data of every record about its own mean.
     """
-    held_out, inputs, measured, simulated = [], [], [], []
+    held_out: list[Array] = []
+    inputs: list[Array] = []
+    measured: list[Array] = []
+    simulated: list[Array] = []
     n, nk = result.order, result.delay
     for k, (u, y, split) in enumerate(zip(us, ys, splits)):
         u_offset, y_offset = points[k]

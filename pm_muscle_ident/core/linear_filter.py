@@ -14,6 +14,7 @@ from typing import Callable, Optional, overload, Union
 import numpy as np
 import numpy.typing as npt
 
+
 def _compiled_filter() -> Optional[Callable[..., None]]:
     try:
         from pm_muscle_ident.core._linear_filter import filter_rows

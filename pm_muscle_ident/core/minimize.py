@@ -2,22 +2,26 @@
 
 import dataclasses
 import math
+from typing import Any, Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_ident.core.errors import FitError
+
+Array = npt.NDArray[Any]
 
 
 @dataclasses.dataclass(frozen=True)
 class Minimum:
     """Where :func:`levenberg_marquardt` stopped: θ, ε(θ) and the evaluations of ε it took."""
 
-    x: np.ndarray
-    fun: np.ndarray
+    x: Array
+    fun: Array
     evaluations: int
 
 
-def predicted_reduction(gradient, gram, step):
+def predicted_reduction(gradient: Array, gram: Array, step: Array) -> float:
     """Return |ε|² − |ε + Jδ|², the cost reduction of ``step`` δ that the linear model predicts.
 
     ``gradient`` is Jᵀε and ``gram`` JᵀJ: |ε + Jδ|² = |ε|² + 2·gᵀδ + δᵀJᵀJδ.
@@ -25,8 +29,9 @@ def predicted_reduction(gradient, gram, step):
     return -float(2.0 * gradient @ step + step @ gram @ step)
 
 
-def levenberg_marquardt(residuals, jacobian, start, max_evaluations, xtol=1e-12, ftol=1e-12,
-                        gtol=1e-8):
+def levenberg_marquardt(residuals: Callable[[Array], Array], jacobian: Callable[[Array], Array],
+                        start: npt.ArrayLike, max_evaluations: int, xtol: float = 1e-12,
+                        ftol: float = 1e-12, gtol: float = 1e-8) -> Minimum:
     """Minimize ``|residuals(θ)|²`` from ``start`` by Levenberg–Marquardt; return a Minimum.
 
     MINPACK's ``lmder`` (scipy's ``least_squares(method='lm')``) in outline, with its stopping

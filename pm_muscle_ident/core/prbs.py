@@ -7,14 +7,16 @@ mean), which is why it excites every frequency up to the clock's.  No ROS.
 """
 
 import math
+from typing import Iterable, Optional
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_sim.model.checks import check_number
 
 # Taps of maximal-length Fibonacci LFSRs (bit numbers, 1-based), orders 2-20; the tests check
 # that each one really has period 2^order − 1.
-TAPS = {
+TAPS: dict[int, tuple[int, ...]] = {
     2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4),
     9: (9, 5), 10: (10, 7), 11: (11, 9), 12: (12, 6, 4, 1), 13: (13, 4, 3, 1),
     14: (14, 5, 3, 1), 15: (15, 14), 16: (16, 15, 13, 4), 17: (17, 14), 18: (18, 11),
@@ -22,7 +24,7 @@ TAPS = {
 }
 
 
-def mls(order, seed=1):
+def mls(order: int, seed: int = 1) -> npt.NDArray[np.int8]:
     """Return one period (2^order − 1 bits, 0/1) of the maximal-length sequence of ``order``.
 
     ``seed`` is the register's initial state, an integer in [1, 2^order − 1]: another seed gives
@@ -45,12 +47,13 @@ def mls(order, seed=1):
     return out
 
 
-def register_order(bits):
+def register_order(bits: int) -> int:
     """Return the order of the shortest register whose sequence covers ``bits`` (2 to 20)."""
     return min(max(2, math.ceil(math.log2(bits + 1))), max(TAPS))
 
 
-def prbs(length, clock_period=1, levels=(0.0, 1.0), order=None, seed=1):
+def prbs(length: int, clock_period: int = 1, levels: Iterable[float] = (0.0, 1.0),
+         order: Optional[int] = None, seed: int = 1) -> npt.NDArray[np.float64]:
     """Return a PRBS of ``length`` samples, as MATLAB's ``idinput(length, 'prbs', band, levels)``.
 
     Each bit of the MLS is held for ``clock_period`` samples (MATLAB's band [0, 1/clock]); the
@@ -66,6 +69,8 @@ def prbs(length, clock_period=1, levels=(0.0, 1.0), order=None, seed=1):
     bits_needed = math.ceil(length / clock_period)
     if order is None:
         order = register_order(bits_needed)
-    bits = mls(order, seed)
-    bits = np.tile(bits, math.ceil(bits_needed / bits.size))[:bits_needed]
-    return np.where(np.repeat(bits, clock_period)[:length] > 0, high, low)
+    period = mls(order, seed)
+    bits = np.tile(period, math.ceil(bits_needed / period.size))[:bits_needed]
+    levels_of_bits: npt.NDArray[np.float64] = np.where(
+        np.repeat(bits, clock_period)[:length] > 0, high, low)
+    return levels_of_bits

@@ -16,25 +16,50 @@ stacks the predictors of several records of one system, each with its own consta
 initial state.
 """
 
+from typing import Any, Optional, Protocol, Sequence, Union
+
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_ident.core.linear_filter import lfilter
+
+Array = npt.NDArray[Any]
+"""A float array: samples, parameters or a Jacobian."""
+Records = Union[Array, Sequence[Array]]
+"""One record's samples, or a list of records (merged)."""
+RecordsLike = Any
+"""What a fit takes as records: one record's samples, or a list of records, array-like."""
+
+
+class Predictor(Protocol):
+    """What the minimizer and the covariance need of a structure's predictor."""
+
+    @property
+    def size(self) -> int:
+        """The number of parameters."""
+
+    def residuals(self, theta: npt.ArrayLike) -> Array:
+        """Return the prediction errors ε(θ)."""
+
+    def jacobian(self, theta: npt.ArrayLike) -> Array:
+        """Return ∂ε/∂θ, columns in the order of θ."""
+
 
 _ONE = np.ones(1)
 
 
-def _stable(coefficients):
+def _stable(coefficients: Array) -> bool:
     """Return whether 1 + c1 q⁻¹ + … has every root inside the unit circle (or is just 1)."""
     if not coefficients.size:
         return True
     if not np.all(np.isfinite(coefficients)):
         return False
     if coefficients.size == 1:
-        return abs(coefficients[0]) < 1.0
+        return bool(abs(coefficients[0]) < 1.0)
     return bool(np.all(np.abs(np.roots(np.r_[1.0, coefficients])) < 1.0))
 
 
-def start_index(na, nb, nk):
+def start_index(na: int, nb: int, nk: int) -> int:
     """Return the first sample an equation-error predictor can predict: its lags are known."""
     return max(na, nb + nk - 1)
 
@@ -47,7 +72,7 @@ class ArmaxErrors:
     Jacobian where it has just evaluated ε, which is kept.
     """
 
-    def __init__(self, u, y, na, nb, nc, nk=1):
+    def __init__(self, u: Array, y: Array, na: int, nb: int, nc: int, nk: int = 1) -> None:
         """Predict ``y`` from ``u`` (de-meaned) with the orders na, nb, nc and delay nk."""
         self.orders = (na, nb, nc, nk)
         self._nc = nc
@@ -67,36 +92,38 @@ class ArmaxErrors:
         self._linear = np.r_[0:na + nb, na + nb + nc]
         self._regressors = self._columns[self._linear]
         self._denominator = np.ones(nc + 1)
-        self._theta = self._errors = None
+        self._theta: Optional[Array] = None
+        self._errors: Array = np.zeros(0)
 
     @property
-    def size(self):
+    def size(self) -> int:
         """The number of parameters."""
-        return self._columns.shape[0]
+        return int(self._columns.shape[0])
 
-    def _filter(self, theta, signals):
+    def _filter(self, theta: Array, signals: Array) -> Array:
         """Return ``signals`` filtered by 1/C(q) of ``theta`` (along the last axis)."""
         if not self._nc:
             return signals
         self._denominator[1:] = theta[self._c]
         return lfilter(_ONE, self._denominator, signals)
 
-    def residuals(self, theta):
+    def residuals(self, theta: npt.ArrayLike) -> Array:
         """Return ε(θ) (infinite where 1/C is not a stable filter: a failed step)."""
         if self._theta is not None and np.array_equal(theta, self._theta):
             return self._errors
-        theta = np.array(theta, dtype=float)
-        if _stable(theta[self._c]):
-            equation_error = self._output + theta[self._linear] @ self._regressors
-            self._errors = self._filter(theta, equation_error)
+        values = np.array(theta, dtype=float)
+        if _stable(values[self._c]):
+            equation_error = self._output + values[self._linear] @ self._regressors
+            self._errors = self._filter(values, equation_error)
         else:
             self._errors = np.full(self._output.size, np.inf)
-        self._theta = theta
+        self._theta = values
         return self._errors
 
-    def jacobian(self, theta):
+    def jacobian(self, theta: npt.ArrayLike) -> Array:
         """Return ∂ε/∂θ, columns in the order of θ (a, b, c, d)."""
         errors = self.residuals(theta)
+        assert self._theta is not None      # residuals keeps the θ it evaluated
         first = self._c.start
         for i in range(1, self._nc + 1):
             row = self._columns[first + i - 1]
@@ -105,7 +132,7 @@ class ArmaxErrors:
         return self._filter(self._theta, self._columns).T
 
 
-def arx_regressors(u, y, na, nb, nk=1):
+def arx_regressors(u: Array, y: Array, na: int, nb: int, nk: int = 1) -> tuple[Array, Array]:
     """Return the regressor matrix Φ and the target of y(k) = −Σa y + Σb u + d (ARX)."""
     start = start_index(na, nb, nk)
     count = y.size - start
@@ -127,7 +154,8 @@ class BoxJenkinsErrors:
     −q⁻ⁱε/C, ∂ε/∂d_i = q⁻ⁱv/C, ∂ε/∂d₀ = −D/C and ∂ε/∂x₀ = −(D/C)·(the free responses).
     """
 
-    def __init__(self, u, y, nb, nf, nc=0, nd=0, nk=1):
+    def __init__(self, u: Array, y: Array, nb: int, nf: int, nc: int = 0, nd: int = 0,
+                 nk: int = 1) -> None:
         """Predict ``y`` from ``u`` (de-meaned) with the orders nb, nf, nc, nd and delay nk."""
         self.orders = (nb, nf, nc, nd, nk)
         self._u = np.r_[np.zeros(nk), u[:u.size - nk]]          # u(t − nk)
@@ -138,10 +166,11 @@ class BoxJenkinsErrors:
         self._offset = offsets[4]
         self._states = slice(offsets[5], offsets[6])
         self.size = int(offsets[6])
-        self._theta = self._errors = None
-        self._parts = None
+        self._theta: Optional[Array] = None
+        self._errors: Array = np.zeros(0)
+        self._parts: Optional[tuple[Any, ...]] = None
 
-    def _responses(self, theta):
+    def _responses(self, theta: Array) -> tuple[Array, Array, Array]:
         b, f = theta[self._b], theta[self._f]
         denominator = np.r_[1.0, f]
         # B/F driven by u(t − nk): B's first coefficient acts on u(t − nk), as b1 q⁻ⁿᵏ.
@@ -151,33 +180,35 @@ class BoxJenkinsErrors:
                          for i in range(f.size)]).reshape(f.size, self._y.size)
         return forced, free, denominator
 
-    def residuals(self, theta):
+    def residuals(self, theta: npt.ArrayLike) -> Array:
         """Return ε(θ) (infinite where F or C is not stable: a failed step)."""
         if self._theta is not None and np.array_equal(theta, self._theta):
             return self._errors
-        theta = np.array(theta, dtype=float)
-        self._theta = theta
-        if not (_stable(theta[self._f]) and _stable(theta[self._c])):
+        values = np.array(theta, dtype=float)
+        self._theta = values
+        if not (_stable(values[self._f]) and _stable(values[self._c])):
             self._errors = np.full(self._y.size, np.inf)
             self._parts = None
             return self._errors
-        forced, free, denominator = self._responses(theta)
-        w = forced + theta[self._states] @ free
-        v = self._y - w - theta[self._offset]
-        noise = (np.r_[1.0, theta[self._d]], np.r_[1.0, theta[self._c]])
+        forced, free, denominator = self._responses(values)
+        w = forced + values[self._states] @ free
+        v = self._y - w - values[self._offset]
+        noise = (np.r_[1.0, values[self._d]], np.r_[1.0, values[self._c]])
         self._errors = lfilter(*noise, v)
         self._parts = (w, v, free, denominator, noise)
         return self._errors
 
-    def jacobian(self, theta):
+    def jacobian(self, theta: npt.ArrayLike) -> Array:
         """Return ∂ε/∂θ, columns in the order of θ."""
         errors = self.residuals(theta)
+        if self._parts is None:
+            raise ValueError('no Jacobian where F or C is not stable')
         w, v, free, denominator, (d_poly, c_poly) = self._parts
         nb, nf = self.orders[0], self.orders[1]
         rows = np.empty((self.size, errors.size))
         shifted = np.zeros((max(nb, nf, 1), errors.size))
 
-        def delayed(signal, lags):
+        def delayed(signal: Array, lags: int) -> Array:
             out = shifted[:lags]
             out[:] = 0.0
             for i in range(1, lags + 1):
@@ -208,30 +239,31 @@ class MergedErrors:
     the shared parameters, then each record's own in turn.
     """
 
-    def __init__(self, parts, own):
+    def __init__(self, parts: Sequence[Predictor], own: int) -> None:
         """Stack the predictors ``parts``, of which the last ``own`` parameters are per record."""
         self.parts = tuple(parts)
         self.own = own
         self.common = self.parts[0].size - own
         self.size = self.common + own * len(self.parts)
 
-    def record_parameters(self, theta, record):
+    def record_parameters(self, theta: Array, record: int) -> Array:
         """Return the θ of record number ``record`` in its own predictor's order."""
         start = self.common + record * self.own
-        return np.r_[theta[:self.common], theta[start:start + self.own]]
+        own: Array = np.r_[theta[:self.common], theta[start:start + self.own]]
+        return own
 
-    def residuals(self, theta):
+    def residuals(self, theta: npt.ArrayLike) -> Array:
         """Return ε(θ), record after record."""
-        theta = np.asarray(theta, dtype=float)
-        return np.concatenate([part.residuals(self.record_parameters(theta, k))
+        values = np.asarray(theta, dtype=float)
+        return np.concatenate([part.residuals(self.record_parameters(values, k))
                                for k, part in enumerate(self.parts)])
 
-    def jacobian(self, theta):
+    def jacobian(self, theta: npt.ArrayLike) -> Array:
         """Return ∂ε/∂θ, columns in the order of θ."""
-        theta = np.asarray(theta, dtype=float)
+        values = np.asarray(theta, dtype=float)
         blocks = []
         for k, part in enumerate(self.parts):
-            rows = part.jacobian(self.record_parameters(theta, k))
+            rows = part.jacobian(self.record_parameters(values, k))
             block = np.zeros((rows.shape[0], self.size))
             block[:, :self.common] = rows[:, :self.common]
             start = self.common + k * self.own
@@ -240,12 +272,12 @@ class MergedErrors:
         return np.vstack(blocks)
 
 
-def merged_arx_regressors(u, y, n, nk):
+def merged_arx_regressors(u: Records, y: Records, n: int, nk: int) -> tuple[Array, Array]:
     """Return ARX's regressors and target of one record or of a list of records.
 
     Each record of a list has a constant of its own: the last columns.
     """
-    if not isinstance(u, (list, tuple)):
+    if isinstance(u, np.ndarray) and isinstance(y, np.ndarray):
         return arx_regressors(u, y, n, n, nk)
     parts = [arx_regressors(part_u, part_y, n, n, nk) for part_u, part_y in zip(u, y)]
     rows = [regressors.shape[0] for regressors, _ in parts]
@@ -256,7 +288,7 @@ def merged_arx_regressors(u, y, n, nk):
     return np.hstack([shared, constants]), np.concatenate([target for _, target in parts])
 
 
-def closed_loop_bias(structure):
+def closed_loop_bias(structure: str) -> str:
     """Return why ``structure`` is biased on closed-loop records, or '' where it is not.
 
     The direct prediction-error method is consistent in closed loop when the noise model

@@ -16,11 +16,19 @@ exact, not a Padé approximation.
 import dataclasses
 import math
 
+from typing import Any, Callable, Optional
+
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_control.core.rational import Rational
 from pm_muscle_ident.core.chi2 import chi2_ppf
-from pm_muscle_ident.core.uncertainty import _continuous_coefficients
+from pm_muscle_ident.core.fit import FitResult
+from pm_muscle_ident.core.predictors import Array
+from pm_muscle_ident.core.uncertainty import _continuous_coefficients, Coefficients
+
+Response = Callable[[npt.ArrayLike], npt.NDArray[np.complex128]]
+"""A plant's frequency response: ω [rad/s] to its values at jω."""
 
 LEVEL = 0.99
 """The probability of the parameter region."""
@@ -39,58 +47,64 @@ class Estimate:
     beyond the hold's sample [s]; ``scale`` multiplies the plant's gain (a unit change).
     """
 
-    denominator: tuple
-    numerator: tuple
-    covariance: np.ndarray
+    denominator: tuple[float, ...]
+    numerator: tuple[float, ...]
+    covariance: Array
     sample_time: float
     delay_s: float = 0.0
     scale: float = 1.0
 
     @classmethod
-    def of_fit(cls, result, scale=1.0):
+    def of_fit(cls, result: FitResult, scale: float = 1.0) -> 'Estimate':
         """Return the estimate of a :class:`~pm_muscle_ident.core.fit.FitResult`."""
         return cls(tuple(result.plant_denominator), tuple(result.b),
                    np.array(result.covariance), result.sample_time, result.delay_s, scale)
 
     @property
-    def parameters(self):
+    def parameters(self) -> Array:
         """θ̂ = (a, b)."""
-        return np.r_[self.denominator, self.numerator]
+        return np.asarray(np.r_[self.denominator, self.numerator])
 
-    def continuous(self, theta=None):
+    def continuous(self, theta: Optional[npt.ArrayLike] = None) -> Coefficients:
         """Return the continuous-time (numerator, denominator) of θ (default θ̂), scaled.
 
         Raises ValueError for a θ with no stable continuous equivalent.
         """
-        theta = self.parameters if theta is None else np.asarray(theta, dtype=float)
+        values = self.parameters if theta is None else np.asarray(theta, dtype=float)
         n = len(self.denominator)
-        if not np.all(np.abs(np.roots(np.r_[1.0, theta[:n]])) < 1.0):
+        if not np.all(np.abs(np.roots(np.r_[1.0, values[:n]])) < 1.0):
             raise ValueError('an unstable plant')
-        num, den = _continuous_coefficients(theta[:n], theta[n:], self.sample_time)
+        num, den = _continuous_coefficients(values[:n], values[n:], self.sample_time)
         return self.scale * num, den
 
-    def response(self, omega, theta=None):
+    def response(self, omega: npt.ArrayLike,
+                 theta: Optional[npt.ArrayLike] = None) -> npt.NDArray[np.complex128]:
         """Return the frequency response of θ (default θ̂) at ``omega`` [rad/s], with its delay."""
         num, den = self.continuous(theta)
         s = 1j * np.asarray(omega, dtype=float)
-        return np.polyval(num, s) / np.polyval(den, s) * np.exp(-s * self.delay_s)
+        values: npt.NDArray[np.complex128] = (np.polyval(num, s) / np.polyval(den, s)
+                                              * np.exp(-s * self.delay_s))
+        return values
 
 
-def response_of(system, delay_s=0.0):
+def response_of(system: Any, delay_s: float = 0.0) -> Response:
     """Return ω ↦ the response at jω of a SISO transfer function, with a transport delay.
 
     ``system`` is a continuous :class:`Rational` or python-control system.
     """
-    system = Rational.of(system)
-    num, den = system.numerator, system.denominator
+    rational = Rational.of(system)
+    num, den = np.asarray(rational.numerator), np.asarray(rational.denominator)
 
-    def response(omega):
+    def response(omega: npt.ArrayLike) -> npt.NDArray[np.complex128]:
         s = 1j * np.asarray(omega, dtype=float)
-        return np.polyval(num, s) / np.polyval(den, s) * np.exp(-s * delay_s)
+        values: npt.NDArray[np.complex128] = (np.polyval(num, s) / np.polyval(den, s)
+                                              * np.exp(-s * delay_s))
+        return values
     return response
 
 
-def region_points(estimate, count=96, level=LEVEL, seed=0):
+def region_points(estimate: Estimate, count: int = 96, level: float = LEVEL,
+                  seed: int = 0) -> Array:
     """Return θ on the boundary of the ``level`` region and on :data:`SHELLS` inside it.
 
     ``count`` directions: evenly spaced angles for two parameters, seeded uniform random
@@ -110,7 +124,8 @@ def region_points(estimate, count=96, level=LEVEL, seed=0):
                      for shell in SHELLS for direction in directions])
 
 
-def nu_gap(first, second, omega):
+def nu_gap(first: npt.NDArray[np.complex128], second: npt.NDArray[np.complex128],
+           omega: Array) -> tuple[float, float]:
     """Return δν between two plants from their responses ``first``, ``second`` at ``omega``.
 
     Both are stable but for poles at the origin that they share (a weight's integrator), and
@@ -129,7 +144,7 @@ def nu_gap(first, second, omega):
     return float(chordal[peak]), float(omega[peak])
 
 
-def _refined_grid(peak_omega):
+def _refined_grid(peak_omega: float) -> Array:
     """Return the grid with 200 more frequencies about ``peak_omega``."""
     return np.union1d(_GRID, peak_omega * np.logspace(-0.02, 0.02, 201))
 
@@ -145,30 +160,32 @@ class WorstCase:
 
     gap: float
     estimate_gap: float
-    theta: np.ndarray
+    theta: Array
     points: int
     unstable: bool = False
 
 
-def worst_nu_gap(estimate, nominal, weight=None, count=96, level=LEVEL):
+def worst_nu_gap(estimate: Estimate, nominal: Response, weight: Optional[Response] = None,
+                 count: int = 96, level: float = LEVEL) -> WorstCase:
     """Return the :class:`WorstCase` of ``estimate``'s region against the plant ``nominal``.
 
     ``nominal`` is a function of ω returning its frequency response (an
     :meth:`Estimate.response`, say) and ``weight`` (optional) the weight W's, which both
     plants are multiplied by.
     """
-    def shaped(response, omega):
+    def shaped(response: npt.NDArray[np.complex128],
+               omega: Array) -> npt.NDArray[np.complex128]:
         return response if weight is None else response * weight(omega)
 
-    def gap(theta, omega=_GRID):
+    def gap(theta: Array, omega: Array = _GRID) -> tuple[float, float]:
         return nu_gap(shaped(estimate.response(omega, theta), omega),
                       shaped(nominal(omega), omega), omega)
 
-    def refined(theta):
+    def refined(theta: Array) -> float:
         coarse, peak = gap(theta)
         return max(coarse, gap(theta, _refined_grid(peak))[0])
     points = region_points(estimate, count, level)
-    gaps = []
+    gaps: list[float] = []
     for theta in points:
         try:
             gaps.append(gap(theta)[0])

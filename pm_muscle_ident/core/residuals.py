@@ -22,8 +22,10 @@ model passes it about 99 % of the time.
 """
 
 import dataclasses
+from typing import Iterable, Union
 
 import numpy as np
+import numpy.typing as npt
 import scipy.linalg
 
 from pm_muscle_ident.core.chi2 import chi2_sf
@@ -46,35 +48,35 @@ class ResidualAnalysis:
     """
 
     samples: int
-    autocorrelation: np.ndarray
-    cross_correlation: np.ndarray
+    autocorrelation: npt.NDArray[np.float64]
+    cross_correlation: npt.NDArray[np.float64]
     band: float
     whiteness_p: float
     cross_correlation_p: float
     cross_correlation_dof: int
-    cross_lags: tuple = tuple(range(-LAGS, LAGS + 1))
+    cross_lags: tuple[int, ...] = tuple(range(-LAGS, LAGS + 1))
 
     @property
-    def whiteness_passed(self):
+    def whiteness_passed(self) -> bool:
         """Whether the residuals pass the Ljung–Box test of whiteness at 1 %."""
         return self.whiteness_p >= LEVEL
 
     @property
-    def cross_correlation_passed(self):
+    def cross_correlation_passed(self) -> bool:
         """Whether the residuals pass the test of independence from the input at 1 %."""
         return self.cross_correlation_p >= LEVEL
 
     @property
-    def worst_autocorrelation(self):
+    def worst_autocorrelation(self) -> float:
         """The largest |r(k)| over the lags."""
         return float(np.max(np.abs(self.autocorrelation)))
 
     @property
-    def worst_cross_correlation(self):
+    def worst_cross_correlation(self) -> float:
         """The largest |r_εu(k)| over the lags."""
         return float(np.max(np.abs(self.cross_correlation)))
 
-    def summary(self):
+    def summary(self) -> dict[str, Union[bool, float]]:
         """Return the mapping a models file records (``residuals``)."""
         return {'whiteness_passed': bool(self.whiteness_passed),
                 'cross_correlation_passed': bool(self.cross_correlation_passed),
@@ -83,23 +85,24 @@ class ResidualAnalysis:
                 'worst_autocorrelation': self.worst_autocorrelation,
                 'worst_cross_correlation': self.worst_cross_correlation}
 
-    def verdicts(self):
+    def verdicts(self) -> str:
         """Return the two verdicts as text: ``white (p 0.41), independent of u (p 0.12)``."""
         return (f'{whiteness_text(self.whiteness_passed, self.whiteness_p)}, '
                 f'{independence_text(self.cross_correlation_passed, self.cross_correlation_p)}')
 
 
-def whiteness_text(passed, p):
+def whiteness_text(passed: bool, p: float) -> str:
     """Return the whiteness verdict as text: ``white (p 0.41)`` or ``NOT white (p 3e-05)``."""
     return f'{"" if passed else "NOT "}white (p {p:.2g})'
 
 
-def independence_text(passed, p):
+def independence_text(passed: bool, p: float) -> str:
     """Return the independence verdict as text: ``independent of u (p 0.12)`` or ``NOT …``."""
     return f'{"" if passed else "NOT "}independent of u (p {p:.2g})'
 
 
-def _covariances(x, z, lags):
+def _covariances(x: npt.NDArray[np.float64], z: npt.NDArray[np.float64],
+                 lags: Iterable[int]) -> npt.NDArray[np.float64]:
     """Return (1/N)·Σ x(t)·z(t − k) for k in ``lags`` (zero-mean signals, one FFT)."""
     n = x.size
     size = 1 << int(np.ceil(np.log2(2 * n)))
@@ -108,33 +111,34 @@ def _covariances(x, z, lags):
     return np.array([full[k] if k >= 0 else full[size + k] for k in lags])
 
 
-def analyse(errors, u, lags=LAGS, feedback=False):
+def analyse(errors: npt.ArrayLike, u: npt.ArrayLike, lags: int = LAGS,
+            feedback: bool = False) -> ResidualAnalysis:
     """Return the :class:`ResidualAnalysis` of prediction ``errors`` against the input ``u``.
 
     ``errors`` and ``u`` are aligned sample by sample (u(t) beside ε(t)); with ``feedback``
     (a closed-loop record) the cross-correlation is tested at the lags 1…M alone.
     """
     e = np.asarray(errors, dtype=float)
-    u = np.asarray(u, dtype=float)
-    if e.shape != u.shape or e.ndim != 1:
+    v = np.asarray(u, dtype=float)
+    if e.shape != v.shape or e.ndim != 1:
         raise ValueError(f'the errors and the input must be aligned sample by sample: '
-                         f'{e.shape} and {u.shape}')
-    e, u = e - e.mean(), u - u.mean()
+                         f'{e.shape} and {v.shape}')
+    e, v = e - e.mean(), v - v.mean()
     n = e.size
     variance = float(e @ e) / n
     auto = _covariances(e, e, range(1, lags + 1)) / variance
     q = n * (n + 2) * float(np.sum(auto ** 2 / (n - np.arange(1, lags + 1))))
     whiteness_p = chi2_sf(q, lags)
     shifts = np.arange(1, lags + 1) if feedback else np.arange(-lags, lags + 1)
-    cross = _covariances(e, u, shifts)
-    normalized = cross / np.sqrt(variance * float(u @ u) / n)
+    cross = _covariances(e, v, shifts)
+    normalized = cross / np.sqrt(variance * float(v @ v) / n)
     # ζ = N·cᵀ(λR)⁺c with R = ΦᵀΦ/N of the lagged inputs Φ over the samples where every lag
     # is known: the projection of ε on the lagged inputs, χ²(rank Φ) exactly for white ε.
     # The Toeplitz matrix of the input's autocovariances stands in for R only in the limit:
     # for a narrow-band input (a sine) it is of full rank where Φ is of rank 2, and the test
     # then passes nearly everything.
     first, last = max(0, int(shifts.max())), n + min(0, int(shifts.min()))
-    lagged = np.lib.stride_tricks.sliding_window_view(u, last - first)[first - shifts]
+    lagged = np.lib.stride_tricks.sliding_window_view(v, last - first)[first - shifts]
     lagged = lagged - lagged.mean(axis=1, keepdims=True)    # ε's mean is no information
     projections = lagged @ e[first:last]
     values, vectors = scipy.linalg.eigh(lagged @ lagged.T)

@@ -22,15 +22,19 @@
 
 import dataclasses
 import math
+from typing import Optional, Sequence, Union
 
 import numpy as np
 
 from pm_muscle_ident.core.chi2 import chi2_ppf
-from pm_muscle_ident.core.fit import (as_records, check_fit_data, fit_pem, FitError,
-                                      linear_parameters, merged_arx_regressors,
-                                      minimize_prediction_errors, predictor)
+from pm_muscle_ident.core.errors import FitError
+from pm_muscle_ident.core.fit import (as_records, check_fit_data, fit_pem, FitResult,
+                                      linear_parameters, minimize_prediction_errors,
+                                      predictor)
 from pm_muscle_ident.core.model_choices import CRITERIA, MAX_DELAY, MAX_ORDER
-from pm_muscle_ident.core.predictors import start_index
+from pm_muscle_ident.core.predictors import (Array, merged_arx_regressors, Records,
+                                             RecordsLike, start_index)
+from pm_muscle_sim.model.checks import check_number
 _PROFILE_PASSES = 4
 """The most refits of a delay search: the profile's best delay is refitted until it stays."""
 
@@ -42,22 +46,23 @@ class DelayEstimate:
     delay: int
     order: int
     structure: str
-    losses: tuple
+    losses: tuple[float, ...]
     samples: int
 
     @property
-    def bound(self):
+    def bound(self) -> float:
         """The largest loss of a delay the data cannot rule out: V_min·(1 + χ²₀.₉₉(1)/N)."""
         return min(self.losses) * (1.0 + chi2_ppf(0.99, 1) / self.samples)
 
     @property
-    def consistent(self):
+    def consistent(self) -> tuple[int, ...]:
         """The delays the data cannot rule out (loss within :attr:`bound`)."""
         return tuple(nk for nk, loss in enumerate(self.losses, start=1) if loss <= self.bound)
 
 
-def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3,
-                   max_delay=MAX_DELAY):
+def estimate_delay(u: RecordsLike, y: RecordsLike, ts: float, structure: str = 'armax',
+                   order: int = 1, validation_fraction: float = 0.3,
+                   max_delay: int = MAX_DELAY) -> DelayEstimate:
     """Return the :class:`DelayEstimate` of input ``u`` to output ``y`` (see the module).
 
     The delays searched are 1…``max_delay`` at first; while the smallest loss is at the
@@ -67,9 +72,9 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
     (the delay may be longer than the search).
     """
     us, ys = check_fit_data(u, y, ts, order, validation_fraction, structure, 1)
-    splits = [int(round(u.size * (1.0 - validation_fraction))) for u in us]
-    ue = [u[:split] - u[:split].mean() for u, split in zip(us, splits)]
-    ye = [y[:split] - y[:split].mean() for y, split in zip(ys, splits)]
+    splits = [int(round(part.size * (1.0 - validation_fraction))) for part in us]
+    ue = [part[:split] - part[:split].mean() for part, split in zip(us, splits)]
+    ye = [part[:split] - part[:split].mean() for part, split in zip(ys, splits)]
     allowed = max(1, min(splits) // 4)
     longest = min(max_delay, allowed)
     best, theta = 1, minimize_prediction_errors(structure, ue, ye, order, 1)[0]
@@ -88,7 +93,8 @@ def estimate_delay(u, y, ts, structure='armax', order=1, validation_fraction=0.3
                          sum(split - common for split in splits))
 
 
-def _delay_profile(structure, ue, ye, order, longest, theta, fitted):
+def _delay_profile(structure: str, ue: Records, ye: Records, order: int, longest: int,
+                   theta: Array, fitted: int) -> tuple[int, list[float], int, Array]:
     """Return (best delay, losses of 1…``longest``, the samples skipped, θ at the best).
 
     θ, fitted at the delay ``fitted``, is refitted at the profile's best delay until that
@@ -96,6 +102,8 @@ def _delay_profile(structure, ue, ye, order, longest, theta, fitted):
     """
     # Equation-error predictors start where their lags are known: compare on common samples.
     common = start_index(order, order, longest) if structure in ('arx', 'armax') else 0
+    losses: list[float] = []
+    best = fitted
     for _ in range(_PROFILE_PASSES):
         losses = [_profile_loss(structure, ue, ye, order, nk, theta, common)
                   for nk in range(1, longest + 1)]
@@ -108,7 +116,8 @@ def _delay_profile(structure, ue, ye, order, longest, theta, fitted):
     return best, losses, common, theta
 
 
-def _profile_loss(structure, ue, ye, order, nk, theta, common):
+def _profile_loss(structure: str, ue: Records, ye: Records, order: int, nk: int, theta: Array,
+                  common: int) -> float:
     """Return the loss at delay ``nk`` with θ's denominator and noise model held.
 
     The prediction errors are affine in B and the offsets (:func:`linear_parameters`), which
@@ -145,26 +154,31 @@ class OrderCandidate:
     """
 
     order: int
-    result: object = None
+    result: Optional[FitResult] = None
     error: str = ''
-    delay: object = None
+    delay: Optional[DelayEstimate] = None
 
 
-def _candidate(u, y, ts, structure, order, delay, validation_fraction, feedback):
-    estimate = None
+def _candidate(u: RecordsLike, y: RecordsLike, ts: float, structure: str, order: int,
+               delay: Union[int, str], validation_fraction: float,
+               feedback: bool) -> OrderCandidate:
+    estimate: Optional[DelayEstimate] = None
     try:
         if delay == 'auto':
             estimate = estimate_delay(u, y, ts, structure, order, validation_fraction)
             delay = estimate.delay
         result = fit_pem(u, y, ts, order=order, validation_fraction=validation_fraction,
-                         structure=structure, delay=delay, feedback=feedback)
+                         structure=structure, delay=_delay(delay), feedback=feedback)
     except FitError as error:
         return OrderCandidate(order, error=str(error), delay=estimate)
     return OrderCandidate(order, result, delay=estimate)
 
 
-def fit_auto(u, y, ts, structure='armax', order=1, delay=1, validation_fraction=0.3,
-             criterion='aic', feedback=False):
+def fit_auto(u: RecordsLike, y: RecordsLike, ts: float, structure: str = 'armax',
+             order: Union[int, str] = 1, delay: Union[int, str] = 1,
+             validation_fraction: float = 0.3, criterion: str = 'aic',
+             feedback: bool = False) -> tuple[FitResult, Optional[DelayEstimate],
+                                              Sequence[OrderCandidate]]:
     """Fit with ``order`` and ``delay`` each given or ``'auto'``; return (fit, delay, orders).
 
     ``delay`` is the chosen fit's :class:`DelayEstimate` (None when the delay was given),
@@ -176,12 +190,13 @@ def fit_auto(u, y, ts, structure='armax', order=1, delay=1, validation_fraction=
     if criterion not in CRITERIA:
         raise FitError(f'criterion must be one of {", ".join(CRITERIA)}, got {criterion!r}')
     if order != 'auto':
-        candidate = _candidate(u, y, ts, structure, order, delay, validation_fraction,
+        candidate = _candidate(u, y, ts, structure, _order(order), delay, validation_fraction,
                                feedback)
         if candidate.result is None:
             raise FitError(candidate.error)
         return candidate.result, candidate.delay, ()
-    check_fit_data(u, y, ts, 1, validation_fraction, structure, 1 if delay == 'auto' else delay)
+    check_fit_data(u, y, ts, 1, validation_fraction, structure,
+                   1 if delay == 'auto' else _delay(delay))
     candidates = tuple(_candidate(u, y, ts, structure, n, delay, validation_fraction,
                                   feedback) for n in range(1, MAX_ORDER + 1))
     fitted = [candidate for candidate in candidates if candidate.result is not None]
@@ -189,5 +204,18 @@ def fit_auto(u, y, ts, structure='armax', order=1, delay=1, validation_fraction=
         raise FitError('no order could be fitted: ' + '; '.join(
             f'order {candidate.order}: {candidate.error}' for candidate in candidates))
     index = 1 + CRITERIA.index(criterion)      # (FPE, AIC, BIC)
-    best = min(fitted, key=lambda candidate: candidate.result.information_criteria[index])
+    best = min(fitted, key=lambda candidate: _criteria(candidate)[index])
+    assert best.result is not None      # fitted holds the candidates with a result
     return best.result, best.delay, candidates
+
+
+def _criteria(candidate: OrderCandidate) -> tuple[float, float, float]:
+    return candidate.result.information_criteria if candidate.result else (math.inf,) * 3
+
+
+def _order(order: object) -> int:
+    return check_number('order', order, 1, MAX_ORDER, integer=True, error=FitError)
+
+
+def _delay(delay: object) -> int:
+    return check_number('the delay nk', delay, 1, integer=True, error=FitError)

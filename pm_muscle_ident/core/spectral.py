@@ -25,10 +25,16 @@ level 1 − 0.01/m), so that the true model leaves it in at most 1 % of records.
 
 import dataclasses
 import math
+from typing import Any, Callable, Optional
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_ident.core.chi2 import chi2_ppf
+
+Array = npt.NDArray[Any]
+Response = Callable[[Array], npt.NDArray[np.complex128]]
+"""A response: ω [rad/s] to the values at those frequencies."""
 
 LEVEL = 0.99
 """The probability that the true response lies inside the band at every frequency checked."""
@@ -46,9 +52,9 @@ class SpectralEstimate:
     simultaneous band's per-frequency level).
     """
 
-    omega: np.ndarray
-    response: np.ndarray
-    variance: np.ndarray
+    omega: Array
+    response: npt.NDArray[np.complex128]
+    variance: Array
     lags: int
     samples: int
     sample_time: float
@@ -56,16 +62,16 @@ class SpectralEstimate:
     level: float = LEVEL
 
     @property
-    def radius(self):
+    def radius(self) -> Array:
         """The radius of the :attr:`level` disc about Ĝ at each frequency."""
         return np.sqrt(chi2_ppf(self.level, 2) * self.variance / 2.0)
 
     @property
-    def resolved_from(self):
+    def resolved_from(self) -> float:
         """The lowest frequency the window resolves [rad/s] (:data:`RESOLUTION_PERIODS`)."""
         return RESOLUTION_PERIODS * 2.0 * math.pi / (self.lags * self.sample_time)
 
-    def band(self):
+    def band(self) -> tuple[Array, Array, Array, Array]:
         """Return (magnitude low, magnitude high, phase low, phase high [deg]) of the disc."""
         magnitude = np.abs(self.response)
         radius = self.radius
@@ -76,12 +82,13 @@ class SpectralEstimate:
         return (np.maximum(magnitude - radius, 0.0), magnitude + radius, phase - spread,
                 phase + spread)
 
-    def outside(self, response):
+    def outside(self, response: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Return where a model's ``response`` at :attr:`omega` leaves the disc (booleans)."""
-        return np.abs(np.asarray(response) - self.response) > self.radius
+        outside: npt.NDArray[np.bool_] = np.abs(np.asarray(response) - self.response) > self.radius
+        return outside
 
 
-def default_lags(samples, sample_time, lowest_omega=None):
+def default_lags(samples: int, sample_time: float, lowest_omega: Optional[float] = None) -> int:
     """Return M: ``spa``'s min(N/10, 30), or enough to resolve ``lowest_omega`` [rad/s].
 
     Resolving ``lowest_omega`` takes M = 2·2π/(ω·Ts) (:data:`RESOLUTION_PERIODS`), at
@@ -93,56 +100,63 @@ def default_lags(samples, sample_time, lowest_omega=None):
     return int(max(1, min(samples // 10, wanted)))
 
 
-def _covariances(x, z, lags):
+def _covariances(x: Array, z: Array, lags: int) -> Array:
     """Return R_xz(τ) = (1/N)·Σ x(t)·z(t − τ) for τ = −M…M (zero-mean signals, one FFT)."""
     n = x.size
     size = 1 << int(np.ceil(np.log2(2 * n)))
     full = np.fft.irfft(np.fft.rfft(x, size) * np.conj(np.fft.rfft(z, size)), size) / n
-    return np.r_[full[size - lags:], full[:lags + 1]]
+    return np.asarray(np.r_[full[size - lags:], full[:lags + 1]])
 
 
-def spa(u, y, sample_time, omega, lags=None, reference=None):
+def spa(u: npt.ArrayLike, y: npt.ArrayLike, sample_time: float, omega: npt.ArrayLike,
+        lags: Optional[int] = None, reference: Optional[npt.ArrayLike] = None,
+        ) -> SpectralEstimate:
     """Return the :class:`SpectralEstimate` of a record at ``omega`` [rad/s].
 
     ``u`` and ``y`` are the record's input and output, ``reference`` (optional) a closed-loop
     record's reference, the instrument then; ``lags`` M defaults to :func:`default_lags`
     resolving the lowest ``omega``.  Raises ValueError for unusable data.
     """
-    u = np.asarray(u, dtype=float)
-    y = np.asarray(y, dtype=float)
-    z = u if reference is None else np.asarray(reference, dtype=float)
-    if not (u.ndim == y.ndim == z.ndim == 1 and u.size == y.size == z.size):
+    inputs = np.asarray(u, dtype=float)
+    outputs = np.asarray(y, dtype=float)
+    z = inputs if reference is None else np.asarray(reference, dtype=float)
+    if not (inputs.ndim == outputs.ndim == z.ndim == 1
+            and inputs.size == outputs.size == z.size):
         raise ValueError('u, y and the reference must be 1-D and of one length')
-    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(y))):
+    if not (np.all(np.isfinite(inputs)) and np.all(np.isfinite(outputs))):
         raise ValueError('the data contain NaN or infinite samples')
     keep = np.isfinite(z)          # a reference starts when the controller does
-    u, y, z = u[keep], y[keep], z[keep]
-    n = u.size
-    omega = np.asarray(omega, dtype=float)
+    inputs, outputs, z = inputs[keep], outputs[keep], z[keep]
+    n = inputs.size
+    frequencies = np.asarray(omega, dtype=float)
     if lags is None:
-        lags = default_lags(n, sample_time, float(np.min(omega)))
+        lags = default_lags(n, sample_time, float(np.min(frequencies)))
     if n < 20 or not 1 <= lags < n:
         raise ValueError(f'{n} samples are too few for a spectral estimate of {lags} lags')
-    u, y, z = u - u.mean(), y - y.mean(), z - z.mean()
+    inputs, outputs, z = inputs - inputs.mean(), outputs - outputs.mean(), z - z.mean()
     if np.std(z) == 0.0:
         raise ValueError('the instrument is constant: nothing excites the system')
     tau = np.arange(-lags, lags + 1)
     window = 0.5 * (1.0 + np.cos(np.pi * tau / lags))
-    kernel = np.exp(-1j * np.outer(omega * sample_time, tau)) * window
+    kernel = np.exp(-1j * np.outer(frequencies * sample_time, tau)) * window
+    count = lags
 
-    def spectrum(x, w):
-        return kernel @ _covariances(x, w, lags)
-    phi_yz, phi_uz, phi_z = spectrum(y, z), spectrum(u, z), spectrum(z, z).real
-    phi_y, phi_u, phi_yu = spectrum(y, y).real, spectrum(u, u).real, spectrum(y, u)
+    def spectrum(x: Array, w: Array) -> npt.NDArray[np.complex128]:
+        values: npt.NDArray[np.complex128] = kernel @ _covariances(x, w, count)
+        return values
+    phi_yz, phi_uz = spectrum(outputs, z), spectrum(inputs, z)
+    phi_z = spectrum(z, z).real
+    phi_y, phi_u = spectrum(outputs, outputs).real, spectrum(inputs, inputs).real
+    phi_yu = spectrum(outputs, inputs)
     response = phi_yz / phi_uz
     unexplained = np.maximum(phi_y - 2.0 * np.real(np.conj(response) * phi_yu)
                              + np.abs(response) ** 2 * phi_u, 0.0)
     variance = (np.sum(window ** 2) / n) * unexplained * phi_z / np.abs(phi_uz) ** 2
-    return SpectralEstimate(omega, response, variance, int(lags), n, float(sample_time),
+    return SpectralEstimate(frequencies, response, variance, int(lags), n, float(sample_time),
                             'input' if reference is None else 'reference')
 
 
-def crossover(response_of, omega):
+def crossover(response_of: Response, omega: Array) -> Optional[float]:
     """Return the lowest frequency of ``omega`` where |L| falls through 1, or None.
 
     ``response_of`` maps ω to the loop's response L(jω).
@@ -171,20 +185,20 @@ class SpectralCheck:
     ``estimate`` None and the ``reason``.
     """
 
-    estimate: SpectralEstimate
-    model: np.ndarray
-    crossover: float
-    checked: tuple
-    outside: tuple
+    estimate: Optional[SpectralEstimate]
+    model: npt.NDArray[np.complex128]
+    crossover: Optional[float]
+    checked: Optional[tuple[float, float]]
+    outside: tuple[float, ...]
     reason: str = ''
 
     @property
-    def flagged(self):
+    def flagged(self) -> bool:
         """Whether the model leaves the band in the checked range."""
         return bool(self.outside)
 
 
-def simultaneous_level(frequencies, level=LEVEL):
+def simultaneous_level(frequencies: int, level: float = LEVEL) -> float:
     """Return the level of each disc of a band simultaneous at ``level`` over ``frequencies``.
 
     Bonferroni: 1 − (1 − level)/m, so that the chance of any of the m discs missing the
@@ -197,7 +211,9 @@ CHECK_DECADE = 10.0
 """The check spans the crossover divided and multiplied by this."""
 
 
-def check_model(u, y, sample_time, model_of, loop_of, reference=None, points=60):
+def check_model(u: npt.ArrayLike, y: npt.ArrayLike, sample_time: float, model_of: Response,
+                loop_of: Response, reference: Optional[npt.ArrayLike] = None,
+                points: int = 60) -> SpectralCheck:
     """Return the :class:`SpectralCheck` of a model against one record.
 
     ``model_of`` and ``loop_of`` map ω to the model's discrete response (units of y per

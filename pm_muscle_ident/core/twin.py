@@ -137,7 +137,7 @@ def rig_with(base: Rig, values: typing.Mapping[str, float]) -> Rig:
 
     Raises ValueError (from the model's checks) for values the model refuses.
     """
-    groups: dict[str, dict[str, float]] = {EFFECTS: {}, VALVE: {}, MUSCLE: {}}
+    groups: dict[str, dict[str, typing.Any]] = {EFFECTS: {}, VALVE: {}, MUSCLE: {}}
     for name, value in values.items():
         groups[_spec(name).group][name] = float(value)
     gains = groups[MUSCLE]
@@ -408,7 +408,7 @@ def simulation_errors(rig: Rig | None, record: TwinRecord, samples: int) -> np.n
         simulated = simulate(rig, record, samples)
     except (ValueError, ArithmeticError):
         return np.full(samples - 1, INVALID_ERROR_M)
-    errors = simulated[1:] - record.y[1:samples]
+    errors: np.ndarray = simulated[1:] - record.y[1:samples]
     if not np.all(np.isfinite(errors)):
         return np.full(samples - 1, INVALID_ERROR_M)
     return errors

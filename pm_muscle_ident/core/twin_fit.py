@@ -59,8 +59,8 @@ SLIDING_RATIO_PROFILE = (0.15, 0.3, 0.6)
 class _Space:
     """The scaled search coordinates of the free parameters, their bounds and their steps."""
 
-    def __init__(self, base: Rig, names: tuple[str, ...], bounds: typing.Mapping[str, tuple],
-                 step_s: float):
+    def __init__(self, base: Rig, names: tuple[str, ...],
+                 bounds: typing.Mapping[str, tuple[float, float]], step_s: float) -> None:
         self.names = names
         self.specs = [PARAMETERS[name] for name in names]
         low, high = [], []
@@ -506,7 +506,8 @@ def _random_start(space: _Space, x0: np.ndarray, rng: np.random.Generator) -> np
             x[i] = rng.uniform(space.low[i], space.high[i])
         else:
             x[i] = rng.uniform(0.0, 3.0)
-    return np.clip(x, space.low, space.high)
+    clipped: np.ndarray = np.clip(x, space.low, space.high)
+    return clipped
 
 
 def _interval(spec: TwinParameter, value: float, x: float,

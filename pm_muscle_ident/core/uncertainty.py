@@ -7,18 +7,25 @@ to first order (the delta method); :func:`sampled_models` draws plants from the 
 normal distribution, for bands that do not rest on linearization.
 """
 
+import dataclasses
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from pm_muscle_control.core.rational import Rational, zoh_inverse
-from pm_muscle_ident.core.fit import canonical_form
+from pm_muscle_ident.core.fit import canonical_form, FitResult
+from pm_muscle_ident.core.predictors import Array
+
+Coefficients = tuple[Array, Array]
+"""A continuous plant's (numerator, denominator), descending powers of s."""
 
 BAND_LEVEL = 0.99
 """The probability inside a fit's band of frequency responses."""
 
 
-def _continuous_coefficients(denominator, numerator, ts):
+def _continuous_coefficients(denominator: npt.ArrayLike, numerator: npt.ArrayLike,
+                             ts: float) -> Coefficients:
     """Return the continuous (numerator, denominator) of b/a with one sample of delay.
 
     Monic; the numerator without its s^n coefficient (zero: the plant is strictly proper).
@@ -28,6 +35,7 @@ def _continuous_coefficients(denominator, numerator, ts):
     :func:`zoh_inverse` otherwise.  Raises ValueError for a plant with no continuous
     equivalent.
     """
+    denominator, numerator = np.atleast_1d(denominator), np.atleast_1d(numerator)
     if len(denominator) == 1:
         # b/(z + a) is the ZOH of K/(s + p): e^(−p·Ts) = −a, K/p = b/(1 + a)
         a, b = float(denominator[0]), float(numerator[0])
@@ -57,13 +65,15 @@ def _continuous_coefficients(denominator, numerator, ts):
     return num / den[0], den / den[0]
 
 
-def _continuous_std(denominator, numerator, covariance, ts, shapes):
+def _continuous_std(denominator: npt.ArrayLike, numerator: npt.ArrayLike, covariance: Array,
+                    ts: float, shapes: tuple[int, int]) -> Coefficients:
     """Return the standard deviations of the continuous model's coefficients.
 
     The covariance of the discrete (a, b) is propagated through the inverse zero-order hold
     by its Jacobian (first order: K/(s + p) with p = −ln(−a)/Ts, K = b·p/(1 + a); higher
     orders: central differences).
     """
+    denominator, numerator = np.atleast_1d(denominator), np.atleast_1d(numerator)
     n = len(denominator)
     if n == 1:
         a, b = float(denominator[0]), float(numerator[0])
@@ -76,10 +86,10 @@ def _continuous_std(denominator, numerator, covariance, ts, shapes):
         spread = np.sqrt(np.diag(jacobian @ covariance @ jacobian.T))
         return np.r_[np.zeros(shapes[0] - 1), spread[0]], np.r_[0.0, spread[1]]
     theta = np.r_[denominator, numerator]
-    columns = []
+    columns: list[Array] = []
     for i in range(theta.size):
         step = 1e-6 * max(abs(theta[i]), 1e-3)
-        sides = []
+        sides: list[Array] = []
         for sign in (1.0, -1.0):
             trial = theta.copy()
             trial[i] += sign * step
@@ -91,23 +101,27 @@ def _continuous_std(denominator, numerator, covariance, ts, shapes):
     return spread[:shapes[0]], spread[shapes[0]:]
 
 
-def continuous_std(result):
+def continuous_std(result: FitResult) -> Coefficients:
     """Return the standard deviations of ``result.continuous``'s numerator and denominator.
 
     Arrays shaped as the transfer function's coefficients (descending powers of s).
     """
     num, den = result.continuous.numerator, result.continuous.denominator
     scale = den[0]
+    if result.covariance is None:
+        raise ValueError('the fit has no covariance')
     num_std, den_std = _continuous_std(result.plant_denominator, result.b, result.covariance,
                                        result.sample_time, (len(num), len(den)))
     return num_std * abs(scale), den_std * abs(scale)
 
 
-def _sampled_coefficients(result, count, seed):
+def _sampled_coefficients(result: FitResult, count: int, seed: int) -> list[Coefficients]:
     """Return ``count`` continuous (numerator, denominator) drawn as :func:`sampled_models`."""
+    if result.covariance is None:
+        raise ValueError('the fit has no covariance')
     rng = np.random.default_rng(seed)
     n = result.order
-    drawn = []
+    drawn: list[Coefficients] = []
     for draw in rng.multivariate_normal(result.plant_parameters, result.covariance,
                                         size=10 * count):
         if len(drawn) == count:
@@ -123,7 +137,7 @@ def _sampled_coefficients(result, count, seed):
     return drawn
 
 
-def sampled_models(result, count, seed=0):
+def sampled_models(result: FitResult, count: int, seed: int = 0) -> list[Rational]:
     """Return ``count`` continuous plants (:class:`Rational`) drawn from the fit's distribution.
 
     The plant's discrete coefficients are drawn from N(θ̂, P) (:attr:`covariance`); draws
@@ -134,28 +148,45 @@ def sampled_models(result, count, seed=0):
             for num, den in _sampled_coefficients(result, count, seed)]
 
 
-def frequency_band(result, omega, count=400, seed=0):
-    """Return the fit's frequency response and its band at ``omega`` [rad/s].
+@dataclasses.dataclass(frozen=True)
+class FrequencyBand:
+    """A fit's frequency response and its band, arrays over the frequencies asked for.
 
-    A mapping of arrays: ``magnitude`` and ``phase_deg`` of the estimate, and
-    ``magnitude_low``/``magnitude_high``, ``phase_low``/``phase_high`` holding
-    :data:`BAND_LEVEL` of ``count`` sampled plants between them.  The delay beyond the hold's
+    ``magnitude`` [units of y per u] and ``phase_deg`` of the estimate;
+    ``magnitude_low``/``magnitude_high`` and ``phase_low``/``phase_high`` hold
+    :data:`BAND_LEVEL` of the sampled plants between them.
+    """
+
+    magnitude: Array
+    phase_deg: Array
+    magnitude_low: Array
+    magnitude_high: Array
+    phase_low: Array
+    phase_high: Array
+
+
+def frequency_band(result: FitResult, omega: npt.ArrayLike, count: int = 400,
+                   seed: int = 0) -> FrequencyBand:
+    """Return the fit's :class:`FrequencyBand` at ``omega`` [rad/s].
+
+    The band holds :data:`BAND_LEVEL` of ``count`` sampled plants.  The delay beyond the hold's
     sample adds its phase lag, −ω·delay.
     """
-    omega = np.asarray(omega, dtype=float)
-    s = 1j * omega
-    lag = np.degrees(omega * result.delay_s)
+    frequencies = np.asarray(omega, dtype=float)
+    s = 1j * frequencies
+    lag = np.degrees(frequencies * result.delay_s)
 
-    def response(num, den):
+    def response(num: Array, den: Array) -> Coefficients:
         values = np.polyval(num, s) / np.polyval(den, s)
         return np.abs(values), np.degrees(np.unwrap(np.angle(values))) - lag
-    magnitude, phase = response(result.continuous.numerator, result.continuous.denominator)
+    magnitude, phase = response(np.asarray(result.continuous.numerator),
+                                np.asarray(result.continuous.denominator))
     samples = [response(num, den) for num, den in _sampled_coefficients(result, count, seed)]
     magnitudes = np.array([m for m, _ in samples])
     phases = np.array([p for _, p in samples])
     tail = 50.0 * (1.0 - BAND_LEVEL)
-    return {'magnitude': magnitude, 'phase_deg': phase,
-            'magnitude_low': np.percentile(magnitudes, tail, axis=0),
-            'magnitude_high': np.percentile(magnitudes, 100.0 - tail, axis=0),
-            'phase_low': np.percentile(phases, tail, axis=0),
-            'phase_high': np.percentile(phases, 100.0 - tail, axis=0)}
+    return FrequencyBand(magnitude=magnitude, phase_deg=phase,
+                         magnitude_low=np.percentile(magnitudes, tail, axis=0),
+                         magnitude_high=np.percentile(magnitudes, 100.0 - tail, axis=0),
+                         phase_low=np.percentile(phases, tail, axis=0),
+                         phase_high=np.percentile(phases, 100.0 - tail, axis=0))

@@ -24,13 +24,13 @@ def _bode(axes, item, omega):
     band = frequency_band(item.result, omega)
     gain = units.plant_gain_si_to_paper(1.0)
     to_db = lambda values: 20.0 * np.log10(gain * values)  # noqa: E731
-    magnitude_axis.fill_between(omega, to_db(band['magnitude_low']),
-                                to_db(band['magnitude_high']), color='C0', alpha=0.25,
+    magnitude_axis.fill_between(omega, to_db(band.magnitude_low),
+                                to_db(band.magnitude_high), color='C0', alpha=0.25,
                                 label=f'{100 * BAND_LEVEL:g} % of the plants the fit allows')
-    magnitude_axis.semilogx(omega, to_db(band['magnitude']), 'C0', label='the fit')
-    phase_axis.fill_between(omega, band['phase_low'], band['phase_high'], color='C0',
+    magnitude_axis.semilogx(omega, to_db(band.magnitude), 'C0', label='the fit')
+    phase_axis.fill_between(omega, band.phase_low, band.phase_high, color='C0',
                             alpha=0.25)
-    phase_axis.semilogx(omega, band['phase_deg'], 'C0')
+    phase_axis.semilogx(omega, band.phase_deg, 'C0')
     for number, check in enumerate(item.spectral):
         if check.estimate is None:
             continue
