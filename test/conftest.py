@@ -29,7 +29,12 @@ def ros_domain():
 
 @pytest.fixture
 def ros(ros_domain, tmp_path):
-    """Give the test an rclpy context, executor and node launcher on its own domain."""
+    """Give the test an rclpy context, executor and node launcher on its own domain.
+
+    Spun by an EventsExecutor, as the package spins composed nodes: it takes each message as
+    it comes, where the SingleThreadedExecutor rebuilds its wait set for each, and a test
+    that listens to a lockstep loop keeps up with it on a busy machine.
+    """
     from ros_harness import RosHarness
     harness = RosHarness(ros_domain, tmp_path)
     try:

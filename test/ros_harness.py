@@ -14,8 +14,8 @@ class RosHarness(RosSession):
     wait with the process's log.  Timeouts and failures are AssertionErrors.
     """
 
-    def __init__(self, claim, log_dir):
-        super().__init__(log_dir, claim=claim, error=AssertionError)
+    def __init__(self, claim, log_dir, events=True):
+        super().__init__(log_dir, claim=claim, events=events, error=AssertionError)
         self.__enter__()
 
     def node(self, factory=Node, *args, **kwargs):

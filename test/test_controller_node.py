@@ -20,7 +20,7 @@ from std_msgs.msg import Float64
 from pm_muscle_control.core.step_response import step_metrics
 from pm_muscle_ident.runtime import processes
 from pm_muscle_sim.model import paper, units
-from pm_muscle_sim.ros import diagnostics, topics
+from pm_muscle_sim.ros import diagnostics, serialized, topics
 
 LOCKSTEP_SIM = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.2}
 
@@ -454,23 +454,51 @@ def test_bad_start_up_law_exits_with_a_clear_error(ros_domain, parameters, messa
     assert message in result.stderr and 'Traceback' not in result.stderr
 
 
+MAX_SPEED = 20.0
+"""The presets test's lockstep_max_speed."""
+
+
+class StateRecorder(Node):
+    """Records the measurements' stamps and positions, read from their bytes.
+
+    A lockstep loop runs many times faster than real time, and the test shares the machine
+    with it: a deserializing subscriber fell behind on a busy machine (two test workers
+    beside the loop) until the samples it was to judge were gone from the simulator's
+    history.  Read in place (:class:`~pm_muscle_sim.ros.serialized.JointStateReader`), a
+    measurement costs a fraction of that; the queue holds 300 s of the loop.
+    """
+
+    DEPTH = 30_000
+
+    def __init__(self, **kwargs):
+        super().__init__('state_recorder', **kwargs)
+        self.states = []
+        self._read = serialized.JointStateReader()
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=self.DEPTH,
+                         reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(JointState, 'muscle_state', self._on_state, qos, raw=True)
+
+    def _on_state(self, data):
+        sec, nanosec, position = self._read(data)
+        self.states.append((sec + nanosec * 1e-9, position[0]))
+
+
 @pytest.mark.parametrize('law', ['hinf', 'pid'])
 def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
     # On the paper's model (the ideal plant): converged within 0.3 mm; on the realistic rig
     # the friction makes the laws hunt (test_laws.py bounds that on the core).  The plant
     # waits for every command however busy the machine (a lockstep timeout would advance it
-    # on a stale command, a delay the law was not designed for).  The observer keeps the
-    # last 3000 samples of its queue (30 s of the loop): the loop runs on while the test sets
-    # parameters, and a queue keeping all of them grew on a busy machine until the service
-    # answers behind it took longer than their timeout.
-    bounded = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=3000,
-                         reliability=ReliabilityPolicy.RELIABLE)
-    observer = ros.node(LoopObserver, qos=bounded)
+    # on a stale command, a delay the law was not designed for).  At most 20 times real time
+    # (lockstep_max_speed): the simulator's history of 2000 samples is then a second of the
+    # recorder's lag, which it needs on a machine busy with two more loops.
+    recorder = ros.node(StateRecorder)
+    observer = ros.node(DiagnosticsProbe)
     ros.start('simulator', dict(LOCKSTEP_SIM, lockstep_subscribers=2, model='ideal',
-                                lockstep_timeout_s=30.0))
+                                lockstep_timeout_s=30.0, lockstep_max_speed=MAX_SPEED))
     ros.start('controller', controller_parameters(law=law, **{'reference.amplitude_m': 0.02}))
-    ros.spin_until(lambda: observer.states and observer.states[-1][0] >= 1.0,
+    ros.spin_until(lambda: recorder.states and recorder.states[-1][0] >= 1.0,
                    timeout=120.0, message='1 s of closed loop')
+    first_stamp, started = recorder.states[-1][0], time.monotonic()
     for load_kg, supply_bar in paper.CONDITIONS:
         results = ros.set_parameters('pm_muscle_sim', [
             Parameter('load_kg', value=load_kg),
@@ -479,18 +507,20 @@ def test_presets_are_stable_at_all_nine_table_1_conditions(ros, law):
         plant_reset = ros.call_trigger('pm_muscle_sim/reset')
         law_reset = ros.call_trigger('pm_muscle_controller/reset')
         assert plant_reset.success and law_reset.success
-        # The condition starts at the later of the two resets, whatever the observer still
+        # The condition starts at the later of the two resets, whatever the recorder still
         # had queued from the last one (the loop runs on between the two calls).
         start = max(float(plant_reset.message.rsplit('at stamp ', 1)[1]),
                     float(law_reset.message.rsplit('at time ', 1)[1]))
-        ros.spin_until(lambda: observer.states[-1][0] >= start + 30.0,
+        ros.spin_until(lambda: recorder.states[-1][0] >= start + 30.0,
                        timeout=120.0, message=f'30 s at {load_kg} kg, {supply_bar} bar')
-        tail = [y for t, y in observer.states if start + 25.0 <= t <= start + 30.0]
-        # Converged to the 20 mm step, no sustained oscillation: about 500 samples, and on a
-        # machine too busy for the observer to keep up (two busy loops beside the test) still
-        # over 20 of them, spread over the 5 s.
-        assert len(tail) >= 20 and max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (
+        tail = [y for t, y in recorder.states if start + 25.0 <= t <= start + 30.0]
+        # Converged to the 20 mm step, no sustained oscillation: the 500 samples of the last
+        # 5 s (nine in ten at least, should the transport drop a few), within 0.3 mm.
+        assert len(tail) >= 450 and max(abs(y - 0.02) for y in tail) < units.mm_to_m(0.3), (
             load_kg, supply_bar, len(tail))
+        del recorder.states[:-1]
+    # Paced: never faster than MAX_SPEED times real time.
+    assert time.monotonic() - started >= (recorder.states[-1][0] - first_stamp) / MAX_SPEED
     ros.spin_until(lambda: 'pm_muscle_sim: plant' in observer.diagnostics, timeout=30.0,
                    message="the simulator's diagnostics")
     assert observer.value('pm_muscle_sim: plant', 'lockstep_timeouts') == '0'

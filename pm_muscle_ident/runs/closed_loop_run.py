@@ -17,7 +17,10 @@ would have stepped the simulator.
 
 A run with disturbances has the recorder apply them (on ``external_force`` and through the
 simulator's ``load_kg``) and record what acted, to the period (see
-:mod:`~pm_muscle_ident.ros.closed_loop_recorder`).
+:mod:`~pm_muscle_ident.ros.closed_loop_recorder`).  Through processes the recorder applies
+each change as it reads the measurements, from a process of its own, and the loop does not
+wait for it: the simulator is then paced at :data:`DISTURBED_MAX_SPEED` times real time, so
+that a recorder behind the loop by a moment still makes each change within the run.
 """
 
 import os
@@ -32,6 +35,8 @@ from pm_muscle_sim.model import disturbances as disturbance_model
 
 STARTUP_TIMEOUT_S = 60.0
 """Wall time the controller has to come up."""
+DISTURBED_MAX_SPEED = 10.0
+"""The simulator's ``lockstep_max_speed`` in a run with disturbances through processes."""
 
 
 class ClosedLoopRunError(RuntimeError):
@@ -113,6 +118,8 @@ def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
 def _record(case, run, law, writer, log_dir, name, wall_timeout, processes):
     """Run the nodes and the recorder until ``writer`` holds the whole run."""
     controller_parameters, simulator_parameters = node_parameters(case, run, law)
+    if processes and run.disturbances:
+        simulator_parameters['lockstep_max_speed'] = DISTURBED_MAX_SPEED
     with RosSession(log_dir, events=True, error=ClosedLoopRunError) as session:
         period_ns = int(round(case.sample_time_s * 1e9))
         recorder = session.add_node(

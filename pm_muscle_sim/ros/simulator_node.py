@@ -22,6 +22,9 @@ Time runs in one of three modes:
   wait for a controller and are counted apart).  The first measurement waits until
   ``lockstep_subscribers`` subscriptions of ``muscle_state`` have matched, so that a
   controller and a recorder started with the simulator both receive the run from its start.
+  ``lockstep_max_speed`` caps the loop's speed, as a multiple of real time (0: none), for
+  whatever listens from a process of its own and must keep up: each period then takes at
+  least its period over that factor of wall time; the loop stays as deterministic.
 
 An external force, a load or any other plant parameter that changes acts from the start of
 the next period the plant advances: in lockstep, what arrives before period k's command acts
@@ -163,6 +166,8 @@ PARAMETERS = (
                   'anyway', 0.001, 60.0, 's'),
     ParameterSpec('lockstep_subscribers', 0, 'in lockstep, muscle_state subscriptions to wait for '
                   'before the first measurement', 0, 100, read_only=True),
+    ParameterSpec('lockstep_max_speed', 0.0, 'in lockstep, the fastest the simulated time runs, '
+                  'as a multiple of real time (0: as fast as the loop goes)', 0.0, 1.0e4),
     ParameterSpec('frame_id', 'pm_muscle', 'frame_id of the published headers', read_only=True),
     ParameterSpec('max_external_force_n', disturbances.MAX_EXTERNAL_FORCE_N, 'largest '
                   'external_force applied: a larger one is clamped to it and counted', 0.0,
@@ -244,6 +249,7 @@ class SimulatorNode(Node):
         self._publish_clock = values['publish_clock']
         self._lockstep = values['lockstep']
         self._lockstep_timeout = values['lockstep_timeout_s']
+        self._max_speed = values['lockstep_max_speed']
         self._lockstep_subscribers = values['lockstep_subscribers']
         self._frame_id = values['frame_id']
         if self._lockstep and not self._publish_clock:
@@ -333,6 +339,8 @@ class SimulatorNode(Node):
             self._announce()
         if 'lockstep_timeout_s' in names:
             self._lockstep_timeout = self.get_parameter('lockstep_timeout_s').value
+        if 'lockstep_max_speed' in names:
+            self._max_speed = self.get_parameter('lockstep_max_speed').value
         if 'max_external_force_n' in names:
             # The force in effect stays until the next message, which the new limit clamps.
             self._max_force = self.get_parameter('max_external_force_n').value
@@ -356,6 +364,12 @@ class SimulatorNode(Node):
                     throttle_duration_sec=1.0)
             self._voltage = clamped
         if self._lockstep and not self._awaiting_subscribers:
+            if self._max_speed:
+                # Paced: the callback holds the loop, which has nothing else to do meanwhile.
+                wait = (self._last_publish_wall + self._period / self._max_speed
+                        - self._steady_seconds())
+                if wait > 0.0:
+                    time.sleep(wait)
             self._advance(1)
 
     def _on_external_force(self, data):
