@@ -40,6 +40,9 @@ export PYTHONPYCACHEPREFIX := $(CURDIR)/$(VENV)/pycache
 .PHONY: reproduce demo test bench calibrate mutation venv clean
 
 REPORT ?= pm_muscle_report
+# The suite runs on this many pytest-xdist workers: every test that starts nodes claims a
+# ROS domain of its own, so workers never see each other's nodes (docs/tests.md).
+TEST_WORKERS ?= 2
 
 reproduce: $(STAMP) $(EDITABLE) $(COMPILED)
 	$(VENV)/bin/pm-muscle reproduce --output $(REPORT)
@@ -49,7 +52,7 @@ demo: $(STAMP) $(EDITABLE) $(COMPILED)
 
 
 test: $(STAMP) $(EDITABLE) $(PEERS) $(ROS2_CLI) $(COMPILED)
-	$(PY) -m pytest -ra $(PYTEST_ARGS)
+	$(PY) -m pytest -ra -n $(TEST_WORKERS) $(PYTEST_ARGS)
 
 bench: $(STAMP) $(EDITABLE) $(PEERS) $(COMPILED)
 	$(PY) benchmarks/run_all.py

@@ -7,9 +7,15 @@ test can never be seen by the next.
 
 import os
 
-import pytest
+# One BLAS thread per process: the suite's workers and the nodes they start already fill the
+# cores, and OpenBLAS's own threads would spin for their turn (the CPU time they cost the
+# suite is in benchmarks/RESULTS.md).  Set before anything loads numpy; the processes the
+# tests start inherit it.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
-from pm_muscle_ident.runtime import isolation
+import pytest  # noqa: E402  (after the BLAS threads are set)
+
+from pm_muscle_ident.runtime import isolation  # noqa: E402
 
 _SESSION_CLAIM = isolation.claim_domain_id()
 isolation.isolate_this_process(_SESSION_CLAIM)

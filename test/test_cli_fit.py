@@ -179,10 +179,10 @@ def test_fit_chooses_delay_and_order_and_reports_its_uncertainty(tmp_path):
     pole = -math.log(0.9966) / 0.01
     assert abs(a - pole) < 2.58 * a_std and abs(b - 100 * 1.5e-5 * pole / 0.0034) < 2.58 * b_std
     assert f'b = {b:.4g} (±{b_std:.2g}) cm/(V·s), a = {a:.4g} (±{a_std:.2g}) 1/s' in out
-    assert model.residuals['whiteness_passed'] and model.residuals['cross_correlation_passed']
-    assert 0.01 < model.residuals['whiteness_p'] <= 1.0
+    assert model.residuals.whiteness_passed and model.residuals.cross_correlation_passed
+    assert 0.01 < model.residuals.whiteness_p <= 1.0
     # The noise model C = 1 − 0.5 q⁻¹ with its σ, as MATLAB's present lists it.
-    (c,), (c_std,) = model.noise['c'], model.noise['c_std']
+    (c,), (c_std,) = model.noise.c, model.noise.c_std
     assert 0.0 < c_std < 0.05 and abs(c + 0.5) < 2.58 * c_std
     assert f'C(z) = 1 − {-c:.4g} (±{c_std:.2g}) z^-1' in out
     figure = figures / 'delayed_fit.png'

@@ -154,13 +154,12 @@ def test_design_exits_1_when_a_fits_region_reaches_outside_the_ball(tmp_path):
     # inside the ball, the second's 99 % region is not.
     import math
 
-    from pm_muscle_ident.files.models_file import Model, save_models_file
+    from pm_muscle_ident.files.models_file import DiscreteEstimate, Model, save_models_file
 
     def model(name, gain_variance, b=0.1439, a=0.326, ts=0.01):
         pole = -math.exp(-a * ts)
-        estimate = {'sample_time_s': ts, 'denominator': (pole,),
-                    'numerator': (b / a * (1.0 + pole),),
-                    'covariance': ((1e-12, 0.0), (0.0, gain_variance))}
+        estimate = DiscreteEstimate(ts, (pole,), (b / a * (1.0 + pole),),
+                                    ((1e-12, 0.0), (0.0, gain_variance)))
         return Model(name, 4.0, 5.0, Rational((b,), (1.0, a)), estimate=estimate)
     path = tmp_path / 'm.yaml'
     save_models_file(path, [model('sure', 1e-12), model('unsure', 1.6e-7)], 'cm', 'a test')

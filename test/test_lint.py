@@ -244,7 +244,11 @@ def _module_level_imports(path):
                 names.update(f'{node.module}.{alias.name}' for alias in node.names)
                 names.add(node.module)
             elif isinstance(node, (ast.If, ast.Try, ast.With, ast.ClassDef)):
-                for field in ('body', 'orelse', 'finalbody', 'handlers'):
+                # What only a type checker reads (``if TYPE_CHECKING:``) is never imported.
+                checking = isinstance(node, ast.If) and ast.unparse(node.test).endswith(
+                    'TYPE_CHECKING')
+                for field in ('orelse',) if checking else ('body', 'orelse', 'finalbody',
+                                                           'handlers'):
                     for child in getattr(node, field, ()):
                         visit(child.body if isinstance(child, ast.ExceptHandler) else [child])
     visit(ast.parse(path.read_text()).body)
@@ -295,3 +299,25 @@ def test_the_command_lines_law_names_are_the_laws():
     from pm_muscle_control.core.laws import LAW_NAMES
     from pm_muscle_ident.reproduction.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES
     assert COMMAND_LINE_LAW_NAMES == LAW_NAMES
+
+
+STRICT_FOLDERS = ('model', 'interface', 'core', 'files')
+"""The pure cores' folders, which mypy checks strictly (setup.cfg)."""
+
+
+def test_mypy_passes_and_is_strict_on_every_pure_folder():
+    # The strict section of setup.cfg names every pure folder there is, so that a new one
+    # cannot slip out of it; mypy runs without its cache, which a change of the sections
+    # would leave reporting what they no longer say.
+    import configparser
+    config = configparser.ConfigParser()
+    config.read(REPO / 'setup.cfg')
+    strict = [name for name in config.sections() if name.startswith('mypy-')
+              and config[name].getboolean('disallow_untyped_defs', False)]
+    assert len(strict) == 1, strict
+    expected = {f'{package}.{folder}.*' for package, folders in FOLDERS.items()
+                for folder in folders if folder in STRICT_FOLDERS}
+    assert set(strict[0].removeprefix('mypy-').split(',')) == expected
+    result = subprocess.run([sys.executable, '-m', 'mypy', '--no-incremental'], cwd=REPO,
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout + result.stderr

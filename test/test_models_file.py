@@ -8,27 +8,28 @@ import pytest
 from helpers import pm_muscle
 from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gapmetric
-from pm_muscle_ident.files.models_file import (load_models_file, Model, ModelsFileError,
+from pm_muscle_ident.core.residuals import ResidualVerdicts
+from pm_muscle_ident.files.models_file import (DiscreteEstimate, load_models_file, Model,
+                                               ModelsFileError, NoiseModel,
                                                PADE_ORDER, save_models_file)
 
 HEADER = 'format: pm_muscle_models/1\ninput_unit: V\noutput_unit: cm\nmodels:\n'
 ENTRY = ('  - {name: A, load_kg: 4, supply_pressure_bar: 5, sample_time_s: 0, '
          'numerator: [0.15], denominator: [1, 0.34]')
-RESIDUALS = {'whiteness_passed': True, 'cross_correlation_passed': False, 'whiteness_p': 0.41,
-             'cross_correlation_p': 0.002, 'worst_autocorrelation': 0.03,
-             'worst_cross_correlation': 0.09}
+RESIDUALS = ResidualVerdicts(whiteness_passed=True, cross_correlation_passed=False,
+                             whiteness_p=0.41, cross_correlation_p=0.002,
+                             worst_autocorrelation=0.03, worst_cross_correlation=0.09)
 
 
-ESTIMATE = {'sample_time_s': 0.01, 'denominator': (-0.99663,), 'numerator': (0.0014609,),
-            'covariance': ((1.1e-09, -4.6e-12), (-4.6e-12, 2.2e-14))}
+ESTIMATE = DiscreteEstimate(0.01, (-0.99663,), (0.0014609,),
+                            ((1.1e-09, -4.6e-12), (-4.6e-12, 2.2e-14)))
 
 
 def identified(delay_s=0.03):
     return Model('G2', 4.0, 5.0, Rational((0.1464,), (1.0, 0.3376)), 87.5, structure='bj',
                  numerator_std=(0.0012,), denominator_std=(0.0, 0.0031), delay_samples=4,
-                 delay_s=delay_s, residuals=dict(RESIDUALS), records=3, closed_loop=True,
-                 estimate=dict(ESTIMATE), noise={'c': (-0.41,), 'c_std': (0.02,),
-                                                 'd': (-0.97,), 'd_std': (0.004,)})
+                 delay_s=delay_s, residuals=RESIDUALS, records=3, closed_loop=True,
+                 estimate=ESTIMATE, noise=NoiseModel((-0.41,), (0.02,), (-0.97,), (0.004,)))
 
 
 def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
@@ -43,7 +44,7 @@ def test_how_a_model_was_identified_is_written_and_read_back(tmp_path):
     assert unit == 'cm'
     region = model.region_estimate
     assert region.parameters.tolist() == [-0.99663, 0.0014609]
-    assert region.covariance.tolist() == [list(row) for row in ESTIMATE['covariance']]
+    assert region.covariance.tolist() == [list(row) for row in ESTIMATE.covariance]
     assert (region.sample_time, region.delay_s) == (0.01, 0.03)
 
 
@@ -148,7 +149,7 @@ def test_an_estimate_of_the_model_is_accepted_and_a_key_given_twice_is_not(tmp_p
                     '[-0.99660576], numerator: [0.0014975], covariance: [[1e-9, 0], '
                     '[0, 1e-14]]}}\n')
     (model,), _, _ = load_models_file(path)
-    assert model.estimate['numerator'] == (0.0014975,)
+    assert model.estimate.numerator == (0.0014975,)
     path.write_text(HEADER + ENTRY + ', load_kg: 8}\n')
     with pytest.raises(ModelsFileError, match=r'not valid YAML: line 5, column 112: the key '
                                               r"'load_kg' is given twice \(first at line 5, "

@@ -64,15 +64,14 @@ def test_a_pair_that_winds_has_gap_one_though_it_starts_on_the_positive_axis():
 
 
 def test_the_design_is_held_against_each_models_region():
-    from pm_muscle_ident.files.models_file import Model
+    from pm_muscle_ident.files.models_file import DiscreteEstimate, Model
     from pm_muscle_ident.reproduction.pipeline import loop_shaping_design
     from pm_muscle_sim.model import paper
 
     def model(name, b, a, gain_variance):
         pole = -math.exp(-a * TS)
-        estimate = {'sample_time_s': TS, 'denominator': (pole,),
-                    'numerator': (b / a * (1.0 + pole),),
-                    'covariance': ((1e-12, 0.0), (0.0, gain_variance))}
+        estimate = DiscreteEstimate(TS, (pole,), (b / a * (1.0 + pole),),
+                                    ((1e-12, 0.0), (0.0, gain_variance)))
         return Model(name, 4.0, 5.0, Rational((b,), (1.0, a)), estimate=estimate)
     # the same plant twice, its discrete gain 0.00144 known to 1e-6 and to 4e-4: the
     # second's region, all stable, reaches beyond b_max though its estimate is the nominal

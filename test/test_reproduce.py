@@ -198,9 +198,9 @@ def check_the_uncertainty_table(reproduction, report):
         assert (b_std, a_std) == pytest.approx(
             (model.numerator_std[-1], model.denominator_std[-1]), abs=1e-4)
         assert 0.0 < a_std < 0.2 * a and 0.0 < b_std < 0.2 * b     # quick: 30 s records
-        white = model.residuals['whiteness_passed']
+        white = model.residuals.whiteness_passed
         assert cells[3].startswith('white' if white else 'NOT white')
-        independent = model.residuals['cross_correlation_passed']
+        independent = model.residuals.cross_correlation_passed
         assert cells[4].startswith('independent' if independent else 'NOT independent')
 
 

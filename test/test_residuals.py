@@ -77,7 +77,7 @@ def test_a_lag_by_lag_reading_of_the_band_is_not_a_1_percent_test():
 def test_the_summary_is_what_a_models_file_records():
     rng = np.random.default_rng(2)
     analysis = analyse(rng.normal(size=SAMPLES), rng.normal(size=SAMPLES))
-    summary = analysis.summary()
+    summary = analysis.summary().to_document()
     assert set(summary) == {'whiteness_passed', 'cross_correlation_passed', 'whiteness_p',
                             'cross_correlation_p', 'worst_autocorrelation',
                             'worst_cross_correlation'}

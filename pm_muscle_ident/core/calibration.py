@@ -166,14 +166,7 @@ def calibrate(start: ValveParameters, names: Iterable[str],
         raise ValueError(f'power must be at least 2, got {power!r}')
     tuned = tuple(names)
     x0 = np.log([getattr(start, name) for name in tuned])
-    limits = dict(bounds or {})
-    unknown = set(limits) - set(tuned)
-    if unknown:
-        raise ValueError(f'bounds for parameters that are not tuned: {sorted(unknown)}')
-    low = np.log([limits.get(name, (0.0, math.inf))[0] or 1e-300 for name in tuned])
-    high = np.log([limits.get(name, (0.0, math.inf))[1] for name in tuned])
-    if np.any(x0 < low) or np.any(x0 > high):
-        raise ValueError('the start lies outside the bounds')
+    low, high = _log_bounds(tuned, bounds or {}, x0)
     evaluations = [0]
     cache: dict[tuple[float, ...], tuple[ValveParameters, Fits]] = {}
 
@@ -205,6 +198,19 @@ def calibrate(start: ValveParameters, names: Iterable[str],
                                             bounds=(low, high))
     valve, identified = campaign(solution.x)
     return CalibrationResult(valve=valve, identified=identified, evaluations=evaluations[0])
+
+
+def _log_bounds(tuned: Sequence[str], bounds: Mapping[str, tuple[float, float]],
+                x0: Array) -> tuple[Array, Array]:
+    """Return the logarithms of the (low, high) bounds of ``tuned``; refuse bad bounds."""
+    unknown = set(bounds) - set(tuned)
+    if unknown:
+        raise ValueError(f'bounds for parameters that are not tuned: {sorted(unknown)}')
+    low = np.log([bounds.get(name, (0.0, math.inf))[0] or 1e-300 for name in tuned])
+    high = np.log([bounds.get(name, (0.0, math.inf))[1] for name in tuned])
+    if np.any(x0 < low) or np.any(x0 > high):
+        raise ValueError('the start lies outside the bounds')
+    return low, high
 
 
 SETTLING_BAND_M = 1e-3

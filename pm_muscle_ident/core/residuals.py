@@ -39,6 +39,22 @@ BAND_SIGMAS = 2.576
 
 
 @dataclasses.dataclass(frozen=True)
+class ResidualVerdicts:
+    """What a models file records of a fit's residual analysis: the verdicts and p-values."""
+
+    whiteness_passed: bool
+    cross_correlation_passed: bool
+    whiteness_p: float
+    cross_correlation_p: float
+    worst_autocorrelation: float
+    worst_cross_correlation: float
+
+    def to_document(self) -> dict[str, Union[bool, float]]:
+        """Return the mapping a models file records (``residuals``)."""
+        return {field.name: getattr(self, field.name) for field in dataclasses.fields(self)}
+
+
+@dataclasses.dataclass(frozen=True)
 class ResidualAnalysis:
     """The residual analysis of a fit (see the module's docstring).
 
@@ -76,14 +92,11 @@ class ResidualAnalysis:
         """The largest |r_εu(k)| over the lags."""
         return float(np.max(np.abs(self.cross_correlation)))
 
-    def summary(self) -> dict[str, Union[bool, float]]:
-        """Return the mapping a models file records (``residuals``)."""
-        return {'whiteness_passed': bool(self.whiteness_passed),
-                'cross_correlation_passed': bool(self.cross_correlation_passed),
-                'whiteness_p': float(self.whiteness_p),
-                'cross_correlation_p': float(self.cross_correlation_p),
-                'worst_autocorrelation': self.worst_autocorrelation,
-                'worst_cross_correlation': self.worst_cross_correlation}
+    def summary(self) -> ResidualVerdicts:
+        """Return the :class:`ResidualVerdicts` a models file records."""
+        return ResidualVerdicts(bool(self.whiteness_passed), bool(self.cross_correlation_passed),
+                                float(self.whiteness_p), float(self.cross_correlation_p),
+                                self.worst_autocorrelation, self.worst_cross_correlation)
 
     def verdicts(self) -> str:
         """Return the two verdicts as text: ``white (p 0.41), independent of u (p 0.12)``."""

@@ -28,6 +28,7 @@ import pathlib
 import shutil
 import sqlite3
 import struct
+from typing import Any, Iterable, Mapping, NoReturn, Optional, Sequence
 
 import numpy as np
 from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
@@ -36,34 +37,36 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_ident.files import mcap_scan
+from pm_muscle_ident.files.mcap_scan import Serialized
 from pm_muscle_sim.interface.names import (  # noqa: F401  (the bags' topics, here too)
     EXTERNAL_FORCE, JOINT_NAME, LOAD_MASS, MUSCLE_PRESSURE, MUSCLE_STATE, TRACKED_REFERENCE,
     VALVE_VOLTAGE)
-from pm_muscle_sim.interface.stamps import NS_PER_S
+from pm_muscle_sim.interface.stamps import Bytes, NS_PER_S
 
 
 @functools.cache
-def typestore():
+def typestore() -> Any:
     """Build rosbags' Jazzy type store on first use (it takes a fifth of a second)."""
     return get_typestore(Stores.ROS2_JAZZY)
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     """``TYPESTORE``, the Jazzy type store, built when it is first asked for."""
     if name == 'TYPESTORE':
         return typestore()
     raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
 
 
-TOPICS = {
+TOPICS: dict[str, str] = {
     VALVE_VOLTAGE: 'std_msgs/msg/Float64',
     MUSCLE_STATE: 'sensor_msgs/msg/JointState',
     MUSCLE_PRESSURE: 'sensor_msgs/msg/FluidPressure',
     TRACKED_REFERENCE: 'sensor_msgs/msg/JointState',
 }
 """The package's topics and their types, as its nodes publish and its bags record them."""
-DISTURBANCE_TOPICS = {
+DISTURBANCE_TOPICS: dict[str, str] = {
     EXTERNAL_FORCE: 'std_msgs/msg/Float64',
     LOAD_MASS: 'std_msgs/msg/Float64',
 }
@@ -88,7 +91,8 @@ class BagWriteError(RuntimeError):
     left.  ``kept`` is the number of messages it holds.
     """
 
-    def __init__(self, path, error, kept, recording=None):
+    def __init__(self, path: FilePath, error: OSError, kept: int,
+                 recording: Optional[FilePath] = None) -> None:
         """Say why ``path`` was not written (an OSError) and what the journal keeps.
 
         ``recording`` is the bag path the journal belongs to (``path`` unless a recovery
@@ -103,7 +107,7 @@ class BagWriteError(RuntimeError):
             'the bag in DIR')
 
 
-def _qos(reliable, depth):
+def _qos(reliable: bool, depth: int) -> Qos:
     infinite = QosTime(sec=0, nsec=0)
     return Qos(history=QosHistory.KEEP_LAST, depth=depth,
                reliability=QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
@@ -118,10 +122,10 @@ OFFERED_QOS = {VALVE_VOLTAGE: _qos(True, 10), MUSCLE_STATE: _qos(True, 5),
                EXTERNAL_FORCE: _qos(True, 10), LOAD_MASS: _qos(True, 10)}
 
 
-def partial_path(path):
+def partial_path(path: FilePath) -> pathlib.Path:
     """Return the folder of the journal of a bag being recorded at ``path``."""
-    path = pathlib.Path(path)
-    return path.with_name(path.name + _PARTIAL)
+    bag = pathlib.Path(path)
+    return bag.with_name(bag.name + _PARTIAL)
 
 
 ROS_DISTRO = 'jazzy'
@@ -129,7 +133,7 @@ ROS_DISTRO = 'jazzy'
 _MERGING = '.merging'
 
 
-def qualified(namespace, name):
+def qualified(namespace: str, name: str) -> str:
     """Return the fully-qualified topic name of ``name`` in ``namespace``, as rosbag2 stores it."""
     return '/' + '/'.join(part for part in (namespace.strip('/'), name) if part)
 
@@ -150,8 +154,9 @@ class JournalBagWriter:
     exist.
     """
 
-    def __init__(self, path, condition, storage='mcap', namespace='/',
-                 flush_seconds=FLUSH_SECONDS, disturbances=False):
+    def __init__(self, path: FilePath, condition: Mapping[str, Any], storage: str = 'mcap',
+                 namespace: str = '/', flush_seconds: float = FLUSH_SECONDS,
+                 disturbances: bool = False) -> None:
         """Prepare ``path``; ``condition`` is a mapping stored in the bag's custom data.
 
         ``disturbances`` adds the :data:`DISTURBANCE_TOPICS` to the bag's topics.
@@ -175,29 +180,29 @@ class JournalBagWriter:
         # A buffer far larger than a second of record: what reaches the disk, and so what a
         # kill leaves, is what the flushes below hand over, every recorded second.
         self._journal = open(self._folder / _JOURNAL, 'wb', buffering=JOURNAL_BUFFER_BYTES)
-        self._flushed_at = None
+        self._flushed_at: Optional[int] = None
         self.messages = 0
 
-    def write(self, topic, timestamp_ns, data):
+    def write(self, topic: str, timestamp_ns: int, data: Bytes) -> None:
         """Write a serialized (CDR) message of ``topic`` (a relative name) at ``timestamp_ns``.
 
         Raises :class:`BagWriteError` if the journal cannot be written (the disk is full):
         the writer is then closed, its journal holding what reached it.
         """
-        timestamp_ns = int(timestamp_ns)
+        stamp = int(timestamp_ns)
         try:
-            self._journal.write(_RECORD.pack(self._numbers[topic], timestamp_ns, len(data)))
+            self._journal.write(_RECORD.pack(self._numbers[topic], stamp, len(data)))
             self._journal.write(data)
             self.messages += 1
             if self._flushed_at is None:
-                self._flushed_at = timestamp_ns
-            elif timestamp_ns - self._flushed_at >= self._flush_ns:
+                self._flushed_at = stamp
+            elif stamp - self._flushed_at >= self._flush_ns:
                 self._journal.flush()
-                self._flushed_at = timestamp_ns
+                self._flushed_at = stamp
         except OSError as error:
             self._give_up(error)
 
-    def abort(self):
+    def abort(self) -> None:
         """Close the journal and discard it: the recording is not wanted."""
         if not self._journal.closed:
             try:
@@ -206,7 +211,7 @@ class JournalBagWriter:
                 pass
         shutil.rmtree(self._folder, ignore_errors=True)
 
-    def close(self):
+    def close(self) -> None:
         """Close the journal and turn it into the final bag.
 
         Raises :class:`BagWriteError` if the bag cannot be written: the journal stays.
@@ -224,7 +229,7 @@ class JournalBagWriter:
                 from error
         shutil.rmtree(self._folder)
 
-    def _give_up(self, error):
+    def _give_up(self, error: OSError) -> NoReturn:
         # What the file object still buffers cannot be written either: drop it, keep the
         # journal's complete records on disk, and say so.
         try:
@@ -234,10 +239,11 @@ class JournalBagWriter:
         raise BagWriteError(self.path, error, len(_journal_records(self._folder))) from error
 
 
-def _journal_records(folder):
+def _journal_records(folder: FilePath) -> list[tuple[int, int, bytes]]:
     """Return [(topic number, stamp, payload)] of the complete records of a journal."""
     data = (pathlib.Path(folder) / _JOURNAL).read_bytes()
-    records, offset = [], 0
+    records: list[tuple[int, int, bytes]] = []
+    offset = 0
     while offset + _RECORD.size <= len(data):
         number, stamp, length = _RECORD.unpack_from(data, offset)
         end = offset + _RECORD.size + length
@@ -248,32 +254,33 @@ def _journal_records(folder):
     return records
 
 
-def journal_to_bag(folder, path):
+def journal_to_bag(folder: FilePath, path: FilePath) -> int:
     """Write the journal in ``folder`` as the bag ``path``; return the number of messages.
 
     The bag is written beside ``path`` and renamed into place when complete, so that a kill
     during the conversion leaves the journal and no half bag; a conversion that fails (an
     OSError: a full disk) removes its half bag and raises.
     """
-    folder, path = pathlib.Path(folder), pathlib.Path(path)
+    journal, bag = pathlib.Path(folder), pathlib.Path(path)
     try:
-        index = yaml.safe_load((folder / _JOURNAL_INDEX).read_text())
-        records = _journal_records(folder)
+        index = yaml.safe_load((journal / _JOURNAL_INDEX).read_text())
+        records = _journal_records(journal)
     except (OSError, yaml.YAMLError) as error:
-        raise BagError(f'{folder}: not a recording journal ({error})') from error
-    merging = path.with_name(path.name + _MERGING)
+        raise BagError(f'{journal}: not a recording journal ({error})') from error
+    merging = bag.with_name(bag.name + _MERGING)
     shutil.rmtree(merging, ignore_errors=True)
     try:
         _write_bag(merging, index, records)
         _name_the_distribution(merging)
-        os.replace(merging, path)
+        os.replace(merging, bag)
     except BaseException:
         shutil.rmtree(merging, ignore_errors=True)
         raise
     return len(records)
 
 
-def _write_bag(path, index, records):
+def _write_bag(path: pathlib.Path, index: Mapping[str, Any],
+               records: Sequence[tuple[int, int, bytes]]) -> None:
     writer = Writer(path, version=9, storage_plugin=STORAGES[index['storage']])
     writer.set_custom_data(CONDITION_KEY, index['condition'])
     writer.open()
@@ -291,7 +298,7 @@ def _write_bag(path, index, records):
         writer.close()
 
 
-def _name_the_distribution(bag):
+def _name_the_distribution(bag: pathlib.Path) -> None:
     # rosbags writes its own name where rosbag2 writes the ROS distribution.
     metadata = bag / 'metadata.yaml'
     text = metadata.read_text()
@@ -300,7 +307,7 @@ def _name_the_distribution(bag):
     os.replace(temporary, metadata)
 
 
-def recover_bag(path, output=None):
+def recover_bag(path: FilePath, output: Optional[FilePath] = None) -> int:
     """Make the bag of an interrupted recording at ``path`` readable; return its messages.
 
     Turns the journal of ``<path>.partial`` into ``<path>``, or into a bag of the same name in
@@ -308,9 +315,9 @@ def recover_bag(path, output=None):
     bag that a kill left half-written (no ``metadata.yaml``) is written again.  Raises
     :class:`BagWriteError` if the bag cannot be written: the journal stays, no half bag.
     """
-    path = pathlib.Path(path)
-    folder = partial_path(path)
-    target = path if output is None else pathlib.Path(output) / path.name
+    bag = pathlib.Path(path)
+    folder = partial_path(bag)
+    target = bag if output is None else pathlib.Path(output) / bag.name
     if (target / 'metadata.yaml').is_file():
         raise BagError(f'{target} exists already: nothing to recover')
     if not folder.is_dir():
@@ -323,12 +330,12 @@ def recover_bag(path, output=None):
     try:
         count = journal_to_bag(folder, target)
     except OSError as error:
-        raise BagWriteError(target, error, len(_journal_records(folder)), path) from error
+        raise BagWriteError(target, error, len(_journal_records(folder)), bag) from error
     shutil.rmtree(folder)
     return count
 
 
-def bag_topics(path):
+def bag_topics(path: FilePath) -> tuple[dict[str, str], dict[str, Any]]:
     """Return ({topic: message type} of every topic in the bag, the condition mapping).
 
     Raises :class:`BagError` for a missing or unreadable bag.
@@ -348,7 +355,9 @@ def bag_topics(path):
     return topics, condition
 
 
-def resolve_topic(path, available, name, msgtypes, given=None, option=None):
+def resolve_topic(path: FilePath, available: Mapping[str, str], name: Optional[str],
+                  msgtypes: Sequence[str], given: Optional[str] = None,
+                  option: Optional[str] = None) -> Optional[str]:
     """Return the bag topic that carries the contract topic ``name``, or None if none does.
 
     rosbag2 stores fully-qualified names (``/valve_voltage``, ``/rig1/valve_voltage``): a topic
@@ -366,7 +375,8 @@ def resolve_topic(path, available, name, msgtypes, given=None, option=None):
             raise BagError(f'{path}: {topic} has type {available[topic]}, expected '
                            f'{" or ".join(msgtypes)}')
         return topic
-    named = [t for t in available if t.lstrip('/') == name or t.endswith('/' + name)]
+    named = [t for t in available
+             if name is not None and (t.lstrip('/') == name or t.endswith('/' + name))]
     matches = [t for t in named if available[t] in msgtypes]
     if len(matches) > 1:
         raise BagError(f'{path}: several topics could be {name}: {", ".join(sorted(matches))}'
@@ -377,9 +387,11 @@ def resolve_topic(path, available, name, msgtypes, given=None, option=None):
     return matches[0] if matches else None
 
 
-def read_topics(path, topics):
+def read_topics(path: FilePath, topics: Iterable[Optional[str]],
+                ) -> dict[str, list[tuple[int, Any]]]:
     """Return {bag topic: [(timestamp_ns, message)]} for the bag topics ``topics``."""
-    wanted = {topic: [] for topic in topics if topic is not None}
+    wanted: dict[str, list[tuple[int, Any]]] = {
+        topic: [] for topic in topics if topic is not None}
     if not wanted:          # rosbags reads every connection when given none
         return wanted
     with _reader(path) as reader:
@@ -390,7 +402,7 @@ def read_topics(path, topics):
     return wanted
 
 
-def read_serialized(path, topics):
+def read_serialized(path: FilePath, topics: Iterable[Optional[str]]) -> Serialized:
     """Return {bag topic: (receive stamps [ns], [serialized message])} for ``topics``.
 
     The messages are left as the bag stores them (CDR bytes): reading a few numbers of each
@@ -401,7 +413,8 @@ def read_serialized(path, topics):
     its stamps.  Bags of rosbag2's own compression are read through rosbags, in the order of
     their log times.
     """
-    wanted = {topic: ([], []) for topic in topics if topic is not None}
+    wanted: dict[str, tuple[list[int], list[bytes]]] = {
+        topic: ([], []) for topic in topics if topic is not None}
     with _reader(path):        # the checks and messages of a bag that rosbags cannot open
         pass
     try:
@@ -422,12 +435,12 @@ def read_serialized(path, topics):
             for topic, (stamps, messages) in wanted.items()}
 
 
-def _sqlite_rows(path, topics):
+def _sqlite_rows(path: FilePath, topics: Iterable[str]) -> Optional[Serialized]:
     """Return :func:`read_serialized`'s answer for a sqlite3 bag, by row; None for another."""
     files = mcap_scan.storage_files(path, 'sqlite3')
     if files is None:
         return None
-    found = {topic: ([], []) for topic in topics}
+    found: dict[str, tuple[list[int], list[bytes]]] = {topic: ([], []) for topic in topics}
     names = list(found)
     query = ('SELECT topics.name, messages.timestamp, messages.data FROM messages JOIN topics '
              'ON messages.topic_id = topics.id WHERE topics.name IN '
@@ -447,7 +460,7 @@ def _sqlite_rows(path, topics):
             for topic, (stamps, messages) in found.items()}
 
 
-def read_bag(path):
+def read_bag(path: FilePath) -> tuple[dict[str, Any], dict[str, list[tuple[int, Any]]]]:
     """Return (condition mapping, {topic: [(timestamp_ns, message)]}) of an experiment bag.
 
     The topics are the package's (:data:`ALL_TOPICS`, by their relative names), found under any
@@ -458,13 +471,14 @@ def read_bag(path):
     found = {name: resolve_topic(path, available, name, (msgtype,))
              for name, msgtype in ALL_TOPICS.items()}
     messages = read_topics(path, found.values())
-    return condition, {name: messages.get(topic, []) for name, topic in found.items()}
+    return condition, {name: messages.get(topic, []) if topic is not None else []
+                       for name, topic in found.items()}
 
 
 class _reader:
     """A rosbags Reader whose failures are :class:`BagError` naming the bag."""
 
-    def __init__(self, path):
+    def __init__(self, path: FilePath) -> None:
         self.path = pathlib.Path(path)
         try:
             is_bag = (self.path / 'metadata.yaml').is_file()
@@ -480,16 +494,16 @@ class _reader:
         except Exception as error:   # rosbags raises its own types for corrupt storage
             raise BagError(f'{self.path}: cannot read the bag: {error}') from error
 
-    def __enter__(self):
+    def __enter__(self) -> Any:
         return self._reader
 
-    def __exit__(self, kind, error, trace):
+    def __exit__(self, kind: object, error: Optional[BaseException], trace: object) -> None:
         self._reader.close()
         if error is not None and not isinstance(error, BagError):
             raise BagError(f'{self.path}: cannot read the bag: {error}') from error
 
 
-def describe(path):
+def describe(path: FilePath) -> str:
     """Return a one-line summary of a bag (messages per topic, duration)."""
     _, topics = read_bag(path)
     counts = ', '.join(f'{t}: {len(v)}' for t, v in topics.items())
@@ -498,10 +512,10 @@ def describe(path):
     return f'{os.fspath(path)}: {counts}; {span:.2f} s'
 
 
-def message_count(path, topic):
+def message_count(path: FilePath, topic: str) -> int:
     """Return the number of ``topic`` messages in the bag at ``path`` (-1 if unreadable)."""
     try:
-        with Reader(path) as reader:
-            return sum(c.msgcount for c in reader.connections if c.topic == topic)
+        with Reader(pathlib.Path(path)) as reader:
+            return int(sum(c.msgcount for c in reader.connections if c.topic == topic))
     except Exception:   # rosbags raises its own types for corrupt storage
         return -1

@@ -12,10 +12,11 @@ identification runs (:data:`SHIPPED_CASES`); a user can write others.
 import dataclasses
 import importlib.resources
 import pathlib
+from typing import Any, Optional, Union
 
 
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
-from pm_muscle_control.files.yaml_file import file_name_part, read_yaml_mapping
+from pm_muscle_control.files.yaml_file import file_name_part, FilePath, read_yaml_mapping
 from pm_muscle_sim.model import disturbances as disturbance_model
 from pm_muscle_sim.model.checks import check_number
 
@@ -44,22 +45,22 @@ class Run:
     label: str
     load_kg: float
     supply_pressure_bar: float
-    reference: dict
-    paper_rms_mm: dict
-    disturbances: tuple = ()
+    reference: dict[str, Any]
+    paper_rms_mm: dict[str, float]
+    disturbances: tuple[disturbance_model.Disturbance, ...] = ()
     """The run's :class:`~pm_muscle_sim.model.disturbances.Disturbance` items, in time order."""
 
-    def reference_generator(self):
+    def reference_generator(self) -> ReferenceGenerator:
         """Return the :class:`ReferenceGenerator` of this run's reference."""
         r = self.reference
         return ReferenceGenerator(r['mode'], r['amplitude_m'], r['offset_m'], r['period_s'],
                                   r['start_s'])
 
-    def paper_rms(self, law):
+    def paper_rms(self, law: str) -> Optional[float]:
         """Return the paper's RMS [mm] for ``law`` (its PID for ``pid``, else its H∞), or None."""
         return self.paper_rms_mm.get('pid' if law == 'pid' else 'hinf')
 
-    def controller_parameters(self):
+    def controller_parameters(self) -> dict[str, Union[str, float]]:
         """Return the controller node's ``reference.*`` parameters for this run."""
         return {f'reference.{key}': (self.reference[key] if key == 'mode'
                                      else float(self.reference[key]))
@@ -72,26 +73,26 @@ class Case:
 
     name: str
     title: str
-    paper_table: int
+    paper_table: Optional[int]
     samples: int
     sample_time_s: float
     settle_s: float
-    runs: tuple
+    runs: tuple[Run, ...]
     path: str
 
     @property
-    def duration_s(self):
+    def duration_s(self) -> float:
         """The length of each run [s]: N periods."""
         return self.samples * self.sample_time_s
 
-    def shortened(self, samples, runs=None):
+    def shortened(self, samples: int, runs: Optional[int] = None) -> 'Case':
         """Return this case with ``samples`` per run and only the first ``runs`` runs.
 
         The disturbances keep their place in the shorter run: their times and durations are
         scaled by the ratio of the lengths.
         """
         scale = samples / self.samples
-        kept = []
+        kept: list[Run] = []
         for run in self.runs[:runs] if runs else self.runs:
             scaled = tuple(dataclasses.replace(
                 item, at_s=item.at_s * scale,
@@ -107,27 +108,28 @@ class Case:
                                                 * self.sample_time_s))
 
 
-def slug(text):
+def slug(text: str) -> str:
     """Return ``text`` as a file-name part: ``4.5 bar`` → ``4p5bar``."""
     return ''.join(c for c in text.replace('.', 'p') if c.isalnum() or c in '-_')
 
 
-def run_bag_name(law_label, run):
+def run_bag_name(law_label: str, run: Run) -> str:
     """Return the name of the bag of ``run`` with the law named ``law_label``."""
     return f'{law_label}_{slug(run.label)}'
 
 
-def _number(path, where, value, low=None, high=None, **options):
-    return check_number(f'{path}: {where}', value, low, high, error=CaseError, **options)
+def _number(path: str, where: str, value: object, low: Optional[float] = None,
+            high: Optional[float] = None, *, above: Optional[float] = None) -> float:
+    return check_number(f'{path}: {where}', value, low, high, above=above, error=CaseError)
 
 
-def load_case(name_or_path):
+def load_case(name_or_path: FilePath) -> Case:
     """Read a case: a shipped name (:data:`SHIPPED_CASES`) or a case file's path.
 
     Raises :class:`CaseError` naming the problem for a missing file, invalid YAML or a wrong
     field.
     """
-    if name_or_path in SHIPPED_CASES:
+    if isinstance(name_or_path, str) and name_or_path in SHIPPED_CASES:
         resource = importlib.resources.files(__package__) / 'cases' \
             / SHIPPED_CASES[name_or_path]
         with importlib.resources.as_file(resource) as file:
@@ -142,7 +144,8 @@ def load_case(name_or_path):
     for key in ('name', 'title', 'samples', 'sample_time_s', 'settle_s', 'runs'):
         if key not in document:
             raise CaseError(f'{path}: missing field {key!r}')
-    samples = _number(path, 'samples', document['samples'], 10, 10 ** 7, integer=True)
+    samples = check_number(f'{path}: samples', document['samples'], 10, 10 ** 7, integer=True,
+                           error=CaseError)
     ts = _number(path, 'sample_time_s', document['sample_time_s'], 1e-3, 1.0)
     settle = _number(path, 'settle_s', document['settle_s'], 0.0, samples * ts)
     if not isinstance(document['runs'], list) or not document['runs']:
@@ -163,7 +166,7 @@ def load_case(name_or_path):
                 settle_s=settle, runs=runs, path=path)
 
 
-def _load_run(path, index, item, duration_s, sample_time):
+def _load_run(path: str, index: int, item: object, duration_s: float, sample_time: float) -> Run:
     where = f'runs[{index}]'
     if not isinstance(item, dict):
         raise CaseError(f'{path}: {where} must be a mapping')

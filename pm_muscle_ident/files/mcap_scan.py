@@ -14,12 +14,26 @@ file or message compression) are left to ``rosbags``; :func:`scan` returns None 
 
 import pathlib
 import struct
+from typing import Iterable, Iterator, Mapping, Optional, Union
 
 import numpy as np
+import numpy.typing as npt
 from rosbags.rosbag2.storage_mcap import decompress
 import yaml
 
+from pm_muscle_control.files.yaml_file import FilePath
+
 MAGIC = b'\x89MCAP0\r\n'
+Collected = tuple[list[int], list[bytes]]
+"""A topic's messages as they are collected: (log times [ns], message bytes)."""
+Serialized = dict[str, tuple[npt.NDArray[np.int64], list[bytes]]]
+"""{topic: (log times [ns], [message bytes])}: the serialized messages of a bag."""
+Buffer = Union[bytes, memoryview]
+Found = dict[str, Collected]
+"""The topics wanted, by name, and what is collected of each."""
+Channels = dict[int, Collected]
+"""The wanted topics' channels, by id, and what is collected of each."""
+
 _OPCODE_SIZE = struct.Struct('<BQ')
 _CHANNEL = struct.Struct('<HHI')               # id, schema id, topic length
 _MESSAGE = struct.Struct('<HIQQ')              # channel, sequence, log time, publish time
@@ -36,7 +50,7 @@ class McapError(ValueError):
     """An MCAP file that cannot be read, with the reason."""
 
 
-def mcap_files(path):
+def mcap_files(path: FilePath) -> Optional[list[pathlib.Path]]:
     """Return the MCAP files of the bag folder ``path``, or None if it is not such a bag.
 
     None for another storage plugin or for rosbag2's own compression of files or messages.
@@ -44,7 +58,7 @@ def mcap_files(path):
     return storage_files(path, 'mcap')
 
 
-def storage_files(path, storage):
+def storage_files(path: FilePath, storage: str) -> Optional[list[pathlib.Path]]:
     """Return the files of the bag folder ``path`` if its storage is ``storage``, else None.
 
     None too for rosbag2's own compression of files or messages, which only ``rosbags`` reads.
@@ -62,7 +76,7 @@ def storage_files(path, storage):
     return [pathlib.Path(path) / pathlib.PurePath(str(name)).name for name in names]
 
 
-def scan(path, topics):
+def scan(path: FilePath, topics: Iterable[str]) -> Optional[Serialized]:
     """Return {topic: (log times [ns], [message bytes])} of ``topics`` in the bag ``path``.
 
     Each topic's messages in the order they were written (the files' record order): a reader
@@ -73,14 +87,14 @@ def scan(path, topics):
     files = mcap_files(path)
     if files is None:
         return None
-    found = {topic: ([], []) for topic in topics}
+    found: Found = {topic: ([], []) for topic in topics}
     for file in files:
         _scan_file(file, found)
     return {topic: (np.array(times, dtype=np.int64), messages)
             for topic, (times, messages) in found.items()}
 
 
-def _scan_file(file, found):
+def _scan_file(file: pathlib.Path, found: Found) -> None:
     try:
         data = file.read_bytes()
     except OSError as error:
@@ -88,7 +102,7 @@ def _scan_file(file, found):
     if data[:8] != MAGIC or data[-8:] != MAGIC or len(data) < 16 + _FOOTER_SIZE:
         raise McapError(f'{file}: not an MCAP file (its magic bytes are missing)')
     view = memoryview(data)
-    channels = {}
+    channels: Channels = {}
     footer = len(data) - 8 - _FOOTER_SIZE
     summary = _summary_start(view, footer)
     if summary:
@@ -96,16 +110,17 @@ def _scan_file(file, found):
     _scan_data(view, 8, summary or footer, found, channels, file, indexed=bool(summary))
 
 
-def _summary_start(view, footer):
+def _summary_start(view: memoryview, footer: int) -> int:
     """Return where the summary section starts (its channels), or 0 if the file has none."""
     opcode, size = _OPCODE_SIZE.unpack_from(view, footer)
     if opcode != _FOOTER or size != _FOOTER_SIZE - 9:
         return 0
     start, = _SIZE.unpack_from(view, footer + 9)
-    return start if 8 < start < footer else 0
+    return int(start) if 8 < start < footer else 0
 
 
-def _records(data, position, end, file):
+def _records(data: Buffer, position: int, end: int,
+             file: pathlib.Path) -> Iterator[tuple[int, int, int]]:
     """Yield (opcode, body start, record end) for each record in data[position:end]."""
     while position < end:
         opcode, size = _OPCODE_SIZE.unpack_from(data, position)
@@ -116,15 +131,17 @@ def _records(data, position, end, file):
         yield opcode, body, position
 
 
-def _scan_data(view, position, end, found, channels, file, indexed):
+def _scan_data(view: memoryview, position: int, end: int, found: Found, channels: Channels,
+               file: pathlib.Path, indexed: bool) -> None:
     """Collect the messages of ``found``'s topics in the data section, chunk by chunk.
 
     With ``indexed`` (the channels are known from the summary), a chunk followed by its
     message index records is cut by them; otherwise its records are walked.
     """
-    chunk, offsets = None, {}
+    chunk: Optional[bytes] = None
+    offsets: Optional[dict[int, npt.NDArray[np.uint64]]] = {}
 
-    def finish():
+    def finish() -> None:
         if chunk is None:
             return
         if indexed and offsets is not None:
@@ -155,11 +172,12 @@ def _scan_data(view, position, end, found, channels, file, indexed):
         raise McapError(f'{file}: a record is cut short: {error}') from None
 
 
-def _cut_chunk(chunk, offsets, found, channels, file):
+def _cut_chunk(chunk: bytes, offsets: Mapping[int, npt.NDArray[np.uint64]], found: Found,
+               channels: Channels, file: pathlib.Path) -> None:
     """Cut the messages at ``offsets`` ({channel: record offsets}) out of a chunk's records."""
     records = np.frombuffer(chunk, dtype=np.uint8)
-    for channel, where in offsets.items():
-        where = np.sort(where.astype(np.int64))       # file order within the chunk
+    for channel, listed_at in offsets.items():
+        where = np.sort(listed_at.astype(np.int64))       # file order within the chunk
         if where.size == 0:
             continue
         if where[-1] + 9 + _MESSAGE_HEADER > records.size:
@@ -177,7 +195,8 @@ def _cut_chunk(chunk, offsets, found, channels, file):
         messages.extend(chunk[start:stop] for start, stop in zip(starts, ends))
 
 
-def _scan_records(data, position, end, found, channels, file):
+def _scan_records(data: Buffer, position: int, end: int, found: Found, channels: Channels,
+                  file: pathlib.Path) -> None:
     """Collect the messages of ``found``'s topics in the records of data[position:end]."""
     try:
         for opcode, body, position in _records(data, position, end, file):
@@ -198,7 +217,7 @@ def _scan_records(data, position, end, found, channels, file):
         raise McapError(f'{file}: a record is cut short: {error}') from None
 
 
-def _decompressed_chunk(data, body, end, file):
+def _decompressed_chunk(data: memoryview, body: int, end: int, file: pathlib.Path) -> bytes:
     """Return the records of the chunk record at data[body:end], decompressed (bytes)."""
     _, _, uncompressed_size, crc = _CHUNK.unpack_from(data, body)
     offset = body + _CHUNK.size

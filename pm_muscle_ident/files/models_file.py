@@ -33,16 +33,24 @@ its Padé approximation, :data:`PADE_ORDER`).  The models keep the file's output
 loop-shaping weights are chosen in it (the paper's in cm).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+from typing import Any, Mapping, Optional, Sequence, TYPE_CHECKING
 
 import numpy as np
 import yaml
 
 from pm_muscle_control.core.rational import Rational
-from pm_muscle_control.files.yaml_file import file_name_part, read_coefficients, read_yaml_mapping
+from pm_muscle_control.files.yaml_file import (Document, file_name_part, FilePath,
+                                               read_coefficients, read_yaml_mapping)
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, STRUCTURES, SUPPLY_RANGE_BAR
+from pm_muscle_ident.core.residuals import ResidualVerdicts
 from pm_muscle_sim.model.checks import check_number
+
+if TYPE_CHECKING:
+    from pm_muscle_ident.core.region import Estimate
 
 FORMAT = 'pm_muscle_models/1'
 OUTPUT_UNITS = ('m', 'cm', 'mm')
@@ -66,6 +74,44 @@ class ModelsFileError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
+class DiscreteEstimate:
+    """A fit's discrete estimate: a1…an, b1…bn (one sample of delay) and their covariance.
+
+    The covariance is of (a, b) in that order, b in the file's output unit per volt.
+    """
+
+    sample_time_s: float
+    denominator: tuple[float, ...]
+    numerator: tuple[float, ...]
+    covariance: tuple[tuple[float, ...], ...]
+
+    def to_document(self) -> dict[str, Any]:
+        """Return the mapping a models file records (``estimate``)."""
+        return {'sample_time_s': float(self.sample_time_s),
+                'denominator': [float(v) for v in self.denominator],
+                'numerator': [float(v) for v in self.numerator],
+                'covariance': [[float(v) for v in row] for row in self.covariance]}
+
+
+@dataclasses.dataclass(frozen=True)
+class NoiseModel:
+    """A fit's noise model: C(q) and D(q) after their leading 1, each with its σ.
+
+    ``d`` and ``d_std`` are empty but for a Box-Jenkins model.
+    """
+
+    c: tuple[float, ...]
+    c_std: tuple[float, ...]
+    d: tuple[float, ...] = ()
+    d_std: tuple[float, ...] = ()
+
+    def to_document(self) -> dict[str, list[float]]:
+        """Return the mapping a models file records (``noise``)."""
+        return {key: [float(v) for v in getattr(self, key)] for key in NOISE_KEYS
+                if getattr(self, key)}
+
+
+@dataclasses.dataclass(frozen=True)
 class Model:
     """One identified plant and the condition it was identified at.
 
@@ -79,28 +125,28 @@ class Model:
     system: Rational
     fit_percent: float = math.nan
     structure: str = ''
-    numerator_std: tuple = ()
-    denominator_std: tuple = ()
+    numerator_std: tuple[float, ...] = ()
+    denominator_std: tuple[float, ...] = ()
     delay_samples: int = 0
     delay_s: float = 0.0
-    residuals: dict = None
+    residuals: Optional[ResidualVerdicts] = None
     records: int = 1
     closed_loop: bool = False
-    estimate: dict = None
-    noise: dict = None
+    estimate: Optional[DiscreteEstimate] = None
+    noise: Optional[NoiseModel] = None
 
     @property
-    def region_estimate(self):
+    def region_estimate(self) -> Optional[Estimate]:
         """The :class:`~pm_muscle_ident.core.region.Estimate` of ``estimate``, or None."""
         from pm_muscle_ident.core.region import Estimate
         if self.estimate is None:
             return None
-        return Estimate(tuple(self.estimate['denominator']), tuple(self.estimate['numerator']),
-                        np.array(self.estimate['covariance']),
-                        self.estimate['sample_time_s'], self.delay_s)
+        return Estimate(tuple(self.estimate.denominator), tuple(self.estimate.numerator),
+                        np.array(self.estimate.covariance), self.estimate.sample_time_s,
+                        self.delay_s)
 
     @property
-    def with_pade_delay(self):
+    def with_pade_delay(self) -> Any:
         """The python-control plant, its delay as a Padé approximation of :data:`PADE_ORDER`."""
         import control
         if self.delay_s == 0.0:
@@ -108,14 +154,15 @@ class Model:
         return self.system.lti() * control.tf(*control.pade(self.delay_s, PADE_ORDER))
 
 
-def _number(entry, key, where, required=True, **bounds):
+def _number(entry: Mapping[str, Any], key: str, where: str, required: bool = True,
+            low: Optional[float] = None, high: Optional[float] = None) -> float:
     value = entry.get(key)
     if value is None and not required:
         return math.nan
-    return check_number(f'{where}: {key}', value, error=ModelsFileError, **bounds)
+    return check_number(f'{where}: {key}', value, low, high, error=ModelsFileError)
 
 
-def load_models_file(path):
+def load_models_file(path: FilePath) -> tuple[list[Model], str, Document]:
     """Read a models file; return (models, output unit, the document).
 
     Raises :class:`ModelsFileError` naming the problem.
@@ -129,7 +176,8 @@ def load_models_file(path):
     entries = document.get('models')
     if not isinstance(entries, list) or len(entries) < 1:
         raise ModelsFileError(f'{path}: models must be a non-empty list')
-    models, names = [], set()
+    models: list[Model] = []
+    names: set[str] = set()
     for index, entry in enumerate(entries):
         where = f'{path}: models[{index}]'
         if not isinstance(entry, dict) or not isinstance(entry.get('name'), str):
@@ -155,9 +203,9 @@ def load_models_file(path):
                                   'model the computations can take (rescale its units)')
         dt = _number(entry, 'sample_time_s', where, low=0.0)
         identification = _identification(entry, where, len(numerator), len(denominator), dt)
-        if 'estimate' in identification:
-            _check_estimate_is_the_model(identification['estimate'], numerator, denominator,
-                                         dt, where)
+        estimate = identification.get('estimate')
+        if isinstance(estimate, DiscreteEstimate):
+            _check_estimate_is_the_model(estimate, numerator, denominator, dt, where)
         models.append(Model(
             name=entry['name'], load_kg=_number(entry, 'load_kg', where, low=LOAD_RANGE_KG[0],
                                                 high=LOAD_RANGE_KG[1]),
@@ -169,9 +217,10 @@ def load_models_file(path):
     return models, document['output_unit'], document
 
 
-def _identification(entry, where, numerator_size, denominator_size, sample_time):
+def _identification(entry: Mapping[str, Any], where: str, numerator_size: int,
+                    denominator_size: int, sample_time: float) -> dict[str, Any]:
     """Return the optional keys of how a model was identified, checked."""
-    found = {}
+    found: dict[str, Any] = {}
     structure = entry.get('structure', '')
     if structure != '' and structure not in STRUCTURES:
         raise ModelsFileError(f'{where}: structure must be one of {", ".join(STRUCTURES)}, '
@@ -214,13 +263,13 @@ NOISE_KEYS = ('c', 'c_std', 'd', 'd_std')
 """The noise model of a fit: C(q) and D(q) after their leading 1, each with its σ."""
 
 
-def _noise(value, where, order):
+def _noise(value: object, where: str, order: int) -> NoiseModel:
     """Return a model's ``noise`` mapping, checked: C and D of order n with their σ."""
     if not isinstance(value, dict) or not set(value) <= set(NOISE_KEYS) or \
             not {'c', 'c_std'} <= set(value) or ('d' in value) != ('d_std' in value):
         raise ModelsFileError(f'{where}: noise must be a mapping of c and c_std, and d and '
                               'd_std for a Box-Jenkins model')
-    found = {}
+    found: dict[str, tuple[float, ...]] = {}
     for key in value:
         found[key] = tuple(read_coefficients(value, key, f'{where}: noise', ModelsFileError,
                                              MAX_COEFFICIENT))
@@ -229,17 +278,18 @@ def _noise(value, where, order):
             what = 'standard deviations (≥ 0)' if spread else 'coefficients'
             raise ModelsFileError(f'{where}: noise.{key} must have {order} {what}, one per '
                                   'order of the model')
-    return found
+    return NoiseModel(**found)
 
 
-def _estimate(value, where, order):
+def _estimate(value: object, where: str, order: int) -> DiscreteEstimate:
     """Return a model's discrete ``estimate`` mapping, checked: order n, a 2n × 2n covariance."""
     keys = ('sample_time_s', 'denominator', 'numerator', 'covariance')
     if not isinstance(value, dict) or set(value) != set(keys):
         raise ModelsFileError(f'{where}: estimate must be a mapping of {", ".join(keys)}')
     here = f'{where}: estimate'
-    found = {'sample_time_s': check_number(f'{here}.sample_time_s', value['sample_time_s'],
-                                           above=0.0, high=10.0, error=ModelsFileError)}
+    sample_time = check_number(f'{here}.sample_time_s', value['sample_time_s'], above=0.0,
+                               high=10.0, error=ModelsFileError)
+    found: dict[str, tuple[float, ...]] = {}
     for key in ('denominator', 'numerator'):
         found[key] = tuple(read_coefficients(value, key, here, ModelsFileError,
                                              MAX_COEFFICIENT))
@@ -259,8 +309,8 @@ def _estimate(value, where, order):
         raise ModelsFileError(f'{here}.covariance must be a symmetric positive definite '
                               f'{size} x {size} matrix of numbers (a fit’s covariance, whose '
                               'Cholesky factor samples its 99 % region)')
-    found['covariance'] = tuple(tuple(float(v) for v in row) for row in covariance)
-    return found
+    return DiscreteEstimate(sample_time, found['denominator'], found['numerator'],
+                            tuple(tuple(float(v) for v in row) for row in covariance))
 
 
 ESTIMATE_TOLERANCE = 1e-3
@@ -269,15 +319,17 @@ file written by ``fit`` holds them to round-off, one rounded by hand to four dig
 this, and an estimate of another model does not."""
 
 
-def _check_estimate_is_the_model(estimate, numerator, denominator, sample_time, where):
+def _check_estimate_is_the_model(estimate: DiscreteEstimate, numerator: Sequence[float],
+                                 denominator: Sequence[float], sample_time: float,
+                                 where: str) -> None:
     """Refuse an ``estimate`` that is unstable, has no continuous equivalent, or is not the model.
 
     Its discrete poles z must lie inside the unit circle and off the negative real axis, and
     be the model's (at s = ln z / T for a continuous model), with the model's static gain.
     """
     here = f'{where}: estimate.denominator'
-    ts = estimate['sample_time_s']
-    poles = np.roots([1.0, *estimate['denominator']])
+    ts = estimate.sample_time_s
+    poles = np.roots([1.0, *estimate.denominator])
     if np.any(np.abs(poles) >= 1.0):
         raise ModelsFileError(f'{here}: the estimate is unstable (a pole at z = '
                               f'{_number_text(max(poles, key=abs))}, |z| >= 1)')
@@ -297,7 +349,7 @@ def _check_estimate_is_the_model(estimate, numerator, denominator, sample_time, 
             atol=ESTIMATE_TOLERANCE * scale):
         raise ModelsFileError(f'{here}: the estimate is not this model: its poles '
                               f'{_roots_text(expected)}, the model has {_roots_text(model_poles)}')
-    estimate_gain = sum(estimate['numerator']) / (1.0 + sum(estimate['denominator']))
+    estimate_gain = sum(estimate.numerator) / (1.0 + sum(estimate.denominator))
     model_gain = (sum(numerator) / sum(denominator) if sample_time
                   else numerator[-1] / denominator[-1])
     if not math.isclose(estimate_gain, model_gain, rel_tol=ESTIMATE_TOLERANCE):
@@ -306,16 +358,16 @@ def _check_estimate_is_the_model(estimate, numerator, denominator, sample_time, 
                               f'{model_gain:.6g}')
 
 
-def _number_text(value):
-    value = complex(value)
-    return f'{value.real:.6g}' if abs(value.imag) < 1e-12 else f'{value:.6g}'
+def _number_text(value: complex) -> str:
+    number = complex(value)
+    return f'{number.real:.6g}' if abs(number.imag) < 1e-12 else f'{number:.6g}'
 
 
-def _roots_text(roots):
+def _roots_text(roots: Any) -> str:
     return '[' + ', '.join(_number_text(r) for r in np.sort_complex(roots)) + ']'
 
 
-def _positive_definite(matrix):
+def _positive_definite(matrix: Any) -> bool:
     try:
         np.linalg.cholesky((matrix + matrix.T) / 2.0)
     except np.linalg.LinAlgError:
@@ -323,7 +375,7 @@ def _positive_definite(matrix):
     return True
 
 
-def _residuals(value, where):
+def _residuals(value: object, where: str) -> ResidualVerdicts:
     keys = RESIDUAL_FLAGS + RESIDUAL_NUMBERS
     if not isinstance(value, dict) or set(value) != set(keys):
         raise ModelsFileError(f'{where}: residuals must be a mapping of {", ".join(keys)}')
@@ -332,16 +384,19 @@ def _residuals(value, where):
             raise ModelsFileError(f'{where}: residuals.{key} must be true or false')
     numbers = {key: check_number(f'{where}: residuals.{key}', value[key], 0.0, 1.0,
                                  error=ModelsFileError) for key in RESIDUAL_NUMBERS}
-    return {**{key: value[key] for key in RESIDUAL_FLAGS}, **numbers}
+    return ResidualVerdicts(value['whiteness_passed'], value['cross_correlation_passed'],
+                            numbers['whiteness_p'], numbers['cross_correlation_p'],
+                            numbers['worst_autocorrelation'], numbers['worst_cross_correlation'])
 
 
-def save_models_file(path, models, output_unit, source):
+def save_models_file(path: FilePath, models: Sequence[Model], output_unit: str,
+                     source: object) -> None:
     """Write ``models`` (a list of :class:`Model`, SISO, in ``output_unit`` per volt)."""
     if output_unit not in OUTPUT_UNITS:
         raise ValueError(f'output_unit must be one of {OUTPUT_UNITS}')
-    entries = []
+    entries: list[dict[str, Any]] = []
     for model in models:
-        entry = {
+        entry: dict[str, Any] = {
             'name': model.name, 'load_kg': float(model.load_kg),
             'supply_pressure_bar': float(model.supply_pressure_bar),
             'sample_time_s': model.system.dt,
@@ -361,20 +416,15 @@ def save_models_file(path, models, output_unit, source):
         elif model.delay_s:
             entry['delay_s'] = float(model.delay_s)
         if model.residuals is not None:
-            entry['residuals'] = dict(model.residuals)
+            entry['residuals'] = model.residuals.to_document()
         if model.records != 1:
             entry['records'] = int(model.records)
         if model.closed_loop:
             entry['closed_loop'] = True
         if model.estimate is not None:
-            entry['estimate'] = {
-                'sample_time_s': float(model.estimate['sample_time_s']),
-                'denominator': [float(v) for v in model.estimate['denominator']],
-                'numerator': [float(v) for v in model.estimate['numerator']],
-                'covariance': [[float(v) for v in row] for row in model.estimate['covariance']]}
+            entry['estimate'] = model.estimate.to_document()
         if model.noise is not None:
-            entry['noise'] = {key: [float(v) for v in model.noise[key]]
-                              for key in NOISE_KEYS if key in model.noise}
+            entry['noise'] = model.noise.to_document()
         entries.append(entry)
     document = {'format': FORMAT, 'source': str(source), 'input_unit': 'V',
                 'output_unit': output_unit, 'models': entries}

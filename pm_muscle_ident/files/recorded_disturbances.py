@@ -6,15 +6,23 @@ A closed-loop run with disturbances records ``external_force`` (std_msgs/Float64
 """
 
 import math
+from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
-from pm_muscle_ident.files.bags import (bag_topics, BagError, DISTURBANCE_TOPICS,
-                                        EXTERNAL_FORCE, LOAD_MASS, read_topics, resolve_topic)
+from pm_muscle_control.files.yaml_file import FilePath
+from pm_muscle_ident.files.bags import (bag_topics, BagError, DISTURBANCE_TOPICS, read_topics,
+                                        resolve_topic)
+from pm_muscle_sim.interface.names import EXTERNAL_FORCE, LOAD_MASS
 from pm_muscle_sim.model.disturbances import Change
 
+Array = npt.NDArray[Any]
 
-def acting_in_periods(path: str, topics: dict, stamps: np.ndarray) -> tuple:
+
+def acting_in_periods(path: FilePath, topics: Mapping[str, Sequence[tuple[int, Any]]],
+                      stamps: npt.NDArray[np.int64],
+                      ) -> tuple[Optional[Array], Optional[Array], tuple[Change, ...]]:
     """Return the force and the load acting in each period, and their changes, from a bag.
 
     ``topics`` is :func:`~pm_muscle_ident.files.bags.read_bag`'s, ``stamps`` the periods'
@@ -23,7 +31,7 @@ def acting_in_periods(path: str, topics: dict, stamps: np.ndarray) -> tuple:
     """
     if not topics[EXTERNAL_FORCE] and not topics[LOAD_MASS]:
         return None, None, ()
-    held = {}
+    held: dict[str, Array] = {}
     for name in (EXTERNAL_FORCE, LOAD_MASS):
         times = np.array([t for t, _ in topics[name]], dtype=np.int64)
         values = np.array([m.data for _, m in topics[name]], dtype=float)
@@ -37,7 +45,7 @@ def acting_in_periods(path: str, topics: dict, stamps: np.ndarray) -> tuple:
     # A value is held from its first message on, so a change is a step between finite values.
     force_steps = (force[1:] != force[:-1]) & np.isfinite(force[:-1])
     load_steps = (load[1:] != load[:-1]) & np.isfinite(load[:-1])
-    changes = []
+    changes: list[Change] = []
     for k in np.flatnonzero(force_steps | load_steps) + 1:
         new_force = force[k] if force_steps[k - 1] else None
         new_load = load[k] if load_steps[k - 1] else None
@@ -49,7 +57,7 @@ def acting_in_periods(path: str, topics: dict, stamps: np.ndarray) -> tuple:
     return force, load, tuple(changes)
 
 
-def measured_disturbances(path: str) -> list:
+def measured_disturbances(path: FilePath) -> list[str]:
     """Return a line for each disturbance a bag records (``external_force``, ``load_mass``).
 
     A fit takes the valve voltage as its only input: a recorded force or load change is a
@@ -61,13 +69,13 @@ def measured_disturbances(path: str) -> list:
     if not any(found.values()):
         return []
     messages = read_topics(path, [topic for topic in found.values() if topic])
-    lines = []
-    forces = [m.data for _, m in messages.get(found[EXTERNAL_FORCE], [])]
+    lines: list[str] = []
+    forces = [m.data for _, m in messages.get(found[EXTERNAL_FORCE] or '', [])]
     if any(force != 0.0 for force in forces):
         lines.append(f'{path}: {found[EXTERNAL_FORCE]} records an external force (up to '
                      f'{max(map(abs, forces)):g} N): a measured disturbance, not an input of '
                      'the fit; its response is part of the residuals')
-    loads = [m.data for _, m in messages.get(found[LOAD_MASS], [])]
+    loads = [m.data for _, m in messages.get(found[LOAD_MASS] or '', [])]
     if len(set(loads)) > 1:
         lines.append(f'{path}: {found[LOAD_MASS]} records the load changing ('
                      + ' -> '.join(f'{load:g}' for load in loads) + ' kg): one model is '

@@ -6,21 +6,29 @@
 
 import dataclasses
 import math
-from typing import Optional
+from typing import Any, Iterable, Mapping, Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
-from pm_muscle_control.core.closed_loop import (disturbance_responses, RECOVERY_BAND_M,
-                                                rms_error, settled_mask)
+from pm_muscle_control.core.closed_loop import (disturbance_responses, DisturbanceResponse,
+                                                RECOVERY_BAND_M, rms_error, settled_mask)
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
-from pm_muscle_ident.files.bags import (bag_topics, BagError, JOINT_NAME, MUSCLE_STATE,
-                                        read_bag, read_serialized, resolve_topic,
-                                        TRACKED_REFERENCE, typestore, VALVE_VOLTAGE)
+from pm_muscle_ident.files.bags import (bag_topics, BagError, read_bag, read_serialized,
+                                        resolve_topic, typestore)
 from pm_muscle_ident.files.recorded_disturbances import acting_in_periods
 from pm_muscle_sim.interface import cdr
+from pm_muscle_sim.interface.names import (JOINT_NAME, MUSCLE_STATE, TRACKED_REFERENCE,
+                                           VALVE_VOLTAGE)
 from pm_muscle_sim.interface.stamps import cdr_byte_order, NS_PER_S, stamp_ns
 from pm_muscle_sim.model.checks import check_number
+from pm_muscle_sim.model.disturbances import Change
 
+
+Array = npt.NDArray[Any]
+Source = tuple[Optional[str], tuple[str, ...]]
+"""A JointState's source: (its header frame id, its joints sorted)."""
 
 MAX_MISSING_FRACTION = 0.05
 """The largest share of missing measurements a fit accepts (they are bridged)."""
@@ -64,7 +72,7 @@ class Timing:
     duplicates: int
     longest_gap_s: float
 
-    def summary(self):
+    def summary(self) -> str:
         """Return the alignment as one line of text."""
         return (f'jitter p99 {self.jitter_p99_s * 1e3:.2f} ms, {self.bridged} samples '
                 f'bridged, {self.duplicates} duplicates dropped, longest gap '
@@ -80,21 +88,23 @@ class IdentificationData:
     r [m] on the grid (NaN before the first), None for an open-loop record.
     """
 
-    u: np.ndarray
-    y: np.ndarray
-    condition: dict
-    topics: tuple
+    u: Array
+    y: Array
+    condition: dict[str, Any]
+    topics: tuple[str, str]
     timing: Timing
-    reference: np.ndarray = None
+    reference: Optional[Array] = None
 
     @property
-    def closed_loop(self):
+    def closed_loop(self) -> bool:
         """Whether a controller closed the loop: the record has its reference."""
         return self.reference is not None
 
 
-def _measurements(path, topic, msgtype, serialized, joint, time, source=None,
-                  sample_time=0.01):
+def _measurements(path: FilePath, topic: str, msgtype: str,
+                  serialized: tuple[npt.NDArray[np.int64], list[bytes]], joint: Optional[str],
+                  time: str, source: Optional[str] = None,
+                  sample_time: float = 0.01) -> tuple[npt.NDArray[np.int64], Array]:
     """Return (stamps [ns], values) of the measurement ``topic``, read from its CDR bytes.
 
     A JointState topic must carry one source (one header frame id and one set of joints):
@@ -111,8 +121,8 @@ def _measurements(path, topic, msgtype, serialized, joint, time, source=None,
         layout = cdr.joint_state_layout(messages[0])
     except ValueError as error:
         raise BagError(f'{path}: {topic}: message 0: {error}') from None
-    columns = layout and _uniform_rows(messages, layout[1])
-    if columns is None:
+    columns = None if layout is None else _uniform_rows(messages, layout[1])
+    if layout is None or columns is None:
         stamps, values, sources = _joint_states_one_by_one(path, topic, msgtype, messages,
                                                            joint)
         chosen, keep = _one_source(path, topic, sources, source,
@@ -133,7 +143,7 @@ def _measurements(path, topic, msgtype, serialized, joint, time, source=None,
     return (stamps if time == 'header' else received), values
 
 
-def _source_of(data, names):
+def _source_of(data: bytes, names: Iterable[str]) -> Source:
     """Return the source of a serialized JointState: (its header frame id, its joints sorted).
 
     The order of the joints may change from message to message (one publisher's dict).
@@ -145,7 +155,10 @@ def _source_of(data, names):
     return frame_id, tuple(sorted(names))
 
 
-def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
+def _one_source(path: FilePath, topic: str, sources: Mapping[Source, npt.NDArray[np.intp]],
+                chosen: Optional[str], stamps: Optional[npt.NDArray[np.int64]] = None,
+                sample_time: Optional[float] = None,
+                ) -> tuple[Optional[Source], Optional[npt.NDArray[np.intp]]]:
     """Return the source to read and the indexes of its messages (None: all of them).
 
     ``sources`` maps (frame id, joints) to the indexes of their messages.  A second source
@@ -164,7 +177,7 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
             raise BagError(f'{path}: {topic}: {"no" if not matches else "more than one"} '
                            f'source is {chosen!r} (the sources: {listing})')
         return matches[0], None if len(sources) == 1 else np.sort(sources[matches[0]])
-    if len(sources) > 1:
+    if len(sources) > 1 and stamps is not None and sample_time is not None:
         period = np.rint((stamps - stamps.min()) / (sample_time * NS_PER_S)).astype(np.int64)
         source = np.empty(stamps.size, dtype=np.int64)
         for number, where in enumerate(sources.values()):
@@ -179,7 +192,7 @@ def _one_source(path, topic, sources, chosen, stamps=None, sample_time=None):
     return None, None
 
 
-def _uniform_rows(messages, prefix):
+def _uniform_rows(messages: Sequence[bytes], prefix: int) -> Optional[npt.NDArray[np.uint8]]:
     """Return the messages as the rows of a byte matrix if they share one layout, else None.
 
     One layout: the same length, and the same bytes but for the stamp up to ``prefix`` (the
@@ -193,7 +206,8 @@ def _uniform_rows(messages, prefix):
     return rows if np.all(fixed == fixed[0]) else None
 
 
-def _joint_index(path, topic, joint, names, count):
+def _joint_index(path: FilePath, topic: str, joint: Optional[str], names: Sequence[str],
+                 count: int) -> int:
     """Return the index of the joint to read in ``names``; refuse names without it."""
     name = joint or default_joint(names)
     if name not in names or count != len(names):
@@ -202,15 +216,19 @@ def _joint_index(path, topic, joint, names, count):
     return names.index(name)
 
 
-def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
+def _joint_states_one_by_one(path: FilePath, topic: str, msgtype: str, messages: Sequence[bytes],
+                             joint: Optional[str],
+                             ) -> tuple[npt.NDArray[np.int64], Array,
+                                        dict[Source, npt.NDArray[np.intp]]]:
     """Return (stamps, values, {source: indexes}) of JointStates of different layouts.
 
     A message without ``joint`` has the value NaN.
     """
     stamps = np.empty(len(messages), dtype=np.int64)
     values = np.full(len(messages), math.nan)
-    sources = {}
-    known = {}       # the joint's index by the joint names (None: it has not the joint)
+    sources: dict[Source, list[int]] = {}
+    # the joint's index by the joint names (None: it has not the joint)
+    known: dict[tuple[str, ...], Optional[int]] = {}
     for k, data in enumerate(messages):
         try:
             reading = cdr.joint_state(data, names=True)
@@ -218,13 +236,13 @@ def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
             raise BagError(f'{path}: {topic}: message {k}: {error}') from None
         if reading is None:
             message = typestore().deserialize_cdr(bytes(data), msgtype)
-            reading = (message.header.stamp.sec, message.header.stamp.nanosec,
-                       tuple(message.position), tuple(message.name))
-            source = (message.header.frame_id, tuple(sorted(reading[3])))
+            sec, nanosec = message.header.stamp.sec, message.header.stamp.nanosec
+            position, names = tuple(message.position), tuple(message.name)
+            source = (message.header.frame_id, tuple(sorted(names)))
         else:
-            source = _source_of(data, reading[3])
+            sec, nanosec, position, names = reading
+            source = _source_of(data, names)
         sources.setdefault(source, []).append(k)
-        sec, nanosec, position, names = reading
         if len(position) != len(names):
             raise BagError(f'{path}: {topic}: message {k} has {len(position)} positions for '
                            f'{len(names)} joints')
@@ -232,12 +250,13 @@ def _joint_states_one_by_one(path, topic, msgtype, messages, joint):
         if names not in known:
             name = joint or default_joint(names)
             known[names] = names.index(name) if name in names else None
-        if known[names] is not None:
-            values[k] = position[known[names]]
+        index = known[names]
+        if index is not None:
+            values[k] = position[index]
     return stamps, values, {key: np.array(where) for key, where in sources.items()}
 
 
-def _float64_values(path, topic, messages):
+def _float64_values(path: FilePath, topic: str, messages: Sequence[bytes]) -> Array:
     """Return the values of serialized std_msgs/Float64 messages as an array."""
     if all(len(data) == 12 for data in messages):
         rows = np.frombuffer(b''.join(messages), dtype=np.uint8).reshape(len(messages), 12)
@@ -255,14 +274,15 @@ def _float64_values(path, topic, messages):
     return values
 
 
-def default_joint(names):
+def default_joint(names: Sequence[str]) -> str:
     """Return the joint a JointState's position is read from: the package's, or the only one."""
     if JOINT_NAME in names or len(names) != 1:
         return JOINT_NAME
     return names[0]
 
 
-def align_on_grid(path, times_ns, values, sample_time):
+def align_on_grid(path: FilePath, times_ns: npt.NDArray[np.int64], values: Array,
+                  sample_time: float) -> tuple[Array, Array, Timing]:
     """Return (grid times [s], values on the grid, :class:`Timing`) of stamped samples.
 
     Each sample is taken at the nearest instant of a grid that starts at the first sample and
@@ -309,7 +329,7 @@ def align_on_grid(path, times_ns, values, sample_time):
     return start + grid * sample_time, filled, Timing(jitter_p99, missing, duplicates, longest)
 
 
-def _check_the_period(path, seconds, sample_time):
+def _check_the_period(path: FilePath, seconds: Array, sample_time: float) -> None:
     """Refuse measurements regularly spaced by another period than ``sample_time``.
 
     They are named as such (a --sample-time that is not the record's), not as the gaps or
@@ -325,7 +345,8 @@ def _check_the_period(path, seconds, sample_time):
                        f'{sample_time:g} s: give the record’s sample time with --sample-time')
 
 
-def check_stamps_in_order(path, times_ns, sample_time, received_ns=None):
+def check_stamps_in_order(path: FilePath, times_ns: npt.NDArray[np.int64], sample_time: float,
+                          received_ns: Optional[npt.NDArray[np.int64]] = None) -> None:
     """Refuse measurement stamps that go back by more than the jitter a fit accepts.
 
     ``times_ns`` are in the order the bag recorded them.  A stamp earlier than one before it
@@ -350,7 +371,8 @@ def check_stamps_in_order(path, times_ns, sample_time, received_ns=None):
                        f'accepts{hint}')
 
 
-def _steps_back(times_ns, tolerance):
+def _steps_back(times_ns: npt.NDArray[np.int64], tolerance: int,
+                ) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.int64]]:
     """Return (indexes k where time k + 1 is behind the latest before it, the running latest).
 
     Behind by more than ``tolerance`` [ns].
@@ -361,7 +383,8 @@ def _steps_back(times_ns, tolerance):
     return np.flatnonzero(latest[:-1] - times_ns[1:] > tolerance), latest
 
 
-def bag_condition(path, condition, load_kg=None, supply_bar=None):
+def bag_condition(path: FilePath, condition: Mapping[str, Any], load_kg: Optional[float] = None,
+                  supply_bar: Optional[float] = None) -> tuple[float, float]:
     """Return (load kg, supply bar) of a bag: given, else its recorded condition.
 
     Raises ValueError naming the bag if neither says, or if the recorded one is not a number
@@ -373,16 +396,19 @@ def bag_condition(path, condition, load_kg=None, supply_bar=None):
     if load is None or supply is None:
         raise ValueError(f'{path}: the bag records no operating condition; give it with '
                          '--load-kg and --supply-bar')
-    checked = []
+    checked: list[float] = []
     for what, value, (low, high) in (('load_kg', load, LOAD_RANGE_KG),
                                      ('supply_pressure_bar', supply, SUPPLY_RANGE_BAR)):
         checked.append(check_number(f"{path}: the bag's condition {what}", value, low, high,
                                     error=ValueError))
-    return tuple(checked)
+    return checked[0], checked[1]
 
 
-def identification_data(path, sample_time=0.01, command_topic=None, measurement_topic=None,
-                        joint=None, time='header', source=None):
+def identification_data(path: FilePath, sample_time: float = 0.01,
+                        command_topic: Optional[str] = None,
+                        measurement_topic: Optional[str] = None, joint: Optional[str] = None,
+                        time: str = 'header', source: Optional[str] = None,
+                        ) -> IdentificationData:
     """Return the :class:`IdentificationData` of a bag: u and y on a grid of ``sample_time``.
 
     The command (std_msgs/Float64, V) and the measurement (sensor_msgs/JointState with the
@@ -440,7 +466,7 @@ def identification_data(path, sample_time=0.01, command_topic=None, measurement_
     return IdentificationData(u, y[answered], condition, (command, measurement), timing, r)
 
 
-def _reference_topic(path, available, command):
+def _reference_topic(path: FilePath, available: Mapping[str, str], command: str) -> Optional[str]:
     """Return the reference topic beside ``command`` (same namespace), or None."""
     namespace = command[:command.rfind('/') + 1]
     for name, msgtypes in REFERENCE_TOPICS:
@@ -450,7 +476,9 @@ def _reference_topic(path, available, command):
     return None
 
 
-def _held_on_grid(path, topic, msgtype, serialized, grid, sample_time, time):
+def _held_on_grid(path: FilePath, topic: str, msgtype: str,
+                  serialized: tuple[npt.NDArray[np.int64], list[bytes]], grid: Array,
+                  sample_time: float, time: str) -> Array:
     """Return a topic's value held at each grid instant: the last before its period's middle.
 
     NaN before the first; a JointState is timed as the measurements are (``time``), a Float64
@@ -479,23 +507,23 @@ class ClosedLoopData:
     :class:`~pm_muscle_sim.model.disturbances.Change` items.
     """
 
-    time: np.ndarray
-    reference: np.ndarray
-    contraction: np.ndarray
-    voltage: np.ndarray
-    pressure: np.ndarray
-    condition: dict
-    force: Optional[np.ndarray] = None
-    load: Optional[np.ndarray] = None
-    changes: tuple = ()
+    time: Array
+    reference: Array
+    contraction: Array
+    voltage: Array
+    pressure: Array
+    condition: dict[str, Any]
+    force: Optional[Array] = None
+    load: Optional[Array] = None
+    changes: tuple[Change, ...] = ()
 
     @property
-    def events(self) -> list:
+    def events(self) -> list[tuple[str, float]]:
         """Return (label, time [s]) of each recorded change: where a response is measured."""
         ts = float(np.median(np.diff(self.time)))
         return [(change.label, change.period * ts) for change in self.changes]
 
-    def responses(self, band: float = RECOVERY_BAND_M) -> tuple:
+    def responses(self, band: float = RECOVERY_BAND_M) -> tuple[DisturbanceResponse, ...]:
         """Return the loop's response to each recorded change (none: ``()``).
 
         :class:`~pm_muscle_control.core.closed_loop.DisturbanceResponse` items, each measured
@@ -506,7 +534,7 @@ class ClosedLoopData:
         return disturbance_responses(self.time, self.reference, self.contraction, self.events,
                                      band)
 
-    def rms(self, settle_time=None):
+    def rms(self, settle_time: Optional[float] = None) -> float:
         """Return eq. (15) [m] over the whole run, or only ``settle_time`` after each jump."""
         mask = None
         if settle_time is not None:
@@ -515,7 +543,7 @@ class ClosedLoopData:
         return rms_error(self.reference, self.contraction, mask)
 
 
-def closed_loop_data(path, samples=None):
+def closed_loop_data(path: FilePath, samples: Optional[int] = None) -> ClosedLoopData:
     """Read a closed-loop bag; return its :class:`ClosedLoopData`.
 
     The run starts at the first ``tracked_reference``; each reference is paired with the
@@ -540,20 +568,20 @@ def closed_loop_data(path, samples=None):
             raise BagError(f'{path}: {len(stamps)} measurements from the start, expected '
                            f'{samples}')
         stamps = stamps[:samples]
-    stamps = np.array(stamps, dtype=np.int64)
-    steps = np.diff(stamps)
+    grid = np.array(stamps, dtype=np.int64)
+    steps = np.diff(grid)
     if steps.size == 0 or np.any(steps != steps[0]):
         raise BagError(f'{path}: the measurements are not on a regular grid (a gap?)')
-    missing = [t for t in stamps[:-1] if t not in references or t not in commands]
+    missing = [t for t in grid[:-1] if t not in references or t not in commands]
     if missing:
         raise BagError(f'{path}: {len(missing)} periods without a reference or a command '
                        f'(first at {(missing[0] - start) / NS_PER_S:.2f} s)')
-    r = np.array([references.get(int(t), math.nan) for t in stamps])
-    u = np.array([commands.get(int(t), math.nan) for t in stamps])
-    y = np.array([states[int(t)] for t in stamps])
-    p = np.array([pressures.get(int(t), math.nan) for t in stamps])
+    r = np.array([references.get(int(t), math.nan) for t in grid])
+    u = np.array([commands.get(int(t), math.nan) for t in grid])
+    y = np.array([states[int(t)] for t in grid])
+    p = np.array([pressures.get(int(t), math.nan) for t in grid])
     if not (np.all(np.isfinite(r[:-1])) and np.all(np.isfinite(y)) and
             np.all(np.isfinite(u[:-1]))):
         raise BagError(f'{path}: NaN or infinite samples')
-    acting = acting_in_periods(path, topics, stamps)
-    return ClosedLoopData((stamps - start) / NS_PER_S, r, y, u, p, condition, *acting)
+    acting = acting_in_periods(path, topics, grid)
+    return ClosedLoopData((grid - start) / NS_PER_S, r, y, u, p, condition, *acting)

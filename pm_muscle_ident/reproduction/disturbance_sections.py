@@ -198,8 +198,9 @@ def _event_names(case: Any, laws: Sequence[str],
         if len(labels) == 1:
             names.append(change.label)
             continue
-        steps = {float(record.changes[index].load_kg) - float(record.load[0])
-                 for record in records if record.changes[index].load_kg is not None}
+        steps = {float(load_kg) - float(record.load[0]) for record in records
+                 if (load_kg := record.changes[index].load_kg) is not None
+                 and record.load is not None}
         names.append(f'load {next(iter(steps)):+g} kg' if len(steps) == 1 else change.label)
     return names
 

@@ -22,7 +22,7 @@ from pm_muscle_ident.core.region import response_of
 from pm_muscle_ident.core.selection import DelayEstimate, fit_auto, OrderCandidate
 from pm_muscle_ident.core.spectral import check_model, SpectralCheck
 from pm_muscle_ident.core.uncertainty import continuous_std
-from pm_muscle_ident.files.models_file import Model
+from pm_muscle_ident.files.models_file import DiscreteEstimate, Model, NoiseModel
 from pm_muscle_ident.files.records import (bag_condition, identification_data,
                                            IdentificationData, Timing)
 from pm_muscle_sim.model import paper, units
@@ -68,7 +68,7 @@ def model_names(paths: Sequence[PathLike]) -> list[str]:
     Raises ValueError for the same bag given twice, by another name or through a link (one
     record merged with itself would halve its σ by √2).
     """
-    seen = {}
+    seen: dict[str, PathLike] = {}
     for path in paths:
         real = os.path.realpath(str(path))
         if real in seen:
@@ -193,17 +193,18 @@ def _model(name: str, load: float, supply: float, result: FitResult) -> Model:
     n = result.order
     # the covariance of (a, b) with b in cm/V
     scale = np.r_[np.ones(n), np.full(n, to_paper)]
-    estimate = {'sample_time_s': float(result.sample_time),
-                'denominator': tuple(float(v) for v in result.plant_denominator),
-                'numerator': tuple(float(to_paper * v) for v in result.b),
-                'covariance': tuple(tuple(float(v) for v in row)
-                                    for row in result.covariance * np.outer(scale, scale))}
+    covariance = result.covariance if result.covariance is not None else np.zeros((2 * n,) * 2)
+    estimate = DiscreteEstimate(
+        float(result.sample_time), tuple(float(v) for v in result.plant_denominator),
+        tuple(float(to_paper * v) for v in result.b),
+        tuple(tuple(float(v) for v in row) for row in covariance * np.outer(scale, scale)))
     return Model(name, load, supply, result.continuous.scaled(to_paper),
                  result.fit_percent, structure=result.structure,
                  numerator_std=tuple(float(v) for v in to_paper * numerator_std),
                  denominator_std=tuple(float(v) for v in denominator_std),
                  delay_samples=result.delay, delay_s=result.delay_s,
-                 residuals=result.residuals.summary(), records=result.records,
+                 residuals=result.residuals.summary() if result.residuals else None,
+                 records=result.records,
                  closed_loop=result.feedback, estimate=estimate, noise=_noise_model(result))
 
 
@@ -217,7 +218,8 @@ def _check_excited(where: str, records: Sequence[IdentificationData], structure:
     """
     if structure == 'bj' or not all(data.closed_loop for data in records):
         return
-    references = [data.reference[np.isfinite(data.reference)] for data in records]
+    references = [data.reference[np.isfinite(data.reference)] for data in records
+                  if data.reference is not None]
     if all(np.ptp(r) == 0.0 for r in references if r.size) or not any(r.size for r in references):
         raise ValueError(f'{where}: a closed-loop record whose reference is constant: only the '
                          'noise drives the loop, and the direct method is then consistent '
@@ -225,14 +227,13 @@ def _check_excited(where: str, records: Sequence[IdentificationData], structure:
                          f'(not {structure}), or record with a moving reference')
 
 
-def _noise_model(result: FitResult) -> Optional[dict[str, tuple[float, ...]]]:
+def _noise_model(result: FitResult) -> Optional[NoiseModel]:
     """Return the models file's ``noise`` of a fit: C (and D) with their σ; None without."""
     n = result.order
     if result.structure == 'armax':
-        return {'c': result.c, 'c_std': result.noise_std[:n]}
+        return NoiseModel(result.c, result.noise_std[:n])
     if result.structure == 'bj':
-        return {'c': result.c, 'c_std': result.noise_std[:n], 'd': result.d,
-                'd_std': result.noise_std[n:]}
+        return NoiseModel(result.c, result.noise_std[:n], result.d, result.noise_std[n:])
     return None
 
 

@@ -207,16 +207,16 @@ def uncertainty_lines(models):
         verdicts = model.residuals
         rows.append((model.name, f'{b:.4f} ± {model.numerator_std[-1] / scale:.4f}',
                      f'{a:.4f} ± {model.denominator_std[-1] / scale:.4f}',
-                     whiteness_text(verdicts['whiteness_passed'], verdicts['whiteness_p']),
-                     independence_text(verdicts['cross_correlation_passed'],
-                                       verdicts['cross_correlation_p'])))
+                     whiteness_text(verdicts.whiteness_passed, verdicts.whiteness_p),
+                     independence_text(verdicts.cross_correlation_passed,
+                                       verdicts.cross_correlation_p)))
     if not rows:
         return []
-    white = sum(model.residuals['whiteness_passed'] for model in models if model.residuals)
-    independent = sum(model.residuals['cross_correlation_passed']
+    white = sum(model.residuals.whiteness_passed for model in models if model.residuals)
+    independent = sum(model.residuals.cross_correlation_passed
                       for model in models if model.residuals)
-    failing = sum(not (model.residuals['whiteness_passed']
-                       and model.residuals['cross_correlation_passed'])
+    failing = sum(not (model.residuals.whiteness_passed
+                       and model.residuals.cross_correlation_passed)
                   for model in models if model.residuals)
     return ['The same fits with ±1σ (the asymptotic covariance of the prediction-error '
             "estimate, as MATLAB's `present` gives it) and the residual tests of their "

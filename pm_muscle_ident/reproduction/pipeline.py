@@ -6,6 +6,7 @@ reproduce`` chains it after the fits (:mod:`~pm_muscle_ident.reproduction.fittin
 
 import dataclasses
 import math
+from typing import Optional
 
 import control
 
@@ -34,7 +35,7 @@ class PlantCheck:
     inside: bool
     worst_shaped_gap: float = math.nan
     worst_margin: float = math.nan
-    worst_inside: bool = None
+    worst_inside: Optional[bool] = None
 
 
 @dataclasses.dataclass(frozen=True)

@@ -51,6 +51,7 @@ import multiprocessing
 import os
 import pathlib
 import time
+from typing import Optional
 
 import control
 import yaml
@@ -88,12 +89,12 @@ class Profile:
     name: str
     prbs_duration_s: float
     prbs_settle_s: float
-    case_samples: int = None      # None: each case's N
-    case_runs: int = None         # None: every run of each case
+    case_samples: Optional[int] = None      # None: each case's N
+    case_runs: Optional[int] = None         # None: every run of each case
     sweep_loads_kg: tuple = sweep_core.LOADS_KG
     sweep_supplies_bar: tuple = sweep_core.SUPPLIES_BAR
     sweep_samples: int = 6000
-    closed_loop_samples: int = None     # None: the closed-loop identification case's N
+    closed_loop_samples: Optional[int] = None     # None: the closed-loop identification case's N
 
 
 PROFILES = {

@@ -46,6 +46,7 @@ import math
 import multiprocessing
 import os
 import typing
+from typing import Any, Optional
 
 import numpy as np
 import yaml
@@ -244,7 +245,7 @@ class SweepResult:
     hunting: dict
     models: list
     boundary: dict
-    worst_gaps: list = None
+    worst_gaps: Optional[list[Any]] = None
 
     @property
     def stable(self):
@@ -389,7 +390,7 @@ class LawMap:
     rms_settled: np.ndarray
     rms_whole: np.ndarray
     hunting: np.ndarray
-    guaranteed_worst: np.ndarray = None
+    guaranteed_worst: Optional[np.ndarray] = None
 
     @property
     def stable(self):
@@ -438,8 +439,8 @@ class RobustnessMap:
     weight: tuple
     gain_probe: tuple
     laws: dict
-    worst_nugap: np.ndarray = None
-    worst_shaped_nugap: np.ndarray = None
+    worst_nugap: Optional[np.ndarray] = None
+    worst_shaped_nugap: Optional[np.ndarray] = None
 
     def to_document(self):
         """Return the map as the mapping ``sweep.yaml`` holds (six significant digits)."""

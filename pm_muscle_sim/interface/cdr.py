@@ -8,12 +8,14 @@ that are not XCDR1 plain CDR, which the caller deserializes instead.
 """
 
 import struct
-from typing import Optional, Union
+from typing import Literal, Optional, overload, Union
 
 from pm_muscle_sim.interface.stamps import Bytes, cdr_byte_order
 
 JointStateNumbers = tuple[int, int, tuple[float, ...]]
 """(sec, nanosec, positions) of a JointState."""
+NamedJointState = tuple[int, int, tuple[float, ...], tuple[str, ...]]
+"""(sec, nanosec, positions, joint names) of a JointState."""
 Layout = tuple[str, int, int, tuple[str, ...]]
 """(byte order, offset of the positions, their count, joint names) of a JointState."""
 
@@ -22,8 +24,18 @@ _STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
 _DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
 
 
+@overload
+def joint_state(data: Bytes, names: Literal[False] = False) -> Optional[JointStateNumbers]:
+    ...
+
+
+@overload
+def joint_state(data: Bytes, names: Literal[True]) -> Optional[NamedJointState]:
+    ...
+
+
 def joint_state(data: Bytes, names: bool = False) -> Optional[
-        Union[JointStateNumbers, tuple[int, int, tuple[float, ...], tuple[str, ...]]]]:
+        Union[JointStateNumbers, NamedJointState]]:
     """Return (sec, nanosec, positions[, names]) of a serialized sensor_msgs/JointState.
 
     With ``names`` the joint names come last, as a tuple of str.  Returns None for bytes

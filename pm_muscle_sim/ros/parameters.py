@@ -13,6 +13,7 @@ means: YAML and the command line type ``4`` as an integer, and a user who types 
 
 import dataclasses
 import math
+from typing import Optional
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.parameter import Parameter
@@ -29,11 +30,11 @@ class ParameterSpec:
     name: str
     default: object
     description: str
-    low: float = None
-    high: float = None
-    unit: str = None
+    low: Optional[float] = None
+    high: Optional[float] = None
+    unit: Optional[str] = None
     read_only: bool = False
-    group: str = None
+    group: Optional[str] = None
 
 
 def descriptor(row):
