@@ -52,7 +52,7 @@ demo: $(STAMP) $(EDITABLE) $(COMPILED)
 
 
 test: $(STAMP) $(EDITABLE) $(PEERS) $(ROS2_CLI) $(COMPILED)
-	$(PY) -m pytest -ra -n $(TEST_WORKERS) $(PYTEST_ARGS)
+	$(PY) -m pytest -ra -n $(TEST_WORKERS) --dist worksteal $(PYTEST_ARGS)
 
 bench: $(STAMP) $(EDITABLE) $(PEERS) $(COMPILED)
 	$(PY) benchmarks/run_all.py

@@ -4,8 +4,11 @@ Each executable's ``main`` runs in a fresh interpreter, as its console script ru
 from the start to the moment it hands its first message on its output topic to rclpy
 (``muscle_state`` for the simulator, ``valve_voltage`` for the controller and the recorder):
 the interpreter, the imports, the node's set-up and its first period.  Its peers, round-robin
-in the same rounds: ``python -c pass`` and a bare rclpy node that publishes one Float64.  The
-controller and the recorder answer measurements: a simulator runs beside them (the
+in the same rounds: ``python -c pass``, a bare rclpy node that publishes one Float64, one that
+publishes one JointState (what the simulator publishes: its message package loads numpy), and
+one that answers the simulator's first measurement with a Float64 (what the controller does,
+discovery included).  The controller and the recorder answer measurements: a simulator runs
+beside them (the
 recorder's first command answers the simulator's first measurement it receives, so its time
 includes discovering the simulator).  Discovery by a subscriber comes on top for any node (with
 the package's discovery profile, ``runtime/fastdds_discovery.xml``, typically 0.1-0.3 s and,
@@ -38,6 +41,41 @@ publisher = node.create_publisher(Float64, 'bare', QoSProfile(
 publisher.publish(Float64(data=1.0))
 with open(sys.argv[1], 'w') as file:
     file.write(repr(time.monotonic()))
+"""
+BARE_JOINT_STATE = """
+import sys, time, rclpy
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+rclpy.init()
+node = Node('bench_bare_joint_state')
+publisher = node.create_publisher(JointState, 'bare', QoSProfile(
+    depth=5, reliability=ReliabilityPolicy.RELIABLE))
+publisher.publish(JointState(name=['pm_muscle'], position=[0.0]))
+with open(sys.argv[1], 'w') as file:
+    file.write(repr(time.monotonic()))
+"""
+BARE_ANSWERER = """
+import os, sys, time, rclpy
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+rclpy.init()
+node = Node('bench_bare_answerer')
+publisher = node.create_publisher(Float64, 'valve_voltage', QoSProfile(
+    depth=10, reliability=ReliabilityPolicy.RELIABLE))
+
+
+def answer(message):
+    publisher.publish(Float64(data=0.0))
+    with open(sys.argv[1], 'w') as file:
+        file.write(repr(time.monotonic()))
+    os._exit(0)
+
+
+node.create_subscription(JointState, 'muscle_state', answer, qos_profile_sensor_data)
+rclpy.spin(node)
 """
 FIRST_PUBLISH = """
 import os, sys, time
@@ -82,8 +120,8 @@ def _own(session, folder, executable, topic, ros_args=()):
     out = os.path.join(folder, 'first')
     if os.path.exists(out):
         os.remove(out)
-    if executable == 'bare':
-        command = [sys.executable, '-c', BARE_PUBLISHER, out]
+    if executable in BARE_PEERS:
+        command = [sys.executable, '-c', BARE_PEERS[executable], out]
     else:
         command = [sys.executable, '-c', FIRST_PUBLISH, out, topic, ENTRY_POINTS[executable],
                    '--ros-args', *ros_args]
@@ -97,18 +135,25 @@ def _own(session, folder, executable, topic, ros_args=()):
         return float(file.read()) - start
 
 
+BARE_PEERS = {'bare rclpy node, a Float64 (the peer)': BARE_PUBLISHER,
+              'bare rclpy node, a JointState (the peer)': BARE_JOINT_STATE,
+              'bare rclpy node answering a measurement (the peer)': BARE_ANSWERER}
+
+
 def run():
     bin_dir = os.path.dirname(sys.executable)
-    own = {name: [] for name in ('bare rclpy node (the peer)', 'simulator', 'controller',
-                                 'ident_recorder')}
+    own = {name: [] for name in (*BARE_PEERS, 'simulator', 'controller', 'ident_recorder')}
     interpreter = []
     with RosSession(events=True) as session, tempfile.TemporaryDirectory() as folder:
         for round_ in range(REPEATS):
             interpreter.append(_interpreter())
-            own['bare rclpy node (the peer)'].append(_own(session, folder, 'bare', 'bare'))
+            for name in list(BARE_PEERS)[:2]:
+                own[name].append(_own(session, folder, name, 'bare'))
             own['simulator'].append(_own(session, folder, 'simulator', topics.MUSCLE_STATE))
             simulator = _start([os.path.join(bin_dir, 'simulator')], session)
             try:
+                answerer = list(BARE_PEERS)[2]
+                own[answerer].append(_own(session, folder, answerer, 'valve_voltage'))
                 own['controller'].append(_own(session, folder, 'controller', 'valve_voltage'))
                 bag = os.path.join(folder, f'bag{round_}')
                 own['ident_recorder'].append(_own(session, folder, 'ident_recorder',

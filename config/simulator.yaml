@@ -15,6 +15,7 @@
     publish_clock: false            # be the /clock source (read-only)
     lockstep: false                 # one period per valve_voltage command (read-only)
     lockstep_timeout_s: 1.0         # wall time to wait for a command in lockstep [s]
+    lockstep_max_speed: 0.0         # in lockstep, at most this many times real time (0: no cap)
     lockstep_subscribers: 0         # muscle_state subscriptions to wait for before the first
                                     # measurement in lockstep (read-only)
     frame_id: pm_muscle

@@ -306,7 +306,7 @@ class RigEvaluation:
 
     """
 
-    effects: effects_model.RigEffects
+    effects: Optional[effects_model.RigEffects]
     identified: Fits
     settled: dict[RunKey, float]
     paper: dict[RunKey, float]

@@ -7,17 +7,14 @@
   delay chosen at the edge.  The delays the data cannot rule out are those within the 1 %
   likelihood-ratio bound of one parameter, N·(V(nk) − V_min)/V_min ≤ χ²₀.₉₉(1) (exact for
   white residuals).  MATLAB's ``delayest`` compares ARX fits instead, which is cheaper but
-  biased whenever the noise is not ARX's 1/A (measured: with white output noise on a
-  second-order plant, ARX picks delays near 15 for a true 2).
+  biased whenever the noise is not ARX's 1/A (docs/identification.md has a case).
 * **Order.**  Each order 1…3 is fitted with the structure and delay asked for (each with its
   own delay when the delay is chosen too), and the one with the smallest AIC is chosen, as
   MATLAB's ``aic`` (FPE and BIC beside it), or the smallest BIC.  An order that cannot be
   fitted (singular information matrix, an unstable model or one with no continuous
   equivalent) is reported and left out.  AIC's penalty of 2 per parameter is too small for
-  output-error structures: an order too high fits a cancelling pole–zero pair to the noise
-  and lowers N·ln V by up to about 17 (measured: OE and BJ fits of a first-order plant pick
-  order 2 or 3 in about half of the records), where BIC's ln N per parameter does not;
-  ``benchmarks/RESULTS.md`` has the counts.
+  output-error structures: an order too high fits a cancelling pole–zero pair to the noise,
+  where BIC's ln N per parameter does not (docs/identification.md has the counts).
 """
 
 import dataclasses

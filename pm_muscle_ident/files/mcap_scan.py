@@ -1,8 +1,8 @@
 """The serialized messages of some topics of a rosbag2 MCAP bag, in one pass (no ROS).
 
 ``rosbags`` hands out a bag's messages one at a time through generators, sorted across
-chunks: about 10 µs a message, most of the time ``pm-muscle fit`` spends on a long record
-(a 30-minute bag at 100 Hz holds 360,000 messages).  A fit needs only the bytes and the
+chunks, which on a long record (a 30-minute bag at 100 Hz holds 360,000 messages) was most
+of the time ``pm-muscle fit`` spent (benchmarks/RESULTS.md).  A fit needs only the bytes and the
 receive time of the messages of two topics, so this module scans the MCAP files of the bag
 itself: channel records name the topics, chunk records (uncompressed, lz4 or zstd) hold the
 message records, and the message index records after each chunk give the offsets of its

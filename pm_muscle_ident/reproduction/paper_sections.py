@@ -43,7 +43,7 @@ REASONS = {
 
 def _differences(case, law, label, whole, settled, paper_value):
     """Return [(reason, text)] for the figures of a run over FACTOR from the paper's."""
-    found = []
+    found: list[tuple[str, str]] = []
     if paper_value is None:
         return found
     where = f'{case.name} {label} {law}'
@@ -163,8 +163,8 @@ def closed_loop_identification_section(closed, models, spectral, case):
                      f'{b_open:.4f}/(s + {a_open:.4f})',
                      f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
                      f'{b / ref[0] - 1:+.1%}, {a / ref[1] - 1:+.1%}' if ref else '—',
-                     verdicts and whiteness_text(verdicts['whiteness_passed'],
-                                                 verdicts['whiteness_p'])))
+                     verdicts and whiteness_text(verdicts.whiteness_passed,
+                                                 verdicts.whiteness_p)))
     for name, entry in spectral.items():
         if 'fit_error' in entry:
             rows.append((name, '', '', f"no model: {entry['fit_error']}", '', '', '', '', ''))
@@ -452,7 +452,8 @@ def hinf_vs_pid_tally(rms, h_infinity_laws=('hinf', 'designed'), pid='pid'):
 
 def _case_section(case, laws, rms, ideal):
     """Return one case's table and figure, and the notes on its differences from the paper."""
-    lines, notes = [], []
+    lines: list[str] = []
+    notes: list[str] = []
     add = lines.append
     reference = case.runs[0].reference
     add(f'### {case.title}')
@@ -485,7 +486,7 @@ def _case_section(case, laws, rms, ideal):
 
 def experiments_section(cases, laws, rms, ideal):
     """Return Tables 3–5 beside the paper's, the H∞-against-PID tally and the notes."""
-    lines = []
+    lines: list[str] = []
     add = lines.append
     lines += heading('Closed-loop experiments (Tables 3–5)')
     add('Each run: simulator (realistic model, lockstep) and controller (`trigger:=measurement`) '

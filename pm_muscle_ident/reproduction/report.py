@@ -9,6 +9,7 @@ and :mod:`sweep_sections`, the figures in :mod:`figures`.
 import datetime
 import os
 import platform
+from typing import Any
 
 import yaml
 
@@ -35,7 +36,8 @@ def collect_rms(reproduction, pool=None):
             for case, law, run in runs]
     records = (pool.map(_read_closed_loop, jobs) if pool is not None
                else map(_read_closed_loop, jobs))
-    results, data = {}, {}
+    results: dict[Any, Any] = {}
+    data: dict[Any, Any] = {}
     for (case, law, run), record in zip(runs, records):
         data[(case.name, law, run.label)] = record
         results.setdefault(case.name, {}).setdefault(law, {})[run.label] = (
@@ -61,7 +63,7 @@ def _read_closed_loop(job):
 
 def _header_section(profile):
     """Return the title and what made the report."""
-    lines = []
+    lines: list[str] = []
     add = lines.append
     add('# pm_muscle: the paper reproduced on the simulator')
     add('')

@@ -51,7 +51,7 @@ import multiprocessing
 import os
 import pathlib
 import time
-from typing import Optional
+from typing import Any, Optional
 
 import control
 import yaml
@@ -252,6 +252,7 @@ class Reproduction:
         models = [dataclasses.replace(item.model, name=paper.PLANT_NAMES[c])
                   for item, c in zip(fitted, CAMPAIGN)]
         for model, item in zip(models, fitted):
+            assert item.first_order is not None     # the campaign's fits are first order
             b, a = item.first_order
             self.log(f'{prefix} {model.name}: {b:.4f}/(s + {a:.4f}), fit '
                      f'{model.fit_percent:.1f} %')
@@ -483,7 +484,7 @@ class Reproduction:
         """Return {case: {law: {run: [whole, settled] mm}}} of the cases replayed on the core."""
         jobs = [(case.name, name, dataclasses.replace(case, runs=(run,)), law, effects)
                 for case in self.cases() for run in case.runs for name, law in laws.items()]
-        results = {}
+        results: dict[Any, Any] = {}
         for case_name, name, values in pool.map(_core_case_job, jobs):
             for label, run in values.items():
                 results.setdefault(case_name, {}).setdefault(name, {})[label] = [

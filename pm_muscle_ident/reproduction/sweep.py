@@ -132,7 +132,7 @@ def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model
               gain=1.0):
     """Return the :class:`PointResult` of ``spec`` (its gain × ``gain``) at one condition."""
     reference = ReferenceGenerator('square', test.amplitude_m, test.offset_m, test.period_s, 0.0)
-    law = law_from_spec(spec, SAMPLE_TIME)
+    law: Any = law_from_spec(spec, SAMPLE_TIME)
     if gain != 1.0:
         law = ScaledLaw(law, gain)
     record = simulate_loop(law, reference, test.samples,
@@ -289,7 +289,7 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     hunts = {name: np.full(shape, np.nan) for name in specs}
     models = [[None] * shape[1] for _ in range(shape[0])]
     worst = [[None] * shape[1] for _ in range(shape[0])]
-    boundary = {name: [] for name in specs}
+    boundary: dict[str, list[tuple[float, float, str]]] = {name: [] for name in specs}
     jobs = [('run', name, i, j, spec, load, bar, test, effects)
             for name, spec in specs.items()
             for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
@@ -349,7 +349,7 @@ def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(
     jobs = [(name, spec, load_kg, supply_bar, test, effects, factor)
             for name, spec in specs.items() for factor in factors]
     results = pool.map(_gain_job, jobs) if pool is not None else list(map(_gain_job, jobs))
-    probe = {name: [] for name in specs}
+    probe: dict[str, list[tuple[float, Any]]] = {name: [] for name in specs}
     for (name, *_, factor), result in zip(jobs, results):
         probe[name].append((factor, result))
     return probe
@@ -403,6 +403,8 @@ class LawMap:
         ``worst``: of the guarantee for every plant of each local model's region.
         """
         guaranteed = self.guaranteed_worst if worst else self.guaranteed
+        if guaranteed is None:
+            raise ValueError('the map holds no guarantee of the worst plants')
         classes = np.where(self.status == STABLE, np.where(guaranteed, 0, 1),
                            np.where(self.status == OUT_OF_REACH, 2,
                                     np.where(guaranteed, 4, 3)))
