@@ -29,54 +29,38 @@ from pm_muscle_ident.runtime.session import RosSession
 from pm_muscle_sim.ros import topics
 
 REPEATS = 9
-BARE_PUBLISHER = """
-import sys, time, rclpy
-from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Float64
-rclpy.init()
-node = Node('bench_bare_publisher')
-publisher = node.create_publisher(Float64, 'bare', QoSProfile(
-    depth=10, reliability=ReliabilityPolicy.RELIABLE))
-publisher.publish(Float64(data=1.0))
-with open(sys.argv[1], 'w') as file:
-    file.write(repr(time.monotonic()))
-"""
-BARE_JOINT_STATE = """
-import sys, time, rclpy
-from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import JointState
-rclpy.init()
-node = Node('bench_bare_joint_state')
-publisher = node.create_publisher(JointState, 'bare', QoSProfile(
-    depth=5, reliability=ReliabilityPolicy.RELIABLE))
-publisher.publish(JointState(name=['pm_muscle'], position=[0.0]))
-with open(sys.argv[1], 'w') as file:
-    file.write(repr(time.monotonic()))
-"""
-BARE_ANSWERER = """
+BARE_NODE = """
 import os, sys, time, rclpy
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+{imports}
 rclpy.init()
-node = Node('bench_bare_answerer')
-publisher = node.create_publisher(Float64, 'valve_voltage', QoSProfile(
+node = Node('bench_bare_node')
+publisher = node.create_publisher({message_type}, '{topic}', QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE))
 
 
-def answer(message):
-    publisher.publish(Float64(data=0.0))
+def publish(_=None):
+    publisher.publish({message})
     with open(sys.argv[1], 'w') as file:
         file.write(repr(time.monotonic()))
     os._exit(0)
 
 
-node.create_subscription(JointState, 'muscle_state', answer, qos_profile_sensor_data)
-rclpy.spin(node)
+{start}
 """
+"""A bare rclpy node that publishes one message, at once or in answer to a measurement."""
+BARE_PUBLISHER = BARE_NODE.format(
+    imports='from std_msgs.msg import Float64', message_type='Float64', topic='bare',
+    message='Float64(data=1.0)', start='publish()')
+BARE_JOINT_STATE = BARE_NODE.format(
+    imports='from sensor_msgs.msg import JointState', message_type='JointState', topic='bare',
+    message="JointState(name=['pm_muscle'], position=[0.0])", start='publish()')
+BARE_ANSWERER = BARE_NODE.format(
+    imports='from sensor_msgs.msg import JointState\nfrom std_msgs.msg import Float64',
+    message_type='Float64', topic='valve_voltage', message='Float64(data=0.0)',
+    start="node.create_subscription(JointState, 'muscle_state', publish, "
+          'qos_profile_sensor_data)\nrclpy.spin(node)')
 FIRST_PUBLISH = """
 import os, sys, time
 import rclpy.publisher
