@@ -6,14 +6,15 @@ from the start to the moment it hands its first message on its output topic to r
 the interpreter, the imports, the node's set-up and its first period.  Its peers, round-robin
 in the same rounds: ``python -c pass``, a bare rclpy node that publishes one Float64, one that
 publishes one JointState (what the simulator publishes: its message package loads numpy), and
-one that answers the simulator's first measurement with a Float64 (what the controller does,
-discovery included).  The controller and the recorder answer measurements: a simulator runs
-beside them (the
-recorder's first command answers the simulator's first measurement it receives, so its time
-includes discovering the simulator).  Discovery by a subscriber comes on top for any node (with
-the package's discovery profile, ``runtime/fastdds_discovery.xml``, typically 0.1-0.3 s and,
-when the first announcements are missed, seconds); the lockstep benchmark's start-up rows
-measure a loop's start through it.
+one that answers the simulator's first measurement with a Float64 (what the recorder does,
+discovery included).  A simulator runs beside the controller and the recorder.  The
+controller's first command is its first timer period's (it vents the valve while no
+measurement has come); the recorder's answers the simulator's first measurement after it has
+set the simulator's condition and reset it through their services, or at once with
+``set_simulator:=false`` (as against a rig).  Discovery by a subscriber comes on top for any
+node (with the package's discovery profile, ``runtime/fastdds_discovery.xml``, typically
+0.1-0.3 s and, when the first announcements are missed, seconds); the lockstep benchmark's
+start-up rows measure a loop's start through it.
 """
 
 import os
@@ -126,7 +127,8 @@ BARE_PEERS = {'bare rclpy node, a Float64 (the peer)': BARE_PUBLISHER,
 
 def run():
     bin_dir = os.path.dirname(sys.executable)
-    own = {name: [] for name in (*BARE_PEERS, 'simulator', 'controller', 'ident_recorder')}
+    recorders = ('ident_recorder', 'ident_recorder, set_simulator:=false')
+    own = {name: [] for name in (*BARE_PEERS, 'simulator', 'controller', *recorders)}
     interpreter = []
     with RosSession(events=True) as session, tempfile.TemporaryDirectory() as folder:
         for round_ in range(REPEATS):
@@ -139,9 +141,11 @@ def run():
                 answerer = list(BARE_PEERS)[2]
                 own[answerer].append(_own(session, folder, answerer, 'valve_voltage'))
                 own['controller'].append(_own(session, folder, 'controller', 'valve_voltage'))
-                bag = os.path.join(folder, f'bag{round_}')
-                own['ident_recorder'].append(_own(session, folder, 'ident_recorder',
-                                                  'valve_voltage', ('-p', f'output:={bag}')))
+                for number, (name, configures) in enumerate(zip(recorders, ('true', 'false'))):
+                    bag = os.path.join(folder, f'bag{round_}_{number}')
+                    own[name].append(_own(session, folder, 'ident_recorder', 'valve_voltage',
+                                          ('-p', f'output:={bag}',
+                                           '-p', f'set_simulator:={configures}')))
             finally:
                 processes.stop_process(simulator)
     peer = statistics.median(interpreter)
