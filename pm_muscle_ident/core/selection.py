@@ -196,18 +196,14 @@ def fit_auto(u: RecordsLike, y: RecordsLike, ts: float, structure: str = 'armax'
                    1 if delay == 'auto' else _delay(delay))
     candidates = tuple(_candidate(u, y, ts, structure, n, delay, validation_fraction,
                                   feedback) for n in range(1, MAX_ORDER + 1))
-    fitted = [candidate for candidate in candidates if candidate.result is not None]
+    fitted = [(candidate, candidate.result) for candidate in candidates
+              if candidate.result is not None]
     if not fitted:
         raise FitError('no order could be fitted: ' + '; '.join(
             f'order {candidate.order}: {candidate.error}' for candidate in candidates))
     index = 1 + CRITERIA.index(criterion)      # (FPE, AIC, BIC)
-    best = min(fitted, key=lambda candidate: _criteria(candidate)[index])
-    assert best.result is not None      # fitted holds the candidates with a result
-    return best.result, best.delay, candidates
-
-
-def _criteria(candidate: OrderCandidate) -> tuple[float, float, float]:
-    return candidate.result.information_criteria if candidate.result else (math.inf,) * 3
+    best, result = min(fitted, key=lambda pair: pair[1].information_criteria[index])
+    return result, best.delay, candidates
 
 
 def _order(order: object) -> int:

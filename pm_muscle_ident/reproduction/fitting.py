@@ -193,7 +193,8 @@ def _model(name: str, load: float, supply: float, result: FitResult) -> Model:
     n = result.order
     # the covariance of (a, b) with b in cm/V
     scale = np.r_[np.ones(n), np.full(n, to_paper)]
-    covariance = result.covariance if result.covariance is not None else np.zeros((2 * n,) * 2)
+    covariance = result.covariance
+    assert covariance is not None       # continuous_std above has refused a fit without one
     estimate = DiscreteEstimate(
         float(result.sample_time), tuple(float(v) for v in result.plant_denominator),
         tuple(float(to_paper * v) for v in result.b),
