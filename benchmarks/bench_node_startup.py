@@ -11,10 +11,13 @@ discovery included).  A simulator runs beside the controller and the recorder.  
 controller's first command is its first timer period's (it vents the valve while no
 measurement has come); the recorder's answers the simulator's first measurement after it has
 set the simulator's condition and reset it through their services, or at once with
-``set_simulator:=false`` (as against a rig).  Discovery by a subscriber comes on top for any
-node (with the package's discovery profile, ``runtime/fastdds_discovery.xml``, typically
-0.1-0.3 s and, when the first announcements are missed, seconds); the lockstep benchmark's
-start-up rows measure a loop's start through it.
+``set_simulator:=false`` (as against a rig).  Each process then ends as Ctrl-C ends it, leaving
+the domain: one that vanishes without leaving it (``os._exit``, SIGKILL) makes the next
+participant on its port wait about 3 s to be discovered by the running simulator.  The nodes
+that join the running simulator take turns at joining first.  Discovery by a subscriber comes
+on top for any node (with the package's discovery profile, ``runtime/fastdds_discovery.xml``,
+typically 0.1-0.3 s and, when the first announcements are missed, seconds); the lockstep
+benchmark's start-up rows measure a loop's start through it.
 """
 
 import os
@@ -29,7 +32,8 @@ from pm_muscle_ident.runtime import processes
 from pm_muscle_ident.runtime.session import RosSession
 from pm_muscle_sim.ros import topics
 
-REPEATS = 9
+REPEATS = 8
+"""Two rounds for each of the four orders of the nodes that join a running simulator."""
 BARE_NODE = """
 import os, sys, time, rclpy
 from rclpy.node import Node
@@ -41,14 +45,23 @@ publisher = node.create_publisher({message_type}, '{topic}', QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE))
 
 
+class Published(Exception):
+    pass
+
+
 def publish(_=None):
     publisher.publish({message})
     with open(sys.argv[1], 'w') as file:
         file.write(repr(time.monotonic()))
-    os._exit(0)
+    raise Published
 
 
-{start}
+try:
+    {start}
+except Published:
+    pass
+node.destroy_node()
+rclpy.shutdown()
 """
 """A bare rclpy node that publishes one message, at once or in answer to a measurement."""
 BARE_PUBLISHER = BARE_NODE.format(
@@ -61,19 +74,21 @@ BARE_ANSWERER = BARE_NODE.format(
     imports='from sensor_msgs.msg import JointState\nfrom std_msgs.msg import Float64',
     message_type='Float64', topic='valve_voltage', message='Float64(data=0.0)',
     start="node.create_subscription(JointState, 'muscle_state', publish, "
-          'qos_profile_sensor_data)\nrclpy.spin(node)')
+          'qos_profile_sensor_data)\n    rclpy.spin(node)')
 FIRST_PUBLISH = """
-import os, sys, time
+import os, signal, sys, time
 import rclpy.publisher
 publish = rclpy.publisher.Publisher.publish
+first = []
 
 
 def first_publish(self, message):
     publish(self, message)
-    if self.topic_name.endswith(sys.argv[2]):
+    if self.topic_name.endswith(sys.argv[2]) and not first:
+        first.append(time.monotonic())
         with open(sys.argv[1], 'w') as file:
-            file.write(repr(time.monotonic()))
-        os._exit(0)
+            file.write(repr(first[0]))
+        os.kill(os.getpid(), signal.SIGINT)
 
 
 rclpy.publisher.Publisher.publish = first_publish
@@ -120,6 +135,19 @@ def _own(session, folder, executable, topic, ros_args=()):
         return float(file.read()) - start
 
 
+def _joiners(session, folder, round_, recorders):
+    """Return (name, measurement) for each node a round starts beside a running simulator."""
+    answerer = list(BARE_PEERS)[2]
+    joiners = [(answerer, lambda: _own(session, folder, answerer, 'valve_voltage')),
+               ('controller', lambda: _own(session, folder, 'controller', 'valve_voltage'))]
+    for number, (name, configures) in enumerate(zip(recorders, ('true', 'false'))):
+        arguments = ('-p', f'output:={os.path.join(folder, f"bag{round_}_{number}")}',
+                     '-p', f'set_simulator:={configures}')
+        joiners.append((name, lambda arguments=arguments: _own(
+            session, folder, 'ident_recorder', 'valve_voltage', arguments)))
+    return joiners
+
+
 BARE_PEERS = {'bare rclpy node, a Float64 (the peer)': BARE_PUBLISHER,
               'bare rclpy node, a JointState (the peer)': BARE_JOINT_STATE,
               'bare rclpy node answering a measurement (the peer)': BARE_ANSWERER}
@@ -137,15 +165,12 @@ def run():
                 own[name].append(_own(session, folder, name, 'bare'))
             own['simulator'].append(_own(session, folder, 'simulator', topics.MUSCLE_STATE))
             simulator = _start([os.path.join(bin_dir, 'simulator')], session)
+            joiners = _joiners(session, folder, round_, recorders)
             try:
-                answerer = list(BARE_PEERS)[2]
-                own[answerer].append(_own(session, folder, answerer, 'valve_voltage'))
-                own['controller'].append(_own(session, folder, 'controller', 'valve_voltage'))
-                for number, (name, configures) in enumerate(zip(recorders, ('true', 'false'))):
-                    bag = os.path.join(folder, f'bag{round_}_{number}')
-                    own[name].append(_own(session, folder, 'ident_recorder', 'valve_voltage',
-                                          ('-p', f'output:={bag}',
-                                           '-p', f'set_simulator:={configures}')))
+                # Rotated, so that no joiner always meets the simulator first, still in its
+                # initial announcements.
+                for name, measure in joiners[round_ % 4:] + joiners[:round_ % 4]:
+                    own[name].append(measure())
             finally:
                 processes.stop_process(simulator)
     peer = statistics.median(interpreter)
