@@ -4,6 +4,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 
 import control
 import numpy as np
@@ -38,6 +39,24 @@ def test_the_cli_fits_a_lab_bag_and_needs_its_condition(tmp_path, lab_record, ro
     assert document['source'] == 'pm-muscle fit of ../bags/lab'
     b = model.system.numerator[-1] / 100.0
     assert (b, model.system.denominator[-1]) == pytest.approx(clean, rel=1e-9)
+
+
+def test_a_fit_with_its_checks_imports_no_scipy(tmp_path, lab_record, ros_domain):
+    # scipy's import (its array-API layer) was a third of a lab bag's fit (issue 33): the
+    # χ² values are chi2.py's and the residual test's eigh numpy's.
+    u, y, _ = lab_record
+    bag = lab_bag(tmp_path / 'lab', u, y)
+    script = ('import sys\nfrom pm_muscle_ident.reproduction import cli\n'
+              'status = cli.main(sys.argv[1:])\n'
+              'print(sorted(m for m in sys.modules if m.split(".")[0] == "scipy"))\n'
+              'sys.exit(status)')
+    done = subprocess.run([sys.executable, '-c', script, 'fit', str(bag), '--load-kg', '4',
+                           '--supply-bar', '5', '--output', str(tmp_path / 'm.yaml')],
+                          capture_output=True, text=True, timeout=120,
+                          env=ros_domain.environment())
+    assert done.returncode == 0, done.stderr
+    assert 'residuals (' in done.stdout and 'spa:' in done.stdout
+    assert done.stdout.strip().splitlines()[-1] == '[]'
 
 
 def synthetic_bag(path, voltages, positions, with_state=True):

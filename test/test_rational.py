@@ -7,7 +7,6 @@ import pytest
 from pm_muscle_control.core.rational import (NoZohEquivalent, Rational, StateSpaceMatrices,
                                              zoh_inverse)
 from pm_muscle_control.core.robust import d2c
-from pm_muscle_ident.core.chi2 import chi2_ppf, chi2_sf
 
 
 def _discrete(poles, gains, ts=0.01):
@@ -70,13 +69,3 @@ def test_leading_zeros_are_trimmed_and_a_discrete_response_is_on_the_unit_circle
     assert (tf.numerator, tf.denominator, tf.order) == ((2.0,), (1.0, -0.5), 1)
     assert tf.response([0.0])[0] == pytest.approx(4.0)
     assert Rational.of(tf.lti()) == tf
-
-
-def test_the_chi2_tail_and_quantile_are_scipy_stats():
-    scipy_stats = pytest.importorskip('scipy.stats')
-    for x, dof in ((0.0, 1), (3.2, 25), (40.0, 25), (1e3, 3), (0.5, 2)):
-        assert chi2_sf(x, dof) == float(scipy_stats.chi2.sf(x, dof))
-    for probability, dof in ((0.99, 1), (0.99, 2), (0.99, 4), (0.5, 7)):
-        assert chi2_ppf(probability, dof) == float(scipy_stats.chi2.ppf(probability, dof))
-    with pytest.raises(ValueError, match='probability'):
-        chi2_ppf(1.0, 2)

@@ -25,8 +25,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.470918542545363e-129
-    cross_correlation_p: 2.2572994362993923e-18
+    whiteness_p: 2.4709185425454164e-129
+    cross_correlation_p: 2.2572994363023467e-18
     worst_autocorrelation: 0.18171047897131554
     worst_cross_correlation: 0.24242172289805888
   closed_loop: true
@@ -67,8 +67,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 7.407177166750817e-110
-    cross_correlation_p: 3.366225963434057e-20
+    whiteness_p: 7.407177166750584e-110
+    cross_correlation_p: 3.3662259632207026e-20
     worst_autocorrelation: 0.18423419417870926
     worst_cross_correlation: 0.2326464839624278
   closed_loop: true
@@ -109,8 +109,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 1.1430384206609018e-101
-    cross_correlation_p: 1.934361056145297e-15
+    whiteness_p: 1.1430384206609186e-101
+    cross_correlation_p: 1.9343610561444947e-15
     worst_autocorrelation: 0.17854869067383114
     worst_cross_correlation: 0.2053985191349004
   closed_loop: true
@@ -151,8 +151,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.303192185838238e-126
-    cross_correlation_p: 5.087396102770385e-12
+    whiteness_p: 2.3031921858381915e-126
+    cross_correlation_p: 5.087396102790065e-12
     worst_autocorrelation: 0.18213142086073691
     worst_cross_correlation: 0.23177630957204043
   closed_loop: true
@@ -193,8 +193,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 1.566009161659776e-120
-    cross_correlation_p: 4.678721947236285e-13
+    whiteness_p: 1.56600916165983e-120
+    cross_correlation_p: 4.678721947372437e-13
     worst_autocorrelation: 0.1810456160009556
     worst_cross_correlation: 0.22325255560146234
   closed_loop: true
@@ -235,8 +235,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 1.2251018307903448e-104
-    cross_correlation_p: 5.594822948838901e-15
+    whiteness_p: 1.2251018307903295e-104
+    cross_correlation_p: 5.594822948760301e-15
     worst_autocorrelation: 0.17858834462673537
     worst_cross_correlation: 0.2007845684224289
   closed_loop: true
@@ -277,8 +277,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.2750142906116027e-102
-    cross_correlation_p: 5.620350823151936e-19
+    whiteness_p: 2.2750142906116134e-102
+    cross_correlation_p: 5.620350823076381e-19
     worst_autocorrelation: 0.18357917086386338
     worst_cross_correlation: 0.23456759473516986
   closed_loop: true
@@ -319,8 +319,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 7.714245843275194e-98
-    cross_correlation_p: 7.740768724294329e-19
+    whiteness_p: 7.714245843275277e-98
+    cross_correlation_p: 7.7407687242748e-19
     worst_autocorrelation: 0.1849925094510195
     worst_cross_correlation: 0.25590031170159
   closed_loop: true
@@ -361,8 +361,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 4.0091642574539395e-107
-    cross_correlation_p: 6.268096528616418e-16
+    whiteness_p: 4.00916425745396e-107
+    cross_correlation_p: 6.268096528028231e-16
     worst_autocorrelation: 0.19116544328634172
     worst_cross_correlation: 0.23831638578424097
   closed_loop: true

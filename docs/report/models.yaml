@@ -24,8 +24,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 4.409469775695561e-255
-    cross_correlation_p: 1.0936684802504301e-129
+    whiteness_p: 4.409469775695704e-255
+    cross_correlation_p: 1.0936684802523117e-129
     worst_autocorrelation: 0.20894503113043356
     worst_cross_correlation: 0.30531125278561977
   estimate:
@@ -65,8 +65,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 4.527904004273846e-220
-    cross_correlation_p: 9.466464778563216e-118
+    whiteness_p: 4.527904004273811e-220
+    cross_correlation_p: 9.466464778580036e-118
     worst_autocorrelation: 0.19119100816045684
     worst_cross_correlation: 0.3078422426051899
   estimate:
@@ -107,7 +107,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 9.053853471286633e-91
+    cross_correlation_p: 9.053853471300256e-91
     worst_autocorrelation: 0.22818478454992716
     worst_cross_correlation: 0.3256037260163949
   estimate:
@@ -147,8 +147,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 4.640085440992711e-255
-    cross_correlation_p: 3.409164557899243e-129
+    whiteness_p: 4.640085440992643e-255
+    cross_correlation_p: 3.409164557904508e-129
     worst_autocorrelation: 0.20847902109421496
     worst_cross_correlation: 0.2918245160175099
   estimate:
@@ -188,8 +188,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 3.138166559631485e-224
-    cross_correlation_p: 5.19791544880106e-119
+    whiteness_p: 3.1381665596311953e-224
+    cross_correlation_p: 5.197915448809244e-119
     worst_autocorrelation: 0.19575134256014803
     worst_cross_correlation: 0.2959583307541493
   estimate:
@@ -230,7 +230,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 6.722019732972756e-97
+    cross_correlation_p: 6.722019732983459e-97
     worst_autocorrelation: 0.22058951483679873
     worst_cross_correlation: 0.3299491468644078
   estimate:
@@ -270,8 +270,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 2.321148218824814e-266
-    cross_correlation_p: 1.3446945135490437e-129
+    whiteness_p: 2.321148218824578e-266
+    cross_correlation_p: 1.3446945135512404e-129
     worst_autocorrelation: 0.20902300412495164
     worst_cross_correlation: 0.2783458683484463
   estimate:
@@ -311,8 +311,8 @@ models:
   residuals:
     whiteness_passed: false
     cross_correlation_passed: false
-    whiteness_p: 6.641583457137296e-241
-    cross_correlation_p: 1.7710072976861935e-120
+    whiteness_p: 6.64158345713728e-241
+    cross_correlation_p: 1.771007297688948e-120
     worst_autocorrelation: 0.19949549338096287
     worst_cross_correlation: 0.2823891456489648
   estimate:
@@ -353,7 +353,7 @@ models:
     whiteness_passed: false
     cross_correlation_passed: false
     whiteness_p: 0.0
-    cross_correlation_p: 9.27794651313304e-100
+    cross_correlation_p: 9.277946513145036e-100
     worst_autocorrelation: 0.2151295204405454
     worst_cross_correlation: 0.32805365898627886
   estimate:

@@ -26,7 +26,6 @@ from typing import Iterable, Union
 
 import numpy as np
 import numpy.typing as npt
-import scipy.linalg
 
 from pm_muscle_ident.core.chi2 import chi2_sf
 
@@ -154,7 +153,7 @@ def analyse(errors: npt.ArrayLike, u: npt.ArrayLike, lags: int = LAGS,
     lagged = np.lib.stride_tricks.sliding_window_view(v, last - first)[first - shifts]
     lagged = lagged - lagged.mean(axis=1, keepdims=True)    # ε's mean is no information
     projections = lagged @ e[first:last]
-    values, vectors = scipy.linalg.eigh(lagged @ lagged.T)
+    values, vectors = np.linalg.eigh(lagged @ lagged.T)
     keep = values > 1e-10 * values.max()
     projected = vectors[:, keep].T @ projections
     zeta = float(np.sum(projected ** 2 / values[keep])) / variance
