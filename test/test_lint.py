@@ -176,19 +176,20 @@ def test_no_module_is_named_by_a_string_path():
 HEAVY_MODULES = ('control', 'matplotlib', 'scipy.signal', 'scipy.stats', 'rosbags')
 """What the command line's help, ``pm-muscle fit`` and the nodes' start-up must not wait for."""
 LIGHT_MODULES = {
-    # module: the heavy ones it may import (a node's own work needs yaml, the recorder's bags)
+    # module: the heavy ones it may import (none: rosbags too comes where a bag is read or
+    # written, so the recorder, which journals its records, starts without it)
     'pm_muscle_ident.reproduction.cli': (),
     # pm-muscle fit: the bag, the fit, its checks and the models file (issue 33)
-    'pm_muscle_ident.reproduction.fitting': ('rosbags',),
+    'pm_muscle_ident.reproduction.fitting': (),
     'pm_muscle_ident.reproduction.fit_report': (),
     'pm_muscle_ident.files.models_file': (),
-    'pm_muscle_ident.files.recorded_disturbances': ('rosbags',),
+    'pm_muscle_ident.files.recorded_disturbances': (),
     'pm_muscle_ident.core.model_choices': (),
     'pm_muscle_ident.reproduction.arguments': (),
     'pm_muscle_ident.reproduction.twin_command': (),
     'pm_muscle_sim.ros.simulator_node': (),
     'pm_muscle_control.ros.controller_node': (),
-    'pm_muscle_ident.ros.recorder_node': ('rosbags',),
+    'pm_muscle_ident.ros.recorder_node': (),
     'pm_muscle_sim.model.plant': (),
     'pm_muscle_control.core.laws': (),
 }
@@ -217,16 +218,7 @@ NUMERICS_USERS = {
         'pm_muscle_ident.reproduction.report', 'pm_muscle_ident.reproduction.reproduce',
         'pm_muscle_ident.reproduction.sweep', 'pm_muscle_ident.reproduction.sweep_sections',
         'pm_muscle_ident.reproduction.twin_checks',
-        'pm_muscle_ident.reproduction.twin_sections'), ('control', 'rosbags')),
-    # what reads and writes bags, and what starts the nodes (the recorder writes bags)
-    **dict.fromkeys((
-        'pm_muscle_ident.files.bags', 'pm_muscle_ident.files.mcap_scan',
-        'pm_muscle_ident.files.records', 'pm_muscle_ident.files.recorded_disturbances',
-        'pm_muscle_ident.files.twin_file', 'pm_muscle_ident.reproduction.disturbance_sections',
-        'pm_muscle_ident.reproduction.fitting', 'pm_muscle_ident.ros.recorder_node',
-        'pm_muscle_ident.runs.campaign', 'pm_muscle_ident.runs.closed_loop_run',
-        'pm_muscle_ident.runs.valve_step',
-        'pm_muscle_ident.runtime.processes', 'pm_muscle_ident.runtime.session'), ('rosbags',)),
+        'pm_muscle_ident.reproduction.twin_sections'), ('control',)),
 }
 """The modules allowed to import :data:`HEAVY_MODULES` at their import; no other may."""
 _BROUGHT_BY = {'control': ('matplotlib', 'scipy.signal', 'scipy.stats')}

@@ -31,10 +31,6 @@ import struct
 from typing import Any, Iterable, Mapping, NoReturn, Optional, Sequence
 
 import numpy as np
-from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
-                                QosTime)
-from rosbags.rosbag2 import Reader, StoragePlugin, Writer
-from rosbags.typesys import get_typestore, Stores
 import yaml
 
 from pm_muscle_control.files.yaml_file import FilePath
@@ -46,9 +42,14 @@ from pm_muscle_sim.interface.names import (  # noqa: F401  (the bags' topics, he
 from pm_muscle_sim.interface.stamps import Bytes, NS_PER_S
 
 
+# rosbags is imported where a bag is read or written, not with this module: the recorder
+# journals its records (JournalBagWriter) and needs rosbags only when it writes the bag.
+
+
 @functools.cache
 def typestore() -> Any:
     """Build rosbags' Jazzy type store on first use (it takes a fifth of a second)."""
+    from rosbags.typesys import get_typestore, Stores
     return get_typestore(Stores.ROS2_JAZZY)
 
 
@@ -74,7 +75,8 @@ DISTURBANCE_TOPICS: dict[str, str] = {
 [N] and the load [kg], each stamped with the period it acts from."""
 ALL_TOPICS = {**TOPICS, **DISTURBANCE_TOPICS}
 CONDITION_KEY = 'pm_muscle/condition'
-STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+STORAGES = ('mcap', 'sqlite3')
+"""The storages a bag can be written in: rosbags' StoragePlugin of each name."""
 FLUSH_SECONDS = 1.0
 JOURNAL_BUFFER_BYTES = 1 << 20
 _PARTIAL = '.partial'
@@ -107,7 +109,9 @@ class BagWriteError(RuntimeError):
             'the bag in DIR')
 
 
-def _qos(reliable: bool, depth: int) -> Qos:
+def _qos(reliable: bool, depth: int) -> Any:
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
     infinite = QosTime(sec=0, nsec=0)
     return Qos(history=QosHistory.KEEP_LAST, depth=depth,
                reliability=QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
@@ -116,10 +120,15 @@ def _qos(reliable: bool, depth: int) -> Qos:
                avoid_ros_namespace_conventions=False)
 
 
-# The QoS the package's publishers offer (pm_muscle_sim.ros.topics), recorded in metadata.yaml.
-OFFERED_QOS = {VALVE_VOLTAGE: _qos(True, 10), MUSCLE_STATE: _qos(True, 5),
-               MUSCLE_PRESSURE: _qos(True, 5), TRACKED_REFERENCE: _qos(True, 10),
-               EXTERNAL_FORCE: _qos(True, 10), LOAD_MASS: _qos(True, 10)}
+@functools.cache
+def offered_qos() -> dict[str, Any]:
+    """Return the QoS the package's publishers offer (pm_muscle_sim.ros.topics), by topic.
+
+    rosbags' Qos each, as metadata.yaml records them.
+    """
+    return {VALVE_VOLTAGE: _qos(True, 10), MUSCLE_STATE: _qos(True, 5),
+            MUSCLE_PRESSURE: _qos(True, 5), TRACKED_REFERENCE: _qos(True, 10),
+            EXTERNAL_FORCE: _qos(True, 10), LOAD_MASS: _qos(True, 10)}
 
 
 def partial_path(path: FilePath) -> pathlib.Path:
@@ -281,13 +290,15 @@ def journal_to_bag(folder: FilePath, path: FilePath) -> int:
 
 def _write_bag(path: pathlib.Path, index: Mapping[str, Any],
                records: Sequence[tuple[int, int, bytes]]) -> None:
-    writer = Writer(path, version=9, storage_plugin=STORAGES[index['storage']])
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[index['storage']]
+    writer = Writer(path, version=9, storage_plugin=plugin)
     writer.set_custom_data(CONDITION_KEY, index['condition'])
     writer.open()
     try:
         connections = [
             writer.add_connection(topic, msgtype, typestore=typestore(),
-                                  offered_qos_profiles=[OFFERED_QOS[name]])
+                                  offered_qos_profiles=[offered_qos()[name]])
             # The journal names the first of ALL_TOPICS it records, in their order.
             for topic, (name, msgtype) in zip(index['topics'], ALL_TOPICS.items())]
         # In the journal's order, the order they came: a stamp source that stepped back
@@ -488,6 +499,7 @@ class _reader:
             hint = (f' (an interrupted recording: run pm-muscle recover {self.path})'
                     if partial_path(self.path).is_dir() else '')
             raise BagError(f'{self.path}: not a rosbag2 bag{hint}')
+        from rosbags.rosbag2 import Reader
         try:
             self._reader = Reader(self.path)
             self._reader.open()
@@ -514,6 +526,7 @@ def describe(path: FilePath) -> str:
 
 def message_count(path: FilePath, topic: str) -> int:
     """Return the number of ``topic`` messages in the bag at ``path`` (-1 if unreadable)."""
+    from rosbags.rosbag2 import Reader
     try:
         with Reader(pathlib.Path(path)) as reader:
             return int(sum(c.msgcount for c in reader.connections if c.topic == topic))

@@ -18,7 +18,6 @@ from typing import Iterable, Iterator, Mapping, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
-from rosbags.rosbag2.storage_mcap import decompress
 import yaml
 
 from pm_muscle_control.files.yaml_file import FilePath
@@ -228,6 +227,7 @@ def _decompressed_chunk(data: memoryview, body: int, end: int, file: pathlib.Pat
     offset += 8
     if offset + compressed_size > end:
         raise McapError(f'{file}: a chunk runs past its record')
+    from rosbags.rosbag2.storage_mcap import decompress   # with lz4 and zstd: on first use
     try:
         return bytes(decompress(bytes(data[offset:offset + compressed_size]), compression,
                                 uncompressed_size, crc))
