@@ -29,7 +29,7 @@ COMPILED_SOURCES := pm_muscle_sim/model/_plant_steps.c pm_muscle_ident/core/_lin
 COMPILED := $(COMPILED_SOURCES:.c=$(EXT_SUFFIX))
 
 # No process started from here may multicast DDS discovery on the machine's network; each run
-# also claims a ROS domain ID of its own (pm_muscle_ident/runtime/isolation.py).
+# also claims a ROS domain ID of its own (pm_muscle_ident/session/isolation.py).
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 # Compiled bytecode goes under the venv, not beside the sources: every process the tests start

@@ -29,7 +29,7 @@ setup(
         (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
     ],
     package_data={'pm_muscle_ident.files': ['cases/*.yaml'],
-                  'pm_muscle_ident.runtime': ['*.xml']},
+                  'pm_muscle_ident.session': ['*.xml']},
     ext_modules=[PLANT_STEPS, LINEAR_FILTER],
     install_requires=['setuptools'],
     zip_safe=False,
@@ -43,7 +43,7 @@ setup(
             'simulator = pm_muscle_sim.ros.simulator_node:main',
             'controller = pm_muscle_control.ros.controller_node:main',
             'ident_recorder = pm_muscle_ident.ros.recorder_node:main',
-            'pm-muscle = pm_muscle_ident.reproduction.cli:main',
+            'pm-muscle = pm_muscle_ident.tool.cli:main',
         ],
     },
 )

@@ -13,8 +13,8 @@ import tempfile
 import time
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, PrbsExperiment
-from pm_muscle_ident.runs.campaign import campaign_bags, run_campaign, SIMULATOR_LOCKSTEP
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.experiments.campaign import campaign_bags, run_campaign, SIMULATOR_LOCKSTEP
+from pm_muscle_ident.session.ros_session import RosSession
 
 
 def user_campaign(folder, experiment):

@@ -31,8 +31,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from timer_floor import per_second_steal, steal_seconds
 
-from pm_muscle_ident.runtime import isolation
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session import isolation
+from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.ros import diagnostics, topics
 
 SECONDS = 20.0

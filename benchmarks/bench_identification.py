@@ -55,7 +55,7 @@ def long_bag(folder, samples=180_000):
 # (Linux carries a parent's peak into its children across fork and exec).
 FIT_AND_PEAK = """
 import re, sys
-from pm_muscle_ident.reproduction import cli
+from pm_muscle_ident.tool import cli
 status = cli.main(sys.argv[1:])
 with open('/proc/self/status') as file:
     print(re.search(r'VmHWM:\\s*(\\d+) kB', file.read()).group(1), file=sys.stderr)

@@ -33,11 +33,11 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from std_msgs.msg import Float64
 
+from pm_muscle_ident.experiments.closed_loop_run import node_parameters
+from pm_muscle_ident.experiments.valve_step import run_valve_step
 from pm_muscle_ident.files.case_file import load_case
-from pm_muscle_ident.runs.closed_loop_run import node_parameters
-from pm_muscle_ident.runs.valve_step import run_valve_step
-from pm_muscle_ident.runtime import isolation
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session import isolation
+from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.ros import diagnostics, topics
 
 SECONDS = 60.0

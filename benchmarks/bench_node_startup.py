@@ -15,7 +15,7 @@ set the simulator's condition and reset it through their services, or at once wi
 the domain: one that vanishes without leaving it (``os._exit``, SIGKILL) makes the next
 participant on its port wait about 3 s to be discovered by the running simulator.  The nodes
 that join the running simulator take turns at joining first.  Discovery by a subscriber comes
-on top for any node (with the package's discovery profile, ``runtime/fastdds_discovery.xml``,
+on top for any node (with the package's discovery profile, ``session/fastdds_discovery.xml``,
 typically 0.1-0.3 s and, when the first announcements are missed, seconds); the lockstep
 benchmark's start-up rows measure a loop's start through it.
 """
@@ -28,8 +28,8 @@ import tempfile
 import time
 
 
-from pm_muscle_ident.runtime import processes
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session import processes
+from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.ros import topics
 
 REPEATS = 8

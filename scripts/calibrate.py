@@ -220,7 +220,7 @@ def _static_gains(identified, load):
     return {bar: b / a for (kg, bar), (b, a) in identified.items() if kg == load}
 
 
-def why(rig, ideal, misses):
+def explain_misses(rig, ideal, misses):
     """Return the explanations of the targets the realistic model misses, with measurements.
 
     ``misses`` are the rig's missed targets (:meth:`RigEvaluation.misses`, each a
@@ -374,7 +374,7 @@ Bounds: {BOUNDS_TEXT}
 
 ## Why
 
-{why(rig, ideal, misses)}
+{explain_misses(rig, ideal, misses)}
 """
     args.output.write_text(text, encoding='utf-8')
     print(text)

@@ -15,8 +15,8 @@ mutants:
     tests: [test/test_uncertainty.py]
   - id: delay-bound-chi2-2
     file: pm_muscle_ident/core/selection.py
-    find: "scipy.stats.chi2.ppf(0.99, 1)"
-    replace: "scipy.stats.chi2.ppf(0.99, 2)"
+    find: "chi2_ppf(0.99, 1)"
+    replace: "chi2_ppf(0.99, 2)"
     tests: [test/test_selection.py, test/test_stated_levels.py]
   - id: covariance-n
     file: pm_muscle_ident/core/fit.py
@@ -75,8 +75,8 @@ mutants:
     tests: [test/test_fit.py]
   - id: oe-offset-from-initial-state
     file: pm_muscle_ident/core/fit.py
-    find: "    return thetas, [own_theta[-n - 1] for own_theta in thetas]"
-    replace: "    return thetas, [own_theta[-n] for own_theta in thetas]"
+    find: "    return thetas, [float(own_theta[-n - 1]) for own_theta in thetas]"
+    replace: "    return thetas, [float(own_theta[-n]) for own_theta in thetas]"
     tests: [test/test_fit.py]
   - id: compare-refits-first-state
     file: pm_muscle_ident/core/fit.py
@@ -91,8 +91,8 @@ mutants:
     tests: [test/test_stated_levels.py]
   - id: whiteness-dof-less-two
     file: pm_muscle_ident/core/residuals.py
-    find: "    whiteness_p = float(scipy.stats.chi2.sf(q, lags))"
-    replace: "    whiteness_p = float(scipy.stats.chi2.sf(q, lags - 2))"
+    find: "    whiteness_p = chi2_sf(q, lags)"
+    replace: "    whiteness_p = chi2_sf(q, lags - 2)"
     tests: [test/test_stated_levels.py]
   - id: independence-toeplitz-not-centred
     file: pm_muscle_ident/core/residuals.py
@@ -171,17 +171,17 @@ mutants:
     replace: "                if False:"
     tests: [test/test_models_file.py]
   - id: constant-reference-any-structure
-    file: pm_muscle_ident/reproduction/pipeline.py
+    file: pm_muscle_ident/reproduction/fitting.py
     find: "    if structure == 'bj' or not all(data.closed_loop for data in records):"
     replace: "    if True:"
     tests: [test/test_cli_fit.py]
   - id: design-region-exit-0
-    file: pm_muscle_ident/reproduction/cli.py
+    file: pm_muscle_ident/tool/cli.py
     find: "    return 0 if design.robust and design.robust_to_data is not False else 1"
     replace: "    return 0 if design.robust else 1"
     tests: [test/test_cli_gap_design.py]
   - id: lock-follows-links
-    file: pm_muscle_ident/runtime/isolation.py
+    file: pm_muscle_ident/session/isolation.py
     find: "_LOCK_FLAGS = os.O_RDONLY | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC"
     replace: "_LOCK_FLAGS = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC"
     tests: [test/test_isolation.py]

@@ -15,7 +15,7 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import pytest  # noqa: E402  (after the BLAS threads are set)
 
-from pm_muscle_ident.runtime import isolation  # noqa: E402
+from pm_muscle_ident.session import isolation  # noqa: E402
 
 _SESSION_CLAIM = isolation.claim_domain_id()
 isolation.isolate_this_process(_SESSION_CLAIM)
@@ -41,7 +41,7 @@ def ros(ros_domain, tmp_path):
     it comes, where the SingleThreadedExecutor rebuilds its wait set for each, and a test
     that listens to a lockstep loop keeps up with it on a busy machine.
     """
-    from ros_harness import RosHarness
+    from helpers import RosHarness
     harness = RosHarness(ros_domain, tmp_path)
     try:
         yield harness

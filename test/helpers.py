@@ -1,25 +1,43 @@
-"""Helpers the test files share: pm-muscle's command line, stamped messages, bags, the plant.
+"""Helpers the test files share: the command line, messages, bags, plants and ROS sessions.
+
+pm-muscle's command line, stamped messages, bags, the plant held at a voltage, the
+closed-loop records of a known plant, and the ``ros`` fixture's session.
 
 Bags are written with rosbags' own writer, as another tool would write them: fully-qualified
 topic names (under ``namespace``), the condition in the custom data where one is given.
+
+The closed-loop records' plant is Table 1's 4 kg, 5 bar model b/(s + a) in SI, sampled with
+a zero-order hold at Ts = 0.01 s; its output carries coloured noise
+v = (1 + 0.5·q⁻¹)/(1 − 0.9·q⁻¹)·e (the Box–Jenkins truth) and the law reads y = x + v,
+tracking a 20 ± 5 mm square wave of 20 s.
 """
 
 import contextlib
+import math
 import os
 import pathlib
 import shutil
 import subprocess
 import sys
 
+from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
+import rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
+import scipy.signal
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 import yaml
 
+from pm_muscle_control.core.laws import make_law
 from pm_muscle_ident.files.bags import CONDITION_KEY, qualified, TOPICS, TYPESTORE
-from pm_muscle_ident.reproduction import cli
+from pm_muscle_ident.session.ros_session import RosSession
+from pm_muscle_ident.tool import cli
+from pm_muscle_sim.ros import topics
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = ['package.xml', 'setup.py', 'setup.cfg', 'resource', 'config', 'launch',
@@ -267,3 +285,202 @@ def read_only_folder(path):
         if mounted:
             subprocess.run(['umount', '-l', str(path)], capture_output=True)
         path.chmod(0o755)
+
+
+CLOSED_LOOP_TS = 0.01
+CLOSED_LOOP_B_CM, CLOSED_LOOP_A = 0.1439, 0.3260
+CLOSED_LOOP_POLE = -math.exp(-CLOSED_LOOP_A * CLOSED_LOOP_TS)
+CLOSED_LOOP_GAIN = CLOSED_LOOP_B_CM * 1e-2 / CLOSED_LOOP_A * (1.0 + CLOSED_LOOP_POLE)
+CLOSED_LOOP_TRUTH = np.array([CLOSED_LOOP_POLE, CLOSED_LOOP_GAIN])
+"""(f1, b1) of the discrete plant, as FitResult.plant_parameters orders them."""
+
+
+def closed_loop_record(law, seed, samples=6000, noise_std=5e-5, square=True):
+    """Return (u [V], y [m], r [m]) of one closed-loop record under ``law`` ('pid', 'hinf').
+
+    Without ``square`` the reference is held at 20 mm: only the noise drives the loop.
+    """
+    rng = np.random.default_rng(seed)
+    controller = make_law(law, CLOSED_LOOP_TS)
+    v = scipy.signal.lfilter([1.0, 0.5], [1.0, -0.9], rng.normal(0.0, noise_std, samples))
+    t = np.arange(samples) * CLOSED_LOOP_TS
+    r = 0.02 + 0.005 * np.sign(np.sin(2.0 * np.pi * t / 20.0 + 1e-9)) * square
+    x = 0.0
+    u = np.zeros(samples)
+    y = np.zeros(samples)
+    for k in range(samples):
+        y[k] = x + v[k]
+        u[k] = controller.update(r[k], y[k])
+        x = -CLOSED_LOOP_POLE * x + CLOSED_LOOP_GAIN * u[k]
+    return u, y, r
+
+
+class RosHarness(RosSession):
+    """The package's rclpy session, with the parameter and service calls that tests make.
+
+    Processes may exit with status 0 (a recorder that finished); any other exit fails the
+    wait with the process's log.  Timeouts and failures are AssertionErrors.
+    """
+
+    def __init__(self, claim, log_dir, events=True):
+        super().__init__(log_dir, claim=claim, events=events, error=AssertionError)
+        self.__enter__()
+
+    def node(self, factory=Node, *args, **kwargs):
+        """Create a node in this context (``factory`` is a Node subclass) and spin it."""
+        return self.add_node(factory, *args, **kwargs)
+
+    def start(self, executable, parameters=None, name=None, ros_args=()):
+        """Start one of the package's executables in its own process on the test's domain."""
+        return super().start(executable, parameters, ros_args=ros_args, name=name,
+                             may_exit=True)
+
+    def failure(self, process):
+        return f'{process.name} exited with {process.returncode}:\n' + \
+            process.log_path.read_text()
+
+    def spin_until(self, predicate, timeout=60.0, message='condition'):
+        """Spin until ``predicate()`` is true; fail after ``timeout`` seconds of wall time."""
+        super().spin_until(predicate, timeout, message)
+
+    def _call(self, node_name, request, timeout):
+        """Call a parameter service of ``node_name``, retrying a request that got no answer.
+
+        Fast DDS can drop the response to a request sent right after the service was
+        discovered, before the response path has matched; a new request then goes through.
+        """
+        client = AsyncParameterClient(self._nodes[0], node_name)
+        if not client.wait_for_services(timeout_sec=timeout):
+            raise AssertionError(f'no parameter services of {node_name}')
+        return self._until_answered(lambda: request(client), timeout,
+                                    f'the parameter services of {node_name}')
+
+    def _until_answered(self, send, timeout, what):
+        """Send a request (``send`` returns its future) until it is answered; return the answer."""
+        import time
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            future = send()
+            attempt_end = min(deadline, time.monotonic() + 5.0)
+            while not future.done() and time.monotonic() < attempt_end:
+                self.executor.spin_once(timeout_sec=0.05)
+            if future.done():
+                return future.result()
+        raise AssertionError(f'no answer from {what}')
+
+    def set_parameters(self, node_name, parameters, timeout=30.0):
+        """Set ``parameters`` (rclpy Parameters) on a remote node; return the results."""
+        return self._call(node_name, lambda c: c.set_parameters(parameters), timeout).results
+
+    def set_parameters_atomically(self, node_name, parameters, timeout=30.0):
+        """Set ``parameters`` on a remote node, all or none; return the one result."""
+        return self._call(node_name, lambda c: c.set_parameters_atomically(parameters),
+                          timeout).result
+
+    def get_parameters(self, node_name, names, timeout=30.0):
+        """Return the values of ``names`` on a remote node, as python values."""
+        values = self._call(node_name, lambda c: c.get_parameters(names), timeout).values
+        return [rclpy.parameter.parameter_value_to_python(v) for v in values]
+
+    def call_trigger(self, service, timeout=30.0):
+        """Call a std_srvs/Trigger ``service``, asking again if an answer is lost; return it."""
+        from std_srvs.srv import Trigger
+        client = self._nodes[0].create_client(Trigger, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise AssertionError(f'no service {service}')
+        return self._until_answered(lambda: client.call_async(Trigger.Request()), timeout,
+                                    service)
+
+
+# The controller node's tests (test_controller_*.py) ---------------------------------------------
+
+LOCKSTEP_SIM = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.2}
+
+
+class LoopObserver(Node):
+    """Records the plant's measurements, the valve commands and the diagnostics.
+
+    Every one of them, as a recorder does (reliable, keeping all): a lockstep loop runs many
+    times faster than real time while the test is busy elsewhere, and a reader that kept the
+    last 100 lost commands then, which made a switch look like a jump of the valve.
+    """
+
+    def __init__(self, qos=topics.RECORDER_QOS, **kwargs):
+        super().__init__('loop_observer', **kwargs)
+        self.states, self.commands, self.diagnostics = [], [], {}
+        self.create_subscription(JointState, 'muscle_state', self._on_state, qos)
+        self.create_subscription(Float64, 'valve_voltage', self._on_command, qos)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
+
+    def _on_state(self, msg):
+        self.states.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
+                            msg.position[0]))
+
+    def _on_command(self, msg):
+        self.commands.append(msg.data)
+
+    def _on_diagnostics(self, msg):
+        for status in msg.status:
+            self.diagnostics[status.name] = status
+
+    def value(self, name, key):
+        return {kv.key: kv.value for kv in self.diagnostics[name].values}[key]
+
+
+def sensor_state(position, period):
+    """Return the JointState a 100 Hz sensor publishes in its ``period``-th period."""
+    state = JointState(name=['pm_muscle'], position=[position])
+    state.header.stamp.sec, state.header.stamp.nanosec = divmod(period * 10_000_000, 10 ** 9)
+    return state
+
+
+def controller_parameters(**extra):
+    values = {'use_sim_time': True, 'reference.mode': 'step', 'reference.amplitude_m': 0.01,
+              'reference.start_s': 0.5}
+    values.update(extra)
+    return values
+
+
+def run_loop(ros, seconds, controller, simulator=None):
+    observer = ros.node(LoopObserver)
+    # The first measurement waits for the controller's and the observer's subscriptions, so
+    # that the observer sees the loop from its start (it runs far faster than real time).
+    ros.start('simulator', dict(LOCKSTEP_SIM, lockstep_subscribers=2, **(simulator or {})))
+    ros.start('controller', controller)
+    ros.spin_until(lambda: observer.states and observer.states[-1][0] >= seconds,
+                   timeout=120.0, message=f'{seconds} s of closed loop')
+    return observer
+
+
+class DiagnosticsProbe(Node):
+    """Records the diagnostics only: it is no subscriber of muscle_state."""
+
+    def __init__(self, **kwargs):
+        super().__init__('diagnostics_probe', **kwargs)
+        self.diagnostics = {}
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
+
+    _on_diagnostics = LoopObserver._on_diagnostics
+    value = LoopObserver.value
+
+
+def in_process_controller(ros, **parameters):
+    """Return a controller node in this process (not spun: the test feeds its callbacks)."""
+    from pm_muscle_control.ros.controller_node import ControllerNode
+    return ros.node(ControllerNode, parameter_overrides=[
+        Parameter(name, value=value) for name, value in parameters.items()])
+
+
+def integrated(node, updates):
+    """Return the output of the node's law built afresh after ``updates`` on a 10 mm error."""
+    from pm_muscle_control.ros.controller_parameters import build_law, LAW_PARAMETERS
+    law = build_law(node._current_values(LAW_PARAMETERS), node._period)
+    for _ in range(updates):
+        output = law.update(0.01, 0.0)
+    return output
+
+
+INTEGRATOR = {'use_sim_time': True, 'trigger': 'measurement', 'law': 'pid', 'pid.kp': 0.0,
+              'pid.kd': 0.0, 'pid.ki': 10.0, 'reference.mode': 'step',
+              'reference.amplitude_m': 0.01}
+"""A pure integrator on a 10 mm error: 10 V/(m·s) × 0.01 m = 0.1 V/s."""

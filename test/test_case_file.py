@@ -8,7 +8,7 @@ from pm_muscle_ident.files.case_file import CaseError, load_case
 def test_builtin_cases_are_the_papers():
     case1, case2, case3 = (load_case(name) for name in ('case1', 'case2', 'case3'))
     assert case1.samples == 1200 and case2.samples == case3.samples == 12000
-    assert [r.reference['amplitude_m'] for r in case1.runs] == [0.010, 0.020, 0.030]
+    assert [r.reference.amplitude_m for r in case1.runs] == [0.010, 0.020, 0.030]
     assert {(r.load_kg, r.supply_pressure_bar) for r in case1.runs} == {(4.0, 5.0)}
     assert [r.load_kg for r in case2.runs] == [2.0, 4.0, 8.0]
     assert [r.supply_pressure_bar for r in case3.runs] == [3.0, 4.5, 5.5]
@@ -85,7 +85,7 @@ def test_bad_case_files_are_refused_with_the_reason(tmp_path, change, message):
 def test_yaml_numbers_in_any_notation(tmp_path):
     case = load_case(str(write_case(tmp_path, GOOD.replace('load_kg: 4.0', 'load_kg: 4e0')
                                     .replace('amplitude_m: 0.01', 'amplitude_m: 1e-2'))))
-    assert case.runs[0].load_kg == 4.0 and case.runs[0].reference['amplitude_m'] == 0.01
+    assert case.runs[0].load_kg == 4.0 and case.runs[0].reference.amplitude_m == 0.01
 
 
 def test_missing_and_invalid_case_files(tmp_path):
@@ -121,7 +121,7 @@ def test_case4_holds_20_mm_at_the_nine_conditions_against_a_force_and_a_load():
     case = load_case('case4')
     assert len(case.runs) == 9 and case.duration_s == pytest.approx(60.0)
     for run in case.runs:
-        assert run.reference['offset_m'] + run.reference['amplitude_m'] == 0.02
+        assert run.reference.offset_m + run.reference.amplitude_m == 0.02
         force, load = run.disturbances
         assert (force.force_n, force.duration_s) == (20.0, 10.0)
         assert load.load_kg == pytest.approx(run.load_kg + 2.0)

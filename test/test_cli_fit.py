@@ -46,7 +46,7 @@ def test_a_fit_with_its_checks_imports_no_scipy(tmp_path, lab_record, ros_domain
     # χ² values are chi2.py's and the residual test's eigh numpy's.
     u, y, _ = lab_record
     bag = lab_bag(tmp_path / 'lab', u, y)
-    script = ('import sys\nfrom pm_muscle_ident.reproduction import cli\n'
+    script = ('import sys\nfrom pm_muscle_ident.tool import cli\n'
               'status = cli.main(sys.argv[1:])\n'
               'print(sorted(m for m in sys.modules if m.split(".")[0] == "scipy"))\n'
               'sys.exit(status)')
@@ -304,7 +304,7 @@ def closed_loop_bag(path, u, y, r, namespace='', condition=(4.0, 5.0)):
 
 
 def test_fit_of_a_closed_loop_bag_is_the_direct_method_and_warns_of_oe(tmp_path, ros_domain):
-    from closed_loop_truth import closed_loop_record, TRUTH
+    from helpers import closed_loop_record, CLOSED_LOOP_TRUTH
     u, y, r = closed_loop_record('hinf', 1)
     bag = closed_loop_bag(tmp_path / 'run', u, y, r, namespace='/rig1')
     models = tmp_path / 'models.yaml'
@@ -318,7 +318,7 @@ def test_fit_of_a_closed_loop_bag_is_the_direct_method_and_warns_of_oe(tmp_path,
     assert model.closed_loop and model.records == 1
     estimate = model.region_estimate
     sigma = np.sqrt(np.diag(estimate.covariance))
-    truth_cm = TRUTH * np.array([1.0, 100.0])
+    truth_cm = CLOSED_LOOP_TRUTH * np.array([1.0, 100.0])
     assert np.all(np.abs(estimate.parameters - truth_cm) <= 2.58 * sigma)
     oe = pm_muscle('fit', bag, '--structure', 'oe', env=ros_domain.environment(),
                    timeout=120)
@@ -327,7 +327,7 @@ def test_fit_of_a_closed_loop_bag_is_the_direct_method_and_warns_of_oe(tmp_path,
 
 
 def test_fit_merge_fits_one_model_with_a_smaller_sigma(tmp_path, ros_domain):
-    from closed_loop_truth import closed_loop_record
+    from helpers import closed_loop_record
     bags = [closed_loop_bag(tmp_path / f'run{seed}', *closed_loop_record('pid', seed))
             for seed in range(4)]
 
@@ -360,7 +360,7 @@ def test_fit_merge_fits_one_model_with_a_smaller_sigma(tmp_path, ros_domain):
 def test_a_rigs_own_reference_topic_makes_a_closed_loop_record(tmp_path, ros_domain):
     # `ros2 bag record /valve_voltage /muscle_state /reference` on a rig: no tracked
     # reference, the std_msgs/Float64 reference the controller was sent, timed on receipt
-    from closed_loop_truth import closed_loop_record
+    from helpers import closed_loop_record
     u, y, r = closed_loop_record('hinf', 2)
     records = []
     for k, (command, position, reference) in enumerate(zip(u, y, r)):
@@ -414,7 +414,7 @@ def test_a_stored_condition_that_is_not_a_mapping_is_one_line(tmp_path, lab_reco
 
 def test_a_closed_loop_record_with_a_constant_reference_is_fitted_only_by_bj(tmp_path):
     # Under the paper's PID with the reference held, ARMAX's b came out +198 % (4σ), exit 0.
-    from closed_loop_truth import B_CM, closed_loop_record
+    from helpers import CLOSED_LOOP_B_CM, closed_loop_record
     u, y, r = closed_loop_record('pid', seed=1, square=False)
     bag = closed_loop_bag(tmp_path / 'held', u, y, r)
     for structure in ('armax', 'oe', 'arx'):
@@ -430,4 +430,4 @@ def test_a_closed_loop_record_with_a_constant_reference_is_fitted_only_by_bj(tmp
     assert result.returncode == 0, result.stderr
     (model,), _, _ = load_models_file(models)
     b, b_std = model.system.numerator[-1], model.numerator_std[-1]
-    assert abs(b - B_CM) < 2.58 * b_std, (b, b_std)
+    assert abs(b - CLOSED_LOOP_B_CM) < 2.58 * b_std, (b, b_std)

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from closed_loop_truth import closed_loop_record, TRUTH, TS
+from helpers import (closed_loop_record, CLOSED_LOOP_TRUTH as TRUTH,
+                     CLOSED_LOOP_TS as TS)
 from pm_muscle_ident.core.fit import fit_pem
 from pm_muscle_ident.core.predictors import closed_loop_bias
 

@@ -5,7 +5,7 @@ import xml.etree.ElementTree as ElementTree
 
 import pytest
 
-from pm_muscle_ident.runtime import isolation
+from pm_muscle_ident.session import isolation
 
 
 def test_environment_is_loopback_only_on_the_claimed_domain():
@@ -90,7 +90,7 @@ def test_the_lock_folder_is_made_sticky_and_writable_by_every_user(tmp_path, mon
 
 
 def test_a_session_restores_the_environment_it_isolated(monkeypatch):
-    from pm_muscle_ident.runtime.session import RosSession
+    from pm_muscle_ident.session.ros_session import RosSession
     monkeypatch.setenv('ROS_DOMAIN_ID', '7')
     with RosSession() as session:
         assert os.environ['ROS_DOMAIN_ID'] == str(session.claim.domain_id)
@@ -99,7 +99,7 @@ def test_a_session_restores_the_environment_it_isolated(monkeypatch):
 
 
 def test_the_users_domain_is_respected(monkeypatch):
-    from pm_muscle_ident.runtime.session import domain_for_run
+    from pm_muscle_ident.session.ros_session import domain_for_run
     for text, domain in (('7', 7), ('0', 0), ('232', 232), (' 12 ', 12)):
         monkeypatch.setenv('ROS_DOMAIN_ID', text)
         assert domain_for_run().domain_id == domain
@@ -111,7 +111,7 @@ def test_the_users_domain_is_respected(monkeypatch):
 
 def test_a_domain_with_another_system_on_it_is_skipped(tmp_path, monkeypatch):
     import rclpy
-    from pm_muscle_ident.runtime.session import domain_for_run
+    from pm_muscle_ident.session.ros_session import domain_for_run
     monkeypatch.setattr(isolation, 'LOCK_DIRECTORY', str(tmp_path))
     monkeypatch.setattr(isolation, 'DOMAIN_IDS', range(201, 203))
     monkeypatch.delenv('ROS_DOMAIN_ID')
@@ -131,7 +131,7 @@ def test_a_domain_with_another_system_on_it_is_skipped(tmp_path, monkeypatch):
 
 
 def test_a_record_of_another_system_is_refused():
-    from pm_muscle_ident.runs.valve_step import check_lockstep_record
+    from pm_muscle_ident.experiments.valve_step import check_lockstep_record
     check_lockstep_record([0.0, 0.01, 0.02], 0.01, 150)
     with pytest.raises(RuntimeError, match='another ROS system on domain 150'):
         check_lockstep_record([1.7e9, 1.7e9 + 0.01], 0.01, 150)

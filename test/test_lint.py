@@ -2,6 +2,7 @@
 
 import ast
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -15,12 +16,12 @@ PACKAGES = ('pm_muscle_sim', 'pm_muscle_control', 'pm_muscle_ident')
 FOLDERS = {
     'pm_muscle_sim': ('model', 'interface', 'ros'),
     'pm_muscle_control': ('core', 'files', 'ros'),
-    'pm_muscle_ident': ('core', 'files', 'ros', 'runtime', 'runs', 'reproduction'),
+    'pm_muscle_ident': ('core', 'files', 'ros', 'session', 'experiments', 'reproduction', 'tool'),
 }
 """Each package's folders, lowest first: inside a package, a module imports only from its own
 folder or a lower one."""
 
-ROS_FOLDERS = ('ros', 'runtime')
+ROS_FOLDERS = ('ros', 'session')
 """The only folders (in any package) whose modules may import rclpy and the ROS messages."""
 
 ROS_MODULES = ('rclpy', 'rcl_interfaces', 'std_msgs', 'sensor_msgs', 'diagnostic_msgs',
@@ -136,7 +137,7 @@ def test_the_pure_folders_pull_in_no_ros_module():
     # Stricter than the direct imports: nothing they import may bring ROS in either.
     pure = [name for name in package_modules()
             if folder_of(name)[1] is not None and not is_ros_folder(name)
-            and rank(name) < rank('pm_muscle_ident.runs')]
+            and rank(name) < rank('pm_muscle_ident.experiments')]
     code = ('import importlib, sys\n'
             f'for name in {pure!r}:\n'
             '    importlib.import_module(name)\n'
@@ -173,20 +174,87 @@ def test_no_module_is_named_by_a_string_path():
     assert not problems, problems
 
 
+def test_the_tests_map_has_every_module_and_names_test_files_that_exist():
+    # docs/tests.md maps each module to the files that test it (issue 34).
+    text = (REPO / 'docs' / 'tests.md').read_text()
+    rows = {}
+    for line in text.split('## Modules and their tests', 1)[1].split('\n## ', 1)[0].splitlines():
+        cells = [cell.strip() for cell in line.strip('|').split('|')]
+        if line.startswith('| `') and len(cells) == 2:
+            rows[cells[0].strip('`')] = re.findall(r'`(test_\w+\.py)`', cells[1])
+    modules = {name for name, path in package_modules().items() if path.name != '__init__.py'}
+    assert set(rows) == modules, (sorted(modules - set(rows)), sorted(set(rows) - modules))
+    missing = {name: [f for f in files if not (REPO / 'test' / f).is_file()] or None
+               for name, files in rows.items() if not files or any(
+                   not (REPO / 'test' / f).is_file() for f in files)}
+    assert not missing, missing
+
+
+def test_every_mutant_still_finds_its_line_and_names_test_files_that_exist():
+    # scripts/mutants.yaml names pieces of code; a refactor that moves one leaves a mutant
+    # that cannot apply (four had gone stale before this test).
+    sys.path.insert(0, str(REPO / 'scripts'))
+    try:
+        from mutation import load_mutants
+    finally:
+        sys.path.pop(0)
+    problems = []
+    for mutant in load_mutants():
+        found = (REPO / mutant['file']).read_text().count(mutant['find'])
+        if found != 1:
+            problems.append(f"{mutant['id']}: found {found} times in {mutant['file']}")
+        problems += [f"{mutant['id']}: no {test}" for test in mutant['tests']
+                     if not (REPO / test).is_file()]
+    assert not problems, problems
+
+
+KEY_READ_FOLDERS = ('pm_muscle_ident/reproduction', 'pm_muscle_ident/tool')
+"""The stages, the report and the command line: they read results through typed documents."""
+
+
+def key_reads(source):
+    """Return (line, expression) of each ``x['key']`` read of ``source`` outside from_document."""
+    tree = ast.parse(source)
+    parsers = {id(node) for function in ast.walk(tree)
+               if isinstance(function, ast.FunctionDef) and function.name == 'from_document'
+               for node in ast.walk(function)}
+    return [(node.lineno, ast.unparse(node)) for node in ast.walk(tree)
+            if isinstance(node, ast.Subscript) and isinstance(node.ctx, ast.Load)
+            and isinstance(node.slice, ast.Constant) and isinstance(node.slice.value, str)
+            and id(node) not in parsers]
+
+
+def test_results_are_read_through_typed_documents_not_by_key():
+    # A file a stage writes and another reads goes through a dataclass with to_document and
+    # from_document (reproduction/documents.py and the stages' own); only from_document
+    # reads the YAML's keys (issue 34).
+    reads = [f'{path.relative_to(REPO)}:{line}: {text}' for folder in KEY_READ_FOLDERS
+             for path in sorted((REPO / folder).glob('*.py'))
+             for line, text in key_reads(path.read_text())]
+    assert not reads, '\n'.join(reads)
+
+
+def test_a_read_by_key_is_found_and_one_in_from_document_is_not():
+    source = ('class A:\n    @classmethod\n    def from_document(cls, d):\n'
+              "        return cls(d['x'])\n\n\ndef f(design):\n    design['b'] = 1\n"
+              "    return design['b_max'], design[0]\n")
+    assert key_reads(source) == [(9, "design['b_max']")]
+
+
 HEAVY_MODULES = ('control', 'matplotlib', 'scipy.signal', 'scipy.stats', 'rosbags')
 """What the command line's help, ``pm-muscle fit`` and the nodes' start-up must not wait for."""
 LIGHT_MODULES = {
     # module: the heavy ones it may import (none: rosbags too comes where a bag is read or
     # written, so the recorder, which journals its records, starts without it)
-    'pm_muscle_ident.reproduction.cli': (),
+    'pm_muscle_ident.tool.cli': (),
     # pm-muscle fit: the bag, the fit, its checks and the models file (issue 33)
     'pm_muscle_ident.reproduction.fitting': (),
-    'pm_muscle_ident.reproduction.fit_report': (),
+    'pm_muscle_ident.tool.fit_report': (),
     'pm_muscle_ident.files.models_file': (),
     'pm_muscle_ident.files.recorded_disturbances': (),
     'pm_muscle_ident.core.model_choices': (),
-    'pm_muscle_ident.reproduction.arguments': (),
-    'pm_muscle_ident.reproduction.twin_command': (),
+    'pm_muscle_ident.tool.arguments': (),
+    'pm_muscle_ident.tool.twin_command': (),
     'pm_muscle_sim.ros.simulator_node': (),
     'pm_muscle_control.ros.controller_node': (),
     'pm_muscle_ident.ros.recorder_node': (),
@@ -213,10 +281,11 @@ NUMERICS_USERS = {
     **dict.fromkeys((
         'pm_muscle_control.core.lti', 'pm_muscle_control.core.robust',
         'pm_muscle_ident.core.calibration', 'pm_muscle_ident.reproduction.figures',
-        'pm_muscle_ident.reproduction.fit_figures', 'pm_muscle_ident.reproduction.guarantee',
+        'pm_muscle_ident.tool.fit_figures', 'pm_muscle_ident.reproduction.guarantee',
         'pm_muscle_ident.reproduction.paper_sections', 'pm_muscle_ident.reproduction.pipeline',
         'pm_muscle_ident.reproduction.report', 'pm_muscle_ident.reproduction.reproduce',
-        'pm_muscle_ident.reproduction.sweep', 'pm_muscle_ident.reproduction.sweep_sections',
+        'pm_muscle_ident.reproduction.robustness_map', 'pm_muscle_ident.reproduction.sweep',
+        'pm_muscle_ident.reproduction.sweep_sections',
         'pm_muscle_ident.reproduction.twin_checks',
         'pm_muscle_ident.reproduction.twin_sections'), ('control',)),
 }
@@ -279,7 +348,7 @@ def test_no_module_imports_the_numerics_before_it_uses_them():
 
 def test_the_command_lines_help_waits_for_no_numerics_at_all():
     # pm-muscle --help in a blink: not even numpy (formatting once imported it, 0.15 s).
-    script = ('import sys\nimport pm_muscle_ident.reproduction.cli\n'
+    script = ('import sys\nimport pm_muscle_ident.tool.cli\n'
               'print("numpy" in sys.modules)')
     done = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
                           timeout=120)
@@ -289,7 +358,7 @@ def test_the_command_lines_help_waits_for_no_numerics_at_all():
 
 def test_the_command_lines_law_names_are_the_laws():
     from pm_muscle_control.core.laws import LAW_NAMES
-    from pm_muscle_ident.reproduction.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES
+    from pm_muscle_ident.tool.cli import LAW_NAMES as COMMAND_LINE_LAW_NAMES
     assert COMMAND_LINE_LAW_NAMES == LAW_NAMES
 
 

@@ -4,14 +4,15 @@ import numpy as np
 import pytest
 
 from pm_muscle_control.core.robust import nominal_of
+from pm_muscle_ident.reproduction.documents import RmsTable, RunRms
 from pm_muscle_ident.reproduction.paper_sections import hinf_vs_pid_tally
 from pm_muscle_ident.reproduction.pipeline import inside_ball
 
 
 def rms(hinf, designed, pid):
-    """Return collect_rms's shape for one case and one run: (whole, settled) per law."""
-    return {'case': {'hinf': {'run': hinf}, 'designed': {'run': designed},
-                     'pid': {'run': pid}}}
+    """Return collect_rms's table for one case and one run: (whole, settled) per law."""
+    return RmsTable({'case': {law: {'run': RunRms(*values)} for law, values in
+                              (('hinf', hinf), ('designed', designed), ('pid', pid))}})
 
 
 @pytest.mark.parametrize('hinf, designed, pid, wins', [

@@ -31,8 +31,8 @@ from pm_muscle_ident.files.case_file import CaseError, load_case
 from pm_muscle_ident.files.models_file import load_models_file, ModelsFileError
 from pm_muscle_ident.files.records import identification_data
 from pm_muscle_ident.files.twin_file import read_rig, TwinFileError
-from pm_muscle_ident.reproduction import cli
 from pm_muscle_ident.reproduction.fitting import fit_bags
+from pm_muscle_ident.tool import cli
 from pm_muscle_sim.model import disturbances
 
 EXAMPLES = REPO / 'test' / 'hypothesis-examples'
@@ -312,8 +312,8 @@ def nodes(tmp_path_factory):
 
     from pm_muscle_control.ros.controller_node import ControllerNode
     from pm_muscle_ident.ros.recorder_node import RecorderNode
-    from pm_muscle_ident.runtime.isolation import claim_domain_id
-    from pm_muscle_ident.runtime.session import RosSession
+    from pm_muscle_ident.session.isolation import claim_domain_id
+    from pm_muscle_ident.session.ros_session import RosSession
     from pm_muscle_sim.ros.simulator_node import SimulatorNode
     folder = tmp_path_factory.mktemp('nodes')
     with claim_domain_id() as claim, RosSession(folder, claim=claim) as session:

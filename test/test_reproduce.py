@@ -165,7 +165,7 @@ def check_the_tally_and_the_targets(reproduction, report):
     from pm_muscle_ident.reproduction import paper_sections, report as report_module
     rms, data = report_module.collect_rms(reproduction)
     wins = comparisons = 0
-    for laws in rms.values():
+    for laws in rms.runs.values():
         for label, pid in laws['pid'].items():
             for law in ('hinf', 'designed'):
                 for value, pid_value in zip(laws[law][label], pid):     # whole, settled

@@ -24,7 +24,7 @@ import yaml
 
 from helpers import installed_environment
 from pm_muscle_ident.files.bags import read_bag
-from pm_muscle_ident.runtime.processes import stop_process
+from pm_muscle_ident.session.processes import stop_process
 
 
 def find_ros2():

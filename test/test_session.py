@@ -18,11 +18,11 @@ from rosbags.typesys import get_typestore, Stores
 from pm_muscle_control.ros import controller_node
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
+from pm_muscle_ident.experiments.campaign import run_campaign
+from pm_muscle_ident.experiments.closed_loop_run import run_closed_loop
 from pm_muscle_ident.files.case_file import load_case
 from pm_muscle_ident.files.records import identification_data
-from pm_muscle_ident.runs.campaign import run_campaign
-from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.model import units
 from pm_muscle_sim.model.plant import PlantParameters
 

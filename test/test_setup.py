@@ -91,7 +91,7 @@ def test_installed_simulator_runs_with_the_installed_params_file(colcon_prefix, 
         assert process.poll() is None, (tmp_path / 'installed-simulator.log').read_text()
         assert ros.get_parameters('pm_muscle_sim', ['load_kg']) == [2.0]
     finally:
-        from pm_muscle_ident.runtime.processes import stop_process
+        from pm_muscle_ident.session.processes import stop_process
         assert stop_process(process) == 0
         log.close()
     text = (tmp_path / 'installed-simulator.log').read_text()
@@ -146,8 +146,8 @@ def test_pip_install_puts_the_executables_on_path(tmp_path):
 
 def test_setup_installs_the_executables_that_the_runtime_starts():
     import ast
-    from pm_muscle_ident.reproduction import cli
-    from pm_muscle_ident.runtime.processes import NODE_EXECUTABLES
+    from pm_muscle_ident.tool import cli
+    from pm_muscle_ident.session.processes import NODE_EXECUTABLES
     tree = ast.parse((REPO / 'setup.py').read_text())
     scripts = next(node for node in ast.walk(tree) if isinstance(node, ast.Dict)
                    and any(isinstance(k, ast.Constant) and k.value == 'console_scripts'

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from pm_muscle_ident.runs.side_by_side import run_side_by_side
+from pm_muscle_ident.experiments.side_by_side import run_side_by_side
 
 SLOW_S = 20.0
 

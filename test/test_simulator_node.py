@@ -16,7 +16,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64
 
 from pm_muscle_ident.ros.valve_driver import ValveDriver
-from pm_muscle_ident.runtime import processes
+from pm_muscle_ident.session import processes
 from pm_muscle_sim.interface.stamps import stamp_ns
 from pm_muscle_sim.model import effects, muscle, plant, units, valve
 

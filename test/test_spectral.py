@@ -8,7 +8,8 @@ import pytest
 import scipy.signal
 import scipy.stats
 
-from closed_loop_truth import closed_loop_record, TRUTH, TS
+from helpers import (closed_loop_record, CLOSED_LOOP_TRUTH as TRUTH,
+                     CLOSED_LOOP_TS as TS)
 from pm_muscle_ident.core.prbs import prbs
 from pm_muscle_ident.core.region import Estimate
 from pm_muscle_ident.core.spectral import check_model, default_lags, spa

@@ -9,7 +9,7 @@ import pytest
 from pm_muscle_control.core.closed_loop import LoopRecord
 from pm_muscle_control.core.laws import (make_law, paper_hinf_controller, paper_pid,
                                          paper_pid_gains, Pid)
-from pm_muscle_ident.reproduction import guarantee, sweep
+from pm_muscle_ident.reproduction import guarantee, robustness_map, sweep
 from pm_muscle_sim.model import paper
 
 TS = sweep.SAMPLE_TIME
@@ -29,13 +29,13 @@ def test_stability_criterion_tells_hunting_a_limit_cycle_an_offset_and_saturatio
     mid = np.full(2000, 5.0)
 
     def status(y, u=mid):
-        return sweep.classify(LoopRecord(t, reference, y, u), test)
+        return sweep.judge_record(LoopRecord(t, reference, y, u), test).status
     assert status(reference + 1e-5) == sweep.STABLE
     # The amplitude the criterion judges: the steady windows' largest peak to peak, the
     # start-up's half-period left out.
     hunt = reference + np.where(t < 10.0, 3e-3, 0.7e-3) * np.sin(5 * t)
-    assert sweep.hunting(LoopRecord(t, reference, hunt, mid), test) == pytest.approx(
-        1.4e-3, rel=0.02)
+    hunting = sweep.judge_record(LoopRecord(t, reference, hunt, mid), test).hunting_m
+    assert hunting == pytest.approx(1.4e-3, rel=0.02)
     # A slow loop still creeping towards the reference, and a hunting under 1 mm p-p.
     assert status(reference - 2e-3 * np.exp(-t / 5.0)) == sweep.STABLE
     assert status(reference + 0.7e-3 * np.sin(5 * t)) == sweep.STABLE
@@ -109,21 +109,22 @@ def test_the_criterions_amplitude_is_judged_at_its_value_detrended_and_stays_uns
     def with_hunting(peak_to_peak):
         return _record(0.02 + peak_to_peak * alternate, test)
     limit = 1.5e-3                       # the module docstring's criterion
-    assert sweep.assess(with_hunting(0.999 * limit), test)[0] == sweep.STABLE
-    assert sweep.assess(with_hunting(1.001 * limit), test)[0] == sweep.UNSTABLE
-    assert sweep.hunting(with_hunting(0.999 * limit), test) == pytest.approx(0.999 * limit,
-                                                                             rel=1e-9)
+    below = sweep.judge_record(with_hunting(0.999 * limit), test)
+    assert below.status == sweep.STABLE
+    assert below.hunting_m == pytest.approx(0.999 * limit, rel=1e-9)
+    assert sweep.judge_record(with_hunting(1.001 * limit), test).status == sweep.UNSTABLE
     # A loop creeping 3 mm over every window hunts by nothing once the trend is taken out.
     creeping = _record(0.02 + 1e-3 * (np.mod(t, 10.0) - 8.5), test)
-    status, amplitude = sweep.assess(creeping, test)
+    status, amplitude = sweep.judge_record(creeping, test)
     assert status == sweep.STABLE and amplitude < 1e-9
     # One window over the limit makes the point unstable, whatever the windows after it do.
     once = 0.02 + np.where((t >= 17.0) & (t < 20.0), 2 * limit, 0.0) * alternate
-    assert sweep.assess(_record(once, test), test)[0] == sweep.UNSTABLE
+    verdict = sweep.judge_record(_record(once, test), test)
+    assert verdict.status == sweep.UNSTABLE
     # The hunting reported is the largest window's, not the last one's.
-    assert sweep.hunting(_record(once, test), test) == pytest.approx(2 * limit, rel=1e-9)
+    assert verdict.hunting_m == pytest.approx(2 * limit, rel=1e-9)
     offset = 0.02 + np.where((t >= 17.0) & (t < 20.0), 2 * sweep.OFFSET_LIMIT_M, 0.0)
-    assert sweep.assess(_record(offset, test), test)[0] == sweep.UNSTABLE
+    assert sweep.judge_record(_record(offset, test), test).status == sweep.UNSTABLE
 
 
 def _offset_window(test, offset, saturated_fraction, hunting_first=False):
@@ -144,17 +145,20 @@ def _offset_window(test, offset, saturated_fraction, hunting_first=False):
 
 def test_the_offset_limit_is_3_mm_and_a_saturated_valve_makes_it_out_of_reach():
     test = sweep.SweepTest(samples=4000, period_s=20.0)
-    assert sweep.classify(_offset_window(test, 0.999 * 3e-3, 0.0), test) == sweep.STABLE
-    assert sweep.classify(_offset_window(test, 1.001 * 3e-3, 0.0), test) == sweep.UNSTABLE
+
+    def status(offset, saturated):
+        return sweep.judge_record(_offset_window(test, offset, saturated), test).status
+    assert status(0.999 * 3e-3, 0.0) == sweep.STABLE
+    assert status(1.001 * 3e-3, 0.0) == sweep.UNSTABLE
     # Out of reach only when the valve sat at a limit for 90 % of the window or more.
-    assert sweep.classify(_offset_window(test, 5e-3, 0.91), test) == sweep.OUT_OF_REACH
-    assert sweep.classify(_offset_window(test, 5e-3, 0.89), test) == sweep.UNSTABLE
+    assert status(5e-3, 0.91) == sweep.OUT_OF_REACH
+    assert status(5e-3, 0.89) == sweep.UNSTABLE
 
 
 def test_an_unstable_window_is_not_undone_by_an_out_of_reach_one_after_it():
     test = sweep.SweepTest(samples=4000, period_s=20.0)
     record = _offset_window(test, 5e-3, 1.0, hunting_first=True)
-    assert sweep.classify(record, test) == sweep.UNSTABLE
+    assert sweep.judge_record(record, test).status == sweep.UNSTABLE
 
 
 @pytest.mark.parametrize('identified, expected', [
@@ -186,8 +190,9 @@ def test_the_sweep_holds_each_local_models_region_against_the_margins():
     assert near[0] > gaps[0, 0]
     assert result.models[1][1] is None and far is None
     controllers = {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1)}
-    mapped = sweep.robustness_map({'hinf': 'hinf'}, result, (4.0, 5.0, {}), ('G2', control.tf(
-        *nominal)), controllers, sweep.SweepTest(samples=2100))
+    mapped = robustness_map.robustness_map(
+        {'hinf': 'hinf'}, result, (4.0, 5.0, {}), ('G2', control.tf(*nominal)), controllers,
+        sweep.SweepTest(samples=2100))
     entry = mapped.laws['hinf']
     assert mapped.worst_nugap[1, 1] == 1.0 and not entry.guaranteed_worst[1, 1]
     assert mapped.worst_nugap[0, 0] == pytest.approx(near[0])
@@ -197,14 +202,14 @@ def test_the_sweep_holds_each_local_models_region_against_the_margins():
     assert np.array_equal(entry.guaranteed_worst,
                           (mapped.worst_nugap < entry.margin)
                           | (mapped.worst_shaped_nugap < entry.shaped_margin))
-    again = sweep.RobustnessMap.from_document(mapped.to_document())
+    again = robustness_map.RobustnessMap.from_document(mapped.to_document())
     assert np.array_equal(again.laws['hinf'].guaranteed_worst, entry.guaranteed_worst)
     np.testing.assert_allclose(again.worst_shaped_nugap, mapped.worst_shaped_nugap, rtol=1e-5)
     # a sweep.yaml written before the regions reads back without them
     document = mapped.to_document()
     del document['worst_nugap'], document['worst_shaped_nugap']
     del document['controllers']['hinf']['guaranteed_worst']
-    old = sweep.RobustnessMap.from_document(document)
+    old = robustness_map.RobustnessMap.from_document(document)
     assert old.worst_nugap is None and old.laws['hinf'].guaranteed_worst is None
 
 
@@ -219,8 +224,9 @@ def test_a_point_is_guaranteed_for_its_region_only_if_its_worst_plant_is_inside(
     result = sweep.SweepResult((4.0,), (4.5, 5.0), status, nan, nan, nan, [[model, model]],
                                {'hinf': []}, [[(0.01, 0.01), (0.05, 0.5)]])
     controllers = {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1)}
-    mapped = sweep.robustness_map({'hinf': 'hinf'}, result, (4.0, 4.5, {}), ('G2', nominal),
-                                  controllers, sweep.SweepTest(samples=2100))
+    mapped = robustness_map.robustness_map({'hinf': 'hinf'}, result, (4.0, 4.5, {}),
+                                           ('G2', nominal), controllers,
+                                           sweep.SweepTest(samples=2100))
     entry = mapped.laws['hinf']
     assert entry.margin < 0.05 < entry.shaped_margin < 0.5
     assert entry.guaranteed.tolist() == [[True, True]]

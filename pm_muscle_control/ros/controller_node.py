@@ -127,10 +127,10 @@ class ControllerNode(LifecycleNode):
     def on_configure(self, state):
         """Build the law and the reference from the parameters."""
         try:
-            self._law = build_law(self._values(LAW_PARAMETERS), self._period,
+            self._law = build_law(self._current_values(LAW_PARAMETERS), self._period,
                                   warn=self.get_logger().warning)
             self._reference_generator, self._reference_range = build_reference(
-                self._values(REFERENCE_PARAMETERS))
+                self._current_values(REFERENCE_PARAMETERS))
         except ValueError as error:
             self._configure_error = str(error)
             self.get_logger().error(f'cannot configure: {error}')
@@ -210,7 +210,7 @@ class ControllerNode(LifecycleNode):
         self.create_timer(diagnostics.PERIOD_S, self._publish_diagnostics,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
 
-    def _values(self, names, proposed=None):
+    def _current_values(self, names, proposed=None):
         proposed = proposed or {}
         return {name: proposed.get(name, self.get_parameter(name).value) for name in names}
 
@@ -223,12 +223,12 @@ class ControllerNode(LifecycleNode):
         proposed = {p.name: p.value for p in params}
         try:
             if proposed.keys() & set(LAW_PARAMETERS):
-                values = self._values(LAW_PARAMETERS, proposed)
+                values = self._current_values(LAW_PARAMETERS, proposed)
                 build_law(values, self._period)
                 # The PID's settings must be valid even while another law runs.
                 build_law(dict(values, law='pid'), self._period)
             if proposed.keys() & set(REFERENCE_PARAMETERS):
-                build_reference(self._values(REFERENCE_PARAMETERS, proposed))
+                build_reference(self._current_values(REFERENCE_PARAMETERS, proposed))
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
@@ -238,7 +238,7 @@ class ControllerNode(LifecycleNode):
         if self._law is None:
             return                       # unconfigured: configuring reads them
         if names & set(LAW_PARAMETERS):
-            law = build_law(self._values(LAW_PARAMETERS), self._period,
+            law = build_law(self._current_values(LAW_PARAMETERS), self._period,
                             warn=self.get_logger().warning)
             if self._measurement is not None:
                 law.initialize(self._output, self._current_reference(), self._measurement)
@@ -247,7 +247,7 @@ class ControllerNode(LifecycleNode):
                                                           for p in params))
         if names & set(REFERENCE_PARAMETERS):
             self._reference_generator, self._reference_range = build_reference(
-                self._values(REFERENCE_PARAMETERS))
+                self._current_values(REFERENCE_PARAMETERS))
 
     @property
     def watchdog_trips(self):
@@ -492,13 +492,13 @@ class ControllerNode(LifecycleNode):
             'error_m': f'{error:.6f}',
             'valve_voltage_v': f'{self._output:.4f}',
             'saturated': str(self._law is not None and self._law.saturated),
-            'loop_period_mean_s': _format(periods, lambda v: sum(v) / len(v)),
-            'loop_period_max_s': _format(periods, max),
-            diagnostics.LOOP_JITTER_P99: _format(
+            'loop_period_mean_s': _statistic_text(periods, lambda v: sum(v) / len(v)),
+            'loop_period_max_s': _statistic_text(periods, max),
+            diagnostics.LOOP_JITTER_P99: _statistic_text(
                 [abs(period - self._period) for period in periods], _p99),
-            diagnostics.COMPUTE_TIME_P99: _format(computes, _p99),
-            'compute_time_mean_s': _format(computes, lambda v: sum(v) / len(v)),
-            'compute_time_max_s': _format(computes, max),
+            diagnostics.COMPUTE_TIME_P99: _statistic_text(computes, _p99),
+            'compute_time_mean_s': _statistic_text(computes, lambda v: sum(v) / len(v)),
+            'compute_time_max_s': _statistic_text(computes, max),
         }
         values.update({key: str(value) for key, value in self._counts.items()})
         values['active'] = str(self._active)
@@ -510,7 +510,7 @@ class ControllerNode(LifecycleNode):
             self.get_clock().now().to_msg()))
 
 
-def _format(values, statistic):
+def _statistic_text(values, statistic):
     return f'{statistic(values):.6f}' if values else 'nan'
 
 

@@ -7,7 +7,7 @@ values into the core's law and reference generator, at configuration and on ever
 from pm_muscle_control.core import laws
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.files.controller_file import law_from_spec
-from pm_muscle_sim.ros.parameters import group, ParameterSpec
+from pm_muscle_sim.ros.parameters import group_names, ParameterSpec
 
 _KP, _KI, _KD = laws.paper_pid_gains()
 LAW = 'law'
@@ -65,8 +65,8 @@ PARAMETERS = (
 )
 """The controller's parameters, declared from this table."""
 
-LAW_PARAMETERS = group(PARAMETERS, LAW)
-REFERENCE_PARAMETERS = group(PARAMETERS, REFERENCE)
+LAW_PARAMETERS = group_names(PARAMETERS, LAW)
+REFERENCE_PARAMETERS = group_names(PARAMETERS, REFERENCE)
 
 
 def build_law(values, sample_time, warn=None):

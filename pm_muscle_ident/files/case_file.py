@@ -12,7 +12,7 @@ identification runs (:data:`SHIPPED_CASES`); a user can write others.
 import dataclasses
 import importlib.resources
 import pathlib
-from typing import Any, Optional, Union
+from typing import Optional, Union
 
 
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
@@ -39,22 +39,41 @@ class CaseError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
+class ReferenceWave:
+    """A run's reference: the controller node's ``reference.*`` parameters."""
+
+    mode: str
+    """``step``, ``square`` or ``sine`` (:data:`~pm_muscle_control.core.reference.MODES`)."""
+    offset_m: float
+    amplitude_m: float
+    period_s: float
+    start_s: float
+
+    def to_document(self) -> dict[str, Union[str, float]]:
+        """Return the reference as a case file writes it."""
+        return dataclasses.asdict(self)
+
+    def generator(self) -> ReferenceGenerator:
+        """Return the :class:`ReferenceGenerator` of this reference."""
+        return ReferenceGenerator(self.mode, self.amplitude_m, self.offset_m, self.period_s,
+                                  self.start_s)
+
+
+@dataclasses.dataclass(frozen=True)
 class Run:
     """One operating point of a case."""
 
     label: str
     load_kg: float
     supply_pressure_bar: float
-    reference: dict[str, Any]
+    reference: ReferenceWave
     paper_rms_mm: dict[str, float]
     disturbances: tuple[disturbance_model.Disturbance, ...] = ()
     """The run's :class:`~pm_muscle_sim.model.disturbances.Disturbance` items, in time order."""
 
     def reference_generator(self) -> ReferenceGenerator:
         """Return the :class:`ReferenceGenerator` of this run's reference."""
-        r = self.reference
-        return ReferenceGenerator(r['mode'], r['amplitude_m'], r['offset_m'], r['period_s'],
-                                  r['start_s'])
+        return self.reference.generator()
 
     def paper_rms(self, law: str) -> Optional[float]:
         """Return the paper's RMS [mm] for ``law`` (its PID for ``pid``, else its H∞), or None."""
@@ -62,9 +81,7 @@ class Run:
 
     def controller_parameters(self) -> dict[str, Union[str, float]]:
         """Return the controller node's ``reference.*`` parameters for this run."""
-        return {f'reference.{key}': (self.reference[key] if key == 'mode'
-                                     else float(self.reference[key]))
-                for key in _REFERENCE_KEYS}
+        return {f'reference.{key}': value for key, value in self.reference.to_document().items()}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -188,14 +205,14 @@ def _load_run(path: str, index: int, item: object, duration_s: float, sample_tim
                         f'{", ".join(_REFERENCE_KEYS)}')
     if reference['mode'] not in MODES[1:]:
         raise CaseError(f'{path}: {where}.reference.mode must be one of {MODES[1:]}')
-    _number(path, f'{where}.reference.offset_m', reference['offset_m'], -1.0, 1e6)
-    _number(path, f'{where}.reference.amplitude_m', reference['amplitude_m'], 0.0, 1e6)
-    _number(path, f'{where}.reference.period_s', reference['period_s'], above=0.0)
-    _number(path, f'{where}.reference.start_s', reference['start_s'], 0.0, 1e6)
+    wave = ReferenceWave(
+        str(reference['mode']),
+        _number(path, f'{where}.reference.offset_m', reference['offset_m'], -1.0, 1e6),
+        _number(path, f'{where}.reference.amplitude_m', reference['amplitude_m'], 0.0, 1e6),
+        _number(path, f'{where}.reference.period_s', reference['period_s'], above=0.0),
+        _number(path, f'{where}.reference.start_s', reference['start_s'], 0.0, 1e6))
     low, high = REFERENCE_RANGE_M
-    lowest, highest = ReferenceGenerator(reference['mode'], reference['amplitude_m'],
-                                         reference['offset_m'], reference['period_s'],
-                                         reference['start_s']).extremes
+    lowest, highest = wave.generator().extremes
     if not low <= lowest <= highest <= high:
         raise CaseError(f'{path}: {where}.reference spans {lowest:g} to {highest:g} m, outside '
                         f'the controller range, {low:g} to {high:g} m')
@@ -207,7 +224,7 @@ def _load_run(path: str, index: int, item: object, duration_s: float, sample_tim
         load_kg=_number(path, f'{where}.load_kg', item.get('load_kg'), 0.1, 50.0),
         supply_pressure_bar=_number(path, f'{where}.supply_pressure_bar',
                                     item.get('supply_pressure_bar'), 1.0, 7.0),
-        reference=dict(reference),
+        reference=wave,
         paper_rms_mm={str(k): _number(path, f'{where}.paper_rms_mm.{k}', v, 0.0, 1e3)
                       for k, v in paper_rms.items()},
         disturbances=schedule)

@@ -1,1 +1,1 @@
-"""The offline reproduction of the paper: pipeline, sweep, report and the pm-muscle CLI."""
+"""The offline reproduction of the paper: its stages, the sweep, the twin's checks, the report."""

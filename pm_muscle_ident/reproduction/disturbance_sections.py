@@ -122,7 +122,7 @@ def disturbance_section(case: Any, laws: Sequence[str],
         'The paper claims robust performance "for varying system conditions and external '
         f'disturbances"; this measures the second half. Case file `{case.name}`: at the '
         f'{len(case.runs)} conditions the reference is held at '
-        f'{units.m_to_mm(first.reference["offset_m"] + first.reference["amplitude_m"]):g} mm, '
+        f'{units.m_to_mm(first.reference.offset_m + first.reference.amplitude_m):g} mm, '
         'and ' + '; '.join(_schedule_text(case)) + '. The force enters the simulator on '
         '`external_force` and the load through its `load_kg` parameter, while the '
         'controller holds the muscle; each response is measured from the period the bag '

@@ -5,7 +5,8 @@ import math
 import control
 import numpy as np
 
-from pm_muscle_ident.reproduction.sweep import GUARANTEE_CLASSES, OUT_OF_REACH, UNSTABLE
+from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES
+from pm_muscle_ident.reproduction.sweep import OUT_OF_REACH, UNSTABLE
 from pm_muscle_sim.model import paper, units
 
 LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
@@ -51,8 +52,8 @@ def _figure_bode(models, path):
 
 def _figure_gaps(gaps, path):
     plt = pyplot()
-    matrix = np.array(gaps['gap'])
-    names = gaps['names']
+    matrix = np.array(gaps.gap)
+    names = gaps.names
     fig, ax = plt.subplots(figsize=(6, 5))
     image = ax.imshow(matrix, cmap='viridis')
     ax.set_xticks(range(len(names)), names)
@@ -61,7 +62,7 @@ def _figure_gaps(gaps, path):
         for j in range(len(names)):
             ax.text(j, i, f'{matrix[i, j]:.3f}', ha='center', va='center', fontsize=7,
                     color='white' if matrix[i, j] < 0.6 * matrix.max() else 'black')
-    ax.set_title(f'Gap between the identified plants (nominal {gaps["nominal"]})')
+    ax.set_title(f'Gap between the identified plants (nominal {gaps.nominal})')
     fig.colorbar(image, ax=ax, shrink=0.8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -137,7 +138,7 @@ def _figure_sweep(sweep, path):
 
 
 GUARANTEE_COLOURS = ('#2ca02c', '#ffd54f', '#d0d0d0', '#d62728', '#000000')
-"""The colours of :data:`~pm_muscle_ident.reproduction.sweep.GUARANTEE_CLASSES`."""
+"""The colours of :data:`~pm_muscle_ident.reproduction.robustness_map.GUARANTEE_CLASSES`."""
 
 
 def _figure_guarantee(sweep, path):
@@ -175,7 +176,9 @@ def _figure_guarantee(sweep, path):
 def _figure_spectral(spectral, path):
     """Draw each fit against its record's empirical response: a panel per model."""
     plt = pyplot()
-    names = [name for name, entry in spectral.items() if 'omega' in entry]
+    curves = {name: (entry, entry.curves) for name, entry in spectral.entries.items()
+              if entry.curves is not None}
+    names = list(curves)
     if not names:
         return
     columns = 3
@@ -183,20 +186,20 @@ def _figure_spectral(spectral, path):
     fig, axes = plt.subplots(rows, columns, figsize=(12, 3.0 * rows), squeeze=False,
                              sharex=True)
     for ax, name in zip(axes.ravel(), names):
-        entry = spectral[name]
-        omega = np.array(entry['omega'])
-        magnitude = np.array(entry['magnitude'])
+        entry, curve = curves[name]
+        omega = np.array(curve.omega)
+        magnitude = np.array(curve.magnitude)
         # a band that reaches |G| = 0 is drawn down to 40 dB below the estimate
-        low = np.maximum(np.array(entry['magnitude_low']), magnitude / 100.0)
-        ax.fill_between(omega, 20 * np.log10(low), 20 * np.log10(entry['magnitude_high']),
+        low = np.maximum(np.array(curve.magnitude_low), magnitude / 100.0)
+        ax.fill_between(omega, 20 * np.log10(low), 20 * np.log10(curve.magnitude_high),
                         color='C1', alpha=0.25, label='spa, simultaneous 99 % band')
         ax.semilogx(omega, 20 * np.log10(magnitude), 'C1--', lw=1, label='spa')
-        ax.semilogx(omega, 20 * np.log10(entry['model_magnitude']), 'C0', label='the fit')
-        if entry['checked_rad_s'] is not None:
-            ax.axvspan(*entry['checked_rad_s'], color='0.5', alpha=0.08)
-        for frequency in entry['outside_rad_s']:
+        ax.semilogx(omega, 20 * np.log10(curve.model_magnitude), 'C0', label='the fit')
+        if entry.checked_rad_s is not None:
+            ax.axvspan(*entry.checked_rad_s, color='0.5', alpha=0.08)
+        for frequency in curve.outside_rad_s:
             ax.axvline(frequency, color='C3', alpha=0.3, lw=0.8)
-        ax.set_title(f"{name}: {len(entry['outside_rad_s'])} of {entry['checked_points']} "
+        ax.set_title(f'{name}: {len(curve.outside_rad_s)} of {curve.checked_points} '
                      'outside', fontsize=9)
         ax.grid(True, which='both', alpha=0.3)
     for ax in axes.ravel()[len(names):]:
@@ -216,13 +219,13 @@ def _figure_spectral(spectral, path):
 def write_figures(folder, cases, laws, models, gaps, sweep, data, spectral=None):
     """Write the report's figures into ``folder``: Bode, gaps, each case, the sweep's maps.
 
-    ``models`` are the fitted models, ``gaps`` the mapping of ``gaps.yaml``, ``sweep`` the
-    :class:`~pm_muscle_ident.reproduction.sweep.RobustnessMap`, ``data`` the closed-loop
-    records by (case, law, run label), ``spectral`` the mapping of ``spectral.yaml``.
+    ``models`` are the fitted models, ``gaps`` the :class:`GapTable`, ``sweep`` the
+    :class:`~pm_muscle_ident.reproduction.robustness_map.RobustnessMap`, ``data`` the closed-loop
+    records by (case, law, run label), ``spectral`` the :class:`SpectralChecks` of the fits.
     """
     folder.mkdir(exist_ok=True)
     _figure_bode(models, folder / 'bode.png')
-    if spectral:
+    if spectral is not None and spectral.entries:
         _figure_spectral(spectral, folder / 'spa.png')
     _figure_gaps(gaps, folder / 'gaps.png')
     for case in cases:

@@ -25,6 +25,7 @@ from pm_muscle_ident.core.uncertainty import continuous_std
 from pm_muscle_ident.files.models_file import DiscreteEstimate, Model, NoiseModel
 from pm_muscle_ident.files.records import (bag_condition, identification_data,
                                            IdentificationData, Timing)
+from pm_muscle_ident.reproduction.documents import SpectralCurves, SpectralSummary
 from pm_muscle_sim.model import paper, units
 
 PathLike = Union[str, os.PathLike]
@@ -238,33 +239,31 @@ def _noise_model(result: FitResult) -> Optional[NoiseModel]:
     return None
 
 
-def spectral_summary(check: SpectralCheck) -> dict[str, Any]:
-    """Return a :class:`~pm_muscle_ident.core.spectral.SpectralCheck` as YAML-ready data.
+def spectral_summary(check: SpectralCheck) -> SpectralSummary:
+    """Return a :class:`~pm_muscle_ident.core.spectral.SpectralCheck` as its file's entry.
 
     Its crossover, checked range, lags, the frequencies outside the band, and the curves of
     the estimate, its band and the model (magnitudes in cm/V, phases in degrees).
     """
     estimate = check.estimate
     if estimate is None:
-        return {'crossover_rad_s': check.crossover, 'checked_rad_s': None, 'reason': check.reason}
+        return SpectralSummary(check.crossover, None, reason=check.reason)
     low, high, phase_low, phase_high = estimate.band()
     to_cm = units.plant_gain_si_to_paper(1.0)
 
-    def rounded(values, scale=1.0):
-        return [float(f'{scale * v:.6g}') for v in values]
-    return {'crossover_rad_s': None if check.crossover is None else float(check.crossover),
-            'checked_rad_s': None if check.checked is None else [float(v)
-                                                                 for v in check.checked],
-            'lags': estimate.lags, 'instrument': estimate.instrument,
-            'resolved_from_rad_s': float(estimate.resolved_from),
-            'outside_rad_s': rounded(check.outside),
-            'checked_points': int(np.sum((estimate.omega >= check.checked[0])
-                                         & (estimate.omega <= check.checked[1])))
-            if check.checked is not None else 0,
-            'omega': rounded(estimate.omega),
-            'magnitude': rounded(np.abs(estimate.response), to_cm),
-            'magnitude_low': rounded(low, to_cm), 'magnitude_high': rounded(high, to_cm),
-            'phase_deg': rounded(np.degrees(np.unwrap(np.angle(estimate.response)))),
-            'phase_low_deg': rounded(phase_low), 'phase_high_deg': rounded(phase_high),
-            'model_magnitude': rounded(np.abs(check.model), to_cm),
-            'model_phase_deg': rounded(np.degrees(np.unwrap(np.angle(check.model))))}
+    def rounded(values: Any, scale: float = 1.0) -> tuple[float, ...]:
+        return tuple(float(f'{scale * v:.6g}') for v in values)
+    checked = None if check.checked is None else (float(check.checked[0]),
+                                                  float(check.checked[1]))
+    curves = SpectralCurves(
+        estimate.lags, estimate.instrument, float(estimate.resolved_from),
+        rounded(check.outside),
+        int(np.sum((estimate.omega >= checked[0]) & (estimate.omega <= checked[1])))
+        if checked is not None else 0,
+        rounded(estimate.omega), rounded(np.abs(estimate.response), to_cm),
+        rounded(low, to_cm), rounded(high, to_cm),
+        rounded(np.degrees(np.unwrap(np.angle(estimate.response)))),
+        rounded(phase_low), rounded(phase_high), rounded(np.abs(check.model), to_cm),
+        rounded(np.degrees(np.unwrap(np.angle(check.model)))))
+    return SpectralSummary(None if check.crossover is None else float(check.crossover),
+                           checked, curves)

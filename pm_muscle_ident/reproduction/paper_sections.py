@@ -69,7 +69,7 @@ def identification_section(profile, models, ideal):
     for model in models:
         b, a = first_order_coefficients(model.system)
         ref = paper.TABLE_1.get((model.load_kg, model.supply_pressure_bar))
-        b_ideal, a_ideal = ideal['table_1'].get(model.name, (math.nan, math.nan))
+        b_ideal, a_ideal = ideal.table_1.get(model.name, (math.nan, math.nan))
         rows.append((model.name, f'{model.load_kg:g} kg', f'{model.supply_pressure_bar:g} bar',
                      f'{b:.4f}/(s + {a:.4f})', f'{model.fit_percent:.1f}',
                      f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
@@ -87,27 +87,28 @@ def identification_section(profile, models, ideal):
 
 
 def spectral_lines(spectral, what='fit'):
-    """Return the table of the fits held against their records' empirical responses."""
+    """Return the table of the fits held against their :class:`SpectralChecks`."""
     rows, flagged, checked = [], 0, 0
-    for name, entry in spectral.items():
-        if 'reason' in entry:
+    for name, entry in spectral.entries.items():
+        curves = entry.curves
+        if curves is None:
             rows.append((name, _crossover(entry), '—', '—', '—',
-                         f"not checked: {entry['reason']}"))
+                         f'not checked: {entry.reason}'))
             continue
-        if entry['checked_rad_s'] is None:
-            rows.append((name, _crossover(entry), '—', str(entry['lags']), '—',
+        if entry.checked_rad_s is None:
+            rows.append((name, _crossover(entry), '—', str(curves.lags), '—',
                          'not checked: the record does not resolve the crossover band'))
             continue
-        low, high = entry['checked_rad_s']
-        outside = entry['outside_rad_s']
+        low, high = entry.checked_rad_s
+        outside = curves.outside_rad_s
         checked += 1
         flagged += bool(outside)
-        rows.append((name, _crossover(entry), f'{low:.3g}–{high:.3g}', str(entry['lags']),
-                     f"{len(outside)} of {entry['checked_points']}",
+        rows.append((name, _crossover(entry), f'{low:.3g}–{high:.3g}', str(curves.lags),
+                     f'{len(outside)} of {curves.checked_points}',
                      (f'LEAVES the band, {frequency_span(outside)}'
                       if outside else 'inside the band')))
-    instrument = next((entry['instrument'] for entry in spectral.values()
-                       if 'instrument' in entry), 'input')
+    instrument = next((entry.curves.instrument for entry in spectral.entries.values()
+                       if entry.curves is not None), 'input')
     text = (f"Each {what}'s discrete response (its hold and delay its own) held against its "
             "record's empirical frequency response (MATLAB's `spa`: Blackman–Tukey, Hann lag "
             'window, '
@@ -129,7 +130,7 @@ def spectral_lines(spectral, what='fit'):
 
 
 def _crossover(entry):
-    value = entry['crossover_rad_s']
+    value = entry.crossover_rad_s
     return '—' if value is None else f'{value:.3g}'
 
 
@@ -165,9 +166,9 @@ def closed_loop_identification_section(closed, models, spectral, case):
                      f'{b / ref[0] - 1:+.1%}, {a / ref[1] - 1:+.1%}' if ref else '—',
                      verdicts and whiteness_text(verdicts.whiteness_passed,
                                                  verdicts.whiteness_p)))
-    for name, entry in spectral.items():
-        if 'fit_error' in entry:
-            rows.append((name, '', '', f"no model: {entry['fit_error']}", '', '', '', '', ''))
+    for name, entry in spectral.entries.items():
+        if entry.fit_error is not None:
+            rows.append((name, '', '', f'no model: {entry.fit_error}', '', '', '', '', ''))
     lines += markdown_table(('plant', 'load', 'supply', 'b [cm/(V·s)] ± σ', 'a [1/s] ± σ',
                              'open loop (PRBS, above)', 'paper', 'b, a error', 'residuals'),
                             rows)
@@ -240,15 +241,15 @@ def _residual_reading(failing, count):
 
 def gap_section(gaps):
     """Return Table 2 and the nominal plant."""
-    names = gaps['names']
+    names = gaps.names
     lines = heading('Gap metric and nominal plant (Table 2, eq. 11)') + markdown_table(
         ('gap', *names), [(name, *(f'{v:.4f}' for v in row))
-                          for name, row in zip(names, gaps['gap'])])
+                          for name, row in zip(names, gaps.gap)])
     add = lines.append
     add('')
-    nugap = np.array(gaps['nugap'])
-    add(f"Nominal plant (min–max gap): **{gaps['nominal']}**, largest gap to the others "
-        f"**{gaps['nominal_worst_gap']:.4f}** (paper: {paper.NOMINAL}, "
+    nugap = np.array(gaps.nugap)
+    add(f'Nominal plant (min–max gap): **{gaps.nominal}**, largest gap to the others '
+        f'**{gaps.nominal_worst_gap:.4f}** (paper: {paper.NOMINAL}, '
         f'{paper.MAX_GAP_OF_NOMINAL}). Largest ν-gap between any two plants: '
         f'{nugap.max():.4f}.')
     add('')
@@ -261,15 +262,15 @@ def design_section(design):
     """Return the loop-shaping design beside the paper's."""
     numerator, denominator = paper.HINF_CONTROLLER
     rows = [
-        ('nominal plant', design['nominal'], paper.NOMINAL),
-        (f'b_max of W1·G0, W1 = {paper.W1[0][0]:g}/s', f'{design["b_max"]:.4f}',
+        ('nominal plant', design.nominal, paper.NOMINAL),
+        (f'b_max of W1·G0, W1 = {paper.W1[0][0]:g}/s', f'{design.b_max:.4f}',
          f'{paper.B_MAX}'),
-        ('γ used', f'{design["gamma"]:.4f}', '—'),
+        ('γ used', f'{design.gamma:.4f}', '—'),
         ('controller order (full → reduced)',
-         f'{design["controller_order"]} → {len(design["reduced_denominator"]) - 1}', '3 → 2'),
+         f'{design.controller_order} → {design.reduced_order}', '3 → 2'),
         ('K(s), positive feedback [V/cm]',
-         f'({polynomial(design["reduced_numerator"])}) / '
-         f'({polynomial(design["reduced_denominator"])})',
+         f'({polynomial(list(design.reduced_numerator))}) / '
+         f'({polynomial(list(design.reduced_denominator))})',
          f'({polynomial(numerator)}) / ({polynomial(denominator)})'),
     ]
     lines = heading('Loop-shaping design (section 3)') + markdown_table(
@@ -278,12 +279,12 @@ def design_section(design):
     add('')
     add('Every identified plant inside the robustness ball (shaped gap to the nominal < 1/γ) '
         'with the reduced controller stabilizing it: '
-        f"**{'yes' if design['robust'] else 'no'}**.")
+        f"**{'yes' if design.robust else 'no'}**.")
     add('')
     lines += markdown_table(('plant', 'gap to G0', 'shaped gap', 'stability margin', 'inside'),
-                            [(c['name'], f'{c["gap"]:.4f}', f'{c["shaped_gap"]:.4f}',
-                              f'{c["margin"]:.4f}', 'yes' if c['inside'] else 'NO')
-                             for c in design['checks']])
+                            [(c.name, f'{c.gap:.4f}', f'{c.shaped_gap:.4f}',
+                              f'{c.margin:.4f}', 'yes' if c.inside else 'NO')
+                             for c in design.checks])
     add('')
     lines += data_guarantee_lines(design)
     return lines
@@ -291,11 +292,11 @@ def design_section(design):
 
 def data_guarantee_lines(design):
     """Return the design held against every plant each fit's 99 % region allows."""
-    checks = [c for c in design['checks'] if c.get('worst_inside') is not None]
+    checks = [c for c in design.checks if c.worst_inside is not None]
     if not checks:
         return []
-    nominal = next((c for c in checks if c['name'] == design['nominal']), None)
-    held = all(c['worst_inside'] for c in checks)
+    nominal = next((c for c in checks if c.name == design.nominal), None)
+    held = all(c.worst_inside for c in checks)
     lines = ['The same check on what the data cannot rule out: for each plant, the largest '
              "shaped ν-gap δν(W1·G0, W1·G) to the nominal estimate G0 over the plant's 99 % "
              "parameter region (the ellipsoid of its fit's covariance, 192 plants on its "
@@ -305,15 +306,15 @@ def data_guarantee_lines(design):
     if nominal is not None:
         lines.append('')
         lines.append(f"The nominal's own uncertainty: its region reaches a shaped ν-gap of "
-                     f"{nominal['worst_shaped_gap']:.4f} from its estimate, "
-                     f"{100 * nominal['worst_shaped_gap'] / design['b_max']:.0f} % of b_max.")
+                     f'{nominal.worst_shaped_gap:.4f} from its estimate, '
+                     f'{100 * nominal.worst_shaped_gap / design.b_max:.0f} % of b_max.')
     lines.append('')
     lines += markdown_table(
         ('plant', 'shaped ν-gap of the estimate', 'worst in its 99 % region', 'b_max',
          'margin at the worst', 'inside'),
-        [(c['name'], f'{c["shaped_gap"]:.4f}', f'{c["worst_shaped_gap"]:.4f}',
-          f'{design["b_max"]:.4f}', f'{c["worst_margin"]:.4f}',
-          'yes' if c['worst_inside'] else 'NO') for c in checks])
+        [(c.name, f'{c.shaped_gap:.4f}', f'{c.worst_shaped_gap:.4f}',
+          f'{design.b_max:.4f}', f'{c.worst_margin:.4f}',
+          'yes' if c.worst_inside else 'NO') for c in checks])
     lines.append('')
     lines.append('This guarantee covers the linear models the data allow.  It does not cover '
                  "friction's limit cycles, which no linear model has: the sweep below shows "
@@ -335,9 +336,9 @@ def rig_evaluation(models, cases, rms, data):
     settled, paper_rms, settling = {}, {}, {}
     for case in cases:
         for run in case.runs:
-            for law, runs in rms[case.name].items():
+            for law, runs in rms.laws(case.name).items():
                 key = (case.name, run.label, law)
-                settled[key] = runs[run.label][1]
+                settled[key] = runs[run.label].settled_mm
                 if law in calibration.PAPER_LAWS and run.paper_rms(law):
                     paper_rms[key] = run.paper_rms(law)
                 if law in calibration.PAPER_LAWS and case.name in calibration.STEP_CASES:
@@ -369,7 +370,8 @@ def targets_section(models, cases, rms, data, law_systems):
             case, label, law = miss.where
             if law in law_systems:
                 add(gain_sensitivity(titles[law], law_systems[law], cases, case, label,
-                                     rms[case][law][label][1], rms[case]['pid'][label][1]))
+                                     rms.of(case, law, label).settled_mm,
+                                     rms.of(case, 'pid', label).settled_mm))
                 add('')
     return lines
 
@@ -412,21 +414,21 @@ def weights_section(weights, cases, rms):
         'Below: the same design with half and twice the gain, each run through Cases 1–3 '
         'on the realistic model (plant core), settled RMS in mm.')
     add('')
-    variants = weights['variants']
+    variants = weights.variants
     runs = [(case, run) for case in cases for run in case.runs]
     rows = []
     for name, variant in variants.items():
-        values = [weights['rms_mm'][case.name][name][run.label][1] for case, run in runs]
-        rows.append((f'{name}: W1 = {variant["w1_gain"]:g}/s', f'{variant["b_max"]:.4f}',
-                     f'{variant["gamma"]:.3f}', str(variant['order']),
-                     'yes' if variant['robust'] else 'no',
+        values = [weights.rms.of(case.name, name, run.label).settled_mm for case, run in runs]
+        rows.append((f'{name}: W1 = {variant.w1_gain:g}/s', f'{variant.b_max:.4f}',
+                     f'{variant.gamma:.3f}', str(variant.order),
+                     'yes' if variant.robust else 'no',
                      *(f'{v:.3f}' for v in values)))
-    pid = [rms[case.name]['pid'][run.label][1] for case, run in runs]
+    pid = [rms.of(case.name, 'pid', run.label).settled_mm for case, run in runs]
     rows.append(("paper's PID (nodes)", '—', '—', '—', '—', *(f'{v:.3f}' for v in pid)))
     lines += markdown_table(('weight', 'b_max', 'γ', 'order', 'all plants inside',
                              *(f'{case.name} {run.label}' for case, run in runs)), rows)
     add('')
-    beats = {name: sum(weights['rms_mm'][case.name][name][run.label][1] < p
+    beats = {name: sum(weights.rms.of(case.name, name, run.label).settled_mm < p
                        for (case, run), p in zip(runs, pid)) for name in variants}
     add("Settled RMS below the PID's: " + ', '.join(
         f'{name} {count}/{len(runs)}' for name, count in beats.items()) + '.')
@@ -437,11 +439,11 @@ def weights_section(weights, cases, rms):
 def hinf_vs_pid_tally(rms, h_infinity_laws=('hinf', 'designed'), pid='pid'):
     """Return (wins, comparisons): how often an H∞ law's RMS is below the PID's.
 
-    ``rms`` is {case: {law: {run label: (whole, settled)}}} (:func:`collect_rms`); each H∞
-    law is compared with the PID on the whole and the settled RMS of every run.
+    ``rms`` is an :class:`RmsTable` (:func:`collect_rms`'s); each H∞ law is compared with
+    the PID on the whole and the settled RMS of every run.
     """
     wins = comparisons = 0
-    for laws in rms.values():
+    for laws in rms.runs.values():
         for label, pid_values in laws[pid].items():
             for law in h_infinity_laws:
                 for value, pid_value in zip(laws[law][label], pid_values):
@@ -459,20 +461,20 @@ def _case_section(case, laws, rms, ideal):
     add(f'### {case.title}')
     add('')
     add(f'Case file `{os.path.basename(case.path)}`: N = {case.samples} at '
-        f'{case.sample_time_s:g} s; reference {reference["mode"]}, offset '
-        f'{units.m_to_mm(reference["offset_m"]):g} mm, amplitude '
-        f'{units.m_to_mm(reference["amplitude_m"]):g} mm'
-        + (f', period {reference["period_s"]:g} s' if reference['mode'] != 'step' else '')
+        f'{case.sample_time_s:g} s; reference {reference.mode}, offset '
+        f'{units.m_to_mm(reference.offset_m):g} mm, amplitude '
+        f'{units.m_to_mm(reference.amplitude_m):g} mm'
+        + (f', period {reference.period_s:g} s' if reference.mode != 'step' else '')
         + f'; settled part from {case.settle_s:g} s after each jump.')
     add('')
     rows = []
     for run in case.runs:
         cells = [run.label]
         for law in laws:
-            whole, settled = rms[case.name][law][run.label]
+            whole, settled = rms.of(case.name, law, run.label)
             cells += [f'{whole:.3f}', f'{settled:.3f}']
             notes += _differences(case, law, run.label, whole, settled, run.paper_rms(law))
-        cells += [f'{ideal["rms_mm"][case.name][law][run.label][1]:.3f}' for law in laws]
+        cells += [f'{ideal.rms.of(case.name, law, run.label).settled_mm:.3f}' for law in laws]
         rows.append(cells + [f"{run.paper_rms_mm.get('hinf', math.nan):.2f}",
                              f"{run.paper_rms_mm.get('pid', math.nan):.2f}"])
     header = ['run'] + [f'{law} {part}' for law in laws for part in ('whole', 'settled')]

@@ -6,7 +6,6 @@ reproduce`` chains it after the fits (:mod:`~pm_muscle_ident.reproduction.fittin
 
 import dataclasses
 import math
-from typing import Optional
 
 import control
 
@@ -14,28 +13,8 @@ from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
 from pm_muscle_ident.core.region import response_of, worst_nu_gap
+from pm_muscle_ident.reproduction.documents import PlantCheck
 from pm_muscle_sim.model import units
-
-
-@dataclasses.dataclass(frozen=True)
-class PlantCheck:
-    """Robustness of the design for one plant: gaps to the nominal, and the reduced loop.
-
-    ``inside``: the estimate's shaped ν-gap is below b_max and the reduced controller
-    stabilizes it.  For a model with its estimate's covariance, the same over its 99 %
-    parameter region (:func:`~pm_muscle_ident.core.region.worst_nu_gap`): the worst shaped
-    ν-gap, the reduced controller's margin on the plant that attains it and the verdict
-    (NaN and None without a covariance).
-    """
-
-    name: str
-    gap: float
-    shaped_gap: float
-    margin: float
-    inside: bool
-    worst_shaped_gap: float = math.nan
-    worst_margin: float = math.nan
-    worst_inside: Optional[bool] = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,8 +28,8 @@ class Design:
     reduced: control.StateSpace
     gamma: float
     b_max: float
-    margins: dict
-    checks: tuple
+    margins: dict[str, float]
+    checks: tuple[PlantCheck, ...]
 
     @property
     def robust(self):

@@ -19,14 +19,16 @@ from pm_muscle_ident.files.models_file import load_models_file
 from pm_muscle_ident.files.records import closed_loop_data
 from pm_muscle_ident.reproduction import (disturbance_sections, figures, paper_sections,
                                           sweep_sections, twin_sections)
+from pm_muscle_ident.reproduction.documents import (CoreReplays, DesignSummary, GapTable, RmsTable,
+                                                    RunRms, SpectralChecks, WeightStudy)
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
-from pm_muscle_ident.reproduction.sweep import RobustnessMap
+from pm_muscle_ident.reproduction.robustness_map import RobustnessMap
 from pm_muscle_ident.reproduction.twin_checks import TwinComparison
 from pm_muscle_sim.model import effects as effects_model, paper, units
 
 
 def collect_rms(reproduction, pool=None):
-    """Return {case name: {law: {run label: (whole, settled) RMS [mm]}}} and the data read.
+    """Return the runs' :class:`RmsTable` and {(case, law, run label): the record read}.
 
     ``pool`` (a ``multiprocessing`` pool) reads the bags in parallel.
     """
@@ -36,13 +38,13 @@ def collect_rms(reproduction, pool=None):
             for case, law, run in runs]
     records = (pool.map(_read_closed_loop, jobs) if pool is not None
                else map(_read_closed_loop, jobs))
-    results: dict[Any, Any] = {}
+    results: dict[str, dict[str, dict[str, RunRms]]] = {}
     data: dict[Any, Any] = {}
     for (case, law, run), record in zip(runs, records):
         data[(case.name, law, run.label)] = record
-        results.setdefault(case.name, {}).setdefault(law, {})[run.label] = (
+        results.setdefault(case.name, {}).setdefault(law, {})[run.label] = RunRms(
             units.m_to_mm(record.rms()), units.m_to_mm(record.rms(case.settle_s)))
-    return results, data
+    return RmsTable(results), data
 
 
 def collect_disturbances(reproduction, pool=None):
@@ -78,7 +80,7 @@ def _header_section(profile):
 
 def _stages_section(stages):
     """Return the stages' wall times."""
-    timed = {stage: entry['wall_s'] for stage, entry in stages.items() if stage != 'report'}
+    timed = {stage: entry.wall_s for stage, entry in stages.items() if stage != 'report'}
     rows = [(stage, f'{wall:.1f}') for stage, wall in timed.items()]
     rows.append(('total (without the report)', f'{sum(timed.values()):.1f}'))
     return heading('Stages') + markdown_table(('stage', 'wall time [s]'), rows) + ['']
@@ -150,24 +152,21 @@ def write_report(reproduction, log, prefix):
     """Write ``report.md``, ``rms.yaml`` and ``figures/`` in the reproduction's folder."""
     folder = reproduction.folder
     models, _, _ = load_models_file(reproduction.models_path)
-    gaps = yaml.safe_load((folder / 'gaps.yaml').read_text())
-    design = yaml.safe_load((folder / 'design.yaml').read_text())
+    gaps = GapTable.load(folder / 'gaps.yaml')
+    design = DesignSummary.load(folder / 'design.yaml')
     sweep = RobustnessMap.load(folder / 'sweep.yaml')
     twin = TwinComparison.load(str(folder / 'twin.yaml'))
     _twin_figure(reproduction, twin, folder / 'figures' / 'twin.png')
-    ideal = yaml.safe_load((folder / 'ideal.yaml').read_text())
-    weights = yaml.safe_load((folder / 'weights.yaml').read_text())
-    spectral = yaml.safe_load((folder / 'spectral.yaml').read_text())
+    ideal = CoreReplays.load(folder / 'ideal.yaml')
+    weights = WeightStudy.load(folder / 'weights.yaml')
+    spectral = SpectralChecks.load(folder / 'spectral.yaml')
     closed, _, _ = load_models_file(reproduction.closed_loop_models_path)
-    closed_spectral = yaml.safe_load((folder / 'closed_loop_spectral.yaml').read_text())
+    closed_spectral = SpectralChecks.load(folder / 'closed_loop_spectral.yaml')
     study = disturbance_sections.DisturbanceStudy.from_document(
         yaml.safe_load((folder / 'disturbances.yaml').read_text()))
     log(f'{prefix} RMS from the bags ...')
     rms, data = collect_rms(reproduction, reproduction.pool())
-    (folder / 'rms.yaml').write_text(yaml.safe_dump(
-        {case: {law: {label: {'whole_mm': round(v[0], 4), 'settled_mm': round(v[1], 4)}
-                      for label, v in runs.items()} for law, runs in laws.items()}
-         for case, laws in rms.items()}, sort_keys=False, allow_unicode=True))
+    (folder / 'rms.yaml').write_text(rms.yaml_text())
     log(f'{prefix} figures ...')
     cases = reproduction.cases()
     figures.write_figures(folder / 'figures', cases, reproduction.laws, models, gaps, sweep,
@@ -176,11 +175,11 @@ def write_report(reproduction, log, prefix):
     disturbance_sections.disturbance_figure(disturbance_case, reproduction.laws, disturbed,
                                             str(folder / 'figures' / disturbance_sections.FIGURE))
     profile = reproduction.profile
-    lines = (_header_section(profile) + _stages_section(reproduction.state['stages'])
+    lines = (_header_section(profile) + _stages_section(reproduction.state.stages)
              + _model_section() + paper_sections.identification_section(profile, models, ideal)
              + paper_sections.spectral_lines(spectral)
              + (['![Each fit against the empirical response of its record](figures/spa.png)',
-                 ''] if any('omega' in entry for entry in spectral.values()) else [])
+                 ''] if any(e.curves is not None for e in spectral.entries.values()) else [])
              + paper_sections.closed_loop_identification_section(
                  closed, models, closed_spectral, reproduction.identification_case())
              + paper_sections.gap_section(gaps) + paper_sections.design_section(design)

@@ -51,7 +51,7 @@ import multiprocessing
 import os
 import pathlib
 import time
-from typing import Any, Optional
+from typing import Any, NamedTuple, Optional
 
 import control
 import yaml
@@ -61,10 +61,15 @@ from pm_muscle_control.core.robust import gap_matrices, nominal_of
 from pm_muscle_control.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
-from pm_muscle_ident.files.case_file import (BUILTIN_CASES, DISTURBANCE_CASE, load_case,
+from pm_muscle_ident.files.case_file import (BUILTIN_CASES, Case, DISTURBANCE_CASE, load_case,
                                              run_bag_name)
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import fitting, pipeline, sweep as sweep_core
+from pm_muscle_ident.reproduction.documents import (CoreReplays, DesignSummary, GapTable, RmsTable,
+                                                    RunRms, SpectralChecks, SpectralSummary,
+                                                    StageTime, StageTimes, WeightStudy,
+                                                    WeightVariant)
+from pm_muscle_ident.reproduction.robustness_map import robustness_map
 from pm_muscle_sim.model import effects as effects_model, paper, units
 from pm_muscle_sim.model.valve import ValveParameters
 
@@ -123,13 +128,13 @@ class Reproduction:
         self._pool = None
         self.folder.mkdir(parents=True, exist_ok=True)
         self.state_path = self.folder / 'state.yaml'
-        self.state = {'format': FORMAT, 'profile': profile, 'stages': {}}
+        self.state = StageTimes(FORMAT, profile)
         if self.state_path.exists():
-            state = yaml.safe_load(self.state_path.read_text()) or {}
-            if state.get('format') != FORMAT:
+            state = StageTimes.load(self.state_path)
+            if state.file_format != FORMAT:
                 raise ValueError(f'{self.state_path}: not a pm-muscle reproduce state file')
-            if state.get('profile') != profile:
-                raise ValueError(f'{self.folder} holds a {state.get("profile")!r} run; use '
+            if state.profile != profile:
+                raise ValueError(f'{self.folder} holds a {state.profile!r} run; use '
                                  f'another folder for {profile!r}')
             self.state = state
         elif any(self.folder.iterdir()):
@@ -139,23 +144,24 @@ class Reproduction:
     # Bookkeeping --------------------------------------------------------------------------
 
     def _save_state(self):
-        text = yaml.safe_dump(self.state, sort_keys=False)
+        text = self.state.yaml_text()
         temporary = self.state_path.with_suffix('.tmp')
         temporary.write_text(text)
         os.replace(temporary, self.state_path)
 
     def _add_time(self, stage, seconds, done):
-        entry = self.state['stages'].setdefault(stage, {'wall_s': 0.0, 'done': False})
-        entry['wall_s'] = round(entry['wall_s'] + seconds, 2)
-        entry['done'] = bool(done)
+        entry = self.state.stages.setdefault(stage, StageTime())
+        entry.wall_s = round(entry.wall_s + seconds, 2)
+        entry.done = bool(done)
         if done:
-            entry['finished'] = datetime.datetime.now(datetime.timezone.utc).isoformat(
+            entry.finished = datetime.datetime.now(datetime.timezone.utc).isoformat(
                 timespec='seconds')
         self._save_state()
 
     def is_done(self, stage):
         """Whether ``stage`` finished in this folder."""
-        return bool(self.state['stages'].get(stage, {}).get('done'))
+        entry = self.state.stages.get(stage)
+        return entry is not None and entry.done
 
     def pool(self):
         """Return the run's pool of worker processes, one per core (started on first use).
@@ -183,11 +189,11 @@ class Reproduction:
             prefix = f'[{number}/{len(stages)} {stage}]'
             if self.is_done(stage) and stage != 'report':
                 self.log(f'{prefix} done earlier '
-                         f'({self.state["stages"][stage]["wall_s"]:.1f} s): kept')
+                         f'({self.state.stages[stage].wall_s:.1f} s): kept')
                 continue
             self.log(f'{prefix} ...')
             if stage == 'report':   # rebuilt on every run: its time is the last build's
-                self.state['stages'].pop(stage, None)
+                self.state.stages.pop(stage, None)
             started = time.monotonic()
             done = False
             try:
@@ -241,7 +247,7 @@ class Reproduction:
                               settle_s=self.profile.prbs_settle_s)
 
     def _stage_identification(self, prefix):
-        from pm_muscle_ident.runs.campaign import run_campaign
+        from pm_muscle_ident.experiments.campaign import run_campaign
         run_campaign(self.identification_folder, self.experiment(), self.folder / 'logs',
                      log=lambda text: self.log(f'{prefix} {text}'), error=ReproduceError,
                      workers=None)
@@ -262,12 +268,11 @@ class Reproduction:
         self._write_spectral(self.folder / 'spectral.yaml', models, fitted)
 
     def _write_spectral(self, path, models, fitted, failures=None):
-        document = {model.name: fitting.spectral_summary(item.spectral[0])
-                    for model, item in zip(models, fitted)}
-        document.update({name: {'crossover_rad_s': None, 'checked_rad_s': None,
-                                'reason': 'no model', 'fit_error': error}
-                         for name, error in (failures or {}).items()})
-        _replace(path, lambda out: out.write_text(yaml.safe_dump(document, sort_keys=False)))
+        entries = {model.name: fitting.spectral_summary(item.spectral[0])
+                   for model, item in zip(models, fitted)}
+        entries.update({name: SpectralSummary(None, None, reason='no model', fit_error=error)
+                        for name, error in (failures or {}).items()})
+        _write(path, SpectralChecks(entries))
 
     def _models(self):
         models, _, _ = load_models_file(self.models_path)
@@ -276,8 +281,8 @@ class Reproduction:
     def _models_and_nominal(self):
         """Return the fitted models, the index of the nominal one and its name (gaps stage)."""
         models = self._models()
-        gaps = yaml.safe_load((self.folder / 'gaps.yaml').read_text())
-        return models, gaps['names'].index(gaps['nominal']), gaps['nominal']
+        gaps = GapTable.load(self.folder / 'gaps.yaml')
+        return models, gaps.nominal_index, gaps.nominal
 
     def _stage_gaps(self, prefix):
         models = self._models()
@@ -285,11 +290,9 @@ class Reproduction:
         nominal, worst = nominal_of(gaps)
         self.log(f'{prefix} nominal plant {models[nominal].name}, largest gap '
                  f'{worst:.4f} (paper: {paper.NOMINAL}, {paper.MAX_GAP_OF_NOMINAL})')
-        document = {'names': [m.name for m in models], 'gap': gaps.round(6).tolist(),
-                    'nugap': nugaps.round(6).tolist(), 'nominal': models[nominal].name,
-                    'nominal_worst_gap': worst}
-        _replace(self.folder / 'gaps.yaml',
-                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+        _write(self.folder / 'gaps.yaml', GapTable(
+            tuple(m.name for m in models), tuple(map(tuple, gaps.round(6).tolist())),
+            tuple(map(tuple, nugaps.round(6).tolist())), models[nominal].name, float(worst)))
 
     def _stage_design(self, prefix):
         models, nominal, nominal_name = self._models_and_nominal()
@@ -302,15 +305,10 @@ class Reproduction:
         _replace(self.designed_controller_path, lambda path: save_controller_file(
             path, design.reduced, f'ncfsyn on {nominal_name}, W1 = {paper.W1[0][0]:g}/s '
             '(pm-muscle reproduce)', feedback='positive', input_unit='cm', margins=design.margins))
-        document = {
-            'nominal': nominal_name, 'b_max': design.b_max, 'gamma': design.gamma,
-            'margins': design.margins, 'robust': design.robust,
-            'controller_order': int(design.controller.nstates),
-            'reduced_numerator': [float(c) for c in reduced.num[0][0]],
-            'reduced_denominator': [float(c) for c in reduced.den[0][0]],
-            'checks': [dataclasses.asdict(c) for c in design.checks]}
-        _replace(self.folder / 'design.yaml',
-                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+        _write(self.folder / 'design.yaml', DesignSummary(
+            nominal_name, design.b_max, design.gamma, design.margins, design.robust,
+            int(design.controller.nstates), tuple(float(c) for c in reduced.num[0][0]),
+            tuple(float(c) for c in reduced.den[0][0]), design.checks))
 
     def _stage_experiments(self, prefix):
         cases = self.cases()
@@ -321,8 +319,8 @@ class Reproduction:
 
     def _run_closed_loops(self, items):
         """Run each (where, case, law, run) not recorded earlier, side by side; log each."""
-        from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
-        from pm_muscle_ident.runs.side_by_side import run_side_by_side
+        from pm_muscle_ident.experiments.closed_loop_run import run_closed_loop
+        from pm_muscle_ident.experiments.side_by_side import run_side_by_side
         pending = {}
         for where, case, law, run in items:
             bag = self.closed_loop_bag(case, law, run)
@@ -413,7 +411,7 @@ class Reproduction:
         # The grid raises the loop gain little: the laws' own edge, at the nominal's condition.
         at = (models[nominal_index].load_kg, models[nominal_index].supply_pressure_bar)
         probe = sweep_core.gain_probe(specs, *at, test=test, pool=self.pool())
-        robustness = sweep_core.robustness_map(
+        robustness = robustness_map(
             specs, result, (*at, probe), (nominal_name, system.lti()),
             self._loop_controllers(), test, log=lambda text: self.log(f'{prefix} {text}'))
         _replace(self.folder / 'sweep.yaml', robustness.save)
@@ -468,10 +466,10 @@ class Reproduction:
 
     def _loop_controllers(self):
         """Return {law: (controller in V/cm, feedback sign)} for the stability margins."""
-        design = yaml.safe_load((self.folder / 'design.yaml').read_text())
+        design = DesignSummary.load(self.folder / 'design.yaml')
         return {'hinf': (control.tf(*paper.HINF_CONTROLLER), +1),
-                'designed': (control.tf(design['reduced_numerator'],
-                                        design['reduced_denominator']), +1),
+                'designed': (control.tf(list(design.reduced_numerator),
+                                        list(design.reduced_denominator)), +1),
                 'pid': (paper_pid_transfer_function(), -1)}
 
     def _core_law(self, law):
@@ -481,16 +479,16 @@ class Reproduction:
         return law
 
     def _core_rms(self, laws, effects, pool):
-        """Return {case: {law: {run: [whole, settled] mm}}} of the cases replayed on the core."""
-        jobs = [(case.name, name, dataclasses.replace(case, runs=(run,)), law, effects)
+        """Return the RMS of the cases replayed on the core, to six significant digits."""
+        jobs = [CoreRunJob(name, dataclasses.replace(case, runs=(run,)), law, effects)
                 for case in self.cases() for run in case.runs for name, law in laws.items()]
-        results: dict[Any, Any] = {}
-        for case_name, name, values in pool.map(_core_case_job, jobs):
+        results: dict[str, dict[str, dict[str, RunRms]]] = {}
+        for job, values in pool.map(_core_run, jobs):
             for label, run in values.items():
-                results.setdefault(case_name, {}).setdefault(name, {})[label] = [
+                results.setdefault(job.case.name, {}).setdefault(job.name, {})[label] = RunRms(
                     float(f'{units.m_to_mm(run.whole):.6g}'),
-                    float(f'{units.m_to_mm(run.settled):.6g}')]
-        return results
+                    float(f'{units.m_to_mm(run.settled):.6g}'))
+        return RmsTable(results)
 
     def _stage_ideal(self, prefix):
         laws = {law: self._core_law(law) for law in self.laws}
@@ -498,13 +496,10 @@ class Reproduction:
             ValveParameters(), experiment=self.experiment(), pool=self.pool(),
             effects=effects_model.IDEAL)
         rms = self._core_rms(laws, effects_model.IDEAL, self.pool())
-        document = {'model': 'ideal', 'table_1': {
-            paper.PLANT_NAMES[c]: [float(f'{v:.6g}') for v in identified[c]] for c in CAMPAIGN},
-            'rms_mm': rms}
-        self.log(f'{prefix} {len(identified)} fits and '
-                 f'{sum(len(r) for c in rms.values() for r in c.values())} runs on the core')
-        _replace(self.folder / 'ideal.yaml',
-                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+        table_1 = {paper.PLANT_NAMES[c]: (float(f'{identified[c][0]:.6g}'),
+                                          float(f'{identified[c][1]:.6g}')) for c in CAMPAIGN}
+        self.log(f'{prefix} {len(identified)} fits and {len(list(rms))} runs on the core')
+        _write(self.folder / 'ideal.yaml', CoreReplays('ideal', table_1, rms))
 
     def _stage_weights(self, prefix):
         models, nominal, nominal_name = self._models_and_nominal()
@@ -519,14 +514,12 @@ class Reproduction:
                 '(pm-muscle reproduce, weights stage)', feedback='positive', input_unit='cm',
                 margins=design.margins))
             laws[name] = load_controller_file(path)[0]
-            variants[name] = {'w1_gain': float(factor * gain), 'b_max': design.b_max,
-                              'gamma': design.gamma, 'order': int(design.reduced.nstates),
-                              'robust': design.robust, 'controller_file': path.name}
+            variants[name] = WeightVariant(float(factor * gain), design.b_max, design.gamma,
+                                           int(design.reduced.nstates), design.robust,
+                                           path.name)
             self.log(f'{prefix} W1 = {factor * gain:g}/s: b_max {design.b_max:.4f}')
         rms = self._core_rms(laws, effects_model.REALISTIC, self.pool())
-        document = {'model': 'realistic', 'variants': variants, 'rms_mm': rms}
-        _replace(self.folder / 'weights.yaml',
-                 lambda path: path.write_text(yaml.safe_dump(document, sort_keys=False)))
+        _write(self.folder / 'weights.yaml', WeightStudy('realistic', variants, rms))
 
     def _stage_report(self, prefix):
         from pm_muscle_ident.reproduction import report
@@ -541,9 +534,26 @@ def _fit_or_error(bag):
         return str(error)
 
 
-def _core_case_job(item):
-    case_name, name, case, law, effects = item
-    return case_name, name, calibration.case_rms(case, law, effects)
+class CoreRunJob(NamedTuple):
+    """One run of a case replayed on the plant core with one law."""
+
+    name: str
+    """The law's name in the stage's file."""
+    case: Case
+    """The case, with the one run."""
+    law: Any
+    """What :func:`~pm_muscle_ident.core.calibration.case_rms` takes."""
+    effects: Any
+
+
+def _core_run(job):
+    """Return (``job``, {run label: its RMS}): what the pool hands back."""
+    return job, calibration.case_rms(job.case, job.law, job.effects)
+
+
+def _write(path, document):
+    """Write a stage's typed ``document`` as its YAML file at ``path`` (:func:`_replace`)."""
+    _replace(path, lambda out: out.write_text(document.yaml_text()))
 
 
 def _replace(path, write):

@@ -32,8 +32,9 @@ wherever δν(G0, G) < b(G0, K).  Given the nominal plant, each local model's 99
 region is held against the same margins too (its worst ν-gaps,
 :func:`~pm_muscle_ident.reproduction.guarantee.worst_local_gaps`): the guarantee for every
 plant its data allow.  Points run in parallel over the cores;
-:func:`robustness_map` gathers it all into the :class:`RobustnessMap` that ``sweep.yaml``
-holds and the report reads.
+:func:`~pm_muscle_ident.reproduction.robustness_map.robustness_map` gathers it all into the
+:class:`~pm_muscle_ident.reproduction.robustness_map.RobustnessMap` that ``sweep.yaml`` holds
+and the report reads.
 
 The grid's conditions raise the loop gain little (they lower it far more), so
 :func:`gain_probe` runs each law with its gain multiplied at one condition: how far the law's
@@ -49,7 +50,6 @@ import typing
 from typing import Any, Optional
 
 import numpy as np
-import yaml
 
 from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.reference import ReferenceGenerator
@@ -57,7 +57,7 @@ from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.core.region import Estimate
-from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins, worst_local_gaps
+from pm_muscle_ident.reproduction.guarantee import worst_local_gaps
 from pm_muscle_sim.model import effects as effects_model, paper, units, valve
 from pm_muscle_sim.model.plant import as_rig
 from pm_muscle_sim.model.sensor import PotentiometerParameters
@@ -140,7 +140,7 @@ def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model
                            sensor=PotentiometerParameters())
     mask = settled_mask(record.reference, SAMPLE_TIME, SETTLE_S)
     finite = np.all(np.isfinite(record.contraction))
-    status, amplitude = assess(record, test)
+    status, amplitude = judge_record(record, test)
     return PointResult(status,
                        rms_error(record.reference, record.contraction, mask) if finite
                        else math.nan,
@@ -160,15 +160,20 @@ def _steady_windows(record, test):
                record.voltage[end - window:end])
 
 
-def assess(record, test):
-    """Return (status, hunting [m]) of a record, in one pass over its steady windows.
+class RecordVerdict(typing.NamedTuple):
+    """A closed-loop record judged: its status and its hunting."""
 
-    The status by the criterion of the module's docstring; the hunting is the windows'
-    largest peak to peak of the detrended contraction (NaN without a window or for a
-    record that is not finite).
-    """
+    status: str
+    """By the criterion of the module's docstring: STABLE, UNSTABLE or OUT_OF_REACH."""
+    hunting_m: float
+    """The steady windows' largest peak to peak of the detrended contraction [m] (NaN without
+    a window, or for a record that is not finite)."""
+
+
+def judge_record(record, test):
+    """Return the :class:`RecordVerdict` of a record, in one pass over its steady windows."""
     if not np.all(np.isfinite(record.contraction)):
-        return UNSTABLE, math.nan
+        return RecordVerdict(UNSTABLE, math.nan)
     status, largest = STABLE, math.nan
     for detrended, y, r, u in _steady_windows(record, test):
         swing = float(np.ptp(detrended))
@@ -180,17 +185,7 @@ def assess(record, test):
         elif abs(float(np.mean(y - r))) >= OFFSET_LIMIT_M:
             at_limit = np.mean((u <= 0.01) | (u >= valve.MAX_VOLTAGE - 0.01))
             status = UNSTABLE if at_limit < SATURATED_FRACTION else OUT_OF_REACH
-    return status, largest
-
-
-def classify(record, test):
-    """Return the point's status by the criterion of the module's docstring."""
-    return assess(record, test)[0]
-
-
-def hunting(record, test):
-    """Return the largest peak-to-peak of the detrended contraction over the steady windows."""
-    return assess(record, test)[1]
+    return RecordVerdict(status, largest)
 
 
 def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
@@ -290,32 +285,33 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     models = [[None] * shape[1] for _ in range(shape[0])]
     worst = [[None] * shape[1] for _ in range(shape[0])]
     boundary: dict[str, list[tuple[float, float, str]]] = {name: [] for name in specs}
-    jobs = [('run', name, i, j, spec, load, bar, test, effects)
-            for name, spec in specs.items()
-            for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
+    jobs: list[Any] = [PointJob(name, spec, load, bar, test, effects, cell=(i, j))
+                       for name, spec in specs.items() for i, load in enumerate(loads_kg)
+                       for j, bar in enumerate(supplies_bar)]
     if local_models:
-        jobs += [('model', None, i, j, (nominal, weight), load, bar, None, effects)
+        jobs += [ModelJob((i, j), load, bar, effects, nominal, weight)
                  for i, load in enumerate(loads_kg) for j, bar in enumerate(supplies_bar)]
     # Spawned, not forked: the caller may hold ROS contexts and their threads.
     with (contextlib.nullcontext(pool) if pool is not None else
           multiprocessing.get_context('spawn').Pool(processes or os.cpu_count() or 1)) as pool:
         done = 0
-        for kind, name, i, j, values in pool.imap_unordered(_job, jobs):
-            if kind == 'model':
+        for job, values in pool.imap_unordered(_run_job, jobs):
+            i, j = job.cell
+            if isinstance(job, ModelJob):
                 models[i][j], worst[i][j] = values
             else:
-                (status[name][i, j], settled[name][i, j], whole[name][i, j],
-                 hunts[name][i, j]) = values
+                (status[job.law][i, j], settled[job.law][i, j], whole[job.law][i, j],
+                 hunts[job.law][i, j]) = values
             done += 1
             if progress is not None:
                 progress(done, len(jobs))
         if refine:
-            extra = [('run', name, load, bar, specs[name], load, bar, test, effects)
-                     for name in specs
+            extra = [PointJob(name, specs[name], load, bar, test, effects) for name in specs
                      for load, bar in _neighbour_midpoints(status[name], loads_kg,
                                                            supplies_bar)]
-            for _, name, load, bar, values in pool.imap_unordered(_job, extra):
-                boundary[name].append((float(load), float(bar), values.status))
+            for job, values in pool.imap_unordered(_run_job, extra):
+                boundary[job.law].append((float(job.load_kg), float(job.supply_bar),
+                                          values.status))
                 done += 1
                 if progress is not None:
                     progress(done, len(jobs) + len(extra))
@@ -325,17 +321,55 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
                        models, boundary, worst)
 
 
-def _job(item):
-    kind, name, i, j, spec, load, bar, test, effects = item
-    if kind == 'model':
-        nominal, weight = spec
-        found = local_estimate(load, bar, effects)
+@dataclasses.dataclass(frozen=True)
+class PointJob:
+    """One law at one condition: a grid point, a refinement midpoint or a gain probe's."""
+
+    law: str
+    spec: Any
+    """What :func:`~pm_muscle_control.files.controller_file.law_from_spec` takes."""
+    load_kg: float
+    supply_bar: float
+    test: SweepTest
+    effects: Any
+    """The rig's effects, or a whole :class:`~pm_muscle_sim.model.plant.Rig`."""
+    gain: float = 1.0
+    """The law's gain is multiplied by this."""
+    cell: Optional[tuple[int, int]] = None
+    """The grid point's (load, supply) index; None off the grid."""
+
+    def run(self) -> 'PointResult':
+        """Return the :class:`PointResult` of the point."""
+        return run_point(self.spec, self.load_kg, self.supply_bar, self.test, self.effects,
+                         gain=self.gain)
+
+
+@dataclasses.dataclass(frozen=True)
+class ModelJob:
+    """The local model at one grid point, and its worst gaps to the nominal plant."""
+
+    cell: tuple[int, int]
+    load_kg: float
+    supply_bar: float
+    effects: Any
+    nominal: Any
+    """G0 as (numerator, denominator) in cm/V, or None: no worst gaps."""
+    weight: Any
+
+    def run(self) -> tuple[Any, Any]:
+        """Return (local (b, a), its worst gaps or None), or (None, None) without a model."""
+        found = local_estimate(self.load_kg, self.supply_bar, self.effects)
         if found is None:
-            return kind, name, i, j, (None, None)
+            return None, None
         model, estimate = found
-        gaps = worst_local_gaps(estimate, nominal, weight) if nominal is not None else None
-        return kind, name, i, j, (model, gaps)
-    return kind, name, i, j, run_point(spec, load, bar, test, effects)
+        gaps = (worst_local_gaps(estimate, self.nominal, self.weight)
+                if self.nominal is not None else None)
+        return model, gaps
+
+
+def _run_job(job):
+    """Return (``job``, its result): what a pool of processes hands back."""
+    return job, job.run()
 
 
 def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(),
@@ -346,252 +380,10 @@ def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(
     stability edge, this says how far off it is.  Returns {name: [(factor, :class:`PointResult`)]};
     ``pool`` (with ``map``) runs the points in parallel.
     """
-    jobs = [(name, spec, load_kg, supply_bar, test, effects, factor)
+    jobs = [PointJob(name, spec, load_kg, supply_bar, test, effects, gain=factor)
             for name, spec in specs.items() for factor in factors]
-    results = pool.map(_gain_job, jobs) if pool is not None else list(map(_gain_job, jobs))
+    done = pool.map(_run_job, jobs) if pool is not None else list(map(_run_job, jobs))
     probe: dict[str, list[tuple[float, Any]]] = {name: [] for name in specs}
-    for (name, *_, factor), result in zip(jobs, results):
-        probe[name].append((factor, result))
+    for job, result in done:
+        probe[job.law].append((job.gain, result))
     return probe
-
-
-def _gain_job(item):
-    name, spec, load, bar, test, effects, factor = item
-    return run_point(spec, load, bar, test, effects, gain=factor)
-
-
-class BrokenPoint(typing.NamedTuple):
-    """A grid point unstable inside the guaranteed ball, and the ideal model's outcome there."""
-
-    load_kg: float
-    supply_bar: float
-    ideal_status: str
-    ideal_hunting: float
-
-
-@dataclasses.dataclass(frozen=True)
-class LawMap:
-    """One law over the grid: its outcome at every point, its margins and its guarantee.
-
-    The arrays are over (load, supply): ``status`` (:data:`STATUSES`), ``rms_settled``,
-    ``rms_whole`` and ``hunting`` [m] (NaN where not finite), ``guaranteed`` (where the
-    gap-metric theorem promises stability) and ``guaranteed_worst`` (where it does for every
-    plant of the local model's 99 % region; None if not computed); ``boundary`` holds the
-    refinement points (load, supply, status), ``broken`` the :class:`BrokenPoint` of the
-    guarantee.
-    """
-
-    status: np.ndarray
-    margin: float
-    shaped_margin: typing.Optional[float]
-    guaranteed: np.ndarray
-    boundary: tuple
-    broken: tuple
-    rms_settled: np.ndarray
-    rms_whole: np.ndarray
-    hunting: np.ndarray
-    guaranteed_worst: Optional[np.ndarray] = None
-
-    @property
-    def stable(self):
-        """The (load, supply) array of stable points."""
-        return self.status == STABLE
-
-    def guarantee_classes(self, worst=False):
-        """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices.
-
-        ``worst``: of the guarantee for every plant of each local model's region.
-        """
-        guaranteed = self.guaranteed_worst if worst else self.guaranteed
-        if guaranteed is None:
-            raise ValueError('the map holds no guarantee of the worst plants')
-        classes = np.where(self.status == STABLE, np.where(guaranteed, 0, 1),
-                           np.where(self.status == OUT_OF_REACH, 2,
-                                    np.where(guaranteed, 4, 3)))
-        return classes.astype(int)
-
-
-GUARANTEE_CLASSES = ('guaranteed and stable', 'stable, not guaranteed', 'out of reach',
-                     'unstable', 'guaranteed but unstable')
-"""How a point's outcome stands against the guarantee (:meth:`LawMap.guarantee_classes`)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class RobustnessMap:
-    """The sweep's result as the report reads it: the grid, the local models, each law's map.
-
-    ``local_models`` is the (load, supply) nested list of local (b, a) [cm/V, 1/s] or None;
-    ``nugap`` and ``shaped_nugap`` their ν-gaps to the nominal plant, unshaped and shaped
-    by ``weight`` (W1 as numerator and denominator), and ``worst_nugap`` and
-    ``worst_shaped_nugap`` the largest over each local model's 99 % parameter region
-    (:func:`~pm_muscle_ident.reproduction.guarantee.worst_local_gaps`; 1 without a model,
-    None if not computed); ``gain_probe`` is (load, supply, {law: [(factor, status,
-    hunting)]}) of :func:`gain_probe`; ``laws`` maps a law to its :class:`LawMap`.
-    :meth:`save` and :meth:`load` write and read ``sweep.yaml``.
-    """
-
-    effects: dict
-    loads_kg: tuple
-    supplies_bar: tuple
-    test: SweepTest
-    nominal: str
-    local_models: list
-    nugap: np.ndarray
-    shaped_nugap: np.ndarray
-    weight: tuple
-    gain_probe: tuple
-    laws: dict
-    worst_nugap: Optional[np.ndarray] = None
-    worst_shaped_nugap: Optional[np.ndarray] = None
-
-    def to_document(self):
-        """Return the map as the mapping ``sweep.yaml`` holds (six significant digits)."""
-        load, supply, probe = self.gain_probe
-        return {'model': 'realistic', 'effects': dict(self.effects),
-                'loads_kg': list(self.loads_kg), 'supplies_bar': list(self.supplies_bar),
-                'test': dataclasses.asdict(self.test), 'nominal': self.nominal,
-                'local_models': [[None if m is None else [_six(v) for v in m] for m in row]
-                                 for row in self.local_models],
-                'nugap': _rounded(self.nugap), 'shaped_nugap': _rounded(self.shaped_nugap),
-                'weight': [list(self.weight[0]), list(self.weight[1])],
-                'gain_probe': {'load_kg': float(load), 'supply_bar': float(supply),
-                               'laws': {law: [[float(factor), status, _six(hunting)]
-                                              for factor, status, hunting in points]
-                                        for law, points in probe.items()}},
-                'controllers': {law: _law_document(entry) for law, entry in self.laws.items()},
-                'worst_nugap': _optional_rows(self.worst_nugap),
-                'worst_shaped_nugap': _optional_rows(self.worst_shaped_nugap)}
-
-    def save(self, path):
-        """Write the map to ``path`` (YAML)."""
-        with open(path, 'w') as handle:
-            yaml.safe_dump(self.to_document(), handle, sort_keys=False)
-
-    @classmethod
-    def from_document(cls, document):
-        """Return the map of a mapping as :meth:`to_document` makes it."""
-        probe = document['gain_probe']
-        return cls(
-            effects=document['effects'], loads_kg=tuple(document['loads_kg']),
-            supplies_bar=tuple(document['supplies_bar']), test=SweepTest(**document['test']),
-            nominal=document['nominal'],
-            local_models=[[None if m is None else tuple(m) for m in row]
-                          for row in document['local_models']],
-            nugap=_array(document['nugap']), shaped_nugap=_array(document['shaped_nugap']),
-            weight=tuple(tuple(p) for p in document['weight']),
-            gain_probe=(probe['load_kg'], probe['supply_bar'],
-                        {law: [(factor, status, _nan(hunting))
-                               for factor, status, hunting in points]
-                         for law, points in probe['laws'].items()}),
-            laws={law: _law_map(entry) for law, entry in document['controllers'].items()},
-            worst_nugap=_optional_array(document.get('worst_nugap')),
-            worst_shaped_nugap=_optional_array(document.get('worst_shaped_nugap')))
-
-    @classmethod
-    def load(cls, path):
-        """Read the map that :meth:`save` wrote to ``path``."""
-        with open(path) as handle:
-            return cls.from_document(yaml.safe_load(handle))
-
-
-def _six(value):
-    """Return ``value`` to six significant digits, or None where it is not finite."""
-    return float(f'{value:.6g}') if math.isfinite(value) else None
-
-
-def _nan(value):
-    return math.nan if value is None else float(value)
-
-
-def _rounded(array):
-    return [[_six(v) for v in row] for row in np.asarray(array, dtype=float)]
-
-
-def _array(rows):
-    return np.array([[_nan(v) for v in row] for row in rows], dtype=float)
-
-
-def _optional_rows(array):
-    return None if array is None else _rounded(array)
-
-
-def _optional_array(rows):
-    return None if rows is None else _array(rows)
-
-
-def _law_document(entry):
-    return {'status': entry.status.tolist(), 'stable': entry.stable.tolist(),
-            'margin': _six(entry.margin),
-            'shaped_margin': None if entry.shaped_margin is None else _six(entry.shaped_margin),
-            'guaranteed': entry.guaranteed.tolist(),
-            'guaranteed_worst': (None if entry.guaranteed_worst is None
-                                 else entry.guaranteed_worst.tolist()),
-            'boundary': [[load, bar, status] for load, bar, status in entry.boundary],
-            'guarantee_broken': [[float(p.load_kg), float(p.supply_bar), p.ideal_status,
-                                  _six(p.ideal_hunting)] for p in entry.broken],
-            'rms_settled_m': _rounded(entry.rms_settled),
-            'rms_whole_m': _rounded(entry.rms_whole), 'hunting_m': _rounded(entry.hunting)}
-
-
-def _law_map(entry):
-    return LawMap(status=np.array(entry['status'], dtype=object), margin=entry['margin'],
-                  shaped_margin=entry['shaped_margin'],
-                  guaranteed=np.array(entry['guaranteed'], dtype=bool),
-                  boundary=tuple(tuple(point) for point in entry['boundary']),
-                  broken=tuple(BrokenPoint(load, bar, status, _nan(hunting))
-                               for load, bar, status, hunting in entry['guarantee_broken']),
-                  rms_settled=_array(entry['rms_settled_m']),
-                  rms_whole=_array(entry['rms_whole_m']), hunting=_array(entry['hunting_m']),
-                  guaranteed_worst=(None if entry.get('guaranteed_worst') is None
-                                    else np.array(entry['guaranteed_worst'], dtype=bool)))
-
-
-def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
-                   weight=paper.W1, log=None):
-    """Return the :class:`RobustnessMap` of a sweep: margins, guarantee, its broken points.
-
-    ``specs`` are the laws swept (name → spec), ``result`` the :class:`SweepResult` of
-    :func:`sweep`, ``probe`` is (load, supply, what :func:`gain_probe` returned there);
-    ``nominal`` is (name, G0 [cm/V])
-    and ``controllers`` maps a law to (controller [V/cm], feedback sign).  Where a law is
-    unstable inside its guaranteed ball, the same point is run on the ideal model, which
-    tells whether the linear theory or the rig's effects failed; ``log`` is told of each.
-    """
-    name, system = nominal
-    margins, shaped_margins = law_margins(system, controllers, weight)
-    nugaps, shaped_nugaps, guaranteed = guarantee(result.models, system, margins, weight,
-                                                  shaped_margins)
-    worst = worst_shaped = None
-    guaranteed_worst = {}
-    if result.worst_gaps is not None and any(g is not None for row in result.worst_gaps
-                                             for g in row):
-        # no local model: the largest ν-gap, as the estimates' own map has it
-        worst, worst_shaped = (np.array([[1.0 if g is None else g[k] for g in row]
-                                         for row in result.worst_gaps]) for k in (0, 1))
-        for law, margin in margins.items():
-            guaranteed_worst[law] = worst < margin
-            if law in shaped_margins:
-                guaranteed_worst[law] |= worst_shaped < shaped_margins[law]
-    laws = {}
-    for law, spec in specs.items():
-        broken = []
-        for i, j in zip(*np.nonzero(guaranteed[law] & (result.status[law] == UNSTABLE))):
-            load, bar = result.loads_kg[i], result.supplies_bar[j]
-            ideal = run_point(spec, load, bar, test, effects_model.IDEAL)
-            broken.append(BrokenPoint(float(load), float(bar), ideal.status, ideal.hunting))
-            if log is not None:
-                log(f'{law} unstable inside the guaranteed ball at {load:g} kg {bar:g} bar; on '
-                    f'the ideal model: {ideal.status}')
-        laws[law] = LawMap(result.status[law], margins[law], shaped_margins.get(law),
-                           guaranteed[law], tuple(result.boundary[law]), tuple(broken),
-                           result.rms_settled[law], result.rms_whole[law], result.hunting[law],
-                           guaranteed_worst.get(law))
-    load, supply, points_of = probe
-    return RobustnessMap(
-        effects=dataclasses.asdict(effects_model.REALISTIC), loads_kg=result.loads_kg,
-        supplies_bar=result.supplies_bar, test=test, nominal=name,
-        local_models=result.models, nugap=nugaps, shaped_nugap=shaped_nugaps,
-        weight=weight, gain_probe=(load, supply, {
-            law: [(factor, point.status, point.hunting) for factor, point in points]
-            for law, points in points_of.items()}), laws=laws, worst_nugap=worst,
-        worst_shaped_nugap=worst_shaped)

@@ -5,15 +5,16 @@ import math
 import numpy as np
 
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table, mm_range
-from pm_muscle_ident.reproduction.sweep import (GUARANTEE_CLASSES, OSCILLATION_LIMIT_M,
-                                                OUT_OF_REACH, STABLE, UNSTABLE)
+from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES
+from pm_muscle_ident.reproduction.sweep import OSCILLATION_LIMIT_M, OUT_OF_REACH, STABLE, UNSTABLE
 from pm_muscle_sim.model import paper, units
 
 
 def sweep_section(sweep):
     """Return the robustness map, its boundary and the gap-metric guarantee.
 
-    ``sweep`` is the :class:`~pm_muscle_ident.reproduction.sweep.RobustnessMap` of the run.
+    ``sweep`` is the run's
+    :class:`~pm_muscle_ident.reproduction.robustness_map.RobustnessMap`.
     """
     lines = heading('Robustness beyond the paper') + [_criterion_text(sweep), '']
     hunting = _hunting_text(sweep)

@@ -9,7 +9,7 @@ import numpy as np
 from pm_muscle_ident.core.twin import PARAMETERS
 from pm_muscle_ident.core.twin_fit import MAX_SPAN
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
-from pm_muscle_ident.reproduction.sweep import RobustnessMap
+from pm_muscle_ident.reproduction.robustness_map import RobustnessMap
 from pm_muscle_ident.reproduction.twin_checks import RecordCheck, TwinComparison
 
 RECOVERY_TOLERANCE = 0.10

@@ -81,7 +81,7 @@ def as_double(param):
     return param
 
 
-def group(table, name):
+def group_names(table, name):
     """Return the names of the rows of ``table`` in the group ``name``, in table order."""
     return tuple(row.name for row in table if row.group == name)
 

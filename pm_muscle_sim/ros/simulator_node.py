@@ -51,14 +51,16 @@ from pm_muscle_sim.model import disturbances, effects, muscle, plant, units, val
 from pm_muscle_sim.model.sensor import Potentiometer, PotentiometerParameters
 from pm_muscle_sim.ros import diagnostics, topics
 from pm_muscle_sim.ros.node_runner import ConfigurationError, run_node
-from pm_muscle_sim.ros.parameters import check_finite, declare_parameters, group, ParameterSpec
+from pm_muscle_sim.ros.parameters import (check_finite, declare_parameters, group_names,
+                                          ParameterSpec)
 from pm_muscle_sim.ros.serialized import PatchedMessage, read_float64
 
 NODE_NAME = 'pm_muscle_sim'
 MAX_CATCH_UP_PERIODS = 100
 """In real time, the most periods one timer tick advances before the plant falls behind."""
 
-CORE = 'core'
+PLANT_GROUP = 'plant'
+"""The group of the parameters that make the plant's and the sensor's core parameters."""
 _DEFAULT_VALVE = valve.ValveParameters()
 _DEFAULT_SENSOR = PotentiometerParameters()
 
@@ -83,31 +85,31 @@ def _valve(name, description, unit):
     # The core's ranges: a value the node accepts is one the plant takes.
     low, high = valve.RANGES[name]
     return ParameterSpec(f'valve.{name}', float(getattr(_DEFAULT_VALVE, name)), description, low,
-                         high, unit, group=CORE)
+                         high, unit, group=PLANT_GROUP)
 
 
 def _effect(name, description, unit):
     default = getattr(effects.REALISTIC, name)
     low, high = effects.RANGES[name]
     return ParameterSpec(f'effects.{name}', default if isinstance(default, int) else
-                         float(default), description, low, high, unit, group=CORE)
+                         float(default), description, low, high, unit, group=PLANT_GROUP)
 
 
 def _muscle(name, description, unit):
     low, high = muscle.RANGES[name]
     return ParameterSpec(f'muscle.{name}', float(getattr(muscle.PAPER, name)), description, low,
-                         high, unit, group=CORE)
+                         high, unit, group=PLANT_GROUP)
 
 
 PARAMETERS = (
     ParameterSpec('model', 'realistic', "plant model: 'realistic' (the paper's muscle, our "
                   "valve and the rig's effects.*) or 'ideal' (without the effects)",
-                  group=CORE),
+                  group=PLANT_GROUP),
     ParameterSpec('load_kg', 4.0, 'mass hanging on the muscle', plant.MIN_LOAD_KG,
-                  plant.MAX_LOAD_KG, 'kg', group=CORE),
+                  plant.MAX_LOAD_KG, 'kg', group=PLANT_GROUP),
     ParameterSpec('supply_pressure_bar', 5.0, 'valve supply pressure (gauge)',
                   units.pa_to_bar(plant.MIN_SUPPLY_PRESSURE),
-                  units.pa_to_bar(plant.MAX_SUPPLY_PRESSURE), 'bar', group=CORE),
+                  units.pa_to_bar(plant.MAX_SUPPLY_PRESSURE), 'bar', group=PLANT_GROUP),
     _valve('characteristic_exponent', 'exponent k of the setpoint p_set = p_supply*(u/10)^k',
            '1'),
     _valve('proportional_band', 'pressure error that opens an orifice fully', 'Pa'),
@@ -147,13 +149,14 @@ PARAMETERS = (
     _muscle('b_deflate_slope', 'damping while deflating (eq. 4): growth with the pressure',
             'N*s/(m*Pa)'),
     ParameterSpec('noise_stddev_m', _DEFAULT_SENSOR.noise_stddev,
-                  'standard deviation of the potentiometer noise', 0.0, 0.01, 'm', group=CORE),
+                  'standard deviation of the potentiometer noise', 0.0, 0.01, 'm',
+                  group=PLANT_GROUP),
     ParameterSpec('adc_bits', _DEFAULT_SENSOR.adc_bits, 'potentiometer ADC resolution, 0 for none',
-                  0, 32, 'bit', group=CORE),
+                  0, 32, 'bit', group=PLANT_GROUP),
     ParameterSpec('adc_range_m', _DEFAULT_SENSOR.adc_range, 'potentiometer ADC full scale, from 0',
-                  0.001, 1.0, 'm', group=CORE),
+                  0.001, 1.0, 'm', group=PLANT_GROUP),
     ParameterSpec('seed', _DEFAULT_SENSOR.seed, 'seed of the potentiometer noise', 0, 2 ** 31 - 1,
-                  read_only=True, group=CORE),
+                  read_only=True, group=PLANT_GROUP),
     ParameterSpec('publish_rate_hz', 100.0, 'control period: measurement (and /clock) rate', 1.0,
                   1000.0, 'Hz', read_only=True),
     ParameterSpec('internal_rate_hz', plant.MIN_INTERNAL_RATE_HZ, 'integration rate of the plant',
@@ -173,9 +176,9 @@ PARAMETERS = (
                   'external_force applied: a larger one is clamped to it and counted', 0.0,
                   1.0e4, 'N'),
 )
-"""The simulator's parameters, declared from this table; group ``core`` sets the plant."""
+"""The simulator's parameters, declared from this table; group ``plant`` sets the plant."""
 
-_CORE_PARAMETERS = group(PARAMETERS, CORE)
+_PLANT_PARAMETERS = group_names(PARAMETERS, PLANT_GROUP)
 
 
 def core_parameters(values):
@@ -316,9 +319,9 @@ class SimulatorNode(Node):
         if reason:
             return SetParametersResult(successful=False, reason=reason)
         proposed = {p.name: p.value for p in params}
-        if any(name in proposed for name in _CORE_PARAMETERS):
+        if any(name in proposed for name in _PLANT_PARAMETERS):
             values = {name: proposed.get(name, self.get_parameter(name).value)
-                      for name in _CORE_PARAMETERS}
+                      for name in _PLANT_PARAMETERS}
             try:
                 plant_params, _ = core_parameters(values)
                 # The plant's own check: parameters it cannot integrate are refused here.
@@ -329,9 +332,9 @@ class SimulatorNode(Node):
 
     def _apply_parameters(self, params):
         names = {p.name for p in params}
-        if names & set(_CORE_PARAMETERS):
+        if names & set(_PLANT_PARAMETERS):
             plant_params, sensor_params = core_parameters(
-                {name: self.get_parameter(name).value for name in _CORE_PARAMETERS})
+                {name: self.get_parameter(name).value for name in _PLANT_PARAMETERS})
             self._plant.params = plant_params
             self._sensor.params = sensor_params
             self.get_logger().info('parameters changed: ' + ', '.join(

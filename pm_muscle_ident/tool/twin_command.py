@@ -1,14 +1,14 @@
 """``pm-muscle twin`` and ``design --verify-on``: their arguments, checks and output.
 
-Imports on demand, as :mod:`~pm_muscle_ident.reproduction.cli` does: the help and the
+Imports on demand, as :mod:`~pm_muscle_ident.tool.cli` does: the help and the
 argument checks need the standard library alone.
 """
 
 import argparse
 
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
-from pm_muscle_ident.reproduction.arguments import (add_bag_selection, check_output,
-                                                    check_output_folder, finite, UsageError)
+from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output,
+                                            check_output_folder, finite, UsageError)
 from pm_muscle_sim.model import plant, units
 
 

@@ -5,7 +5,7 @@ import multiprocessing
 import os
 import signal
 
-from pm_muscle_ident.runtime.isolation import side_by_side
+from pm_muscle_ident.session.isolation import side_by_side
 
 # A worker's state, for its SIGINT handler: whether a job is running, whether it was told to
 # stop (after which it starts no other).
@@ -16,7 +16,7 @@ _interrupted = False
 def run_side_by_side(function, jobs, workers=None, finished=None):
     """Call ``function(*arguments)`` for each of ``jobs`` ({key: arguments}), ``workers`` at once.
 
-    ``workers`` as :func:`~pm_muscle_ident.runtime.isolation.side_by_side` allows (``None``:
+    ``workers`` as :func:`~pm_muscle_ident.session.isolation.side_by_side` allows (``None``:
     one per core; one at a time on the user's ``ROS_DOMAIN_ID``).  One at a time the jobs run
     in this process, in order; else each in a spawned process (the caller may hold ROS
     contexts and their threads).  ``finished(key, result)`` is told each job's result as it

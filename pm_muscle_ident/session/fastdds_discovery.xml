@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Fast DDS participant defaults for the processes pm_muscle starts (pm_muscle_ident/runtime/isolation.py).
+<!-- Fast DDS participant defaults for the processes pm_muscle starts (pm_muscle_ident/session/isolation.py).
      Discovery timing only: transports, peers and the loopback restriction stay as
      ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST sets them.  Participants that start within about
      half a second of each other otherwise often find each other only at the next periodic

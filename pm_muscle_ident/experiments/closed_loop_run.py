@@ -30,7 +30,7 @@ import time
 
 from pm_muscle_ident.files.bags import BagWriteError, JournalBagWriter, partial_path
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.model import disturbances as disturbance_model
 
 STARTUP_TIMEOUT_S = 60.0
@@ -53,7 +53,7 @@ def run_condition(case, run, law_label, law):
     """Return what the bag of one closed-loop run records about it."""
     condition = {'case': case.name, 'run': run.label, 'law': law_label, 'controller': str(law),
                  'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
-                 'reference': run.reference, 'samples': case.samples,
+                 'reference': run.reference.to_document(), 'samples': case.samples,
                  'sample_time_s': case.sample_time_s, 'settle_s': case.settle_s}
     if run.disturbances:    # as scheduled; the external_force and load_mass topics: as acted
         condition['disturbances'] = [item.to_document() for item in run.disturbances]

@@ -23,12 +23,12 @@ import sys
 
 from pm_muscle_ident.core.model_choices import (CRITERIA, LOAD_RANGE_KG, MAX_DELAY, MAX_ORDER,
                                                 STRUCTURES, SUPPLY_RANGE_BAR)
-from pm_muscle_ident.reproduction import twin_command
-from pm_muscle_ident.reproduction.arguments import (add_bag_selection, check_output,
-                                                    check_output_folder, check_writable,
-                                                    EXIT_USAGE, finite, number_or_auto,
-                                                    OneLineParser, UsageError)
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
+from pm_muscle_ident.tool import twin_command
+from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output,
+                                            check_output_folder, check_writable,
+                                            EXIT_USAGE, finite, number_or_auto,
+                                            OneLineParser, UsageError)
 from pm_muscle_sim.model import plant, units
 
 # The commands import what they compute with when they run: the help, the argument checks
@@ -210,7 +210,7 @@ def _run_fit(args):
 
     from pm_muscle_ident.files.models_file import save_models_file
     from pm_muscle_ident.files.recorded_disturbances import measured_disturbances
-    from pm_muscle_ident.reproduction import fit_report
+    from pm_muscle_ident.tool import fit_report
     from pm_muscle_ident.reproduction.fitting import fit_bags, FitOptions
     check_output(args.output)
     if args.plot is not None:
@@ -256,7 +256,7 @@ def _run_fit(args):
 def _write_fit_figures(fitted, folder):
     import os
 
-    from pm_muscle_ident.reproduction.fit_figures import fit_figure, FIGURE_SUFFIX
+    from pm_muscle_ident.tool.fit_figures import fit_figure, FIGURE_SUFFIX
     os.makedirs(folder, exist_ok=True)
     for item in fitted:
         path = os.path.join(folder, item.model.name + FIGURE_SUFFIX)
@@ -306,7 +306,7 @@ def _run_experiment(args):
     from pm_muscle_ident.files.case_file import load_case, run_bag_name
     from pm_muscle_control.files.controller_file import law_from_spec
     from pm_muscle_ident.files.records import closed_loop_data
-    from pm_muscle_ident.runs.closed_loop_run import run_closed_loop
+    from pm_muscle_ident.experiments.closed_loop_run import run_closed_loop
     check_output_folder(args.output)
     case = load_case(args.case)
     if args.samples:
@@ -408,7 +408,7 @@ def _models(path):
 
 
 def _print_delay_note(models):
-    from pm_muscle_ident.reproduction.fit_report import delay_note
+    from pm_muscle_ident.tool.fit_report import delay_note
     note = delay_note(models)
     if note:
         print(note)
@@ -499,7 +499,7 @@ def _run_design(args):
 
 
 def _run_step(args):
-    from pm_muscle_ident.runs.valve_step import run_valve_step  # imports rclpy: only here
+    from pm_muscle_ident.experiments.valve_step import run_valve_step  # imports rclpy: only here
     if args.step_time >= args.duration:
         raise UsageError('--step-time must come before the end of --duration')
     if args.csv is not None:
@@ -549,7 +549,7 @@ def _run_step(args):
 
 def main(argv=None):
     """Run ``pm-muscle``; return the exit status."""
-    from pm_muscle_ident.runtime.isolation import use_discovery_profile
+    from pm_muscle_ident.session.isolation import use_discovery_profile
     use_discovery_profile()   # before anything imports rclpy
     args = build_parser().parse_args(argv)
     # SIGTERM unwinds like SIGINT: node processes stopped, an unfinished bag removed.

@@ -28,7 +28,7 @@ from rclpy.parameter import Parameter
 
 from pm_muscle_control.ros import controller_node
 from pm_muscle_ident.ros import recorder_node
-from pm_muscle_ident.runtime import isolation, processes
+from pm_muscle_ident.session import isolation, processes
 from pm_muscle_sim.ros import simulator_node
 from pm_muscle_sim.ros.node_runner import ConfigurationError
 
@@ -47,7 +47,7 @@ PROBE_S = 0.3
 
 
 def domain_for_run():
-    """Return the :class:`~pm_muscle_ident.runtime.isolation.DomainClaim` a run uses.
+    """Return the :class:`~pm_muscle_ident.session.isolation.DomainClaim` a run uses.
 
     The user's ``ROS_DOMAIN_ID`` if set (not locked: the user chose it); otherwise a claimed
     one on which no other ROS system answers within :data:`PROBE_S` (the package's range
@@ -114,7 +114,7 @@ class RosSession:
     """A context manager: an isolated rclpy context, its executor and the processes started.
 
     ``log_dir`` receives one log per started process (a temporary folder by default);
-    ``claim`` is a :class:`~pm_muscle_ident.runtime.isolation.DomainClaim` to use (by default
+    ``claim`` is a :class:`~pm_muscle_ident.session.isolation.DomainClaim` to use (by default
     :func:`domain_for_run`'s, released with the session); ``events`` selects rclpy's
     ``EventsExecutor`` (it takes each event as it comes instead of rebuilding a wait set of
     every entity each turn; spun with ``spin_once``, as here, its timers work on either

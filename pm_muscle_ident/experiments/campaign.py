@@ -19,9 +19,9 @@ interrupted campaign left unfinished are discarded first and recorded again.
 import shutil
 
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name
+from pm_muscle_ident.experiments.side_by_side import run_side_by_side
 from pm_muscle_ident.files.bags import message_count, partial_path
-from pm_muscle_ident.runs.side_by_side import run_side_by_side
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session.ros_session import RosSession
 
 SIMULATOR_LOCKSTEP = {'publish_clock': True, 'lockstep': True, 'lockstep_timeout_s': 0.5}
 """A simulator in lockstep for a campaign of ``ident_recorder`` (as the tests start it)."""
@@ -52,7 +52,7 @@ def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, pro
     ``experiment`` is the :class:`~pm_muscle_ident.core.experiment.PrbsExperiment` (its
     duration and settling time are passed to the recorder); ``workers`` conditions run side by
     side, each in a process and on a domain of its own (``None``: one per core; one at a time
-    on the user's ``ROS_DOMAIN_ID``, see :func:`~pm_muscle_ident.runtime.isolation.side_by_side`);
+    on the user's ``ROS_DOMAIN_ID``, see :func:`~pm_muscle_ident.session.isolation.side_by_side`);
     ``processes`` runs each condition's nodes in processes of their own instead of composing
     them.  Raises ``error`` if a node fails.
     """

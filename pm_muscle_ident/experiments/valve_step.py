@@ -10,7 +10,7 @@ import dataclasses
 import time
 
 from pm_muscle_ident.ros.valve_driver import ValveDriver
-from pm_muscle_ident.runtime.session import RosSession
+from pm_muscle_ident.session.ros_session import RosSession
 
 
 @dataclasses.dataclass

@@ -1,1 +1,0 @@
-"""The process and domain runtime: isolation, node processes, rclpy sessions."""

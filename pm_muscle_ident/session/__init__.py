@@ -1,0 +1,1 @@
+"""What a run through the nodes needs: an isolated ROS domain, node processes, RosSession."""
