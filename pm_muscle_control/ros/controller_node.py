@@ -26,11 +26,12 @@ and initializes it to continue from the present output (bumpless transfer).  The
 import math
 import sys
 import time
+from typing import Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from rclpy.lifecycle import LifecycleNode, State, TransitionCallbackReturn
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Header
@@ -124,7 +125,7 @@ class ControllerNode(LifecycleNode):
 
     # Lifecycle ----------------------------------------------------------------------------
 
-    def on_configure(self, state):
+    def on_configure(self, state: State) -> TransitionCallbackReturn:
         """Build the law and the reference from the parameters."""
         try:
             self._law = build_law(self._current_values(LAW_PARAMETERS), self._period,
@@ -137,7 +138,7 @@ class ControllerNode(LifecycleNode):
             return TransitionCallbackReturn.FAILURE
         return TransitionCallbackReturn.SUCCESS
 
-    def on_activate(self, state):
+    def on_activate(self, state: State) -> TransitionCallbackReturn:
         """Start commanding: a fresh law from its zero state, a used one from 0 V bumplessly."""
         # Measurements already seen: the law ran before (or its state is stale), so it
         # continues from the vented valve's 0 V; else it starts from its zero state.
@@ -147,26 +148,26 @@ class ControllerNode(LifecycleNode):
         self.get_logger().info('active: commanding the valve')
         return super().on_activate(state)
 
-    def on_deactivate(self, state):
+    def on_deactivate(self, state: State) -> TransitionCallbackReturn:
         """Vent the valve (0 V) and stop commanding."""
         self._publish(0.0)
         self._active = False
         self.get_logger().info('inactive: valve vented, not commanding')
         return super().on_deactivate(state)
 
-    def on_cleanup(self, state):
+    def on_cleanup(self, state: State) -> TransitionCallbackReturn:
         """Drop the law."""
         self._law = self._reference_generator = None
         return TransitionCallbackReturn.SUCCESS
 
-    def destroy_node(self):
+    def destroy_node(self) -> None:
         """Vent the valve if commanding (a stop by signal leaves it at 0 V), then destroy."""
         if self._active:
             self._publish(0.0)
             self._active = False
         return super().destroy_node()
 
-    def on_shutdown(self, state):
+    def on_shutdown(self, state: State) -> TransitionCallbackReturn:
         """Vent the valve if commanding, then stop."""
         if self._active:
             self.on_deactivate(state)
@@ -250,7 +251,7 @@ class ControllerNode(LifecycleNode):
                 self._current_values(REFERENCE_PARAMETERS))
 
     @property
-    def watchdog_trips(self):
+    def watchdog_trips(self) -> int:
         """How many times the watchdog vented the valve for want of measurements."""
         return self._counts[diagnostics.WATCHDOG_TRIPS]
 
@@ -519,7 +520,7 @@ def _p99(values):
     return ordered[min(len(ordered) - 1, math.ceil(0.99 * len(ordered)) - 1)]
 
 
-def main(args=None):
+def main(args: Optional[list[str]] = None) -> int:
     """Run the node until SIGINT or SIGTERM; return the exit status."""
     return run_node(ControllerNode, NODE_NAME, args,
                     events=lambda node: node.periods_from_clock)

@@ -4,7 +4,10 @@ The node declares :data:`PARAMETERS`; :func:`build_law` and :func:`build_referen
 values into the core's law and reference generator, at configuration and on every change.
 """
 
+from typing import Any, Callable, Mapping, Optional
+
 from pm_muscle_control.core import laws
+from pm_muscle_control.core.laws import Law
 from pm_muscle_control.core.reference import MODES, REFERENCE_RANGE_M, ReferenceGenerator
 from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_sim.ros.parameters import group_names, ParameterSpec
@@ -69,7 +72,8 @@ LAW_PARAMETERS = group_names(PARAMETERS, LAW)
 REFERENCE_PARAMETERS = group_names(PARAMETERS, REFERENCE)
 
 
-def build_law(values, sample_time, warn=None):
+def build_law(values: Mapping[str, Any], sample_time: float,
+              warn: Optional[Callable[[str], None]] = None) -> Law:
     """Return the control law that the parameter ``values`` (a name → value mapping) select.
 
     ``law`` is ``hinf`` (the paper's eq. 14), ``pid`` (the PID with ``pid.*``, by default the
@@ -87,7 +91,8 @@ def build_law(values, sample_time, warn=None):
                          lti_anti_windup=values['lti.anti_windup'], pid=pid)
 
 
-def build_reference(values):
+def build_reference(values: Mapping[str, Any]
+                    ) -> tuple[Optional[ReferenceGenerator], tuple[float, float]]:
     """Return (the reference generator of ``values`` or None for the topic, the range).
 
     The range (``reference.min_m``, ``reference.max_m``) bounds every reference: a generated

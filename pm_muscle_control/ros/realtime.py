@@ -31,7 +31,7 @@ class RealtimeStatus:
 
     priority: int = 0           # the SCHED_FIFO priority, 0 if not obtained
     memory_locked: bool = False
-    problems: tuple = ()
+    problems: tuple[str, ...] = ()
     other_threads: int = 0      # the process's other threads put at priority - 1
 
     def __str__(self):
@@ -43,7 +43,7 @@ class RealtimeStatus:
         return ', '.join(parts) + (f' ({"; ".join(self.problems)})' if self.problems else '')
 
 
-def enable_realtime(priority):
+def enable_realtime(priority: int) -> RealtimeStatus:
     """Give this thread SCHED_FIFO ``priority``, the others one less; lock the memory.
 
     Returns a :class:`RealtimeStatus`; never raises for what the OS refuses.

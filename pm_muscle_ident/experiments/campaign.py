@@ -16,9 +16,12 @@ whole campaign with one simulator and ``ident_recorder`` with ``campaign:=true``
 interrupted campaign left unfinished are discarded first and recorded again.
 """
 
+import pathlib
 import shutil
+from typing import Callable, Optional
 
-from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name
+from pm_muscle_control.files.yaml_file import FilePath
+from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
 from pm_muscle_ident.experiments.side_by_side import run_side_by_side
 from pm_muscle_ident.files.bags import message_count, partial_path
 from pm_muscle_ident.session.ros_session import RosSession
@@ -29,12 +32,13 @@ CONDITION_TIMEOUT_S = 1200.0
 """Wall time one condition's experiment may take."""
 
 
-def campaign_bags(folder):
+def campaign_bags(folder: pathlib.Path) -> list[pathlib.Path]:
     """Return the campaign's bag paths in ``folder``, in the order of :data:`CAMPAIGN`."""
     return [folder / campaign_bag_name(*condition) for condition in CAMPAIGN]
 
 
-def discard_unfinished(folder, experiment, log):
+def discard_unfinished(folder: pathlib.Path, experiment: PrbsExperiment,
+                       log: Callable[[str], None]) -> None:
     """Remove interrupted recordings and bags with fewer samples than ``experiment`` has."""
     for bag in campaign_bags(folder):
         if partial_path(bag).exists():
@@ -45,8 +49,9 @@ def discard_unfinished(folder, experiment, log):
             shutil.rmtree(bag)
 
 
-def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, processes=False,
-                 workers=1):
+def run_campaign(folder: pathlib.Path, experiment: PrbsExperiment, log_dir: FilePath,
+                 log: Callable[[str], None] = print, error: type[Exception] = RuntimeError,
+                 processes: bool = False, workers: Optional[int] = 1) -> None:
     """Record the campaign's missing bags into ``folder``; ``log`` is told the progress.
 
     ``experiment`` is the :class:`~pm_muscle_ident.core.experiment.PrbsExperiment` (its
@@ -71,7 +76,9 @@ def run_campaign(folder, experiment, log_dir, log=print, error=RuntimeError, pro
                      workers, finished)
 
 
-def record_condition(condition, bag, experiment, log_dir, processes=False, error=RuntimeError):
+def record_condition(condition: tuple[float, float], bag: pathlib.Path,
+                     experiment: PrbsExperiment, log_dir: FilePath, processes: bool = False,
+                     error: type[Exception] = RuntimeError) -> None:
     """Record the experiment of ``condition`` (load [kg], supply [bar]) to ``bag``.
 
     On a simulator started for it; the nodes composed into this process, or with

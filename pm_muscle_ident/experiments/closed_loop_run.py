@@ -27,8 +27,11 @@ import os
 import pathlib
 import shutil
 import time
+from typing import Any
 
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_ident.files.bags import BagWriteError, JournalBagWriter, partial_path
+from pm_muscle_ident.files.case_file import Case, Run
 from pm_muscle_ident.ros.closed_loop_recorder import ClosedLoopRecorder
 from pm_muscle_ident.session.ros_session import RosSession
 from pm_muscle_sim.model import disturbances as disturbance_model
@@ -43,13 +46,13 @@ class ClosedLoopRunError(RuntimeError):
     """A closed-loop run that could not be completed, with the reason."""
 
 
-def recording_path(bag):
+def recording_path(bag: FilePath) -> pathlib.Path:
     """Return where the bag ``bag`` is recorded until the run is complete."""
     bag = pathlib.Path(bag)
     return bag.with_name(bag.name + '.recording')
 
 
-def run_condition(case, run, law_label, law):
+def run_condition(case: Case, run: Run, law_label: str, law: object) -> dict[str, Any]:
     """Return what the bag of one closed-loop run records about it."""
     condition = {'case': case.name, 'run': run.label, 'law': law_label, 'controller': str(law),
                  'load_kg': run.load_kg, 'supply_pressure_bar': run.supply_pressure_bar,
@@ -60,7 +63,8 @@ def run_condition(case, run, law_label, law):
     return condition
 
 
-def node_parameters(case, run, law):
+def node_parameters(case: Case, run: Run,
+                    law: object) -> tuple[dict[str, Any], dict[str, Any]]:
     """Return the (controller, simulator) parameters of one closed-loop run."""
     rate = 1.0 / case.sample_time_s
     # On sim time the watchdog counts simulated periods, as lockstep needs: on wall time the
@@ -75,8 +79,9 @@ def node_parameters(case, run, law):
     return controller, simulator
 
 
-def run_closed_loop(case, run, law_label, law, bag, log_dir, wall_timeout=600.0,
-                    storage='mcap', processes=False):
+def run_closed_loop(case: Case, run: Run, law_label: str, law: object, bag: FilePath,
+                    log_dir: FilePath, wall_timeout: float = 600.0, storage: str = 'mcap',
+                    processes: bool = False) -> float:
     """Run one closed-loop experiment and record it to ``bag``; return the wall time [s].
 
     ``case`` is a :class:`~pm_muscle_ident.files.case_file.Case` and ``run`` one of its runs;

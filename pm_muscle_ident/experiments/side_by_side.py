@@ -4,6 +4,7 @@ import concurrent.futures
 import multiprocessing
 import os
 import signal
+from typing import Any, Callable, Mapping, Optional, Sequence
 
 from pm_muscle_ident.session.isolation import side_by_side
 
@@ -13,7 +14,9 @@ _running = False
 _interrupted = False
 
 
-def run_side_by_side(function, jobs, workers=None, finished=None):
+def run_side_by_side(function: Callable[..., Any], jobs: Mapping[Any, Sequence[Any]],
+                     workers: Optional[int] = None,
+                     finished: Optional[Callable[[Any, Any], None]] = None) -> None:
     """Call ``function(*arguments)`` for each of ``jobs`` ({key: arguments}), ``workers`` at once.
 
     ``workers`` as :func:`~pm_muscle_ident.session.isolation.side_by_side` allows (``None``:

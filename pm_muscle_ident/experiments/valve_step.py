@@ -8,7 +8,9 @@ loop allows.
 
 import dataclasses
 import time
+from typing import Any, Mapping, Optional
 
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_ident.ros.valve_driver import ValveDriver
 from pm_muscle_ident.session.ros_session import RosSession
 
@@ -22,16 +24,18 @@ class StepRun:
     simulator process and discovery) [s], and where the simulator's log is.
     """
 
-    time: list
-    contraction: list
-    voltage: list
+    time: list[float]
+    contraction: list[float]
+    voltage: list[float]
     wall_time: float
     startup_time: float
     simulator_log: str
 
 
-def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_dir=None,
-                   wall_timeout=600.0, composed=False):
+def run_valve_step(voltage: float, step_time: float, duration: float,
+                   simulator_parameters: Optional[Mapping[str, Any]] = None,
+                   log_dir: Optional[FilePath] = None, wall_timeout: float = 600.0,
+                   composed: bool = False) -> StepRun:
     """Step the simulator's valve from 0 V to ``voltage`` at ``step_time``; record ``duration``.
 
     ``simulator_parameters`` are extra ROS parameters of the simulator (``load_kg``, ...);
@@ -50,7 +54,7 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
             log_path = session.log_dir / 'simulator.log'
         else:
             log_path = session.start('simulator', parameters).log_path
-        first = []
+        first: list[float] = []
 
         def done():
             if not first and driver.last_time is not None:
@@ -64,7 +68,7 @@ def run_valve_step(voltage, step_time, duration, simulator_parameters=None, log_
     return StepRun(t, y, u, end - first[0], first[0] - start, str(log_path))
 
 
-def check_lockstep_record(times, period, domain_id):
+def check_lockstep_record(times: Any, period: float, domain_id: int) -> None:
     """Raise RuntimeError unless ``times`` are one lockstep run's: every period from 0 s.
 
     Anything else (samples missing, or stamps of another clock) means that another ROS system

@@ -1,11 +1,16 @@
 """The figures of the report of ``pm-muscle reproduce`` (PNG, matplotlib without a screen)."""
 
 import math
+import pathlib
+from typing import Any, Mapping, Optional, Sequence
 
 import control
 import numpy as np
 
-from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES
+from pm_muscle_ident.files.case_file import Case
+from pm_muscle_ident.files.models_file import Model
+from pm_muscle_ident.reproduction.documents import GapTable, SpectralChecks
+from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES, RobustnessMap
 from pm_muscle_ident.reproduction.sweep import OUT_OF_REACH, UNSTABLE
 from pm_muscle_sim.model import paper, units
 
@@ -13,7 +18,7 @@ LAW_COLOURS = {'hinf': 'tab:blue', 'designed': 'tab:green', 'pid': 'tab:red'}
 LAW_STYLES = {'hinf': '-', 'designed': '--', 'pid': '-'}   # the two H∞ laws nearly coincide
 
 
-def pyplot():
+def pyplot() -> Any:
     """Return matplotlib's pyplot on the Agg backend (no screen)."""
     import matplotlib
     matplotlib.use('Agg')
@@ -216,7 +221,9 @@ def _figure_spectral(spectral, path):
     plt.close(fig)
 
 
-def write_figures(folder, cases, laws, models, gaps, sweep, data, spectral=None):
+def write_figures(folder: pathlib.Path, cases: Sequence[Case], laws: Sequence[str],
+                  models: Sequence[Model], gaps: GapTable, sweep: RobustnessMap,
+                  data: Mapping[Any, Any], spectral: Optional[SpectralChecks] = None) -> None:
     """Write the report's figures into ``folder``: Bode, gaps, each case, the sweep's maps.
 
     ``models`` are the fitted models, ``gaps`` the :class:`GapTable`, ``sweep`` the

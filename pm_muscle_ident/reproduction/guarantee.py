@@ -6,6 +6,7 @@ the shaped plants, δν(W1·G0, W1·G) < b(W1·G0, K∞).  No ROS.
 """
 
 import math
+from typing import Any, Mapping, Optional, Sequence
 
 import control
 import numpy as np
@@ -14,19 +15,20 @@ import scipy.optimize
 from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import gapmetric, ncfmargin
 from pm_muscle_ident.core.fit import first_order_coefficients
-from pm_muscle_ident.core.region import response_of, worst_nu_gap
+from pm_muscle_ident.core.region import Estimate, response_of, worst_nu_gap
 
 WORST_CASE_DIRECTIONS = 32
 """The directions a local model's 99 % region is sampled in (three shells each)."""
 
 
-def controller_margin(nominal, controller, sign):
+def controller_margin(nominal: Any, controller: Any, sign: int) -> float:
     """Return b(G0, K), the stability margin of ``controller`` on the ``nominal`` plant."""
     margin, _ = ncfmargin(nominal, controller, sign)
     return float(margin)
 
 
-def shaped_first_order_nu_gap(first, second, gain):
+def shaped_first_order_nu_gap(first: tuple[float, float], second: tuple[float, float],
+                              gain: float) -> float:
     """Return δν(W·G1, W·G2) for G = b/(s + a) and the integral weight W = gain/s.
 
     The chordal distance of the shaped plants is, in x = ω²,
@@ -57,7 +59,7 @@ def shaped_first_order_nu_gap(first, second, gain):
     return math.sqrt(max(float(values[best]), -float(refined.fun)))
 
 
-def nu_gaps(models, nominal, weight=None):
+def nu_gaps(models: Sequence[Sequence[Any]], nominal: Any, weight: Any = None) -> np.ndarray:
     """Return the (load, supply) array of ν-gaps δν(G0, G) of the local models to ``nominal``.
 
     ``models`` is the (load, supply) array of local (b, a) [cm/V, 1/s] or None (then 1, the
@@ -80,7 +82,9 @@ def nu_gaps(models, nominal, weight=None):
     return gaps
 
 
-def guarantee(models, nominal, margins, weight=None, shaped_margins=None):
+def guarantee(models: Sequence[Sequence[Any]], nominal: Any, margins: Mapping[str, float],
+              weight: Any = None, shaped_margins: Optional[Mapping[str, float]] = None
+              ) -> tuple[np.ndarray, Optional[np.ndarray], dict[str, np.ndarray]]:
     """Hold the local models against Vinnicombe's gap-metric guarantee.
 
     ``models`` is the (load, supply) array of local (b, a) or None, ``nominal`` the nominal
@@ -96,12 +100,13 @@ def guarantee(models, nominal, margins, weight=None, shaped_margins=None):
     inside = {}
     for name, margin in margins.items():
         inside[name] = gaps < margin
-        if shaped is not None and name in (shaped_margins or {}):
+        if shaped is not None and shaped_margins is not None and name in shaped_margins:
             inside[name] |= shaped < shaped_margins[name]
     return gaps, shaped, inside
 
 
-def law_margins(nominal, controllers, weight):
+def law_margins(nominal: Any, controllers: Mapping[str, tuple[Any, int]], weight: Any
+                ) -> tuple[dict[str, float], dict[str, float]]:
     """Return ({law: b(G0, K)}, {law: b(W1·G0, K∞)}) of ``controllers`` on ``nominal``.
 
     ``controllers`` maps a law to (controller [V/cm], feedback sign); ``weight`` is W1 as
@@ -126,7 +131,7 @@ def _degree(polynomials):
     return np.trim_zeros(np.ravel(polynomials[0][0]), 'f').size - 1
 
 
-def worst_local_gaps(estimate, nominal, weight):
+def worst_local_gaps(estimate: Estimate, nominal: Any, weight: Any) -> tuple[float, float]:
     """Return the worst (δν(G0, G), δν(W1·G0, W1·G)) over a local model's 99 % region.
 
     ``nominal`` is G0's (numerator, denominator) [cm/V] and ``weight`` W1 as

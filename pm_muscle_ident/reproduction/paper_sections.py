@@ -6,12 +6,17 @@ Each returns the Markdown lines of one section, from what the stages wrote.
 import dataclasses
 import math
 import os
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.fit import first_order_coefficients
 from pm_muscle_ident.core.residuals import independence_text, whiteness_text
+from pm_muscle_ident.files.case_file import Case
+from pm_muscle_ident.files.models_file import Model
+from pm_muscle_ident.reproduction.documents import (CoreReplays, DesignSummary, GapTable, RmsTable,
+                                                    SpectralChecks, WeightStudy)
 from pm_muscle_ident.reproduction.formatting import (frequency_span, heading, markdown_table,
                                                      polynomial)
 from pm_muscle_sim.model import paper, units
@@ -56,7 +61,8 @@ def _differences(case, law, label, whole, settled, paper_value):
     return found
 
 
-def identification_section(profile, models, ideal):
+def identification_section(profile: Any, models: Sequence[Model],
+                           ideal: CoreReplays) -> list[str]:
     """Return Table 1 beside the paper's and the ideal model's."""
     lines = heading('Identification (Table 1)')
     add = lines.append
@@ -86,7 +92,7 @@ def identification_section(profile, models, ideal):
     return lines
 
 
-def spectral_lines(spectral, what='fit'):
+def spectral_lines(spectral: SpectralChecks, what: str = 'fit') -> list[str]:
     """Return the table of the fits held against their :class:`SpectralChecks`."""
     rows, flagged, checked = [], 0, 0
     for name, entry in spectral.entries.items():
@@ -134,7 +140,8 @@ def _crossover(entry):
     return '—' if value is None else f'{value:.3g}'
 
 
-def closed_loop_identification_section(closed, models, spectral, case):
+def closed_loop_identification_section(closed: Sequence[Model], models: Sequence[Model],
+                                       spectral: SpectralChecks, case: Case) -> list[str]:
     """Return the nine conditions identified again from closed-loop runs, beside Table 1.
 
     ``case`` is the closed-loop identification case the runs were made of.
@@ -164,8 +171,8 @@ def closed_loop_identification_section(closed, models, spectral, case):
                      f'{b_open:.4f}/(s + {a_open:.4f})',
                      f'{ref[0]:.4f}/(s + {ref[1]:.4f})' if ref else '—',
                      f'{b / ref[0] - 1:+.1%}, {a / ref[1] - 1:+.1%}' if ref else '—',
-                     verdicts and whiteness_text(verdicts.whiteness_passed,
-                                                 verdicts.whiteness_p)))
+                     whiteness_text(verdicts.whiteness_passed, verdicts.whiteness_p)
+                     if verdicts is not None else '—'))
     for name, entry in spectral.entries.items():
         if entry.fit_error is not None:
             rows.append((name, '', '', f'no model: {entry.fit_error}', '', '', '', '', ''))
@@ -197,7 +204,7 @@ def _outside_sigma(model, other):
             or abs(a - a_other) > 2.58 * model.denominator_std[-1] / scale)
 
 
-def uncertainty_lines(models):
+def uncertainty_lines(models: Sequence[Model]) -> list[str]:
     """Return the table of the fits' b and a with their σ and their residual verdicts."""
     rows = []
     for model in models:
@@ -239,7 +246,7 @@ def _residual_reading(failing, count):
             'the spread between the nine models (the gap metric below), not on σ.', '']
 
 
-def gap_section(gaps):
+def gap_section(gaps: GapTable) -> list[str]:
     """Return Table 2 and the nominal plant."""
     names = gaps.names
     lines = heading('Gap metric and nominal plant (Table 2, eq. 11)') + markdown_table(
@@ -258,7 +265,7 @@ def gap_section(gaps):
     return lines
 
 
-def design_section(design):
+def design_section(design: DesignSummary) -> list[str]:
     """Return the loop-shaping design beside the paper's."""
     numerator, denominator = paper.HINF_CONTROLLER
     rows = [
@@ -290,7 +297,7 @@ def design_section(design):
     return lines
 
 
-def data_guarantee_lines(design):
+def data_guarantee_lines(design: DesignSummary) -> list[str]:
     """Return the design held against every plant each fit's 99 % region allows."""
     checks = [c for c in design.checks if c.worst_inside is not None]
     if not checks:
@@ -323,7 +330,8 @@ def data_guarantee_lines(design):
     return lines
 
 
-def rig_evaluation(models, cases, rms, data):
+def rig_evaluation(models: Sequence[Model], cases: Sequence[Case], rms: RmsTable,
+                   data: Mapping[Any, Any]) -> calibration.RigEvaluation:
     """Return the run as a :class:`~pm_muscle_ident.core.calibration.RigEvaluation`.
 
     The fits of Table 1's conditions, the settled RMS of every law and the settling times of
@@ -339,8 +347,9 @@ def rig_evaluation(models, cases, rms, data):
             for law, runs in rms.laws(case.name).items():
                 key = (case.name, run.label, law)
                 settled[key] = runs[run.label].settled_mm
-                if law in calibration.PAPER_LAWS and run.paper_rms(law):
-                    paper_rms[key] = run.paper_rms(law)
+                paper_value = run.paper_rms(law)
+                if law in calibration.PAPER_LAWS and paper_value:
+                    paper_rms[key] = paper_value
                 if law in calibration.PAPER_LAWS and case.name in calibration.STEP_CASES:
                     record = data[(case.name, law, run.label)]
                     settling[key] = calibration.median_settling_time(
@@ -349,7 +358,8 @@ def rig_evaluation(models, cases, rms, data):
     return calibration.RigEvaluation(None, identified, settled, paper_rms, settling)
 
 
-def targets_section(models, cases, rms, data, law_systems):
+def targets_section(models: Sequence[Model], cases: Sequence[Case], rms: RmsTable,
+                    data: Mapping[Any, Any], law_systems: Mapping[str, Any]) -> list[str]:
     """Return the realistic rig's calibration targets, met or not, as measured on this run.
 
     ``law_systems`` maps an H∞ law's name to its controller (error-driven, SI), with which
@@ -380,7 +390,8 @@ GAIN_STEPS = (0.99, 1.01)
 """The gain changes of a law whose settled RMS the report measures where it loses to the PID."""
 
 
-def gain_sensitivity(title, system, cases, case_name, label, settled_mm, pid_settled_mm):
+def gain_sensitivity(title: str, system: Any, cases: Sequence[Case], case_name: str,
+                     label: str, settled_mm: float, pid_settled_mm: float) -> str:
     """Say how the law's settled RMS at one run moves with its gain (plant core, realistic).
 
     ``settled_mm`` and ``pid_settled_mm`` are the run's settled RMS of the law and the PID
@@ -401,7 +412,8 @@ def gain_sensitivity(title, system, cases, case_name, label, settled_mm, pid_set
                'the comparison holds over ±1 % of its gain.'))
 
 
-def weights_section(weights, cases, rms):
+def weights_section(weights: WeightStudy, cases: Sequence[Case],
+                    rms: RmsTable) -> list[str]:
     """Return the design story: how W1 was chosen, and a slower and a faster one."""
     lines = heading("The weight W1: the paper's choice and two others")
     add = lines.append
@@ -436,7 +448,8 @@ def weights_section(weights, cases, rms):
     return lines
 
 
-def hinf_vs_pid_tally(rms, h_infinity_laws=('hinf', 'designed'), pid='pid'):
+def hinf_vs_pid_tally(rms: RmsTable, h_infinity_laws: Sequence[str] = ('hinf', 'designed'),
+                      pid: str = 'pid') -> tuple[int, int]:
     """Return (wins, comparisons): how often an H∞ law's RMS is below the PID's.
 
     ``rms`` is an :class:`RmsTable` (:func:`collect_rms`'s); each H∞ law is compared with
@@ -486,7 +499,8 @@ def _case_section(case, laws, rms, ideal):
     return lines, notes
 
 
-def experiments_section(cases, laws, rms, ideal):
+def experiments_section(cases: Sequence[Case], laws: Sequence[str], rms: RmsTable,
+                        ideal: CoreReplays) -> list[str]:
     """Return Tables 3–5 beside the paper's, the H∞-against-PID tally and the notes."""
     lines: list[str] = []
     add = lines.append

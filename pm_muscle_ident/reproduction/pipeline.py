@@ -6,6 +6,7 @@ reproduce`` chains it after the fits (:mod:`~pm_muscle_ident.reproduction.fittin
 
 import dataclasses
 import math
+from typing import Any, Optional, Sequence
 
 import control
 
@@ -13,6 +14,7 @@ from pm_muscle_control.core.rational import Rational
 from pm_muscle_control.core.robust import (gapmetric, ncfmargin, ncfsyn, reduce_controller,
                                            select_nominal)
 from pm_muscle_ident.core.region import response_of, worst_nu_gap
+from pm_muscle_ident.files.models_file import Model
 from pm_muscle_ident.reproduction.documents import PlantCheck
 from pm_muscle_sim.model import units
 
@@ -32,18 +34,19 @@ class Design:
     checks: tuple[PlantCheck, ...]
 
     @property
-    def robust(self):
+    def robust(self) -> bool:
         """Whether every plant lies inside the robustness ball with a stable loop."""
         return all(check.inside for check in self.checks)
 
     @property
-    def robust_to_data(self):
+    def robust_to_data(self) -> Optional[bool]:
         """Whether every plant the data allow (each 99 % region) lies inside: None if unknown."""
         verdicts = [check.worst_inside for check in self.checks]
         return None if None in verdicts else all(verdicts)
 
 
-def loop_shaping_design(models, weight, nominal=None, order=None, tol=1e-3):
+def loop_shaping_design(models: Sequence[Model], weight: Any, nominal: Optional[int] = None,
+                        order: Optional[int] = None, tol: float = 1e-3) -> Design:
     """Design the Glover–McFarlane controller for ``models`` with the weight W1 ``weight``.
 
     ``nominal`` is the index of the nominal plant (default: eq. 11, the min–max gap);
@@ -84,7 +87,7 @@ def loop_shaping_design(models, weight, nominal=None, order=None, tol=1e-3):
                   margins, tuple(checks))
 
 
-def inside_ball(shaped_gap, radius, margin):
+def inside_ball(shaped_gap: float, radius: float, margin: float) -> bool:
     """Whether a plant is covered: its shaped gap strictly inside 1/γ, its loop stable.
 
     A plant on the ball's boundary is not covered (the guarantee of b > δ is strict), nor

@@ -9,7 +9,7 @@ and :mod:`sweep_sections`, the figures in :mod:`figures`.
 import datetime
 import os
 import platform
-from typing import Any
+from typing import Any, Callable
 
 import yaml
 
@@ -27,7 +27,7 @@ from pm_muscle_ident.reproduction.twin_checks import TwinComparison
 from pm_muscle_sim.model import effects as effects_model, paper, units
 
 
-def collect_rms(reproduction, pool=None):
+def collect_rms(reproduction: Any, pool: Any = None) -> tuple[RmsTable, dict[Any, Any]]:
     """Return the runs' :class:`RmsTable` and {(case, law, run label): the record read}.
 
     ``pool`` (a ``multiprocessing`` pool) reads the bags in parallel.
@@ -47,7 +47,7 @@ def collect_rms(reproduction, pool=None):
     return RmsTable(results), data
 
 
-def collect_disturbances(reproduction, pool=None):
+def collect_disturbances(reproduction: Any, pool: Any = None) -> tuple[Any, dict[Any, Any]]:
     """Return Case 4 and {(law, run label): its record} read from the bags."""
     case = reproduction.disturbance_case()
     keys = [(law, run.label) for law in reproduction.laws for run in case.runs]
@@ -148,7 +148,7 @@ def _twin_figure(reproduction, twin, path, condition=(4.0, 5.0)):
     twin_figure(twin.fit.rig, validation, [estimation], str(path))
 
 
-def write_report(reproduction, log, prefix):
+def write_report(reproduction: Any, log: Callable[[str], None], prefix: str) -> None:
     """Write ``report.md``, ``rms.yaml`` and ``figures/`` in the reproduction's folder."""
     folder = reproduction.folder
     models, _, _ = load_models_file(reproduction.models_path)

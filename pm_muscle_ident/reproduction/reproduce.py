@@ -51,7 +51,7 @@ import multiprocessing
 import os
 import pathlib
 import time
-from typing import Any, NamedTuple, Optional
+from typing import Any, NamedTuple, Optional, Sequence
 
 import control
 import yaml
@@ -61,7 +61,7 @@ from pm_muscle_control.core.robust import gap_matrices, nominal_of
 from pm_muscle_control.files.controller_file import load_controller_file, save_controller_file
 from pm_muscle_ident.core import calibration
 from pm_muscle_ident.core.experiment import CAMPAIGN, campaign_bag_name, PrbsExperiment
-from pm_muscle_ident.files.case_file import (BUILTIN_CASES, Case, DISTURBANCE_CASE, load_case,
+from pm_muscle_ident.files.case_file import (BUILTIN_CASES, Case, DISTURBANCE_CASE, load_case, Run,
                                              run_bag_name)
 from pm_muscle_ident.files.models_file import load_models_file, save_models_file
 from pm_muscle_ident.reproduction import fitting, pipeline, sweep as sweep_core
@@ -96,8 +96,8 @@ class Profile:
     prbs_settle_s: float
     case_samples: Optional[int] = None      # None: each case's N
     case_runs: Optional[int] = None         # None: every run of each case
-    sweep_loads_kg: tuple = sweep_core.LOADS_KG
-    sweep_supplies_bar: tuple = sweep_core.SUPPLIES_BAR
+    sweep_loads_kg: tuple[float, ...] = sweep_core.LOADS_KG
+    sweep_supplies_bar: tuple[float, ...] = sweep_core.SUPPLIES_BAR
     sweep_samples: int = 6000
     closed_loop_samples: Optional[int] = None     # None: the closed-loop identification case's N
 
@@ -158,12 +158,12 @@ class Reproduction:
                 timespec='seconds')
         self._save_state()
 
-    def is_done(self, stage):
+    def is_done(self, stage: str) -> bool:
         """Whether ``stage`` finished in this folder."""
         entry = self.state.stages.get(stage)
         return entry is not None and entry.done
 
-    def pool(self):
+    def pool(self) -> Any:
         """Return the run's pool of worker processes, one per core (started on first use).
 
         Spawned, not forked (a stage may hold ROS contexts and their threads), and shared by
@@ -173,7 +173,7 @@ class Reproduction:
             self._pool = multiprocessing.get_context('spawn').Pool(os.cpu_count() or 1)
         return self._pool
 
-    def run(self, stages=STAGES):
+    def run(self, stages: Sequence[str] = STAGES) -> pathlib.Path:
         """Run the ``stages`` not yet done, in order; return the report's path."""
         try:
             self._run(stages)
@@ -206,21 +206,21 @@ class Reproduction:
     # Paths --------------------------------------------------------------------------------
 
     @property
-    def identification_folder(self):
+    def identification_folder(self) -> pathlib.Path:
         """Folder of the nine PRBS bags."""
         return self.folder / 'bags' / 'identification'
 
     @property
-    def models_path(self):
+    def models_path(self) -> pathlib.Path:
         """The models file of the fits (cm/V)."""
         return self.folder / 'models.yaml'
 
     @property
-    def designed_controller_path(self):
+    def designed_controller_path(self) -> pathlib.Path:
         """The controller file of the design stage."""
         return self.folder / 'controller_designed.yaml'
 
-    def cases(self):
+    def cases(self) -> list[Case]:
         """Return the three cases, shortened as the profile says."""
         cases = []
         for name in BUILTIN_CASES:
@@ -231,17 +231,17 @@ class Reproduction:
             cases.append(case)
         return cases
 
-    def closed_loop_bag(self, case, law, run):
+    def closed_loop_bag(self, case: Case, law: str, run: Run) -> pathlib.Path:
         """Return the bag of one closed-loop run."""
         return self.folder / 'bags' / case.name / run_bag_name(law, run)
 
-    def law_parameter(self, law):
+    def law_parameter(self, law: str) -> str:
         """Return the controller node's ``law`` parameter for ``law``."""
         return str(self.designed_controller_path.resolve()) if law == 'designed' else law
 
     # Stages -------------------------------------------------------------------------------
 
-    def experiment(self):
+    def experiment(self) -> PrbsExperiment:
         """Return the identification experiment of the profile."""
         return PrbsExperiment(duration_s=self.profile.prbs_duration_s,
                               settle_s=self.profile.prbs_settle_s)
@@ -332,7 +332,7 @@ class Reproduction:
         run_side_by_side(run_closed_loop, pending,
                          finished=lambda where, wall: self.log(f'{where}: {wall:.1f} s'))
 
-    def disturbance_case(self):
+    def disturbance_case(self) -> Case:
         """Return Case 4, shortened as the profile says (its disturbances keep their place)."""
         case = load_case(DISTURBANCE_CASE)
         if self.profile.case_samples or self.profile.case_runs:
@@ -355,7 +355,7 @@ class Reproduction:
         _replace(self.folder / 'disturbances.yaml', lambda path: path.write_text(
             yaml.safe_dump(study.to_document(), sort_keys=False, allow_unicode=True)))
 
-    def identification_case(self):
+    def identification_case(self) -> Case:
         """Return the closed-loop identification case, shortened as the profile says."""
         case = load_case('closed_loop_identification')
         if self.profile.closed_loop_samples:
@@ -363,7 +363,7 @@ class Reproduction:
         return case
 
     @property
-    def closed_loop_models_path(self):
+    def closed_loop_models_path(self) -> pathlib.Path:
         """The models file of the closed-loop identification."""
         return self.folder / 'closed_loop_models.yaml'
 

@@ -9,14 +9,15 @@ says how the points are run and judged.
 import dataclasses
 import math
 import typing
-from typing import Optional
+from typing import Any, Callable, Mapping, Optional
 
 import numpy as np
 import yaml
 
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_ident.reproduction.guarantee import guarantee, law_margins
-from pm_muscle_ident.reproduction.sweep import (OUT_OF_REACH, run_point, STABLE, SweepTest,
-                                                UNSTABLE)
+from pm_muscle_ident.reproduction.sweep import (LocalModels, OUT_OF_REACH, run_point, STABLE,
+                                                SweepResult, SweepTest, UNSTABLE)
 from pm_muscle_sim.model import effects as effects_model, paper
 
 
@@ -45,19 +46,19 @@ class LawMap:
     margin: float
     shaped_margin: typing.Optional[float]
     guaranteed: np.ndarray
-    boundary: tuple
-    broken: tuple
+    boundary: tuple[tuple[float, float, str], ...]
+    broken: tuple[BrokenPoint, ...]
     rms_settled: np.ndarray
     rms_whole: np.ndarray
     hunting: np.ndarray
     guaranteed_worst: Optional[np.ndarray] = None
 
     @property
-    def stable(self):
+    def stable(self) -> np.ndarray:
         """The (load, supply) array of stable points."""
         return self.status == STABLE
 
-    def to_document(self):
+    def to_document(self) -> dict[str, Any]:
         """Return the law's entry of ``sweep.yaml``'s ``controllers``."""
         return {'status': self.status.tolist(), 'stable': self.stable.tolist(),
                 'margin': _six_digits(self.margin),
@@ -73,7 +74,7 @@ class LawMap:
                 'rms_whole_m': _rounded(self.rms_whole), 'hunting_m': _rounded(self.hunting)}
 
     @classmethod
-    def from_document(cls, entry):
+    def from_document(cls, entry: Mapping[str, Any]) -> 'LawMap':
         """Return the law of one entry of ``sweep.yaml``'s ``controllers``."""
         return cls(status=np.array(entry['status'], dtype=object), margin=entry['margin'],
                    shaped_margin=entry['shaped_margin'],
@@ -86,7 +87,7 @@ class LawMap:
                    guaranteed_worst=(None if entry.get('guaranteed_worst') is None
                                      else np.array(entry['guaranteed_worst'], dtype=bool)))
 
-    def guarantee_classes(self, worst=False):
+    def guarantee_classes(self, worst: bool = False) -> np.ndarray:
         """Return the (load, supply) array of :data:`GUARANTEE_CLASSES` indices.
 
         ``worst``: of the guarantee for every plant of each local model's region.
@@ -119,21 +120,21 @@ class RobustnessMap:
     :meth:`save` and :meth:`load` write and read ``sweep.yaml``.
     """
 
-    effects: dict
-    loads_kg: tuple
-    supplies_bar: tuple
+    effects: dict[str, Any]
+    loads_kg: tuple[float, ...]
+    supplies_bar: tuple[float, ...]
     test: SweepTest
     nominal: str
-    local_models: list
+    local_models: LocalModels
     nugap: np.ndarray
     shaped_nugap: np.ndarray
-    weight: tuple
-    gain_probe: tuple
-    laws: dict
+    weight: tuple[tuple[float, ...], tuple[float, ...]]
+    gain_probe: tuple[float, float, dict[str, list[tuple[float, str, float]]]]
+    laws: dict[str, LawMap]
     worst_nugap: Optional[np.ndarray] = None
     worst_shaped_nugap: Optional[np.ndarray] = None
 
-    def to_document(self):
+    def to_document(self) -> dict[str, Any]:
         """Return the map as the mapping ``sweep.yaml`` holds (six significant digits)."""
         load, supply, probe = self.gain_probe
         return {'model': 'realistic', 'effects': dict(self.effects),
@@ -151,13 +152,13 @@ class RobustnessMap:
                 'worst_nugap': _optional_rows(self.worst_nugap),
                 'worst_shaped_nugap': _optional_rows(self.worst_shaped_nugap)}
 
-    def save(self, path):
+    def save(self, path: FilePath) -> None:
         """Write the map to ``path`` (YAML)."""
         with open(path, 'w') as handle:
             yaml.safe_dump(self.to_document(), handle, sort_keys=False)
 
     @classmethod
-    def from_document(cls, document):
+    def from_document(cls, document: Mapping[str, Any]) -> 'RobustnessMap':
         """Return the map of a mapping as :meth:`to_document` makes it."""
         probe = document['gain_probe']
         return cls(
@@ -167,7 +168,7 @@ class RobustnessMap:
             local_models=[[None if m is None else tuple(m) for m in row]
                           for row in document['local_models']],
             nugap=_array(document['nugap']), shaped_nugap=_array(document['shaped_nugap']),
-            weight=tuple(tuple(p) for p in document['weight']),
+            weight=(tuple(document['weight'][0]), tuple(document['weight'][1])),
             gain_probe=(probe['load_kg'], probe['supply_bar'],
                         {law: [(factor, status, _nan_for_none(hunting))
                                for factor, status, hunting in points]
@@ -178,7 +179,7 @@ class RobustnessMap:
             worst_shaped_nugap=_optional_array(document.get('worst_shaped_nugap')))
 
     @classmethod
-    def load(cls, path):
+    def load(cls, path: FilePath) -> 'RobustnessMap':
         """Read the map that :meth:`save` wrote to ``path``."""
         with open(path) as handle:
             return cls.from_document(yaml.safe_load(handle))
@@ -209,8 +210,10 @@ def _optional_array(rows):
     return None if rows is None else _array(rows)
 
 
-def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
-                   weight=paper.W1, log=None):
+def robustness_map(specs: Mapping[str, Any], result: SweepResult, probe: tuple[float, float, Any],
+                   nominal: tuple[str, Any], controllers: Mapping[str, tuple[Any, int]],
+                   test: SweepTest = SweepTest(), weight: Any = paper.W1,
+                   log: Optional[Callable[[str], None]] = None) -> 'RobustnessMap':
     """Return the :class:`RobustnessMap` of a sweep: margins, guarantee, its broken points.
 
     ``specs`` are the laws swept (name → spec), ``result`` the :class:`SweepResult` of
@@ -250,6 +253,8 @@ def robustness_map(specs, result, probe, nominal, controllers, test=SweepTest(),
                            result.rms_settled[law], result.rms_whole[law], result.hunting[law],
                            guaranteed_worst.get(law))
     load, supply, points_of = probe
+    if shaped_nugaps is None:
+        raise ValueError('a robustness map needs the loop-shaping weight')
     return RobustnessMap(
         effects=dataclasses.asdict(effects_model.REALISTIC), loads_kg=result.loads_kg,
         supplies_bar=result.supplies_bar, test=test, nominal=name,

@@ -47,11 +47,11 @@ import math
 import multiprocessing
 import os
 import typing
-from typing import Any, Optional
+from typing import Any, Callable, Mapping, Optional, Sequence
 
 import numpy as np
 
-from pm_muscle_control.core.closed_loop import rms_error, settled_mask, simulate_loop
+from pm_muscle_control.core.closed_loop import LoopRecord, rms_error, settled_mask, simulate_loop
 from pm_muscle_control.core.reference import ReferenceGenerator
 from pm_muscle_control.files.controller_file import law_from_spec
 from pm_muscle_ident.core import calibration
@@ -123,13 +123,13 @@ class ScaledLaw:
         self._law = law
         self._factor = float(factor)
 
-    def update(self, reference, measurement):
+    def update(self, reference: float, measurement: float) -> float:
         """Return the command [V] of the scaled law."""
         return self._law.update(self._factor * reference, self._factor * measurement)
 
 
-def run_point(spec, load_kg, supply_bar, test=SweepTest(), effects=effects_model.REALISTIC,
-              gain=1.0):
+def run_point(spec: Any, load_kg: float, supply_bar: float, test: SweepTest = SweepTest(),
+              effects: Any = effects_model.REALISTIC, gain: float = 1.0) -> PointResult:
     """Return the :class:`PointResult` of ``spec`` (its gain × ``gain``) at one condition."""
     reference = ReferenceGenerator('square', test.amplitude_m, test.offset_m, test.period_s, 0.0)
     law: Any = law_from_spec(spec, SAMPLE_TIME)
@@ -170,7 +170,7 @@ class RecordVerdict(typing.NamedTuple):
     a window, or for a record that is not finite)."""
 
 
-def judge_record(record, test):
+def judge_record(record: LoopRecord, test: SweepTest) -> RecordVerdict:
     """Return the :class:`RecordVerdict` of a record, in one pass over its steady windows."""
     if not np.all(np.isfinite(record.contraction)):
         return RecordVerdict(UNSTABLE, math.nan)
@@ -188,7 +188,8 @@ def judge_record(record, test):
     return RecordVerdict(status, largest)
 
 
-def local_model(load_kg, supply_bar, effects=effects_model.REALISTIC):
+def local_model(load_kg: float, supply_bar: float, effects: Any = effects_model.REALISTIC
+                ) -> Optional[tuple[float, float]]:
     """Return the local first-order model (b [cm/V], a [1/s]) at one condition, or None.
 
     None when the record cannot be fitted (the muscle does not move: a load it cannot lift).
@@ -204,7 +205,8 @@ def _plant(b, a):
     return (b, a) if math.isfinite(b) and math.isfinite(a) and b > 0.0 else None
 
 
-def local_estimate(load_kg, supply_bar, effects=effects_model.REALISTIC):
+def local_estimate(load_kg: float, supply_bar: float, effects: Any = effects_model.REALISTIC
+                   ) -> Optional[tuple[tuple[float, float], Estimate]]:
     """Return the local model (b, a) and its :class:`~pm_muscle_ident.core.region.Estimate`.
 
     The estimate is in cm/V, as the model; None where :func:`local_model` has none.
@@ -220,6 +222,10 @@ def local_estimate(load_kg, supply_bar, effects=effects_model.REALISTIC):
     return model, Estimate.of_fit(fit, scale=units.plant_gain_si_to_paper(1.0))
 
 
+LocalModels = list[list[Optional[tuple[float, float]]]]
+"""The (load, supply) grid of local first-order models (b [cm/V], a [1/s]), None where none."""
+
+
 @dataclasses.dataclass(frozen=True)
 class SweepResult:
     """The grid's outcome.
@@ -232,18 +238,18 @@ class SweepResult:
     nominal plant given).
     """
 
-    loads_kg: tuple
-    supplies_bar: tuple
-    status: dict
-    rms_settled: dict
-    rms_whole: dict
-    hunting: dict
-    models: list
-    boundary: dict
+    loads_kg: tuple[float, ...]
+    supplies_bar: tuple[float, ...]
+    status: dict[str, np.ndarray]
+    rms_settled: dict[str, np.ndarray]
+    rms_whole: dict[str, np.ndarray]
+    hunting: dict[str, np.ndarray]
+    models: LocalModels
+    boundary: dict[str, list[tuple[float, float, str]]]
     worst_gaps: Optional[list[Any]] = None
 
     @property
-    def stable(self):
+    def stable(self) -> dict[str, np.ndarray]:
         """Per controller, the (load, supply) array of stable points."""
         return {name: status == STABLE for name, status in self.status.items()}
 
@@ -263,9 +269,13 @@ def _neighbour_midpoints(status, loads, supplies):
     return points
 
 
-def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
-          processes=None, progress=None, effects=effects_model.REALISTIC, refine=True,
-          pool=None, nominal=None, weight=paper.W1, local_models=True):
+def sweep(specs: Mapping[str, Any], loads_kg: Sequence[float] = LOADS_KG,
+          supplies_bar: Sequence[float] = SUPPLIES_BAR, test: SweepTest = SweepTest(),
+          processes: Optional[int] = None,
+          progress: Optional[Callable[[int, int], None]] = None,
+          effects: Any = effects_model.REALISTIC, refine: bool = True, pool: Any = None,
+          nominal: Any = None, weight: Any = paper.W1,
+          local_models: bool = True) -> SweepResult:
     """Run every controller of ``specs`` (name → spec) at every grid point, in parallel.
 
     ``effects`` are the default rig's effects, or a whole
@@ -282,7 +292,7 @@ def sweep(specs, loads_kg=LOADS_KG, supplies_bar=SUPPLIES_BAR, test=SweepTest(),
     settled = {name: np.full(shape, np.nan) for name in specs}
     whole = {name: np.full(shape, np.nan) for name in specs}
     hunts = {name: np.full(shape, np.nan) for name in specs}
-    models = [[None] * shape[1] for _ in range(shape[0])]
+    models: LocalModels = [[None] * shape[1] for _ in range(shape[0])]
     worst = [[None] * shape[1] for _ in range(shape[0])]
     boundary: dict[str, list[tuple[float, float, str]]] = {name: [] for name in specs}
     jobs: list[Any] = [PointJob(name, spec, load, bar, test, effects, cell=(i, j))
@@ -372,8 +382,10 @@ def _run_job(job):
     return job, job.run()
 
 
-def gain_probe(specs, load_kg, supply_bar, factors=GAIN_FACTORS, test=SweepTest(),
-               effects=effects_model.REALISTIC, pool=None):
+def gain_probe(specs: Mapping[str, Any], load_kg: float, supply_bar: float,
+               factors: Sequence[float] = GAIN_FACTORS, test: SweepTest = SweepTest(),
+               effects: Any = effects_model.REALISTIC,
+               pool: Any = None) -> dict[str, list[tuple[float, PointResult]]]:
     """Run every law of ``specs`` with its gain × each of ``factors`` at one condition.
 
     Where the grid's conditions do not raise the loop gain enough to reach a law's own

@@ -5,12 +5,12 @@ import math
 import numpy as np
 
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table, mm_range
-from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES
+from pm_muscle_ident.reproduction.robustness_map import GUARANTEE_CLASSES, RobustnessMap
 from pm_muscle_ident.reproduction.sweep import OSCILLATION_LIMIT_M, OUT_OF_REACH, STABLE, UNSTABLE
 from pm_muscle_sim.model import paper, units
 
 
-def sweep_section(sweep):
+def sweep_section(sweep: RobustnessMap) -> list[str]:
     """Return the robustness map, its boundary and the gap-metric guarantee.
 
     ``sweep`` is the run's

@@ -100,12 +100,12 @@ class ClosedLoopRecorder(Node):
             self.watchdog_trips = int(control[diagnostics.WATCHDOG_TRIPS])
 
     @property
-    def measurements(self):
+    def measurements(self) -> int:
         """Measurements (``muscle_state``) recorded so far."""
         return self._recorded[topics.MUSCLE_STATE]
 
     @property
-    def done(self):
+    def done(self) -> bool:
         """Whether every topic has its ``samples`` messages and every change its record."""
         self._check_commands()
         return all(self._recorded[topic] >= self._samples for topic in (
@@ -150,7 +150,7 @@ class ClosedLoopRecorder(Node):
             self._changes.popleft()
             self.applied.append((change, stamp))
 
-    def controller_is_up(self):
+    def controller_is_up(self) -> bool:
         """Whether the controller's command publisher is discovered."""
         return self.count_publishers(topics.VALVE_VOLTAGE) > 0
 

@@ -19,6 +19,7 @@ into ``output`` as a folder of bags, showing progress; otherwise one experiment 
 
 import pathlib
 import sys
+from typing import Any, Mapping, Optional
 
 from rcl_interfaces.srv import SetParameters
 from rclpy.clock import Clock, ClockType
@@ -72,7 +73,7 @@ PARAMETERS = (
 """The recorder's parameters, declared from this table."""
 
 
-def experiment_of(values):
+def experiment_of(values: Mapping[str, Any]) -> PrbsExperiment:
     """Return the :class:`PrbsExperiment` that the parameter ``values`` describe."""
     return PrbsExperiment(low_v=values['prbs.low_v'], high_v=values['prbs.high_v'],
                           clock_period_s=values['prbs.clock_period_s'],
@@ -152,12 +153,12 @@ class RecorderNode(Node):
     # Experiments --------------------------------------------------------------------------
 
     @property
-    def finished(self):
+    def finished(self) -> bool:
         """Whether the node is done: every bag written and closed, or a failure."""
         return self._all_done and self._closing is None
 
     @property
-    def exit_status(self):
+    def exit_status(self) -> Optional[int]:
         """None while recording; then 0 when every bag was written, else the failure's status.
 
         1 for a failed experiment, 2 (:data:`EXIT_CONFIGURATION`) for a bag that appeared at
@@ -363,7 +364,7 @@ class RecorderNode(Node):
             self._close_bag()
             return None
 
-    def destroy_node(self):
+    def destroy_node(self) -> None:
         """Close the bag being written (a clean stop on SIGINT or SIGTERM), then destroy.
 
         A bag claimed but not yet recorded is given up: its path is free again.
@@ -390,11 +391,11 @@ class _Record:
         self._early = {}
 
     @property
-    def complete(self):
+    def complete(self) -> bool:
         """Whether the last recorded measurement has its pressure."""
         return self.last is not None and self._pressure_last == self.last
 
-    def measurement(self, stamp, state, command):
+    def measurement(self, stamp: int, state: bytes, command: bytes) -> None:
         """Record a measurement and the command answering it (serialized), at ``stamp``."""
         if self.first is None:
             self.first = stamp
@@ -408,7 +409,7 @@ class _Record:
         for old in [t for t in self._early if t < stamp]:
             del self._early[old]
 
-    def pressure(self, stamp, message):
+    def pressure(self, stamp: int, message: bytes) -> bool:
         """Record ``message`` (bytes) if a recorded measurement has ``stamp``; say if it did.
 
         One of a later stamp is kept until its measurement comes.
@@ -426,7 +427,7 @@ class _Record:
         self._pressure_last = max(stamp, self._pressure_last or stamp)
 
 
-def main(args=None):
+def main(args: Optional[list[str]] = None) -> int:
     """Run the experiments; return the exit status (0 when every bag was written)."""
     return run_node(RecorderNode, NODE_NAME, args, events=True,
                     exit_status=lambda node: node.exit_status)

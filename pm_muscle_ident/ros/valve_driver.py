@@ -5,6 +5,8 @@ publishes ``valve_voltage`` computed by a function of the measurement's time sta
 contraction.  With the simulator in lockstep this closes the loop one period at a time.
 """
 
+from typing import Optional
+
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -36,7 +38,7 @@ class ValveDriver(Node):
                                  topics.MEASUREMENT_PUBLISHER_QOS, raw=True)
 
     @property
-    def last_time(self):
+    def last_time(self) -> Optional[float]:
         """Stamp [s] of the last answered measurement, or None."""
         return self.samples[-1][0] if self.samples else None
 

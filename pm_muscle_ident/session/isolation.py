@@ -13,6 +13,7 @@ import os
 import random
 import stat
 import tempfile
+from typing import Collection, Mapping, MutableMapping, Optional
 
 LOCK_DIRECTORY = os.path.join(tempfile.gettempdir(), 'pm_muscle-ros-domains')
 DOMAIN_IDS = range(100, 231)
@@ -33,13 +34,13 @@ class DomainClaim:
         self.domain_id = domain_id
         self._lock_file = lock_file
 
-    def release(self):
+    def release(self) -> None:
         """Give the domain ID back."""
         if self._lock_file is not None:
             self._lock_file.close()
             self._lock_file = None
 
-    def environment(self, base=None):
+    def environment(self, base: Optional[Mapping[str, str]] = None) -> dict[str, str]:
         """Return a copy of ``base`` (default: os.environ) isolated to this domain."""
         return isolated_environment(self.domain_id, base)
 
@@ -52,7 +53,7 @@ class DomainClaim:
         self.release()
 
 
-def user_domain(env=None):
+def user_domain(env: Optional[Mapping[str, str]] = None) -> Optional[int]:
     """Return the ``ROS_DOMAIN_ID`` the user set (default: in os.environ), or None.
 
     A run started with ``ROS_DOMAIN_ID`` set runs on that domain, as any ROS program would:
@@ -67,7 +68,7 @@ def user_domain(env=None):
     return int(text)
 
 
-def side_by_side(requested):
+def side_by_side(requested: Optional[int]) -> int:
     """Return how many runs may go side by side, each on a claimed domain of its own.
 
     ``requested`` (``None``: one per core), or 1 on the user's ``ROS_DOMAIN_ID``: runs would
@@ -78,7 +79,7 @@ def side_by_side(requested):
     return max(1, requested if requested is not None else os.cpu_count() or 1)
 
 
-def claim_domain_id(seed=None, skip=()):
+def claim_domain_id(seed: Optional[int] = None, skip: Collection[int] = ()) -> DomainClaim:
     """Claim a free domain ID from :data:`DOMAIN_IDS` (less ``skip``); RuntimeError if none is.
 
     The lock files are shared by every user of the machine (domains are), in a folder of
@@ -135,7 +136,8 @@ def _lock_folder():
     return folder
 
 
-def isolated_environment(domain_id, base=None):
+def isolated_environment(domain_id: int,
+                         base: Optional[Mapping[str, str]] = None) -> dict[str, str]:
     """Return a copy of ``base`` (default: os.environ) with loopback-only discovery."""
     env = dict(os.environ if base is None else base)
     for name in _REMOVED:
@@ -146,7 +148,8 @@ def isolated_environment(domain_id, base=None):
     return env
 
 
-def use_discovery_profile(env=None):
+def use_discovery_profile(env: Optional[MutableMapping[str, str]] = None
+                          ) -> MutableMapping[str, str]:
     """Point ``env`` (default: os.environ) at :data:`DISCOVERY_PROFILE` unless it has a profile.
 
     Fast DDS reads the variable once per process, before the first participant, so a process
@@ -159,7 +162,7 @@ def use_discovery_profile(env=None):
     return env
 
 
-def isolate_this_process(claim):
+def isolate_this_process(claim: DomainClaim) -> dict[str, Optional[str]]:
     """Apply ``claim``'s isolation to os.environ; call it before ``rclpy.init``.
 
     rcl reads the discovery range and the domain ID when a context is initialized, so a
@@ -176,7 +179,7 @@ def isolate_this_process(claim):
     return saved
 
 
-def restore_environment(saved):
+def restore_environment(saved: Mapping[str, Optional[str]]) -> None:
     """Put back the variables that :func:`isolate_this_process` replaced."""
     for name, value in saved.items():
         if value is None:

@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+from typing import Any, Mapping, Optional, Sequence
 
 from pm_muscle_control.ros import controller_node
 from pm_muscle_ident.ros import recorder_node
@@ -18,7 +19,9 @@ NODE_EXECUTABLES = {
 """The package's node executables (setup.py's console scripts) and the modules that run them."""
 
 
-def node_command(executable, parameters=None, remaps=None, ros_args=()):
+def node_command(executable: str, parameters: Optional[Mapping[str, Any]] = None,
+                 remaps: Optional[Mapping[str, str]] = None,
+                 ros_args: Sequence[str] = ()) -> list[str]:
     """Return the command line that runs ``executable`` with ROS parameters and remaps.
 
     The node runs as ``python -m <module>`` with this interpreter, so it needs no install
@@ -52,7 +55,10 @@ def _terminate_with_parent():
         pass   # not Linux: the run's own clean-up still stops the node
 
 
-def start_node(executable, env, log_path, parameters=None, remaps=None, ros_args=()):
+def start_node(executable: str, env: Mapping[str, str], log_path: str,
+               parameters: Optional[Mapping[str, Any]] = None,
+               remaps: Optional[Mapping[str, str]] = None,
+               ros_args: Sequence[str] = ()) -> subprocess.Popen[bytes]:
     """Start ``executable`` in its own process group, with output to ``log_path``.
 
     The node gets SIGTERM if the process that started it dies.
@@ -67,7 +73,7 @@ def start_node(executable, env, log_path, parameters=None, remaps=None, ros_args
         log.close()
 
 
-def stop_process(process, timeout=10.0):
+def stop_process(process: subprocess.Popen[Any], timeout: float = 10.0) -> int:
     """Stop ``process`` with SIGINT, then SIGTERM, then SIGKILL; return its exit status."""
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
         if process.poll() is not None:

@@ -19,6 +19,7 @@ import pathlib
 import sys
 import tempfile
 import time
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence
 
 import rclpy
 import rclpy.exceptions
@@ -31,6 +32,7 @@ from pm_muscle_ident.ros import recorder_node
 from pm_muscle_ident.session import isolation, processes
 from pm_muscle_sim.ros import simulator_node
 from pm_muscle_sim.ros.node_runner import ConfigurationError
+from pm_muscle_sim.ros.parameters import ParameterSpec
 
 COMPONENTS = {
     'simulator': (simulator_node.SimulatorNode, simulator_node),
@@ -46,7 +48,7 @@ PROBE_S = 0.3
 """How long a claimed domain is listened to for another system's nodes before it is used."""
 
 
-def domain_for_run():
+def domain_for_run() -> isolation.DomainClaim:
     """Return the :class:`~pm_muscle_ident.session.isolation.DomainClaim` a run uses.
 
     The user's ``ROS_DOMAIN_ID`` if set (not locked: the user chose it); otherwise a claimed
@@ -56,7 +58,7 @@ def domain_for_run():
     chosen = isolation.user_domain()
     if chosen is not None:
         return isolation.DomainClaim(chosen, None)
-    busy = []
+    busy: list[int] = []
     while True:
         claim = isolation.claim_domain_id(skip=busy)
         if not foreign_nodes(claim):
@@ -65,7 +67,8 @@ def domain_for_run():
         claim.release()
 
 
-def component_parameters(table, values, executable='the node'):
+def component_parameters(table: Iterable[ParameterSpec], values: Mapping[str, Any],
+                         executable: str = 'the node') -> list[Parameter]:
     """Return the rclpy Parameters of ``values`` for a node whose table is ``table``.
 
     Raises ValueError for a name the node does not declare, or a value of another type.
@@ -87,7 +90,7 @@ def component_parameters(table, values, executable='the node'):
     return result
 
 
-def foreign_nodes(claim, seconds=PROBE_S):
+def foreign_nodes(claim: isolation.DomainClaim, seconds: float = PROBE_S) -> list[str]:
     """Return the names of the nodes that answer on ``claim``'s domain within ``seconds``."""
     saved = isolation.isolate_this_process(claim)
     context = rclpy.Context()
@@ -151,7 +154,7 @@ class RosSession:
         """Stop every process, destroy the nodes and shut the context down."""
         self.close()
 
-    def close(self):
+    def close(self) -> None:
         """Stop every process (SIGINT, then harder), destroy the nodes, end the context."""
         for process in self._processes:
             processes.stop_process(process)
@@ -170,14 +173,15 @@ class RosSession:
         if self._owns_claim and self.claim is not None:
             self.claim.release()
 
-    def add_node(self, factory, *args, **kwargs):
+    def add_node(self, factory: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         """Create ``factory(*args, context=..., **kwargs)`` (a Node class) and spin it."""
         node = factory(*args, context=self.context, **kwargs)
         self._nodes.append(node)
         self.executor.add_node(node)
         return node
 
-    def compose(self, executable, parameters=None, name=None):
+    def compose(self, executable: str, parameters: Optional[Mapping[str, Any]] = None,
+                name: Optional[str] = None) -> Any:
         """Create the node of ``executable`` in this process with ``parameters``; return it.
 
         ``parameters`` are checked against the node's table (a name it does not declare is an
@@ -216,8 +220,9 @@ class RosSession:
             os.close(saved)
         self._output.callback(restore)
 
-    def start(self, executable, parameters=None, remaps=None, ros_args=(), name=None,
-              may_exit=False):
+    def start(self, executable: str, parameters: Optional[Mapping[str, Any]] = None,
+              remaps: Optional[Mapping[str, str]] = None, ros_args: Sequence[str] = (),
+              name: Optional[str] = None, may_exit: bool = False) -> Any:
         """Start one of the package's executables in its own process on this domain.
 
         Its output goes to ``<log_dir>/<name>.log`` (``name`` defaults to the executable).
@@ -229,18 +234,20 @@ class RosSession:
         if name in taken:
             name = f'{name}-{len(self._processes)}'
         log_path = self.log_dir / f'{name}.log'
-        process = processes.start_node(executable, self.claim.environment(), str(log_path),
-                                       parameters, remaps, ros_args)
+        # The session keeps its name, log and whether it may exit on the process itself.
+        process: Any = processes.start_node(executable, self.claim.environment(),
+                                            str(log_path), parameters, remaps, ros_args)
         process.name, process.log_path, process.may_exit = name, log_path, may_exit
         self._processes.append(process)
         return process
 
-    def failure(self, process):
+    def failure(self, process: Any) -> str:
         """Return the message of a wait that ``process`` ended by exiting."""
         return (f'the {process.name} exited with status {process.returncode}; '
                 f'see {process.log_path}')
 
-    def spin_until(self, predicate, timeout, message='the condition'):
+    def spin_until(self, predicate: Callable[[], Any], timeout: float,
+                   message: str = 'the condition') -> None:
         """Spin until ``predicate()`` holds; raise :attr:`error` if a process dies or time passes.
 
         ``timeout`` is in seconds of wall time from now; ``message`` names what was awaited.
@@ -255,7 +262,7 @@ class RosSession:
                 raise self.error(f'timed out after {timeout:g} s waiting for {message}')
             self.executor.spin_once(timeout_sec=SPIN_STEP_S)
 
-    def spin_for(self, seconds):
+    def spin_for(self, seconds: float) -> None:
         """Spin for ``seconds`` of wall time."""
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:

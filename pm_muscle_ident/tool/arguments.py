@@ -5,7 +5,9 @@ and output files and folders are checked to be writable before a command starts.
 """
 
 import argparse
+from typing import Callable, NoReturn, Union
 
+from pm_muscle_control.files.yaml_file import FilePath
 from pm_muscle_sim.model.checks import check_number
 
 EXIT_USAGE = 2
@@ -16,7 +18,8 @@ class UsageError(ValueError):
     """Bad input found before any work: one line on stderr, exit status 2."""
 
 
-def finite(kind, low, high):
+def finite(kind: Union[type[int], type[float]], low: float,
+           high: float) -> Callable[[str], float]:
     """Return an argparse type: a ``kind`` (int or float) from ``low`` to ``high``."""
     def parse(text):
         try:
@@ -28,7 +31,7 @@ def finite(kind, low, high):
     return parse
 
 
-def number_or_auto(low, high):
+def number_or_auto(low: int, high: int) -> Callable[[str], Union[int, str]]:
     """Return an argparse type: a whole number from ``low`` to ``high``, or ``auto``."""
     integer = finite(int, low, high)
 
@@ -46,12 +49,12 @@ def number_or_auto(low, high):
 class OneLineParser(argparse.ArgumentParser):
     """An argument parser whose errors are one line: the reason, and where --help is."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         """Print ``message`` and the way to the options on one line; exit with status 2."""
         self.exit(EXIT_USAGE, f'{self.prog}: {message} (see {self.prog} --help)\n')
 
 
-def check_output(path):
+def check_output(path: str) -> None:
     """Refuse, before any work, an output file that exists or whose folder cannot take it."""
     import os
     if path is None:
@@ -64,7 +67,7 @@ def check_output(path):
     check_writable(path, folder)
 
 
-def check_writable(path, folder):
+def check_writable(path: str, folder: FilePath) -> None:
     """Refuse a ``folder`` that a file cannot be written in (permissions, a read-only disk).
 
     A file is made there and removed again: what the permission bits say is not enough (root
@@ -78,7 +81,7 @@ def check_writable(path, folder):
         raise UsageError(f'{path}: cannot write in {folder}: {error.strerror}') from None
 
 
-def check_output_folder(path, must_exist=False):
+def check_output_folder(path: str, must_exist: bool = False) -> None:
     """Refuse, before any work, an output folder that cannot be made or written.
 
     Its nearest existing part must be a writable folder (not a file); with ``must_exist`` the
@@ -95,7 +98,7 @@ def check_output_folder(path, must_exist=False):
     check_writable(path, existing)
 
 
-def add_bag_selection(parser):
+def add_bag_selection(parser: argparse.ArgumentParser) -> None:
     """Add the options that say where in a bag the command and the measurement are."""
     parser.add_argument('--command-topic', metavar='TOPIC',
                         help='the valve command (std_msgs/Float64, V); default: valve_voltage '

@@ -20,14 +20,14 @@ Exit status 2 for bad input.
 import csv
 import signal
 import sys
+from typing import Optional, Sequence
 
 from pm_muscle_ident.core.model_choices import (CRITERIA, LOAD_RANGE_KG, MAX_DELAY, MAX_ORDER,
                                                 STRUCTURES, SUPPLY_RANGE_BAR)
 from pm_muscle_ident.reproduction.formatting import polynomial, transfer_function
 from pm_muscle_ident.tool import twin_command
-from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output,
-                                            check_output_folder, check_writable,
-                                            EXIT_USAGE, finite, number_or_auto,
+from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output, check_output_folder,
+                                            check_writable, EXIT_USAGE, finite, number_or_auto,
                                             OneLineParser, UsageError)
 from pm_muscle_sim.model import plant, units
 
@@ -182,7 +182,7 @@ def _add_reproduce(sub):
     reproduce.set_defaults(run=_run_reproduce)
 
 
-def build_parser():
+def build_parser() -> OneLineParser:
     """Return the argument parser of ``pm-muscle``."""
     parser = OneLineParser(prog='pm-muscle', description=DESCRIPTION)
     sub = parser.add_subparsers(dest='command', required=True, parser_class=OneLineParser)
@@ -547,7 +547,7 @@ def _run_step(args):
     return 0
 
 
-def main(argv=None):
+def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run ``pm-muscle``; return the exit status."""
     from pm_muscle_ident.session.isolation import use_discovery_profile
     use_discovery_profile()   # before anything imports rclpy

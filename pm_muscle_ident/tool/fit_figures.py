@@ -14,6 +14,7 @@ import numpy as np
 from pm_muscle_ident.core.residuals import independence_text, whiteness_text
 from pm_muscle_ident.core.uncertainty import BAND_LEVEL, frequency_band
 from pm_muscle_ident.reproduction.figures import pyplot
+from pm_muscle_ident.reproduction.fitting import FittedBag
 from pm_muscle_sim.model import units
 
 FIGURE_SUFFIX = '_fit.png'
@@ -88,7 +89,7 @@ def _correlations(axes, analysis):
     auto_axis.legend(fontsize=8)
 
 
-def fit_figure(item, path):
+def fit_figure(item: FittedBag, path: str) -> None:
     """Write the figure of a :class:`~pm_muscle_ident.reproduction.fitting.FittedBag`."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7))

@@ -6,12 +6,16 @@ order or delay search.
 """
 
 import math
+from typing import Optional, Sequence
 
 import numpy as np
 
+from pm_muscle_ident.core.fit import FitResult
 from pm_muscle_ident.core.predictors import closed_loop_bias
-from pm_muscle_ident.core.residuals import LAGS
-from pm_muscle_ident.files.models_file import PADE_ORDER
+from pm_muscle_ident.core.residuals import LAGS, ResidualAnalysis
+from pm_muscle_ident.core.selection import DelayEstimate, OrderCandidate
+from pm_muscle_ident.files.models_file import Model, PADE_ORDER
+from pm_muscle_ident.reproduction.fitting import FittedBag
 from pm_muscle_ident.reproduction.formatting import frequency_span
 
 STRUCTURE_NAMES = {'armax': 'ARMAX', 'arx': 'ARX', 'oe': 'OE', 'bj': 'BJ'}
@@ -32,9 +36,18 @@ def _polynomial_with_std(name, coefficients, spreads, leading_one, power_offset=
     return f'{name}(z) = {text}'
 
 
-def parameter_lines(item, unit='cm'):
+def _tested(result: FitResult) -> ResidualAnalysis:
+    """Return a fit's residual tests: every fit that pm-muscle fit reports has them."""
+    if result.residuals is None:
+        raise ValueError('a fit without its residual tests is not reported')
+    return result.residuals
+
+
+def parameter_lines(item: FittedBag, unit: str = 'cm') -> list[str]:
     """Return the lines that present the fit of a :class:`FittedBag` with its uncertainty."""
     result, model = item.result, item.model
+    if result.covariance is None:
+        raise ValueError('a fit without its covariance is not reported')
     spreads = np.sqrt(np.diag(result.covariance))
     n = result.order
     denominator_name = 'F' if result.structure in ('oe', 'bj') else 'A'
@@ -49,7 +62,7 @@ def parameter_lines(item, unit='cm'):
     for k, (name, coefficients) in enumerate(noise):
         lines.append('  ' + _polynomial_with_std(name, coefficients,
                                                  result.noise_std[k * n:(k + 1) * n], True))
-    if item.first_order is not None:
+    if item.first_order is not None and item.first_order_std is not None:
         (b, a), (b_std, a_std) = item.first_order, item.first_order_std
         lines.append(f'  continuous: b = {_with_std(b, b_std)} {unit}/(V·s), '
                      f'a = {_with_std(a, a_std)} 1/s')
@@ -59,34 +72,36 @@ def parameter_lines(item, unit='cm'):
             _with_std(v, s) for v, s in zip(numerator, model.numerator_std)))
         lines.append('  continuous denominator: ' + ', '.join(
             _with_std(v, s) for v, s in zip(denominator, model.denominator_std)))
-    lines.append('  ' + residual_line(result.residuals))
+    lines.append('  ' + residual_line(_tested(result)))
     lines.extend('  ' + warning for warning in warnings(result))
     return lines
 
 
-def residual_line(analysis):
+def residual_line(analysis: ResidualAnalysis) -> str:
     """Return the residual verdicts of a fit's held-out data as one line."""
     closed = f', u at lags 1–{LAGS} (closed loop)' if analysis.cross_lags[0] > 0 else ''
     return (f'residuals ({analysis.samples} held-out samples, lags 1–{LAGS}{closed}, 1 % '
             f'tests): {analysis.verdicts()}')
 
 
-def warnings(result):
+def warnings(result: FitResult) -> list[str]:
     """Return what the residual tests and the records say not to trust, one line each."""
     bias = closed_loop_bias(result.structure) if result.feedback else ''
     found = [bias] if bias else []
-    if not result.residuals.whiteness_passed:
+    residuals = _tested(result)
+    if not residuals.whiteness_passed:
         found.append('the residuals are not white: the ±σ above assume they are and '
                      'understate the uncertainty' + (
                          '; a noise model (--structure bj) may whiten them'
                          if result.structure != 'bj' else ''))
-    if not result.residuals.cross_correlation_passed:
+    if not residuals.cross_correlation_passed:
         found.append('the residuals depend on the input: the model misses part of the '
                      'dynamics (try another --order or --delay)')
     return found
 
 
-def order_table(candidates, chosen, criterion):
+def order_table(candidates: Sequence[OrderCandidate], chosen: FitResult,
+                criterion: str) -> list[str]:
     """Return the lines of an order search: loss, FPE, AIC, BIC, fit % and verdicts."""
     lines = [f'order search ({criterion.upper()} chooses order {chosen.order}):',
              f'  {"order":>5}{"delay":>6}{"loss":>12}{"FPE":>12}{"AIC":>12}{"BIC":>12}'
@@ -100,7 +115,7 @@ def order_table(candidates, chosen, criterion):
         mark = ' *' if result is chosen else ''
         lines.append(f'  {result.order:>5}{result.delay:>6}{result.loss:>12.4e}{fpe:>12.4e}'
                      f'{aic:>12.1f}{bic:>12.1f}{result.fit_percent:>7.1f}   '
-                     f'{result.residuals.verdicts()}{mark}')
+                     f'{_tested(result).verdicts()}{mark}')
     fitted = [candidate.result for candidate in candidates if candidate.result is not None]
     by_aic = min(fitted, key=lambda result: result.information_criteria[1])
     by_bic = min(fitted, key=lambda result: result.information_criteria[2])
@@ -111,7 +126,7 @@ def order_table(candidates, chosen, criterion):
     return lines
 
 
-def delay_lines(estimate, sample_time):
+def delay_lines(estimate: DelayEstimate, sample_time: float) -> list[str]:
     """Return the lines of a delay search: the chosen delay and the loss of each."""
     consistent = estimate.consistent
     span = (f'{consistent[0]}' if len(consistent) == 1
@@ -129,7 +144,7 @@ def delay_lines(estimate, sample_time):
     return lines
 
 
-def delay_note(models):
+def delay_note(models: Sequence[Model]) -> Optional[str]:
     """Return the line that says how the models' delays enter gap and design, or None."""
     delayed = [model for model in models if model.delay_s > 0.0]
     if not delayed:
@@ -139,7 +154,7 @@ def delay_note(models):
                 f'{model.name} {model.delay_s:g} s' for model in delayed))
 
 
-def spectral_lines(item):
+def spectral_lines(item: FittedBag) -> list[str]:
     """Return the lines of a fit held against each record's empirical frequency response."""
     lines = []
     for number, check in enumerate(item.spectral, start=1):

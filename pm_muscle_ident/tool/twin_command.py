@@ -5,14 +5,15 @@ argument checks need the standard library alone.
 """
 
 import argparse
+from typing import Any, Sequence
 
 from pm_muscle_ident.core.model_choices import LOAD_RANGE_KG, SUPPLY_RANGE_BAR
-from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output,
-                                            check_output_folder, finite, UsageError)
+from pm_muscle_ident.tool.arguments import (add_bag_selection, check_output, check_output_folder,
+                                            finite, UsageError)
 from pm_muscle_sim.model import plant, units
 
 
-def add_parser(sub):
+def add_parser(sub: Any) -> None:
     """Add the ``twin`` command to the subcommands ``sub``."""
     twin = sub.add_parser('twin', help="fit the simulator's physical parameters to bags: a "
                           'twin of the rig')
@@ -112,7 +113,7 @@ def _twin_options(args):
         raise UsageError(str(error)) from None
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Run ``pm-muscle twin``."""
     import time
 
@@ -203,7 +204,7 @@ def _write(output, bags, fit, options):
     print(f'wrote {output}: run it with  simulator --ros-args --params-file {output}')
 
 
-def verification(args):
+def verification(args: argparse.Namespace) -> Any:
     """Return (rig, conditions) of --verify-on and --verify-at, or (None, None)."""
     if args.verify_on is None:
         if args.verify_at:
@@ -229,7 +230,8 @@ def verification(args):
     return rig, conditions
 
 
-def verify_on(path, rig, conditions, controller):
+def verify_on(path: str, rig: Any, conditions: Sequence[tuple[float, float]],
+              controller: Any) -> Any:
     """Print the robustness map's verdict for the designed law and the paper's on ``rig``."""
     from pm_muscle_ident.reproduction.sweep import OSCILLATION_LIMIT_M, STATUSES, UNSTABLE
     from pm_muscle_ident.reproduction.twin_checks import run_points

@@ -6,8 +6,11 @@ simulator, ``control`` for the controller) with string values under the keys bel
 """
 
 import time
+from typing import Mapping, Optional
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
 
 PERIOD_S = 1.0
 """How often the nodes publish their diagnostics [s of wall time]."""
@@ -30,7 +33,8 @@ COMPUTE_TIME_P99 = 'compute_time_p99_s'
 """Controller: p99 of the law's compute time per tick over the last period [s]."""
 
 
-def status_array(node, role, level, message, values, stamp):
+def status_array(node: Node, role: str, level: bytes, message: str,
+                 values: Mapping[str, str], stamp: Time) -> DiagnosticArray:
     """Return a DiagnosticArray with ``node``'s one status of ``role``, stamped ``stamp``.
 
     ``values`` maps keys to strings.
@@ -43,7 +47,7 @@ def status_array(node, role, level, message, values, stamp):
     return array
 
 
-def find_values(array, role):
+def find_values(array: DiagnosticArray, role: str) -> Optional[dict[str, str]]:
     """Return {key: value} of the status of ``role`` in ``array``, or None if it has none."""
     for status in array.status:
         if status.name.endswith(f': {role}'):

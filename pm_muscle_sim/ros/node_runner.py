@@ -2,12 +2,14 @@
 
 import signal
 import sys
+from typing import Any, Callable, Optional, Union
 
 import rclpy
 import rclpy.exceptions
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 EXIT_CONFIGURATION = 2
@@ -21,7 +23,9 @@ class ConfigurationError(RuntimeError):
     """A node's start-up parameters are inconsistent; the message says how."""
 
 
-def run_node(node_class, name, args=None, events=False, exit_status=None):
+def run_node(node_class: Callable[..., Node], name: str, args: Optional[list[str]] = None,
+             events: Union[bool, Callable[[Any], bool]] = False,
+             exit_status: Optional[Callable[[Any], Optional[int]]] = None) -> int:
     """Create ``node_class`` and spin it until SIGINT or SIGTERM; return the exit status.
 
     ``exit_status``, a function of the node, ends the spin early when it returns a status

@@ -13,9 +13,10 @@ means: YAML and the command line type ``4`` as an integer, and a user who types 
 
 import dataclasses
 import math
-from typing import Optional
+from typing import Any, Iterable, Optional, Union
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 
@@ -28,7 +29,7 @@ class ParameterSpec:
     """
 
     name: str
-    default: object
+    default: Union[bool, int, float, str]
     description: str
     low: Optional[float] = None
     high: Optional[float] = None
@@ -37,7 +38,7 @@ class ParameterSpec:
     group: Optional[str] = None
 
 
-def descriptor(row):
+def descriptor(row: ParameterSpec) -> ParameterDescriptor:
     """Return the ParameterDescriptor of ``row``: description, unit, range, read-only."""
     text = f'{row.description} [{row.unit}]' if row.unit else row.description
     result = ParameterDescriptor(name=row.name, description=text, read_only=row.read_only)
@@ -55,7 +56,7 @@ def descriptor(row):
     return result
 
 
-def declare_parameters(node, table):
+def declare_parameters(node: Node, table: Iterable[ParameterSpec]) -> dict[str, Any]:
     """Declare every row of ``table`` on ``node``; return {name: value}.
 
     A value may come from an override (a params file or ``-p``); rclpy rejects an override
@@ -74,19 +75,19 @@ def declare_parameters(node, table):
             for row in table}
 
 
-def as_double(param):
+def as_double(param: Parameter) -> Parameter:
     """Return ``param`` with an integer value as the double it means, else ``param`` itself."""
     if param.type_ == Parameter.Type.INTEGER:
         return Parameter(param.name, Parameter.Type.DOUBLE, float(param.value))
     return param
 
 
-def group_names(table, name):
+def group_names(table: Iterable[ParameterSpec], name: str) -> tuple[str, ...]:
     """Return the names of the rows of ``table`` in the group ``name``, in table order."""
     return tuple(row.name for row in table if row.group == name)
 
 
-def check_finite(params):
+def check_finite(params: Iterable[Parameter]) -> Optional[str]:
     """Return a reason if any floating-point parameter in ``params`` is not finite, else None."""
     for param in params:
         if isinstance(param.value, float) and not math.isfinite(param.value):

@@ -84,7 +84,7 @@ class PatchedMessage:
             raise ValueError(f'{path}: not found in the serialized message')
         return found[0]
 
-    def pack(self, *values):
+    def pack(self, *values: float) -> bytes:
         """Return the message's bytes with the fields set to ``values``, in their order.
 
         Raises struct.error for a value that the field's type cannot hold, TypeError for a
@@ -163,7 +163,7 @@ class JointStateReader:
         return JointStateReading(*reading)
 
 
-def read_joint_state(data):
+def read_joint_state(data: bytes) -> JointStateReading:
     """Return the :data:`JointStateReading` of one serialized sensor_msgs/JointState.
 
     ValueError as :class:`JointStateReader`; a subscriber reads with one of those instead.
@@ -171,7 +171,7 @@ def read_joint_state(data):
     return JointStateReader()(data)
 
 
-def read_float64(data):
+def read_float64(data: bytes) -> float:
     """Return the value of a serialized std_msgs/Float64 (ValueError if it is not one)."""
     value = cdr.float64(data)
     return _deserialize(data, Float64).data if value is None else value

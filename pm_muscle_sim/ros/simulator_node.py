@@ -36,6 +36,7 @@ that a recorder knows it to the period.
 import math
 import sys
 import time
+from typing import Any, Callable, Mapping, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
@@ -65,7 +66,7 @@ _DEFAULT_VALVE = valve.ValveParameters()
 _DEFAULT_SENSOR = PotentiometerParameters()
 
 # ROS parameter → (core field, conversion from the parameter's unit to SI).
-_PLANT_FIELDS = {
+_PLANT_FIELDS: dict[str, tuple[str, Callable[[float], float]]] = {
     'load_kg': ('load_kg', float),
     'supply_pressure_bar': ('supply_pressure', units.bar_to_pa),
 }
@@ -181,7 +182,8 @@ PARAMETERS = (
 _PLANT_PARAMETERS = group_names(PARAMETERS, PLANT_GROUP)
 
 
-def core_parameters(values):
+def core_parameters(values: Mapping[str, Any]) -> tuple[plant.PlantParameters,
+                                                        PotentiometerParameters]:
     """Build the plant's and the sensor's core parameters from ROS parameter values.
 
     ``values`` maps every plant, valve, effect and sensor parameter name to its value.  Raises
@@ -308,7 +310,7 @@ class SimulatorNode(Node):
             self._publish_measurement()
 
     @property
-    def lockstep_timeouts(self):
+    def lockstep_timeouts(self) -> int:
         """Periods advanced in lockstep without a command (after the first one)."""
         return self._lockstep_timeouts
 
@@ -577,7 +579,7 @@ def _finite_float64(data, what, topic):
     return (value, None) if math.isfinite(value) else (None, f'a non-finite {what} ({value})')
 
 
-def main(args=None):
+def main(args: Optional[list[str]] = None) -> int:
     """Run the node until SIGINT or SIGTERM; return the exit status."""
     return run_node(SimulatorNode, NODE_NAME, args, events=True)
 
