@@ -66,7 +66,7 @@ def test_the_study_file_reads_back_what_it_wrote():
 def test_the_ideal_core_job_measures_the_scheduled_changes():
     case = load_case('case4').shortened(SAMPLES, 1)
     law, label, responses = disturbance_sections.ideal_responses_job(
-        (case, case.runs[0], 'pid', 'pid'))
+        disturbance_sections.IdealRunJob(case, case.runs[0], 'pid', 'pid'))
     assert (law, label) == ('pid', case.runs[0].label)
     assert [r.label for r in responses] == ['force 20 N', 'force released', 'load 4 kg']
     assert [r.at_s for r in responses] == [2.0, 3.0, 4.0]

@@ -13,11 +13,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping, NamedTuple, Sequence
 
 from pm_muscle_control.core.closed_loop import (disturbance_responses, DisturbanceResponse,
                                                 RECOVERY_BAND_M, simulate_loop)
 from pm_muscle_control.core.laws import make_law
+from pm_muscle_ident.files.case_file import Case, Run
 from pm_muscle_ident.files.records import ClosedLoopData
 from pm_muscle_ident.reproduction.formatting import heading, markdown_table
 from pm_muscle_sim.model import disturbances as disturbance_model, effects, units
@@ -72,13 +73,23 @@ class DisturbanceStudy:
         return cls(str(document['case']), ideal, peaks)
 
 
-def ideal_responses_job(item: tuple[Any, Any, str, Any]) -> tuple[str, str, tuple]:
+class IdealRunJob(NamedTuple):
+    """One run of a disturbance case with one law, to replay on the ideal core."""
+
+    case: Case
+    run: Run
+    name: str
+    """The law's name in the study."""
+    law: Any
+    """The law as :func:`make_law` takes it."""
+
+
+def ideal_responses_job(job: IdealRunJob) -> tuple[str, str, tuple]:
     """Run one run of a disturbance case on the ideal core; return (law, label, responses).
 
-    ``item`` is (case, run, law name, law as :func:`make_law` takes it); the potentiometer is
-    the simulator's, the changes the run's schedule.
+    The potentiometer is the simulator's, the changes the run's schedule.
     """
-    case, run, name, law = item
+    case, run, name, law = job
     ts = case.sample_time_s
     changes = disturbance_model.changes(run.disturbances, ts)
     params = PlantParameters(load_kg=run.load_kg,

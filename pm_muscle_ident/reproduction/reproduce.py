@@ -346,8 +346,8 @@ class Reproduction:
         runs = [(law, run) for law in self.laws for run in case.runs]
         self._run_closed_loops([(f'{prefix} {number}/{len(runs)} {law} {run.label}', case, law,
                                  run) for number, (law, run) in enumerate(runs, start=1)])
-        jobs = [(case, run, law, self._core_law(law)) for law in self.laws
-                for run in case.runs]
+        jobs = [disturbance_sections.IdealRunJob(case, run, law, self._core_law(law))
+                for law in self.laws for run in case.runs]
         ideal = {(law, label): responses for law, label, responses in
                  self.pool().map(disturbance_sections.ideal_responses_job, jobs)}
         peaks = disturbance_sections.sensitivity_peaks(self._models(), self._loop_controllers())
