@@ -201,3 +201,22 @@ def test_recover_elsewhere_never_overwrites(tmp_path):
     with pytest.raises(BagError, match='never overwritten'):
         recover_bag(bag, elsewhere)
     assert partial_path(bag).is_dir()
+
+
+@pytest.mark.parametrize('storage, extension', [('mcap', '.mcap'), ('sqlite3', '.db3')])
+def test_the_storage_file_is_named_after_the_bag_as_rosbag2_names_it(tmp_path, storage,
+                                                                     extension):
+    # rosbags names the file after the folder it writes, the temporary ``.merging`` one; a
+    # bag renamed when complete (a closed-loop run's ``.recording``) names it after its
+    # final name.
+    for name, storage_name, expected in (('bag', None, 'bag'),
+                                         ('run.recording', 'run', 'run')):
+        writer = JournalBagWriter(tmp_path / name, {}, storage=storage,
+                                  storage_name=storage_name)
+        writer.write('valve_voltage', PERIOD_NS, float64(1.0))
+        writer.close()
+        files = sorted(p.name for p in (tmp_path / name).iterdir())
+        assert files == sorted([expected + extension, 'metadata.yaml'])
+        assert '.merging' not in (tmp_path / name / 'metadata.yaml').read_text()
+        _, topics = read_bag(tmp_path / name)
+        assert [value.data for _, value in topics['valve_voltage']] == [1.0]

@@ -156,7 +156,8 @@ def test_run_time_parameter_changes_move_the_equilibrium(ros):
     ('noise_stddev_m', -0.001), ('adc_bits', 64), ('valve.fill_conductance', 0.0),
     ('publish_rate_hz', 50.0), ('lockstep', True), ('model', 'perfect'), ('model', 1),
     ('effects.friction_sliding_ratio', 0.0), ('effects.transport_delay', 0.5),
-    ('effects.friction_elements', 0), ('effects.valve_dead_band', -1.0)])
+    ('effects.friction_elements', 0), ('effects.valve_dead_band', -1.0),
+    ('lockstep_max_speed', 0.5)])
 def test_bad_parameters_are_rejected_and_change_nothing(ros, name, value):
     ros.node(Node, 'param_probe')
     ros.start('simulator')
@@ -275,6 +276,7 @@ def test_reset_service_deflates_the_muscle(ros):
     (['-p', 'lockstep:=true'], 'lockstep:=true needs publish_clock:=true'),
     (['-p', 'load_kg:=-3.0'], 'load_kg'),
     (['-p', 'supply_pressure_bar:=nan'], 'supply_pressure_bar'),
+    (['-p', 'lockstep_max_speed:=0.25'], 'lockstep_max_speed must be 0 (no cap) or at least 1'),
 ])
 def test_bad_start_up_parameters_exit_with_a_clear_error(ros_domain, arguments, message):
     command = processes.node_command('simulator')[:-1] + ['--ros-args'] + arguments

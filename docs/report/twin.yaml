@@ -421,7 +421,7 @@ truth:
   stiffness_gain: 1.0
   damping_gain: 1.0
 checks:
-- name: /tmp/fullrep/bags/identification/prbs_2kg_4p5bar
+- name: bags/identification/prbs_2kg_4p5bar
   load_kg: 2.0
   supply_bar: 4.5
   part: held-out
@@ -430,7 +430,7 @@ checks:
   linear_fit_percent: 73.06872180064536
   whiteness_p: 0.9594999945142589
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_4kg_4p5bar
+- name: bags/identification/prbs_4kg_4p5bar
   load_kg: 4.0
   supply_bar: 4.5
   part: held-out
@@ -439,7 +439,7 @@ checks:
   linear_fit_percent: 71.9300540504326
   whiteness_p: 0.980646287578277
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_8kg_4p5bar
+- name: bags/identification/prbs_8kg_4p5bar
   load_kg: 8.0
   supply_bar: 4.5
   part: held-out
@@ -448,7 +448,7 @@ checks:
   linear_fit_percent: 58.52338236570746
   whiteness_p: 0.712842023227948
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_2kg_5bar
+- name: bags/identification/prbs_2kg_5bar
   load_kg: 2.0
   supply_bar: 5.0
   part: held-out
@@ -457,7 +457,7 @@ checks:
   linear_fit_percent: 73.02619460160508
   whiteness_p: 0.9527952252685419
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_4kg_5bar
+- name: bags/identification/prbs_4kg_5bar
   load_kg: 4.0
   supply_bar: 5.0
   part: held-out
@@ -466,7 +466,7 @@ checks:
   linear_fit_percent: 72.13625785673202
   whiteness_p: 0.9628576809627861
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_8kg_5bar
+- name: bags/identification/prbs_8kg_5bar
   load_kg: 8.0
   supply_bar: 5.0
   part: held-out
@@ -475,7 +475,7 @@ checks:
   linear_fit_percent: 59.8886463544172
   whiteness_p: 0.6495614416998386
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_2kg_5p5bar
+- name: bags/identification/prbs_2kg_5p5bar
   load_kg: 2.0
   supply_bar: 5.5
   part: held-out
@@ -484,7 +484,7 @@ checks:
   linear_fit_percent: 72.91244257556629
   whiteness_p: 0.9415019817982373
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_4kg_5p5bar
+- name: bags/identification/prbs_4kg_5p5bar
   load_kg: 4.0
   supply_bar: 5.5
   part: held-out
@@ -493,7 +493,7 @@ checks:
   linear_fit_percent: 72.23283228577432
   whiteness_p: 0.9310674907675738
   linear_note: ''
-- name: /tmp/fullrep/bags/identification/prbs_8kg_5p5bar
+- name: bags/identification/prbs_8kg_5p5bar
   load_kg: 8.0
   supply_bar: 5.5
   part: held-out
@@ -502,7 +502,7 @@ checks:
   linear_fit_percent: 61.08618664989842
   whiteness_p: 0.8361329255185631
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_2kg4p5bar
+- name: bags/closed_loop_identification/hinf_2kg4p5bar
   load_kg: 2.0
   supply_bar: 4.5
   part: whole
@@ -511,7 +511,7 @@ checks:
   linear_fit_percent: -35.25308961600151
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_4kg4p5bar
+- name: bags/closed_loop_identification/hinf_4kg4p5bar
   load_kg: 4.0
   supply_bar: 4.5
   part: whole
@@ -520,7 +520,7 @@ checks:
   linear_fit_percent: -54.902146668207784
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_8kg4p5bar
+- name: bags/closed_loop_identification/hinf_8kg4p5bar
   load_kg: 8.0
   supply_bar: 4.5
   part: whole
@@ -529,7 +529,7 @@ checks:
   linear_fit_percent: -73.40834049407621
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_2kg5bar
+- name: bags/closed_loop_identification/hinf_2kg5bar
   load_kg: 2.0
   supply_bar: 5.0
   part: whole
@@ -538,7 +538,7 @@ checks:
   linear_fit_percent: -40.43544161734096
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_4kg5bar
+- name: bags/closed_loop_identification/hinf_4kg5bar
   load_kg: 4.0
   supply_bar: 5.0
   part: whole
@@ -547,7 +547,7 @@ checks:
   linear_fit_percent: -58.7363087353175
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_8kg5bar
+- name: bags/closed_loop_identification/hinf_8kg5bar
   load_kg: 8.0
   supply_bar: 5.0
   part: whole
@@ -556,7 +556,7 @@ checks:
   linear_fit_percent: -72.51864731499043
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_2kg5p5bar
+- name: bags/closed_loop_identification/hinf_2kg5p5bar
   load_kg: 2.0
   supply_bar: 5.5
   part: whole
@@ -565,7 +565,7 @@ checks:
   linear_fit_percent: -45.462875812865875
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_4kg5p5bar
+- name: bags/closed_loop_identification/hinf_4kg5p5bar
   load_kg: 4.0
   supply_bar: 5.5
   part: whole
@@ -574,7 +574,7 @@ checks:
   linear_fit_percent: -60.21083498405942
   whiteness_p: 0.0
   linear_note: ''
-- name: /tmp/fullrep/bags/closed_loop_identification/hinf_8kg5p5bar
+- name: bags/closed_loop_identification/hinf_8kg5p5bar
   load_kg: 8.0
   supply_bar: 5.5
   part: whole

@@ -100,7 +100,8 @@ def run_closed_loop(case: Case, run: Run, law_label: str, law: object, bag: File
         shutil.rmtree(leftover, ignore_errors=True)
     started = time.monotonic()
     writer = JournalBagWriter(recording, run_condition(case, run, law_label, law),
-                              storage=storage, disturbances=bool(run.disturbances))
+                              storage=storage, disturbances=bool(run.disturbances),
+                              storage_name=bag.name)
     try:
         _record(case, run, law, writer, pathlib.Path(log_dir), bag.name, wall_timeout,
                 processes)

@@ -165,12 +165,15 @@ class JournalBagWriter:
 
     def __init__(self, path: FilePath, condition: Mapping[str, Any], storage: str = 'mcap',
                  namespace: str = '/', flush_seconds: float = FLUSH_SECONDS,
-                 disturbances: bool = False) -> None:
+                 disturbances: bool = False, storage_name: Optional[str] = None) -> None:
         """Prepare ``path``; ``condition`` is a mapping stored in the bag's custom data.
 
-        ``disturbances`` adds the :data:`DISTURBANCE_TOPICS` to the bag's topics.
+        ``disturbances`` adds the :data:`DISTURBANCE_TOPICS` to the bag's topics;
+        ``storage_name`` names the bag's storage file (``<name>.mcap``; default: the bag's
+        own name), for a bag that is renamed when it is complete.
         """
         self.path = pathlib.Path(path)
+        self.storage_name = storage_name or self.path.name
         if storage not in STORAGES:
             raise ValueError(f'storage must be one of {sorted(STORAGES)}, got {storage!r}')
         for existing in (self.path, partial_path(self.path)):
@@ -232,7 +235,7 @@ class JournalBagWriter:
         except OSError as error:
             self._give_up(error)
         try:
-            journal_to_bag(self._folder, self.path)
+            journal_to_bag(self._folder, self.path, self.storage_name)
         except OSError as error:
             raise BagWriteError(self.path, error, len(_journal_records(self._folder))) \
                 from error
@@ -263,12 +266,14 @@ def _journal_records(folder: FilePath) -> list[tuple[int, int, bytes]]:
     return records
 
 
-def journal_to_bag(folder: FilePath, path: FilePath) -> int:
+def journal_to_bag(folder: FilePath, path: FilePath, storage_name: Optional[str] = None) -> int:
     """Write the journal in ``folder`` as the bag ``path``; return the number of messages.
 
     The bag is written beside ``path`` and renamed into place when complete, so that a kill
     during the conversion leaves the journal and no half bag; a conversion that fails (an
-    OSError: a full disk) removes its half bag and raises.
+    OSError: a full disk) removes its half bag and raises.  Its storage file is
+    ``<storage_name>.mcap`` (or ``.db3``; default: the bag's name), as rosbag2 names it
+    after the bag, not after the folder it was written in.
     """
     journal, bag = pathlib.Path(folder), pathlib.Path(path)
     try:
@@ -281,6 +286,7 @@ def journal_to_bag(folder: FilePath, path: FilePath) -> int:
     try:
         _write_bag(merging, index, records)
         _name_the_distribution(merging)
+        _name_the_storage(merging, storage_name or bag.name)
         os.replace(merging, bag)
     except BaseException:
         shutil.rmtree(merging, ignore_errors=True)
@@ -315,6 +321,23 @@ def _name_the_distribution(bag: pathlib.Path) -> None:
     text = metadata.read_text()
     temporary = metadata.with_name('metadata.yaml.tmp')
     temporary.write_text(text.replace('ros_distro: rosbags', f'ros_distro: {ROS_DISTRO}'))
+    os.replace(temporary, metadata)
+
+
+def _name_the_storage(bag: pathlib.Path, name: str) -> None:
+    # rosbags names the storage file after the folder it writes, here the temporary one.
+    metadata = bag / 'metadata.yaml'
+    text = metadata.read_text()
+    files = yaml.safe_load(text)['rosbag2_bagfile_information']['relative_file_paths']
+    if len(files) != 1:
+        return
+    for written in files:
+        wanted = name + pathlib.Path(written).suffix
+        if written != wanted:
+            os.replace(bag / written, bag / wanted)
+            text = text.replace(written, wanted)
+    temporary = metadata.with_name('metadata.yaml.tmp')
+    temporary.write_text(text)
     os.replace(temporary, metadata)
 
 

@@ -423,7 +423,11 @@ class Reproduction:
         from pm_muscle_sim.model.plant import Rig
 
         def records(paths):
-            return [bag_record(str(path), paper.SAMPLE_TIME_S).record for path in paths]
+            # Named by their place in the report folder: twin.yaml reads the same wherever
+            # the folder is.
+            return [dataclasses.replace(bag_record(str(path), paper.SAMPLE_TIME_S).record,
+                                        name=str(path.relative_to(self.folder)))
+                    for path in paths]
         estimation = records(self.identification_folder / campaign_bag_name(*c)
                              for c in CAMPAIGN)
         case = self.identification_case()

@@ -171,7 +171,8 @@ PARAMETERS = (
     ParameterSpec('lockstep_subscribers', 0, 'in lockstep, muscle_state subscriptions to wait for '
                   'before the first measurement', 0, 100, read_only=True),
     ParameterSpec('lockstep_max_speed', 0.0, 'in lockstep, the fastest the simulated time runs, '
-                  'as a multiple of real time (0: as fast as the loop goes)', 0.0, 1.0e4),
+                  'as a multiple of real time: 0 (as fast as the loop goes) or at least 1',
+                  0.0, 1.0e4),
     ParameterSpec('frame_id', 'pm_muscle', 'frame_id of the published headers', read_only=True),
     ParameterSpec('max_external_force_n', disturbances.MAX_EXTERNAL_FORCE_N, 'largest '
                   'external_force applied: a larger one is clamped to it and counted', 0.0,
@@ -180,6 +181,19 @@ PARAMETERS = (
 """The simulator's parameters, declared from this table; group ``plant`` sets the plant."""
 
 _PLANT_PARAMETERS = group_names(PARAMETERS, PLANT_GROUP)
+
+
+def max_speed_problem(value: float) -> Optional[str]:
+    """Return why ``lockstep_max_speed`` cannot be ``value``, or None.
+
+    The pacing sleeps in the command callback, holding the node's executor: below real time
+    each period would keep the simulator's services and parameters waiting for longer than
+    the period itself.
+    """
+    if 0.0 < value < 1.0:
+        return (f'lockstep_max_speed must be 0 (no cap) or at least 1 (real time), got {value:g}: '
+                'below real time the simulator would keep its services waiting each period')
+    return None
 
 
 def core_parameters(values: Mapping[str, Any]) -> tuple[plant.PlantParameters,
@@ -255,6 +269,9 @@ class SimulatorNode(Node):
         self._lockstep = values['lockstep']
         self._lockstep_timeout = values['lockstep_timeout_s']
         self._max_speed = values['lockstep_max_speed']
+        problem = max_speed_problem(self._max_speed)
+        if problem:
+            raise ConfigurationError(problem)
         self._lockstep_subscribers = values['lockstep_subscribers']
         self._frame_id = values['frame_id']
         if self._lockstep and not self._publish_clock:
@@ -321,6 +338,9 @@ class SimulatorNode(Node):
         if reason:
             return SetParametersResult(successful=False, reason=reason)
         proposed = {p.name: p.value for p in params}
+        problem = max_speed_problem(proposed.get('lockstep_max_speed', 0.0))
+        if problem:
+            return SetParametersResult(successful=False, reason=problem)
         if any(name in proposed for name in _PLANT_PARAMETERS):
             values = {name: proposed.get(name, self.get_parameter(name).value)
                       for name in _PLANT_PARAMETERS}
