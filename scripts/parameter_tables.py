@@ -21,11 +21,11 @@ sys.path.insert(0, str(REPO))
 
 from pm_muscle_control.ros import controller_parameters  # noqa: E402
 from pm_muscle_ident.ros import recorder_node  # noqa: E402
-from pm_muscle_sim.ros import simulator_node  # noqa: E402
+from pm_muscle_sim.ros import simulator_parameters  # noqa: E402
 from pm_muscle_sim.ros.parameters import ParameterSpec  # noqa: E402
 
 PAGES = {
-    'simulator': ('docs/simulator.md', simulator_node.PARAMETERS),
+    'simulator': ('docs/simulator.md', simulator_parameters.PARAMETERS),
     'controller': ('docs/controller.md', controller_parameters.PARAMETERS),
     'ident_recorder': ('docs/identification.md', recorder_node.PARAMETERS),
 }

@@ -50,7 +50,7 @@ def test_the_simulators_parameters_file_states_its_defaults():
     # (it once kept an older rig's effects, and the params file ran another rig than the
     # calibrated default).
     import yaml
-    from pm_muscle_sim.ros.simulator_node import PARAMETERS
+    from pm_muscle_sim.ros.simulator_parameters import PARAMETERS
     document = yaml.safe_load((REPO / 'config' / 'simulator.yaml').read_text())
     listed = dict(_flattened(document['/**/pm_muscle_sim']['ros__parameters']))
     defaults = {row.name: row.default for row in PARAMETERS}

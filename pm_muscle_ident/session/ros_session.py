@@ -27,19 +27,19 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
-from pm_muscle_control.ros import controller_node
+from pm_muscle_control.ros import controller_node, controller_parameters
 from pm_muscle_ident.ros import recorder_node
 from pm_muscle_ident.session import isolation, processes
-from pm_muscle_sim.ros import simulator_node
+from pm_muscle_sim.ros import simulator_node, simulator_parameters
 from pm_muscle_sim.ros.node_runner import ConfigurationError
 from pm_muscle_sim.ros.parameters import ParameterSpec
 
 COMPONENTS = {
-    'simulator': (simulator_node.SimulatorNode, simulator_node),
-    'controller': (controller_node.ControllerNode, controller_node),
-    'ident_recorder': (recorder_node.RecorderNode, recorder_node),
+    'simulator': (simulator_node.SimulatorNode, simulator_parameters.PARAMETERS),
+    'controller': (controller_node.ControllerNode, controller_parameters.PARAMETERS),
+    'ident_recorder': (recorder_node.RecorderNode, recorder_node.PARAMETERS),
 }
-"""The executables' node classes and their modules (``NODE_NAME``, ``PARAMETERS``)."""
+"""The executables' node classes and their parameter tables."""
 _BUILT_IN_PARAMETERS = {'use_sim_time': False}
 
 SPIN_STEP_S = 0.05
@@ -192,8 +192,8 @@ class RosSession:
         configuration raises :attr:`error` with the reason, where its process would exit with
         status 2.
         """
-        node_class, module = COMPONENTS[executable]
-        overrides = component_parameters(module.PARAMETERS, parameters or {}, executable)
+        node_class, table = COMPONENTS[executable]
+        overrides = component_parameters(table, parameters or {}, executable)
         self._redirect_output(self.log_dir / f'{name or executable}.log')
         try:
             node = node_class(context=self.context, parameter_overrides=overrides)
