@@ -401,7 +401,7 @@ fit:
   rounds: 1
   starts: 1
   evaluations: 3951
-  seconds: 77.81996451400119
+  seconds: 58.60373242601054
 truth:
   friction_force: 7.6
   friction_per_pressure: 3.2e-05
@@ -428,7 +428,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.24416948645725
   linear_fit_percent: 73.06872180064536
-  whiteness_p: 0.9594999945142589
+  whiteness_p: 0.9594999945142584
   linear_note: ''
 - name: bags/identification/prbs_4kg_4p5bar
   load_kg: 4.0
@@ -437,7 +437,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.27503638779673
   linear_fit_percent: 71.9300540504326
-  whiteness_p: 0.980646287578277
+  whiteness_p: 0.9806462875782768
   linear_note: ''
 - name: bags/identification/prbs_8kg_4p5bar
   load_kg: 8.0
@@ -446,7 +446,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.32483339515052
   linear_fit_percent: 58.52338236570746
-  whiteness_p: 0.712842023227948
+  whiteness_p: 0.712842023227947
   linear_note: ''
 - name: bags/identification/prbs_2kg_5bar
   load_kg: 2.0
@@ -455,7 +455,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.27490540781893
   linear_fit_percent: 73.02619460160508
-  whiteness_p: 0.9527952252685419
+  whiteness_p: 0.9527952252685427
   linear_note: ''
 - name: bags/identification/prbs_4kg_5bar
   load_kg: 4.0
@@ -464,7 +464,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.30720873198156
   linear_fit_percent: 72.13625785673202
-  whiteness_p: 0.9628576809627861
+  whiteness_p: 0.962857680962786
   linear_note: ''
 - name: bags/identification/prbs_8kg_5bar
   load_kg: 8.0
@@ -473,7 +473,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.36030788499254
   linear_fit_percent: 59.8886463544172
-  whiteness_p: 0.6495614416998386
+  whiteness_p: 0.6495614416998378
   linear_note: ''
 - name: bags/identification/prbs_2kg_5p5bar
   load_kg: 2.0
@@ -482,7 +482,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.30451478350062
   linear_fit_percent: 72.91244257556629
-  whiteness_p: 0.9415019817982373
+  whiteness_p: 0.9415019817982376
   linear_note: ''
 - name: bags/identification/prbs_4kg_5p5bar
   load_kg: 4.0
@@ -491,7 +491,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.33816875707174
   linear_fit_percent: 72.23283228577432
-  whiteness_p: 0.9310674907675738
+  whiteness_p: 0.9310674907675734
   linear_note: ''
 - name: bags/identification/prbs_8kg_5p5bar
   load_kg: 8.0
@@ -500,7 +500,7 @@ checks:
   samples: 3600
   twin_fit_percent: 99.38883746676925
   linear_fit_percent: 61.08618664989842
-  whiteness_p: 0.8361329255185631
+  whiteness_p: 0.8361329255185639
   linear_note: ''
 - name: bags/closed_loop_identification/hinf_2kg4p5bar
   load_kg: 2.0
