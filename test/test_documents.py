@@ -51,7 +51,6 @@ def test_a_fit_without_a_model_and_one_without_an_estimate_keep_their_reasons():
     assert failed.to_document() == {'crossover_rad_s': None, 'checked_rad_s': None,
                                     'reason': 'no model', 'fit_error': 'too short'}
     assert SpectralSummary.from_document(failed.to_document()) == failed
-    assert failed.outside_rad_s == ()
 
 
 def test_a_state_file_keeps_unfinished_stages_and_reads_an_empty_file():

@@ -8,9 +8,10 @@ form, a finite sum of positive terms (no cancellation):
 * k odd: Q = erfc(√h) + e^(−h)·Σ_{1≤i≤(k−1)/2} h^(i−½)/Γ(i + ½).
 
 The terms are summed in logarithms, so that a tail of 1e-250 (a residual test of a bad model)
-keeps its digits.  The quantile is Newton's iteration on log Q from the Wilson–Hilferty
-approximation.  Both agree with ``scipy.stats.chi2`` to about 1e-13 relative (the tests hold
-them to it), without importing scipy, which took a third of a lab bag's fit.
+keeps its digits.  The quantile is Newton's iteration in log x on the log of the smaller tail
+(the lower one by its series), from the Wilson–Hilferty approximation or the series' first
+term.  Both agree with ``scipy.stats.chi2`` to within 1e-12 relative (the tests hold them to
+it), without importing scipy, which took a third of a lab bag's fit.
 """
 
 import math

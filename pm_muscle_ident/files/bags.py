@@ -285,8 +285,7 @@ def journal_to_bag(folder: FilePath, path: FilePath, storage_name: Optional[str]
     shutil.rmtree(merging, ignore_errors=True)
     try:
         _write_bag(merging, index, records)
-        _name_the_distribution(merging)
-        _name_the_storage(merging, storage_name or bag.name)
+        _as_rosbag2_names_it(merging, storage_name or bag.name)
         os.replace(merging, bag)
     except BaseException:
         shutil.rmtree(merging, ignore_errors=True)
@@ -315,23 +314,14 @@ def _write_bag(path: pathlib.Path, index: Mapping[str, Any],
         writer.close()
 
 
-def _name_the_distribution(bag: pathlib.Path) -> None:
-    # rosbags writes its own name where rosbag2 writes the ROS distribution.
+def _as_rosbag2_names_it(bag: pathlib.Path, name: str) -> None:
+    # rosbags writes its own name where rosbag2 writes the ROS distribution, and names the
+    # storage file after the folder it writes (here the temporary one), not the bag ``name``.
     metadata = bag / 'metadata.yaml'
-    text = metadata.read_text()
-    temporary = metadata.with_name('metadata.yaml.tmp')
-    temporary.write_text(text.replace('ros_distro: rosbags', f'ros_distro: {ROS_DISTRO}'))
-    os.replace(temporary, metadata)
-
-
-def _name_the_storage(bag: pathlib.Path, name: str) -> None:
-    # rosbags names the storage file after the folder it writes, here the temporary one.
-    metadata = bag / 'metadata.yaml'
-    text = metadata.read_text()
+    text = metadata.read_text().replace('ros_distro: rosbags', f'ros_distro: {ROS_DISTRO}')
     files = yaml.safe_load(text)['rosbag2_bagfile_information']['relative_file_paths']
-    if len(files) != 1:
-        return
-    for written in files:
+    if len(files) == 1:
+        written, = files
         wanted = name + pathlib.Path(written).suffix
         if written != wanted:
             os.replace(bag / written, bag / wanted)

@@ -1,7 +1,8 @@
 """The files the reproduction's stages write and the report reads, as typed documents (no ROS).
 
-Each is a frozen dataclass with ``to_document()``, the YAML's shape key for key (the committed
-report's files load), and ``from_document()``; :meth:`YamlDocument.load` reads its file and
+Each is a dataclass (frozen, but for the stages' times, which a run updates) with
+``to_document()``, the YAML's shape key for key (the committed report's files load), and
+``from_document()``; :meth:`YamlDocument.load` reads its file and
 :meth:`YamlDocument.yaml_text` is what a stage writes.  The report's sections and figures
 read these, never the YAML's dicts by key (``test_lint`` holds it): ``gaps.yaml``
 (:class:`GapTable`), ``design.yaml`` (:class:`DesignSummary`), ``spectral.yaml`` and
@@ -242,11 +243,6 @@ class SpectralSummary:
     fit_error: Optional[str] = None
     """Why there is no model at all."""
 
-    @property
-    def outside_rad_s(self) -> tuple[float, ...]:
-        """Return the checked frequencies where the model leaves the band."""
-        return () if self.curves is None else self.curves.outside_rad_s
-
     def to_document(self) -> Document:
         """Return the entry as ``spectral.yaml`` holds it."""
         document: Document = {
@@ -307,10 +303,6 @@ class RmsTable(YamlDocument):
     def of(self, case: str, law: str, label: str) -> RunRms:
         """Return the RMS of one run."""
         return self.runs[case][law][label]
-
-    def laws(self, case: str) -> dict[str, dict[str, RunRms]]:
-        """Return {law: {run label: RunRms}} of one case."""
-        return self.runs[case]
 
     def __iter__(self) -> Iterator[tuple[str, str, str, RunRms]]:
         """Yield (case, law, run label, RunRms) of every run."""

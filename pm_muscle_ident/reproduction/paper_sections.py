@@ -344,7 +344,7 @@ def rig_evaluation(models: Sequence[Model], cases: Sequence[Case], rms: RmsTable
     settled, paper_rms, settling = {}, {}, {}
     for case in cases:
         for run in case.runs:
-            for law, runs in rms.laws(case.name).items():
+            for law, runs in rms.runs[case.name].items():
                 key = (case.name, run.label, law)
                 settled[key] = runs[run.label].settled_mm
                 paper_value = run.paper_rms(law)
